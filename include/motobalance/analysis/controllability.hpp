@@ -1,0 +1,26 @@
+// Controllability and observability matrices and their numerical rank (thesis §4.2).
+#pragma once
+
+#include "motobalance/core/types.hpp"
+#include "motobalance/lti/state_space.hpp"
+
+namespace motobalance::analysis {
+
+/// [B, AB, ..., A^{n-1} B], eq. (4.1). A n x n, B n x m.
+Matrix ctrb(const MatrixRef& A, const MatrixRef& B);
+/// [C; CA; ...; C A^{n-1}], eq. (4.3) (the transpose of the thesis's column form). C p x n.
+Matrix obsv(const MatrixRef& A, const MatrixRef& C);
+Matrix ctrb(const lti::StateSpace& sys);
+Matrix obsv(const lti::StateSpace& sys);
+
+/// Numerical rank: the number of singular values above `tol`. The default tolerance (tol < 0)
+/// is MATLAB's: max(rows, cols) * eps * sigma_max.
+Eigen::Index rank(const MatrixRef& M, double tol = -1.0);
+
+/// rank(ctrb(A, B)) == n, by the default rank tolerance applied to a column-scaled ctrb matrix
+/// (each block column normalized), which makes the test independent of the units of the states.
+bool is_controllable(const MatrixRef& A, const MatrixRef& B);
+/// Dual of is_controllable.
+bool is_observable(const MatrixRef& A, const MatrixRef& C);
+
+}  // namespace motobalance::analysis

@@ -1,0 +1,26 @@
+// Stability classification of a set of poles on a timebase.
+#pragma once
+
+#include <string>
+
+#include "motobalance/core/types.hpp"
+#include "motobalance/lti/timebase.hpp"
+
+namespace motobalance::analysis {
+
+enum class Stability { kStable, kMarginal, kUnstable };
+
+/// Default tolerance on the boundary: a continuous pole with |Re p| <= tol, or a discrete pole
+/// with ||p| - 1| <= tol, is on the boundary ("marginal").
+inline constexpr double kStabilityTolerance = 1e-9;
+
+/// "stable" when every pole is strictly inside the stable region by more than `tol`
+/// (Re p < -tol, or |p| < 1 - tol), "marginal" when none is outside and at least one is within
+/// `tol` of the boundary, "unstable" otherwise.
+Stability classify(const CVector& poles, const lti::Timebase& timebase, double tol = kStabilityTolerance);
+/// "stable", "marginal", "unstable" (the strings of the JSON contract).
+std::string to_string(Stability s);
+/// max |p| (discrete) or max Re p (continuous).
+double stability_abscissa(const CVector& poles, const lti::Timebase& timebase);
+
+}  // namespace motobalance::analysis
