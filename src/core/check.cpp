@@ -23,7 +23,8 @@ void finite(std::string_view name, const MatrixRef& m) {
   for (Eigen::Index j = 0; j < m.cols(); ++j) {
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
       if (!std::isfinite(m(i, j))) {
-        throw InvalidArgument(fmt::format("{}({}, {}) is {}: every entry must be finite", name, i, j, m(i, j)));
+        throw InvalidArgument(
+            fmt::format("{}({}, {}) is {}: every entry must be finite", name, i, j, m(i, j)));
       }
     }
   }

@@ -31,7 +31,8 @@ class StateSpace {
 };
 
 /// MATLAB-style factory: `ss(A, B, C, D)` continuous, `ss(A, B, C, D, Ts)` discrete.
-StateSpace ss(const MatrixRef& A, const MatrixRef& B, const MatrixRef& C, const MatrixRef& D, double Ts = 0.0);
+StateSpace ss(const MatrixRef& A, const MatrixRef& B, const MatrixRef& C, const MatrixRef& D,
+              double Ts = 0.0);
 /// A static gain D (no states).
 StateSpace ss(const MatrixRef& D, double Ts = 0.0);
 

@@ -6,11 +6,12 @@
 
 namespace motobalance::lti {
 
-/// A proper SISO transfer function. The denominator is stored monic; leading zeros are trimmed.
+/// A SISO transfer function. The denominator is stored monic; leading zeros are trimmed.
+/// Improper functions (deg num > deg den, e.g. an ideal PID) are allowed as building blocks of
+/// interconnections; only a proper one has a state-space realization.
 class TransferFunction {
  public:
-  /// Throws InvalidArgument for a zero or non-finite denominator, non-finite numerator, or an
-  /// improper function (deg num > deg den).
+  /// Throws InvalidArgument for a zero or non-finite denominator or a non-finite numerator.
   TransferFunction(Polynomial num, Polynomial den, Timebase timebase = {});
 
   const Polynomial& num() const { return num_; }
@@ -22,6 +23,8 @@ class TransferFunction {
   Complex operator()(Complex x) const;
   /// Order = degree of the denominator.
   Eigen::Index order() const { return den_.size() - 1; }
+  /// deg num <= deg den.
+  bool is_proper() const { return num_.size() <= den_.size(); }
 
  private:
   Polynomial num_, den_;

@@ -9,8 +9,8 @@ namespace motobalance::lti {
 /// Zeros, poles and gain; complex values come in conjugate pairs so that the model is real.
 class Zpk {
  public:
-  /// Throws InvalidArgument for non-finite values, more zeros than poles, or complex values that
-  /// are not closed under conjugation (tolerance 1e-9 relative).
+  /// Throws InvalidArgument for non-finite values or complex values that are not closed under
+  /// conjugation (tolerance 1e-9 relative).
   Zpk(CVector zeros, CVector poles, double gain, Timebase timebase = {});
 
   const CVector& zeros() const { return zeros_; }

@@ -1,0 +1,116 @@
+// Series, parallel and feedback interconnections (state-space and transfer-function forms).
+#include "motobalance/lti/interconnect.hpp"
+
+#include <fmt/format.h>
+
+#include "motobalance/core/error.hpp"
+
+namespace motobalance::lti {
+
+namespace {
+
+Matrix blkdiag(const Matrix& a, const Matrix& b) {
+  Matrix r = Matrix::Zero(a.rows() + b.rows(), a.cols() + b.cols());
+  r.topLeftCorner(a.rows(), a.cols()) = a;
+  r.bottomRightCorner(b.rows(), b.cols()) = b;
+  return r;
+}
+
+void check_sign(int sign) {
+  if (sign != 1 && sign != -1)
+    throw InvalidArgument(fmt::format("feedback sign is {}: it must be +1 or -1", sign));
+}
+
+}  // namespace
+
+StateSpace series(const StateSpace& g1, const StateSpace& g2) {
+  require_same_timebase(g1.timebase(), g2.timebase(), "series");
+  if (g1.ny() != g2.nu()) {
+    throw DimensionError(
+        fmt::format("series: the first model has {} outputs but the second {} inputs", g1.ny(), g2.nu()));
+  }
+  Matrix A = blkdiag(g1.A(), g2.A());
+  A.bottomLeftCorner(g2.nx(), g1.nx()) = g2.B() * g1.C();
+  Matrix B(g1.nx() + g2.nx(), g1.nu());
+  B << g1.B(), g2.B() * g1.D();
+  Matrix C(g2.ny(), g1.nx() + g2.nx());
+  C << g2.D() * g1.C(), g2.C();
+  return StateSpace(A, B, C, g2.D() * g1.D(), g1.timebase());
+}
+
+StateSpace parallel(const StateSpace& g1, const StateSpace& g2) {
+  require_same_timebase(g1.timebase(), g2.timebase(), "parallel");
+  if (g1.nu() != g2.nu() || g1.ny() != g2.ny()) {
+    throw DimensionError(fmt::format("parallel: models of {}x{} and {}x{} (outputs x inputs) do not match",
+                                     g1.ny(), g1.nu(), g2.ny(), g2.nu()));
+  }
+  Matrix B(g1.nx() + g2.nx(), g1.nu());
+  B << g1.B(), g2.B();
+  Matrix C(g1.ny(), g1.nx() + g2.nx());
+  C << g1.C(), g2.C();
+  return StateSpace(blkdiag(g1.A(), g2.A()), B, C, g1.D() + g2.D(), g1.timebase());
+}
+
+StateSpace feedback(const StateSpace& g, const StateSpace& h, int sign) {
+  check_sign(sign);
+  require_same_timebase(g.timebase(), h.timebase(), "feedback");
+  if (h.nu() != g.ny() || h.ny() != g.nu()) {
+    throw DimensionError(fmt::format("feedback: G is {}x{} (outputs x inputs), so H must be {}x{}, got {}x{}",
+                                     g.ny(), g.nu(), g.nu(), g.ny(), h.ny(), h.nu()));
+  }
+  const double s = sign;
+  const Eigen::Index p = g.ny(), nx = g.nx() + h.nx();
+  const Matrix M = Matrix::Identity(p, p) - s * g.D() * h.D();
+  Eigen::FullPivLU<Matrix> lu(M);
+  if (!lu.isInvertible()) {
+    throw NoSolution("feedback: I - sign * D_G * D_H is singular, the algebraic loop has no solution");
+  }
+  // y = Cy x + Dy r,  u = Cu x + Du r  (x = [xG; xH]).
+  Matrix Cy0(p, nx);
+  Cy0 << g.C(), s * g.D() * h.C();
+  const Matrix Cy = lu.solve(Cy0);
+  const Matrix Dy = lu.solve(g.D());
+  Matrix Cu(g.nu(), nx);
+  Cu << Matrix::Zero(g.nu(), g.nx()), s * h.C();
+  Cu += s * h.D() * Cy;
+  const Matrix Du = Matrix::Identity(g.nu(), g.nu()) + s * h.D() * Dy;
+  Matrix A = blkdiag(g.A(), h.A());
+  A.topRows(g.nx()) += g.B() * Cu;
+  A.bottomRows(h.nx()) += h.B() * Cy;
+  Matrix B(nx, g.nu());
+  B << g.B() * Du, h.B() * Dy;
+  return StateSpace(A, B, Cy, Dy, g.timebase());
+}
+
+StateSpace feedback(const StateSpace& g, int sign) {
+  if (g.ny() != g.nu()) {
+    throw DimensionError(
+        fmt::format("unity feedback needs as many outputs as inputs, got {}x{}", g.ny(), g.nu()));
+  }
+  return feedback(g, ss(Matrix::Identity(g.ny(), g.ny()), g.ts()), sign);
+}
+
+TransferFunction series(const TransferFunction& g1, const TransferFunction& g2) {
+  require_same_timebase(g1.timebase(), g2.timebase(), "series");
+  return TransferFunction(poly_mul(g1.num(), g2.num()), poly_mul(g1.den(), g2.den()), g1.timebase());
+}
+
+TransferFunction parallel(const TransferFunction& g1, const TransferFunction& g2) {
+  require_same_timebase(g1.timebase(), g2.timebase(), "parallel");
+  return TransferFunction(poly_add(poly_mul(g1.num(), g2.den()), poly_mul(g2.num(), g1.den())),
+                          poly_mul(g1.den(), g2.den()), g1.timebase());
+}
+
+TransferFunction feedback(const TransferFunction& g, const TransferFunction& h, int sign) {
+  check_sign(sign);
+  require_same_timebase(g.timebase(), h.timebase(), "feedback");
+  // G / (1 - sign G H) = nG dH / (dG dH - sign nG nH).
+  const Polynomial den =
+      poly_add(poly_mul(g.den(), h.den()), -static_cast<double>(sign) * poly_mul(g.num(), h.num()));
+  if (poly_trim(den).cwiseAbs().maxCoeff() == 0.0) {
+    throw NoSolution("feedback: 1 - sign * G * H is identically zero");
+  }
+  return TransferFunction(poly_mul(g.num(), h.den()), den, g.timebase());
+}
+
+}  // namespace motobalance::lti
