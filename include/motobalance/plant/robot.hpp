@@ -1,0 +1,70 @@
+// Physical parameters of the reaction-wheel motorcycle (thesis Table 2.1) and robot files.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motobalance/core/types.hpp"
+
+namespace motobalance::plant {
+
+/// The thesis's symbols (Table 2.1), SI units. Every value must be finite and positive.
+struct RobotParameters {
+  std::string name;
+  double m_r;    ///< kg, rod (body) mass
+  double m_w;    ///< kg, inertia-wheel mass
+  double l_AB;   ///< m, pivot to rod centre of mass
+  double l_AC;   ///< m, pivot to wheel axis
+  double I_r_B;  ///< kg m^2, rod inertia about its centre of mass
+  double I_w_C;  ///< kg m^2, wheel inertia about its axis
+  double K_e;    ///< V s/rad, back-EMF constant
+  double K_t;    ///< N m/A, torque constant
+  double R_m;    ///< ohm, armature resistance
+  double g;      ///< m/s^2, gravity
+  double V_max;  ///< V, largest motor voltage the driver can apply
+
+  /// Throws InvalidArgument naming the first parameter that is not finite and positive.
+  void validate() const;
+};
+
+/// A parameter's key, unit and description, in file order (for files, reports and messages).
+struct ParameterInfo {
+  const char* key;
+  const char* unit;
+  const char* description;
+  double RobotParameters::*member;
+};
+/// The eleven parameters of the [robot] table, in the order of CONTRACT.md.
+const std::vector<ParameterInfo>& parameter_table();
+
+/// The kit's robot, Table 2.1 of the thesis (the built-in default).
+RobotParameters kit_rev2();
+
+/// Matrices of the linear model x' = A x + B u + F d, y = C x + D u.
+struct LinearMatrices {
+  Matrix A, B, C, D, F;
+};
+
+/// What a robot file describes: physical parameters (a [robot] table, linearized by the
+/// Motorcycle model) or matrices given directly (a [model] table, e.g. the thesis's rounded ones).
+struct RobotSource {
+  std::string name;
+  std::string origin;                      ///< "built-in" or the file path
+  std::optional<RobotParameters> robot;    ///< set for a [robot] file
+  std::optional<LinearMatrices> matrices;  ///< set for a [model] file
+  double V_max = 12.0;                     ///< the actuator limit ([robot] V_max or [model] V_max)
+};
+
+/// Parses the TOML text of a robot file (see CONTRACT.md). `origin` names the file in messages.
+/// Throws ParseError for TOML syntax errors, missing, unknown or mistyped keys, and
+/// InvalidArgument (via RobotParameters::validate) for values that are not finite and positive.
+RobotSource parse_robot_file(std::string_view text, const std::string& origin);
+/// Reads and parses a robot file; ParseError when it cannot be read.
+RobotSource load_robot_file(const std::filesystem::path& path);
+/// The built-in default: the kit's robot.
+RobotSource builtin_robot();
+
+}  // namespace motobalance::plant

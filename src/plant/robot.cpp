@@ -1,0 +1,217 @@
+// Robot parameters, their validation and the TOML robot-file format (CONTRACT.md).
+#include "motobalance/plant/robot.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "motobalance/core/error.hpp"
+
+namespace motobalance::plant {
+
+const std::vector<ParameterInfo>& parameter_table() {
+  static const std::vector<ParameterInfo> table{
+      {"m_r", "kg", "rod (body) mass", &RobotParameters::m_r},
+      {"m_w", "kg", "inertia-wheel mass", &RobotParameters::m_w},
+      {"l_AB", "m", "pivot to rod centre of mass", &RobotParameters::l_AB},
+      {"l_AC", "m", "pivot to wheel axis", &RobotParameters::l_AC},
+      {"I_r_B", "kg m^2", "rod inertia about its centre of mass", &RobotParameters::I_r_B},
+      {"I_w_C", "kg m^2", "wheel inertia about its axis", &RobotParameters::I_w_C},
+      {"K_e", "V s/rad", "back-EMF constant", &RobotParameters::K_e},
+      {"K_t", "N m/A", "torque constant", &RobotParameters::K_t},
+      {"R_m", "ohm", "armature resistance", &RobotParameters::R_m},
+      {"g", "m/s^2", "gravity", &RobotParameters::g},
+      {"V_max", "V", "largest motor voltage", &RobotParameters::V_max},
+  };
+  return table;
+}
+
+void RobotParameters::validate() const {
+  for (const auto& info : parameter_table()) {
+    const double v = this->*info.member;
+    if (!std::isfinite(v) || !(v > 0.0)) {
+      throw InvalidArgument(fmt::format("robot parameter {} is {}: it must be finite and positive ({})", info.key,
+                                        v, info.description));
+    }
+  }
+}
+
+RobotParameters kit_rev2() {
+  // Thesis Table 2.1; V_max is the kit's 12 V motor supply.
+  return RobotParameters{"Arduino Engineering Kit Rev2 motorcycle",
+                         0.2948,
+                         0.0695,
+                         0.065,
+                         0.13,
+                         4.46e-4,
+                         8.68e-5,
+                         0.019,
+                         0.019,
+                         6.48,
+                         9.81,
+                         12.0};
+}
+
+RobotSource builtin_robot() {
+  RobotSource s;
+  s.robot = kit_rev2();
+  s.name = s.robot->name;
+  s.origin = "built-in";
+  s.V_max = s.robot->V_max;
+  return s;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& origin, const std::string& what) {
+  throw ParseError(fmt::format("{}: {}", origin, what));
+}
+
+double number(const toml::node& node, const std::string& origin, const std::string& key) {
+  if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) return *v;
+  fail(origin, fmt::format("{} must be a number", key));
+}
+
+Matrix matrix(const toml::node& node, const std::string& origin, const std::string& key) {
+  const auto* rows = node.as_array();
+  if (rows == nullptr || rows->empty()) fail(origin, fmt::format("{} must be a non-empty array of rows", key));
+  Eigen::Index cols = -1;
+  Matrix M;
+  for (size_t i = 0; i < rows->size(); ++i) {
+    const auto* row = (*rows)[i].as_array();
+    if (row == nullptr) fail(origin, fmt::format("{} row {} must be an array of numbers", key, i + 1));
+    if (cols < 0) {
+      cols = static_cast<Eigen::Index>(row->size());
+      if (cols == 0) fail(origin, fmt::format("{} row 1 is empty", key));
+      M.resize(static_cast<Eigen::Index>(rows->size()), cols);
+    } else if (static_cast<Eigen::Index>(row->size()) != cols) {
+      fail(origin, fmt::format("{} row {} has {} entries, row 1 has {}", key, i + 1, row->size(), cols));
+    }
+    for (size_t j = 0; j < row->size(); ++j) {
+      const double v = number((*row)[j], origin, fmt::format("{}[{}][{}]", key, i + 1, j + 1));
+      if (!std::isfinite(v)) fail(origin, fmt::format("{}[{}][{}] is {}: entries must be finite", key, i + 1, j + 1, v));
+      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
+    }
+  }
+  return M;
+}
+
+void require_size(const std::string& origin, const char* key, const Matrix& M, Eigen::Index r, Eigen::Index c,
+                  const char* why) {
+  if (M.rows() != r || M.cols() != c) {
+    fail(origin, fmt::format("[model] {} is {}x{} but must be {}x{} ({})", key, M.rows(), M.cols(), r, c, why));
+  }
+}
+
+RobotParameters parse_robot_table(const toml::table& t, const std::string& origin) {
+  RobotParameters p{};
+  std::set<std::string> known{"name"};
+  for (const auto& info : parameter_table()) {
+    known.insert(info.key);
+    const toml::node* node = t.get(info.key);
+    if (node == nullptr) fail(origin, fmt::format("[robot] is missing the required key {} ({}, {})", info.key,
+                                                  info.description, info.unit));
+    const double v = number(*node, origin, std::string("[robot] ") + info.key);
+    if (!std::isfinite(v) || !(v > 0.0)) {
+      fail(origin, fmt::format("[robot] {} = {}: it must be finite and positive ({}, {})", info.key, v,
+                               info.description, info.unit));
+    }
+    p.*info.member = v;
+  }
+  for (const auto& [k, v] : t) {
+    if (!known.count(std::string(k.str()))) fail(origin, fmt::format("[robot] has an unknown key {}", k.str()));
+  }
+  if (const toml::node* n = t.get("name")) {
+    if (!n->is_string()) fail(origin, "[robot] name must be a string");
+    p.name = n->value<std::string>().value();
+  } else {
+    p.name = origin;
+  }
+  return p;
+}
+
+LinearMatrices parse_model_table(const toml::table& t, const std::string& origin, RobotSource& out) {
+  static const std::set<std::string> known{"name", "A", "B", "C", "D", "F", "V_max"};
+  for (const auto& [k, v] : t) {
+    if (!known.count(std::string(k.str()))) fail(origin, fmt::format("[model] has an unknown key {}", k.str()));
+  }
+  LinearMatrices m;
+  for (const char* key : {"A", "B", "C", "D"}) {
+    if (t.get(key) == nullptr) fail(origin, fmt::format("[model] is missing the required key {}", key));
+  }
+  m.A = matrix(*t.get("A"), origin, "[model] A");
+  m.B = matrix(*t.get("B"), origin, "[model] B");
+  m.C = matrix(*t.get("C"), origin, "[model] C");
+  m.D = matrix(*t.get("D"), origin, "[model] D");
+  const Eigen::Index n = m.A.rows();
+  require_size(origin, "A", m.A, n, n, "A must be square");
+  require_size(origin, "B", m.B, n, m.B.cols(), "B needs as many rows as A");
+  require_size(origin, "C", m.C, m.C.rows(), n, "C needs as many columns as A");
+  require_size(origin, "D", m.D, m.C.rows(), m.B.cols(), "D is outputs x inputs");
+  if (const toml::node* f = t.get("F")) {
+    m.F = matrix(*f, origin, "[model] F");
+    require_size(origin, "F", m.F, n, m.F.cols(), "F needs as many rows as A");
+  } else {
+    m.F = Matrix::Zero(n, 0);
+  }
+  out.name = origin;
+  if (const toml::node* nm = t.get("name")) {
+    if (!nm->is_string()) fail(origin, "[model] name must be a string");
+    out.name = nm->value<std::string>().value();
+  }
+  if (const toml::node* v = t.get("V_max")) {
+    out.V_max = number(*v, origin, "[model] V_max");
+    if (!std::isfinite(out.V_max) || !(out.V_max > 0)) {
+      fail(origin, fmt::format("[model] V_max = {}: it must be finite and positive", out.V_max));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+RobotSource parse_robot_file(std::string_view text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    fail(origin, fmt::format("TOML syntax error at line {}, column {}: {}", e.source().begin.line,
+                             e.source().begin.column, e.description()));
+  }
+  RobotSource out;
+  out.origin = origin;
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "robot" && key != "model") {
+      fail(origin, fmt::format("unknown table or key '{}' (a robot file has one [robot] or [model] table)", key));
+    }
+    if (!v.is_table()) fail(origin, fmt::format("'{}' must be a table", key));
+  }
+  const toml::table* robot = root["robot"].as_table();
+  const toml::table* model = root["model"].as_table();
+  if ((robot == nullptr) == (model == nullptr)) {
+    fail(origin, "a robot file needs exactly one of the tables [robot] (parameters) or [model] (matrices)");
+  }
+  if (robot != nullptr) {
+    out.robot = parse_robot_table(*robot, origin);
+    out.name = out.robot->name;
+    out.V_max = out.robot->V_max;
+  } else {
+    out.matrices = parse_model_table(*model, origin, out);
+  }
+  return out;
+}
+
+RobotSource load_robot_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(fmt::format("{}: cannot open the robot file", path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_robot_file(ss.str(), path.string());
+}
+
+}  // namespace motobalance::plant
