@@ -2,6 +2,10 @@
 # headers in include/motobalance/<name>/. Dependencies are the lower layers it may include.
 function(motobalance_layer name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT sources)  # a layer still being written: keep the target so dependents link
+    set(sources ${CMAKE_CURRENT_BINARY_DIR}/empty_${name}.cpp)
+    file(WRITE ${sources} "// empty layer ${name}\n")
+  endif()
   add_library(motobalance_${name} STATIC ${sources})
   add_library(motobalance::${name} ALIAS motobalance_${name})
   set_target_properties(motobalance_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -56,6 +56,18 @@ RobotParameters kit_rev2() {
                          12.0};
 }
 
+RobotParameters appendix_geometry_robot() {
+  RobotParameters p = kit_rev2();
+  p.name = "thesis appendix .1 (geometry, g = 9.80665)";
+  const double R = 0.05, r = 0.02, l = 0.13;
+  p.g = 9.80665;
+  p.l_AC = l;
+  p.l_AB = l / 2;
+  p.I_w_C = 0.5 * p.m_w * R * R;
+  p.I_r_B = p.m_r * (3 * r * r + l * l) / 12.0;
+  return p;
+}
+
 RobotSource builtin_robot() {
   RobotSource s;
   s.robot = kit_rev2();

@@ -43,6 +43,12 @@ const std::vector<ParameterInfo>& parameter_table();
 /// The kit's robot, Table 2.1 of the thesis (the built-in default).
 RobotParameters kit_rev2();
 
+/// The robot of the thesis's MATLAB appendix .1: Table 2.1's masses, lengths and motor constants,
+/// standard gravity g = 9.80665 and the inertias computed from the geometry (wheel: solid disc of
+/// radius R = 0.05 m, I_w^C = m_w R^2 / 2; rod: solid cylinder of radius r = 0.02 m and length
+/// l = 0.13 m, I_r^B = m_r (3 r^2 + l^2) / 12; l_AC = l, l_AB = l / 2).
+RobotParameters appendix_geometry_robot();
+
 /// Matrices of the linear model x' = A x + B u + F d, y = C x + D u.
 struct LinearMatrices {
   Matrix A, B, C, D, F;

@@ -1,0 +1,51 @@
+// `motobalance reproduce`: the thesis reproduction report for a robot.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/report/reproduction_report.hpp"
+#include "motobalance/study/reproduction.hpp"
+
+namespace motobalance::cli {
+
+void add_reproduce_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("reproduce", "Recompute the thesis's tables and figures for a robot, beside the "
+                                              "printed values, into a report folder");
+  cmd->footer(
+      "Examples:\n"
+      "  motobalance reproduce                                    # kit robot -> report/report.md\n"
+      "  motobalance reproduce --robot robots/thesis-printed.toml --out report-printed --json printed.json");
+  struct Options {
+    std::string robot, study, out = "report", json;
+    bool no_figures = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--robot", o->robot, "robot file (TOML); default: the kit's robot (Table 2.1)")->check(CLI::ExistingFile);
+  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "report folder (replaced when complete)")->capture_default_str();
+  cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.reproduction/1) to this file");
+  cmd->add_flag("--no-figures", o->no_figures, "skip the gnuplot figures");
+  cmd->callback([o] {
+    std::string text(study::builtin_thesis_study()), origin = "built-in thesis study";
+    if (!o->study.empty()) {
+      std::ifstream in(o->study);
+      if (!in) throw ParseError(fmt::format("{}: cannot open the study file", o->study));
+      std::ostringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+      origin = o->study;
+    }
+    const study::Reproduction r = study::reproduce(load_robot(o->robot), text, origin);
+    report::WriteOptions w;
+    w.figures = !o->no_figures;
+    if (!o->json.empty()) w.json = o->json;
+    const auto files = report::write_reproduction(r, o->out, w);
+    std::cout << fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", files.size(), o->out, o->out);
+  });
+}
+
+}  // namespace motobalance::cli

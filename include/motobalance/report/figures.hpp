@@ -1,0 +1,16 @@
+// Figure descriptions for the reproduction report, built from result structs (no computation
+// beyond choosing what to show).
+#pragma once
+
+#include "motobalance/report/plot.hpp"
+#include "motobalance/study/model_analysis.hpp"
+
+namespace motobalance::report {
+
+/// Figure 2.4: open-loop poles (x) and zeros (o) in the s-plane.
+Plot pole_zero_figure(const study::ModelAnalysis& model, const std::string& stem);
+/// Figure 2.5: root locus of -G, branches with the gain k marked at powers of ten (k = -K_p in
+/// the thesis's feedback(G, K_p)).
+Plot root_locus_figure(const study::ModelAnalysis& model, const std::string& stem);
+
+}  // namespace motobalance::report

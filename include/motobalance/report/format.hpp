@@ -1,0 +1,25 @@
+// Text formatting of numbers, polynomials and models for people (reports and the CLI).
+#pragma once
+
+#include <string>
+
+#include "motobalance/core/types.hpp"
+#include "motobalance/lti/transfer_function.hpp"
+#include "motobalance/lti/zpk.hpp"
+
+namespace motobalance::report {
+
+/// Shortest form with `digits` significant digits ("96.513", "-1.0230", "8.68e-05").
+std::string num(double v, int digits = 5);
+/// "a + bi" / "a - bi" / "a".
+std::string complex(Complex c, int digits = 5);
+/// "-1.023 s - 0.007996" (highest power first, in variable `var`).
+std::string poly(const Vector& p, const std::string& var = "s", int digits = 5);
+/// "(num) / (den)" on one line.
+std::string transfer_function(const lti::TransferFunction& g, int digits = 5);
+/// "k (s + z1) / ((s - p1)(s + p2)...)".
+std::string zpk(const lti::Zpk& g, int digits = 5);
+/// Rows of a matrix as "[a, b; c, d]".
+std::string matrix(const Matrix& m, int digits = 5);
+
+}  // namespace motobalance::report

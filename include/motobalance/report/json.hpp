@@ -1,0 +1,26 @@
+// JSON renderings of results (CONTRACT.md shapes). Pure conversion: nothing is computed here.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "motobalance/study/chapter2.hpp"
+#include "motobalance/study/model_analysis.hpp"
+
+namespace motobalance::report {
+
+/// Matrix as an array of rows.
+nlohmann::json to_json(const Matrix& m);
+/// Complex vector as an array of [re, im].
+nlohmann::json to_json(const CVector& v);
+/// Robot parameters (keys of the [robot] table), or null for a [model] source.
+nlohmann::json robot_json(const plant::RobotSource& source);
+/// The keys of `motobalance model --json` without `schema`/`robot` (A, B, C, D, F, tf, zpk, ctrb...).
+nlohmann::json model_body_json(const study::ModelAnalysis& model);
+/// `motobalance model --json`: schema "motobalance.model/1".
+nlohmann::json model_json(const study::ModelAnalysis& model);
+/// Comparisons and findings of chapter 2.
+nlohmann::json chapter2_json(const study::Chapter2& ch2);
+/// Text with fixed formatting (2-space indent, shortest round-trip numbers): deterministic.
+std::string dump(const nlohmann::json& j);
+
+}  // namespace motobalance::report

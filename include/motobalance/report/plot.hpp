@@ -1,0 +1,40 @@
+// Figures drawn by gnuplot: a small declarative plot description rendered to SVG and PNG.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "motobalance/core/types.hpp"
+
+namespace motobalance::report {
+
+/// One data series: columns of `data` are x, y (and for "labels" a third column holds the
+/// index into `labels`).
+struct Series {
+  std::string title;             ///< legend entry ("" for none)
+  Matrix data;                   ///< N x 2
+  std::string style = "lines";   ///< gnuplot "with" clause, e.g. "lines lw 2", "points pt 2 ps 2"
+  std::vector<std::string> labels;  ///< for style "labels": one text per row
+};
+
+/// A 2-D figure. Axis ranges are automatic unless set (xmin < xmax).
+struct Plot {
+  std::string stem;   ///< file name without extension
+  std::string title;
+  std::string xlabel, ylabel;
+  std::vector<Series> series;
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+  bool equal_axes = false;   ///< same scale on both axes (pole-zero maps)
+  bool unit_circle = false;  ///< draw |z| = 1 (discrete pole-zero maps)
+  bool zero_axes = true;     ///< draw the x = 0 and y = 0 axes
+};
+
+/// Writes `<dir>/<stem>.dat`, `.gp`, and runs gnuplot to produce `.svg` and `.png` (1000x700).
+/// Throws Error when gnuplot is not installed or fails.
+void render(const Plot& plot, const std::filesystem::path& dir);
+
+/// True when a gnuplot executable can be run.
+bool gnuplot_available();
+
+}  // namespace motobalance::report

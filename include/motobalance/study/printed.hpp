@@ -1,0 +1,56 @@
+// Values as the thesis printed them, and the comparison of computed values against them.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motobalance/core/types.hpp"
+
+namespace motobalance::study {
+
+/// A printed number: its text, its value and half a unit of its last printed digit (the largest
+/// difference that rounding explains).
+struct PrintedValue {
+  std::string text;
+  double value;
+  double half_unit;
+};
+/// Parses "96.52", "-1.0235", "4.46e-4", "130000"; throws ParseError otherwise. Integers printed
+/// without a decimal point are taken as exact to the units digit.
+PrintedValue parse_printed(const std::string& text);
+
+/// A printed table or vector: rows of printed values (a scalar is 1x1, a vector is n x 1).
+using PrintedMatrix = std::vector<std::vector<PrintedValue>>;
+
+/// One computed value beside its printed counterpart.
+struct Comparison {
+  std::string quantity;  ///< e.g. "A(2,1)"
+  PrintedValue printed;
+  double computed;
+  double deviation;      ///< computed - printed
+  bool within_rounding;  ///< |deviation| <= half a unit of the last printed digit (+ 1e-12 relative)
+};
+Comparison compare(const std::string& quantity, const PrintedValue& printed, double computed);
+/// Element-wise comparison of a matrix; names entries `name(i,j)` (1-based) or `name(i)` for vectors.
+std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed, const Matrix& computed);
+/// Complex values against printed real values: each printed value is matched with the nearest
+/// computed value (each used once); the imaginary part must round to zero to be "within rounding".
+std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed, const CVector& computed);
+
+/// The printed values of a study: `[printed."<id>"]` tables of the study file, each key a string,
+/// an array of strings or an array of arrays of strings. Looked up as `id.key`.
+class PrintedValues {
+ public:
+  /// Throws ParseError for malformed entries; `origin` names the file.
+  static PrintedValues parse(const std::string& toml_text, const std::string& origin);
+  /// Throws InvalidArgument naming `key` when it is absent.
+  const PrintedMatrix& at(const std::string& key) const;
+  bool contains(const std::string& key) const { return values_.count(key) != 0; }
+
+ private:
+  std::map<std::string, PrintedMatrix> values_;
+};
+
+}  // namespace motobalance::study

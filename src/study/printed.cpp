@@ -1,0 +1,128 @@
+// Printed values and their comparison with computed ones.
+#include "motobalance/study/printed.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <regex>
+#include <toml++/toml.h>
+
+#include "motobalance/core/error.hpp"
+
+namespace motobalance::study {
+
+PrintedValue parse_printed(const std::string& text) {
+  static const std::regex re(R"(^\s*([-+]?)(\d+)(?:\.(\d+))?(?:[eE]([-+]?\d+))?\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) {
+    throw ParseError(fmt::format("printed value '{}' is not a number", text));
+  }
+  const int decimals = m[3].matched ? static_cast<int>(m[3].length()) : 0;
+  const int exponent = m[4].matched ? std::stoi(m[4].str()) : 0;
+  return PrintedValue{text, std::stod(text), 0.5 * std::pow(10.0, exponent - decimals)};
+}
+
+Comparison compare(const std::string& quantity, const PrintedValue& printed, double computed) {
+  const double dev = computed - printed.value;
+  const bool ok = std::abs(dev) <= printed.half_unit * (1 + 1e-9) + 1e-12 * std::abs(printed.value);
+  return Comparison{quantity, printed, computed, dev, ok};
+}
+
+std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed, const Matrix& computed) {
+  const auto rows = static_cast<Eigen::Index>(printed.size());
+  const auto cols = rows == 0 ? 0 : static_cast<Eigen::Index>(printed.front().size());
+  const bool vector = cols == 1;
+  if (computed.rows() != rows || computed.cols() != cols) {
+    throw DimensionError(fmt::format("{}: printed {}x{} but computed {}x{}", name, rows, cols, computed.rows(),
+                                     computed.cols()));
+  }
+  std::vector<Comparison> out;
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      const std::string q = vector ? fmt::format("{}({})", name, i + 1) : fmt::format("{}({},{})", name, i + 1, j + 1);
+      out.push_back(compare(q, printed[static_cast<size_t>(i)][static_cast<size_t>(j)], computed(i, j)));
+    }
+  }
+  return out;
+}
+
+std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed, const CVector& computed) {
+  std::vector<bool> used(static_cast<size_t>(computed.size()), false);
+  std::vector<Comparison> out;
+  size_t k = 0;
+  for (const auto& row : printed) {
+    for (const auto& pv : row) {
+      ++k;
+      Eigen::Index best = -1;
+      for (Eigen::Index i = 0; i < computed.size(); ++i) {
+        if (used[static_cast<size_t>(i)]) continue;
+        if (best < 0 || std::abs(computed(i) - pv.value) < std::abs(computed(best) - pv.value)) best = i;
+      }
+      if (best < 0) {
+        throw DimensionError(fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
+      }
+      used[static_cast<size_t>(best)] = true;
+      Comparison c = compare(fmt::format("{} {}", name, k), pv, computed(best).real());
+      c.within_rounding = c.within_rounding && std::abs(computed(best).imag()) <= pv.half_unit;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::vector<PrintedValue> row_of(const toml::array& a, const std::string& where) {
+  std::vector<PrintedValue> r;
+  for (const auto& v : a) {
+    if (!v.is_string()) throw ParseError(fmt::format("{}: printed values must be strings", where));
+    r.push_back(parse_printed(v.value<std::string>().value()));
+  }
+  return r;
+}
+
+}  // namespace
+
+PrintedValues PrintedValues::parse(const std::string& toml_text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, origin);
+  } catch (const toml::parse_error& e) {
+    throw ParseError(fmt::format("{}: TOML syntax error at line {}: {}", origin, e.source().begin.line,
+                                 e.description()));
+  }
+  PrintedValues out;
+  const toml::table* printed = root["printed"].as_table();
+  if (printed == nullptr) return out;
+  for (const auto& [id, node] : *printed) {
+    const toml::table* t = node.as_table();
+    if (t == nullptr) throw ParseError(fmt::format("{}: printed.{} must be a table", origin, id.str()));
+    for (const auto& [key, v] : *t) {
+      const std::string where = fmt::format("{}: printed.{}.{}", origin, id.str(), key.str());
+      PrintedMatrix m;
+      if (v.is_string()) {
+        m.push_back({parse_printed(v.value<std::string>().value())});
+      } else if (const toml::array* a = v.as_array(); a != nullptr && !a->empty() && (*a)[0].is_array()) {
+        for (const auto& row : *a) {
+          if (!row.is_array()) throw ParseError(where + ": mixed rows");
+          m.push_back(row_of(*row.as_array(), where));
+          if (m.back().size() != m.front().size()) throw ParseError(where + ": rows of different lengths");
+        }
+      } else if (a != nullptr) {
+        for (const auto& pv : row_of(*a, where)) m.push_back({pv});
+      } else {
+        throw ParseError(where + ": expected a string or an array of strings");
+      }
+      out.values_[fmt::format("{}.{}", id.str(), key.str())] = std::move(m);
+    }
+  }
+  return out;
+}
+
+const PrintedMatrix& PrintedValues::at(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) throw InvalidArgument(fmt::format("the study has no printed value {}", key));
+  return it->second;
+}
+
+}  // namespace motobalance::study
