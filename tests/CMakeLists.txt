@@ -3,8 +3,36 @@ include(GoogleTest)
 file(GLOB_RECURSE unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 add_executable(motobalance_tests ${unit_sources})
 target_link_libraries(motobalance_tests PRIVATE motobalance::motobalance GTest::gtest_main nlohmann_json::nlohmann_json motobalance_options)
+target_include_directories(motobalance_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(motobalance_tests PRIVATE
   MOTOBALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MOTOBALANCE_CLI="$<TARGET_FILE:motobalance_cli>")
 add_dependencies(motobalance_tests motobalance_cli)
 gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60)
+
+# The layer table of CMakeLists.txt, enforced on the includes.
+get_property(layers GLOBAL PROPERTY MOTOBALANCE_LAYERS)
+set(layer_spec "embedded=")
+foreach(l IN LISTS layers)
+  get_property(deps GLOBAL PROPERTY MOTOBALANCE_LAYER_DEPS_${l})
+  string(REPLACE ";" "," deps "${deps}")
+  list(APPEND layer_spec "${l}=${deps},embedded")
+endforeach()
+string(REPLACE ";" "|" layer_arg "${layer_spec}")
+add_test(NAME Layering COMMAND ${CMAKE_COMMAND} "-DLAYERS=${layer_spec}" -DROOT=${PROJECT_SOURCE_DIR}
+                               -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+
+# Formatting: clang-format must leave every C++ file unchanged.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE format_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp
+       ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
+       ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/embedded/*.hpp ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  add_test(NAME ClangFormat COMMAND ${CLANG_FORMAT} --dry-run --Werror ${format_files})
+endif()
+
+# Packaging: install into a temporary prefix and build a consumer with find_package(motobalance).
+add_test(NAME InstallAndFindPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)

@@ -80,8 +80,8 @@ RootLocus rlocus(const lti::StateSpace& sys) {
   for (auto z : zero(sys)) radius = std::max(radius, std::abs(z));
   const double r = std::max<double>(1.0, static_cast<double>(lead.relative_degree));
   const double g = std::max(std::abs(lead.gain), 1e-300);
-  // Asymptotic branches grow like (k |g|)^(1/r): stop when they are ~6x the plot radius.
-  const double kmax = std::pow(6.0 * radius, r) / g;
+  // Asymptotic branches grow like (k |g|)^(1/r): stop when they are ~10x the plot radius.
+  const double kmax = std::pow(10.0 * radius, r) / g;
   const double kmin = kmax * 1e-9;
   std::vector<double> k{0.0};
   const int base = 300;

@@ -2,12 +2,12 @@
 #include "motobalance/plant/robot.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "motobalance/core/error.hpp"
 
@@ -34,8 +34,8 @@ void RobotParameters::validate() const {
   for (const auto& info : parameter_table()) {
     const double v = this->*info.member;
     if (!std::isfinite(v) || !(v > 0.0)) {
-      throw InvalidArgument(fmt::format("robot parameter {} is {}: it must be finite and positive ({})", info.key,
-                                        v, info.description));
+      throw InvalidArgument(fmt::format("robot parameter {} is {}: it must be finite and positive ({})",
+                                        info.key, v, info.description));
     }
   }
 }
@@ -90,7 +90,8 @@ double number(const toml::node& node, const std::string& origin, const std::stri
 
 Matrix matrix(const toml::node& node, const std::string& origin, const std::string& key) {
   const auto* rows = node.as_array();
-  if (rows == nullptr || rows->empty()) fail(origin, fmt::format("{} must be a non-empty array of rows", key));
+  if (rows == nullptr || rows->empty())
+    fail(origin, fmt::format("{} must be a non-empty array of rows", key));
   Eigen::Index cols = -1;
   Matrix M;
   for (size_t i = 0; i < rows->size(); ++i) {
@@ -105,7 +106,8 @@ Matrix matrix(const toml::node& node, const std::string& origin, const std::stri
     }
     for (size_t j = 0; j < row->size(); ++j) {
       const double v = number((*row)[j], origin, fmt::format("{}[{}][{}]", key, i + 1, j + 1));
-      if (!std::isfinite(v)) fail(origin, fmt::format("{}[{}][{}] is {}: entries must be finite", key, i + 1, j + 1, v));
+      if (!std::isfinite(v))
+        fail(origin, fmt::format("{}[{}][{}] is {}: entries must be finite", key, i + 1, j + 1, v));
       M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
     }
   }
@@ -115,7 +117,8 @@ Matrix matrix(const toml::node& node, const std::string& origin, const std::stri
 void require_size(const std::string& origin, const char* key, const Matrix& M, Eigen::Index r, Eigen::Index c,
                   const char* why) {
   if (M.rows() != r || M.cols() != c) {
-    fail(origin, fmt::format("[model] {} is {}x{} but must be {}x{} ({})", key, M.rows(), M.cols(), r, c, why));
+    fail(origin,
+         fmt::format("[model] {} is {}x{} but must be {}x{} ({})", key, M.rows(), M.cols(), r, c, why));
   }
 }
 
@@ -125,8 +128,9 @@ RobotParameters parse_robot_table(const toml::table& t, const std::string& origi
   for (const auto& info : parameter_table()) {
     known.insert(info.key);
     const toml::node* node = t.get(info.key);
-    if (node == nullptr) fail(origin, fmt::format("[robot] is missing the required key {} ({}, {})", info.key,
-                                                  info.description, info.unit));
+    if (node == nullptr)
+      fail(origin, fmt::format("[robot] is missing the required key {} ({}, {})", info.key, info.description,
+                               info.unit));
     const double v = number(*node, origin, std::string("[robot] ") + info.key);
     if (!std::isfinite(v) || !(v > 0.0)) {
       fail(origin, fmt::format("[robot] {} = {}: it must be finite and positive ({}, {})", info.key, v,
@@ -135,7 +139,8 @@ RobotParameters parse_robot_table(const toml::table& t, const std::string& origi
     p.*info.member = v;
   }
   for (const auto& [k, v] : t) {
-    if (!known.count(std::string(k.str()))) fail(origin, fmt::format("[robot] has an unknown key {}", k.str()));
+    if (!known.count(std::string(k.str())))
+      fail(origin, fmt::format("[robot] has an unknown key {}", k.str()));
   }
   if (const toml::node* n = t.get("name")) {
     if (!n->is_string()) fail(origin, "[robot] name must be a string");
@@ -149,7 +154,8 @@ RobotParameters parse_robot_table(const toml::table& t, const std::string& origi
 LinearMatrices parse_model_table(const toml::table& t, const std::string& origin, RobotSource& out) {
   static const std::set<std::string> known{"name", "A", "B", "C", "D", "F", "V_max"};
   for (const auto& [k, v] : t) {
-    if (!known.count(std::string(k.str()))) fail(origin, fmt::format("[model] has an unknown key {}", k.str()));
+    if (!known.count(std::string(k.str())))
+      fail(origin, fmt::format("[model] has an unknown key {}", k.str()));
   }
   LinearMatrices m;
   for (const char* key : {"A", "B", "C", "D"}) {
@@ -199,7 +205,8 @@ RobotSource parse_robot_file(std::string_view text, const std::string& origin) {
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "robot" && key != "model") {
-      fail(origin, fmt::format("unknown table or key '{}' (a robot file has one [robot] or [model] table)", key));
+      fail(origin,
+           fmt::format("unknown table or key '{}' (a robot file has one [robot] or [model] table)", key));
     }
     if (!v.is_table()) fail(origin, fmt::format("'{}' must be a table", key));
   }

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "motobalance/report/format.hpp"
+
 namespace motobalance::report {
 
 namespace {
@@ -49,7 +51,7 @@ Plot pole_zero_figure(const study::ModelAnalysis& model, const std::string& stem
   }
   for (auto v : model.zeros) {
     lab.row(k++) << v.real(), v.imag() - 0.06 * r;
-    text.push_back(fmt::format("{:.3g}", v.real()));
+    text.push_back(num(chop(v.real(), r), 3));
   }
   p.series.push_back(Series{"", lab, "labels font ',10' tc rgb '#404040'", text});
   return p;
@@ -65,14 +67,17 @@ Plot root_locus_figure(const study::ModelAnalysis& model, const std::string& ste
   const double r = radius_of(model);
   p.xmin = -1.6 * r;
   p.xmax = 1.6 * r;
-  p.ymin = -12.0 * r;
-  p.ymax = 12.0 * r;
+  p.ymin = -6.0 * r;
+  p.ymax = 6.0 * r;
   const char* colours[] = {"#c00000", "#0070c0", "#00a050", "#a000a0", "#c08000", "#404040"};
   for (Eigen::Index b = 0; b < rl.poles.rows(); ++b) {
-    p.series.push_back(Series{fmt::format("branch {}", b + 1), points(rl.poles.row(b).transpose()),
-                              fmt::format("lines lw 2 lc rgb '{}'", colours[b % 6]), {}});
+    p.series.push_back(Series{fmt::format("branch from {}", complex(rl.poles(b, 0), 4)),
+                              points(rl.poles.row(b).transpose()),
+                              fmt::format("lines lw 2 lc rgb '{}'", colours[b % 6]),
+                              {}});
   }
-  p.series.push_back(Series{"open-loop poles (k = 0)", points(model.poles), "points pt 2 ps 2.5 lw 2 lc rgb 'black'", {}});
+  p.series.push_back(
+      Series{"open-loop poles (k = 0)", points(model.poles), "points pt 2 ps 2.5 lw 2 lc rgb 'black'", {}});
   if (model.zeros.size() > 0) {
     p.series.push_back(Series{"zeros", points(model.zeros), "points pt 6 ps 2.5 lw 2 lc rgb 'black'", {}});
   }
@@ -88,18 +93,20 @@ Plot root_locus_figure(const study::ModelAnalysis& model, const std::string& ste
     }
     for (Eigen::Index b = 0; b < rl.poles.rows(); ++b) {
       const Complex z = rl.poles(b, best);
-      if (std::abs(z.real()) > 1.6 * r || std::abs(z.imag()) > 12 * r) continue;
-      if (z.imag() < 0) continue;  // label the upper half only
+      if (std::abs(z.real()) > 1.6 * r || std::abs(z.imag()) > 6 * r) continue;
+      if (z.imag() < 0) continue;                             // label the upper half only
+      if (std::abs(z - rl.poles(b, 0)) < 0.03 * r) continue;  // not yet moved off its pole
       bool crowded = false;
       for (auto m : marks) crowded = crowded || std::abs(m - z) < 0.12 * r;
       if (crowded) continue;
       marks.push_back(z);
-      text.push_back(fmt::format("k=1e{}", e));
+      text.push_back(fmt::format("k=10^{{{}}}", e));
     }
   }
   if (!marks.empty()) {
     Matrix m(static_cast<Eigen::Index>(marks.size()), 2);
-    for (size_t i = 0; i < marks.size(); ++i) m.row(static_cast<Eigen::Index>(i)) << marks[i].real(), marks[i].imag();
+    for (size_t i = 0; i < marks.size(); ++i)
+      m.row(static_cast<Eigen::Index>(i)) << marks[i].real(), marks[i].imag();
     p.series.push_back(Series{"gain k at the mark", m, "points pt 7 ps 0.9 lc rgb '#404040'", {}});
     Matrix l = m;
     l.col(0).array() += 0.05 * r;

@@ -7,6 +7,15 @@
 
 namespace motobalance::report {
 
+double chop(double v, double scale) { return std::abs(v) <= 1e-12 * scale ? 0.0 : v; }
+
+CVector chop(const CVector& v, double scale) {
+  CVector out(v.size());
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    out(i) = Complex(chop(v(i).real(), scale), chop(v(i).imag(), scale));
+  return out;
+}
+
 std::string num(double v, int digits) {
   if (v == 0.0) return "0";
   if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
@@ -16,10 +25,14 @@ std::string num(double v, int digits) {
 std::string complex(Complex c, int digits) {
   const double scale = std::max(std::abs(c.real()), std::abs(c.imag()));
   if (std::abs(c.imag()) <= 1e-12 * scale) return num(c.real(), digits);
-  return fmt::format("{} {} {}i", num(c.real(), digits), c.imag() < 0 ? "-" : "+", num(std::abs(c.imag()), digits));
+  return fmt::format("{} {} {}i", num(c.real(), digits), c.imag() < 0 ? "-" : "+",
+                     num(std::abs(c.imag()), digits));
 }
 
-std::string poly(const Vector& p, const std::string& var, int digits) {
+std::string poly(const Vector& p_in, const std::string& var, int digits) {
+  const double scale = p_in.size() ? p_in.cwiseAbs().maxCoeff() : 0.0;
+  Vector p = p_in;
+  for (auto& c : p) c = chop(c, scale);
   std::string out;
   const Eigen::Index n = p.size() - 1;
   for (Eigen::Index i = 0; i <= n; ++i) {
@@ -73,14 +86,18 @@ std::string factors(const CVector& roots, const std::string& var, int digits) {
 
 std::string zpk(const lti::Zpk& g, int digits) {
   const std::string var = g.timebase().is_discrete() ? "z" : "s";
-  return fmt::format("{} {} / ({})", num(g.gain(), digits), factors(g.zeros(), var, digits),
-                     factors(g.poles(), var, digits));
+  double scale = 0;
+  for (auto v : g.zeros()) scale = std::max(scale, std::abs(v));
+  for (auto v : g.poles()) scale = std::max(scale, std::abs(v));
+  return fmt::format("{} {} / ({})", num(g.gain(), digits), factors(chop(g.zeros(), scale), var, digits),
+                     factors(chop(g.poles(), scale), var, digits));
 }
 
 std::string matrix(const Matrix& m, int digits) {
   std::string out = "[";
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) out += fmt::format("{}{}", j ? ", " : "", num(m(i, j), digits));
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      out += fmt::format("{}{}", j ? ", " : "", num(m(i, j), digits));
     if (i + 1 < m.rows()) out += "; ";
   }
   return out + "]";

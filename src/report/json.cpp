@@ -34,7 +34,8 @@ json comparison_json(const study::Comparison& c) {
               {"printed", c.printed.text},
               {"computed", c.computed},
               {"deviation", c.deviation},
-              {"within_rounding", c.within_rounding}};
+              {"within_rounding", c.within_rounding},
+              {"truncated", c.truncated}};
 }
 
 }  // namespace

@@ -23,16 +23,20 @@ std::string block(const std::string& name, const Matrix& m) {
 
 std::string model_text(const study::ModelAnalysis& m) {
   std::string out = fmt::format("Robot: {} ({})\n", m.source.name, m.source.origin);
-  out += "State x = [theta, theta_dot, omega] (rad, rad/s, rad/s), input u = V_m (V), output y = theta (rad)\n\n";
-  out += block("A", m.matrices.A) + block("B", m.matrices.B) + block("C", m.matrices.C) + block("D", m.matrices.D);
+  out +=
+      "State x = [theta, theta_dot, omega] (rad, rad/s, rad/s), input u = V_m (V), output y = theta "
+      "(rad)\n\n";
+  out += block("A", m.matrices.A) + block("B", m.matrices.B) + block("C", m.matrices.C) +
+         block("D", m.matrices.D);
   if (m.matrices.F.cols() > 0) out += block("F", m.matrices.F);
   out += fmt::format("\nG(s) = {}\n     = {}\n\n", transfer_function(m.tf, 5), zpk(m.zpk, 5));
+  const double scale = m.poles.size() ? m.poles.cwiseAbs().maxCoeff() : 1.0;
   out += "poles:";
-  for (auto p : m.poles) out += "  " + complex(p, 6);
+  for (auto p : chop(m.poles, scale)) out += "  " + complex(p, 6);
   out += "\nzeros:";
-  for (auto z : m.zeros) out += "  " + complex(z, 6);
+  for (auto z : chop(m.zeros, scale)) out += "  " + complex(z, 6);
   if (m.zeros.size() == 0) out += "  none";
-  out += fmt::format("\nDC gain: {}\n", num(m.dcgain(0, 0), 6));
+  out += fmt::format("\nDC gain: {}\n", num(chop(m.dcgain(0, 0), 1.0), 6));
   out += fmt::format("controllability matrix rank {} of {} ({}), observability matrix rank {} of {} ({})\n",
                      m.ctrb_rank, m.sys.nx(), m.ctrb_rank == m.sys.nx() ? "controllable" : "NOT controllable",
                      m.obsv_rank, m.sys.nx(), m.obsv_rank == m.sys.nx() ? "observable" : "NOT observable");

@@ -74,14 +74,17 @@ void render(const Plot& plot, const std::filesystem::path& dir) {
   g << "set output " << quote((dir / (plot.stem + ".png")).string()) << "\n" << body;
   g << "unset output\n";
   g.close();
-  const std::string run = "gnuplot " + shell_quote(gp.string()) + " 2> " + shell_quote((dir / (plot.stem + ".log")).string());
+  const std::string run =
+      "gnuplot " + shell_quote(gp.string()) + " 2> " + shell_quote((dir / (plot.stem + ".log")).string());
   if (std::system(run.c_str()) != 0) {
-    throw Error(fmt::format("gnuplot failed on {} (see {}.log); is gnuplot installed? (apt-get install "
-                            "gnuplot-nox) Use --no-figures to skip figures",
-                            gp.string(), plot.stem));
+    throw Error(
+        fmt::format("gnuplot failed on {} (see {}.log); is gnuplot installed? (apt-get install "
+                    "gnuplot-nox) Use --no-figures to skip figures",
+                    gp.string(), plot.stem));
   }
   std::error_code ec;
-  if (std::filesystem::file_size(dir / (plot.stem + ".log"), ec) == 0) std::filesystem::remove(dir / (plot.stem + ".log"), ec);
+  if (std::filesystem::file_size(dir / (plot.stem + ".log"), ec) == 0)
+    std::filesystem::remove(dir / (plot.stem + ".log"), ec);
 }
 
 }  // namespace motobalance::report

@@ -2,10 +2,10 @@
 #include "motobalance/study/printed.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <regex>
-#include <toml++/toml.h>
 
 #include "motobalance/core/error.hpp"
 
@@ -19,34 +19,42 @@ PrintedValue parse_printed(const std::string& text) {
   }
   const int decimals = m[3].matched ? static_cast<int>(m[3].length()) : 0;
   const int exponent = m[4].matched ? std::stoi(m[4].str()) : 0;
-  return PrintedValue{text, std::stod(text), 0.5 * std::pow(10.0, exponent - decimals)};
+  return PrintedValue{text, std::stod(text), 0.5 * std::pow(10.0, exponent - decimals), decimals - exponent};
 }
 
 Comparison compare(const std::string& quantity, const PrintedValue& printed, double computed) {
   const double dev = computed - printed.value;
   const bool ok = std::abs(dev) <= printed.half_unit * (1 + 1e-9) + 1e-12 * std::abs(printed.value);
-  return Comparison{quantity, printed, computed, dev, ok};
+  // Truncation toward zero at the printed number of decimals.
+  const double unit = std::pow(10.0, -printed.decimals);
+  const double cut = std::trunc(computed / unit * (1 + 1e-12)) * unit;
+  const bool truncated =
+      !ok && std::abs(cut - printed.value) <= 1e-9 * unit + 1e-12 * std::abs(printed.value);
+  return Comparison{quantity, printed, computed, dev, ok, truncated};
 }
 
-std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed, const Matrix& computed) {
+std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed,
+                                const Matrix& computed) {
   const auto rows = static_cast<Eigen::Index>(printed.size());
   const auto cols = rows == 0 ? 0 : static_cast<Eigen::Index>(printed.front().size());
   const bool vector = cols == 1;
   if (computed.rows() != rows || computed.cols() != cols) {
-    throw DimensionError(fmt::format("{}: printed {}x{} but computed {}x{}", name, rows, cols, computed.rows(),
-                                     computed.cols()));
+    throw DimensionError(fmt::format("{}: printed {}x{} but computed {}x{}", name, rows, cols,
+                                     computed.rows(), computed.cols()));
   }
   std::vector<Comparison> out;
   for (Eigen::Index i = 0; i < rows; ++i) {
     for (Eigen::Index j = 0; j < cols; ++j) {
-      const std::string q = vector ? fmt::format("{}({})", name, i + 1) : fmt::format("{}({},{})", name, i + 1, j + 1);
+      const std::string q =
+          vector ? fmt::format("{}({})", name, i + 1) : fmt::format("{}({},{})", name, i + 1, j + 1);
       out.push_back(compare(q, printed[static_cast<size_t>(i)][static_cast<size_t>(j)], computed(i, j)));
     }
   }
   return out;
 }
 
-std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed, const CVector& computed) {
+std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed,
+                                      const CVector& computed) {
   std::vector<bool> used(static_cast<size_t>(computed.size()), false);
   std::vector<Comparison> out;
   size_t k = 0;
@@ -59,11 +67,14 @@ std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatr
         if (best < 0 || std::abs(computed(i) - pv.value) < std::abs(computed(best) - pv.value)) best = i;
       }
       if (best < 0) {
-        throw DimensionError(fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
+        throw DimensionError(
+            fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
       }
       used[static_cast<size_t>(best)] = true;
       Comparison c = compare(fmt::format("{} {}", name, k), pv, computed(best).real());
-      c.within_rounding = c.within_rounding && std::abs(computed(best).imag()) <= pv.half_unit;
+      const bool real_root = std::abs(computed(best).imag()) <= pv.half_unit;
+      c.within_rounding = c.within_rounding && real_root;
+      c.truncated = c.truncated && real_root;
       out.push_back(c);
     }
   }
@@ -88,8 +99,8 @@ PrintedValues PrintedValues::parse(const std::string& toml_text, const std::stri
   try {
     root = toml::parse(toml_text, origin);
   } catch (const toml::parse_error& e) {
-    throw ParseError(fmt::format("{}: TOML syntax error at line {}: {}", origin, e.source().begin.line,
-                                 e.description()));
+    throw ParseError(
+        fmt::format("{}: TOML syntax error at line {}: {}", origin, e.source().begin.line, e.description()));
   }
   PrintedValues out;
   const toml::table* printed = root["printed"].as_table();

@@ -9,14 +9,16 @@
 namespace motobalance::cli {
 
 void add_model_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("model", "Linearize a robot and show its model: matrices, G(s), poles, zeros, ranks");
+  auto* cmd = app.add_subcommand("model",
+                                 "Linearize a robot and show its model: matrices, G(s), poles, zeros, ranks");
   cmd->footer(
       "Examples:\n"
       "  motobalance model                                   # the kit's robot (Table 2.1)\n"
       "  motobalance model --robot robots/thesis-printed.toml --json > model.json");
   auto robot = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("--robot", *robot, "robot file (TOML: [robot] parameters or [model] matrices); default: the kit")
+  cmd->add_option("--robot", *robot,
+                  "robot file (TOML: [robot] parameters or [model] matrices); default: the kit")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", *json, "print JSON (schema motobalance.model/1) instead of text");
   cmd->callback([robot, json] {

@@ -13,8 +13,9 @@
 namespace motobalance::cli {
 
 void add_reproduce_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("reproduce", "Recompute the thesis's tables and figures for a robot, beside the "
-                                              "printed values, into a report folder");
+  auto* cmd = app.add_subcommand("reproduce",
+                                 "Recompute the thesis's tables and figures for a robot, beside the "
+                                 "printed values, into a report folder");
   cmd->footer(
       "Examples:\n"
       "  motobalance reproduce                                    # kit robot -> report/report.md\n"
@@ -24,8 +25,10 @@ void add_reproduce_command(CLI::App& app) {
     bool no_figures = false;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--robot", o->robot, "robot file (TOML); default: the kit's robot (Table 2.1)")->check(CLI::ExistingFile);
-  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")->check(CLI::ExistingFile);
+  cmd->add_option("--robot", o->robot, "robot file (TOML); default: the kit's robot (Table 2.1)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "report folder (replaced when complete)")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.reproduction/1) to this file");
   cmd->add_flag("--no-figures", o->no_figures, "skip the gnuplot figures");
@@ -44,7 +47,8 @@ void add_reproduce_command(CLI::App& app) {
     w.figures = !o->no_figures;
     if (!o->json.empty()) w.json = o->json;
     const auto files = report::write_reproduction(r, o->out, w);
-    std::cout << fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", files.size(), o->out, o->out);
+    std::cout << fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", files.size(), o->out,
+                             o->out);
   });
 }
 

@@ -19,7 +19,7 @@ struct RootLocus {
 RootLocus rlocus(const lti::StateSpace& sys, const Vector& gains);
 /// The same with an automatic gain grid: 0, then logarithmically spaced gains refined where the
 /// poles move fast, up to the gain at which every finite-zero branch has come within 1 % of its
-/// zero and the asymptotic branches are far out.
+/// zero and the asymptotic branches are ~10 times the largest pole or zero magnitude away.
 RootLocus rlocus(const lti::StateSpace& sys);
 
 }  // namespace motobalance::analysis

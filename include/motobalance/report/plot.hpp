@@ -12,15 +12,15 @@ namespace motobalance::report {
 /// One data series: columns of `data` are x, y (and for "labels" a third column holds the
 /// index into `labels`).
 struct Series {
-  std::string title;             ///< legend entry ("" for none)
-  Matrix data;                   ///< N x 2
-  std::string style = "lines";   ///< gnuplot "with" clause, e.g. "lines lw 2", "points pt 2 ps 2"
+  std::string title;                ///< legend entry ("" for none)
+  Matrix data;                      ///< N x 2
+  std::string style = "lines";      ///< gnuplot "with" clause, e.g. "lines lw 2", "points pt 2 ps 2"
   std::vector<std::string> labels;  ///< for style "labels": one text per row
 };
 
 /// A 2-D figure. Axis ranges are automatic unless set (xmin < xmax).
 struct Plot {
-  std::string stem;   ///< file name without extension
+  std::string stem;  ///< file name without extension
   std::string title;
   std::string xlabel, ylabel;
   std::vector<Series> series;

@@ -2,10 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "motobalance/study/reproduction.hpp"
 
@@ -24,7 +23,8 @@ struct WriteOptions {
 /// Writes `report.md`, `reproduction.json` and `figures/` into a temporary folder next to
 /// `out_dir` and moves it into place only when everything succeeded (an existing `out_dir` is
 /// replaced). Returns the list of files written (relative to out_dir).
-std::vector<std::string> write_reproduction(const study::Reproduction& r, const std::filesystem::path& out_dir,
+std::vector<std::string> write_reproduction(const study::Reproduction& r,
+                                            const std::filesystem::path& out_dir,
                                             const WriteOptions& options);
 
 }  // namespace motobalance::report

@@ -14,7 +14,7 @@ struct ComparisonGroup {
   std::string id;     ///< e.g. "eq_2_14"
   std::string title;  ///< e.g. "State matrices, eq. (2.14)"
   std::vector<Comparison> rows;
-  std::string note;   ///< why the group is empty or not comparable, if so
+  std::string note;  ///< why the group is empty or not comparable, if so
 };
 
 /// A place where the thesis's printed values or claims do not hold, with the numbers.

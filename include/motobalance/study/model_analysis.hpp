@@ -19,7 +19,7 @@ struct ModelAnalysis {
   lti::Zpk zpk;                    ///< (2.17)
   CVector poles, zeros;
   Matrix dcgain;
-  Matrix ctrb, obsv;               ///< (4.2), (4.4)
+  Matrix ctrb, obsv;  ///< (4.2), (4.4)
   Eigen::Index ctrb_rank, obsv_rank;
   analysis::RootLocus root_locus;  ///< of -G (the thesis's rlocus(-tfu)), gains k >= 0
 };

@@ -16,6 +16,7 @@ struct PrintedValue {
   std::string text;
   double value;
   double half_unit;
+  int decimals;  ///< digits after the decimal point, counting the exponent (4.46e-4: 6)
 };
 /// Parses "96.52", "-1.0235", "4.46e-4", "130000"; throws ParseError otherwise. Integers printed
 /// without a decimal point are taken as exact to the units digit.
@@ -31,13 +32,17 @@ struct Comparison {
   double computed;
   double deviation;      ///< computed - printed
   bool within_rounding;  ///< |deviation| <= half a unit of the last printed digit (+ 1e-12 relative)
+  bool truncated;        ///< not within rounding, but the computed value cut off after the printed
+                         ///< digits gives the printed text (the thesis truncates in places)
 };
 Comparison compare(const std::string& quantity, const PrintedValue& printed, double computed);
 /// Element-wise comparison of a matrix; names entries `name(i,j)` (1-based) or `name(i)` for vectors.
-std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed, const Matrix& computed);
+std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed,
+                                const Matrix& computed);
 /// Complex values against printed real values: each printed value is matched with the nearest
 /// computed value (each used once); the imaginary part must round to zero to be "within rounding".
-std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed, const CVector& computed);
+std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed,
+                                      const CVector& computed);
 
 /// The printed values of a study: `[printed."<id>"]` tables of the study file, each key a string,
 /// an array of strings or an array of arrays of strings. Looked up as `id.key`.

@@ -22,6 +22,7 @@ struct Reproduction {
 
 /// Runs the study in `study_text` (TOML; `origin` names it in messages) on `robot`.
 /// Throws ParseError for a malformed study.
-Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin);
+Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
+                       const std::string& origin);
 
 }  // namespace motobalance::study

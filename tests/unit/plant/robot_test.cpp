@@ -95,9 +95,11 @@ TEST(RobotFile, SyntaxErrorsAndShapeErrors) {
   EXPECT_NE(message_of("").find("exactly one"), std::string::npos);
   EXPECT_NE(message_of("[model]\nA = [[0, 1], [2]]\nB = [[0],[1]]\nC = [[1, 0]]\nD = [[0]]\n").find("row 2"),
             std::string::npos);
-  EXPECT_NE(message_of("[model]\nA = [[0, 1], [2, 3]]\nB = [[0],[1],[2]]\nC = [[1, 0]]\nD = [[0]]\n").find("B"),
+  EXPECT_NE(
+      message_of("[model]\nA = [[0, 1], [2, 3]]\nB = [[0],[1],[2]]\nC = [[1, 0]]\nD = [[0]]\n").find("B"),
+      std::string::npos);
+  EXPECT_NE(message_of("[model]\nA = [[0, 1], [2, 3]]\nB = [[0],[1]]\nC = [[1, 0]]\n").find("D"),
             std::string::npos);
-  EXPECT_NE(message_of("[model]\nA = [[0, 1], [2, 3]]\nB = [[0],[1]]\nC = [[1, 0]]\n").find("D"), std::string::npos);
   EXPECT_THROW(load_robot_file("/nonexistent/robot.toml"), ParseError);
 }
 

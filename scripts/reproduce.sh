@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, build, and reproduce the thesis for the kit's robot.
+# Writes report/ (report.md, reproduction.json, figures/). Extra arguments go to `motobalance reproduce`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/deps.sh build
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOTOBALANCE_BUILD_TESTS=OFF -DMOTOBALANCE_BUILD_BENCH=OFF > /dev/null
+cmake --build build -j"$(nproc)" --target motobalance_cli
+./build/apps/motobalance/motobalance reproduce --out report "$@"
