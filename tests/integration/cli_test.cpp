@@ -1,0 +1,99 @@
+// The command line as a user runs it: outputs, JSON shape, exit codes, no partial output.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/oracle.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(MOTOBALANCE_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int rc = pclose(p);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("motobalance_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Cli, ModelJsonHasTheContractShape) {
+  const CliRun r = run("model --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["schema"], "motobalance.model/1");
+  EXPECT_EQ(j["robot"]["m_r"].template get<double>(), 0.2948);
+  EXPECT_EQ(j["A"].size(), 3u);
+  EXPECT_EQ(j["B"][2].size(), 1u);
+  EXPECT_EQ(j["tf"]["den"][0].template get<double>(), 1.0);
+  EXPECT_EQ(j["zpk"]["poles"][0].size(), 2u);  // [re, im]
+  EXPECT_EQ(j["ctrb_rank"], 3);
+  EXPECT_EQ(j["obsv_rank"], 3);
+  EXPECT_TRUE(j.contains("F"));
+}
+
+TEST(Cli, ModelTextShowsTheTransferFunction) {
+  const CliRun r = run("model --robot " + motobalance::testing::kSourceDir + "/robots/thesis-printed.toml");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("G(s) = (-1.0235 s - 0.0080531)"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadRobotFileExitsTwoNamingTheKey) {
+  const fs::path d = temp_dir("bad");
+  std::ofstream(d / "bad.toml") << "[robot]\nm_r = -1\n";
+  const CliRun r = run("model --robot " + (d / "bad.toml").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("m_r"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.toml"), std::string::npos) << r.out;
+  const CliRun missing = run("model --robot /nonexistent.toml");
+  EXPECT_EQ(missing.status, 2) << missing.out;
+  const CliRun unknown = run("frobnicate");
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+}
+
+TEST(Cli, ReproduceWritesTheReportAndNothingOnFailure) {
+  const fs::path d = temp_dir("repro");
+  const CliRun ok =
+      run("reproduce --no-figures --out " + (d / "rep").string() + " --json " + (d / "r.json").string());
+  ASSERT_EQ(ok.status, 0) << ok.out;
+  EXPECT_TRUE(fs::exists(d / "rep" / "report.md"));
+  const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
+  EXPECT_EQ(j["schema"], "motobalance.reproduction/1");
+  EXPECT_TRUE(j["model"].contains("tf"));
+  // A failing run (bad robot) leaves no output folder and no temporary folders behind.
+  std::ofstream(d / "bad.toml") << "[robot]\nm_r = 1\n";
+  const CliRun bad =
+      run("reproduce --no-figures --robot " + (d / "bad.toml").string() + " --out " + (d / "rep2").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_FALSE(fs::exists(d / "rep2"));
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".rep"), std::string::npos);
+}
+
+TEST(Cli, EveryCommandHasHelpWithAnExample) {
+  for (const char* cmd : {"model", "reproduce"}) {
+    const CliRun r = run(std::string(cmd) + " --help");
+    EXPECT_EQ(r.status, 0);
+    EXPECT_NE(r.out.find("Examples"), std::string::npos) << cmd;
+  }
+}
+
+}  // namespace
