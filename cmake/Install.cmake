@@ -12,7 +12,10 @@ install(TARGETS ${layer_targets} motobalance motobalance_embedded motobalance_la
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS motobalance_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ embedded/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(EXISTS ${PROJECT_SOURCE_DIR}/embedded/include)
+  install(DIRECTORY embedded/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 install(EXPORT motobalanceTargets NAMESPACE motobalance:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/motobalance)
 configure_package_config_file(cmake/motobalanceConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/motobalanceConfig.cmake
