@@ -1,0 +1,135 @@
+// Ziegler-Nichols ultimate-cycle tuning (thesis §3.1.2, Table 3.2), with the ultimate gain and
+// period computed exactly from the model instead of by experiment.
+//
+// Sign convention (the thesis's): the proportional loop is feedback(G, K) = G / (1 + K G), i.e.
+// u = -K y, with characteristic polynomial den G + K num G. Its roots reach the imaginary axis
+// s = j w only where den(jw) + K num(jw) = 0: with num(jw) = Nr + j Ni, den(jw) = Dr + j Di the
+// frequencies are the real roots w >= 0 of Dr Ni - Di Nr (eliminating K), and K = -den/num there.
+//
+// What the exact computation says about the thesis's plant (appendix .2 matrices,
+// G = (-1.0235 s - 0.0080531) / (s^3 + 0.667 s^2 - 96.524 s - 62.509)):
+// - The only imaginary-axis crossing is at w = 0, for K = -den(0)/num(0) = -7762.116: a real
+//   root passes through s = 0. Dr Ni - Di Nr = w (0.6747 w^2 + 63.2) has no other real root.
+// - P control stabilizes exactly for K < -7762.116 (all the real gains below); every K above it,
+//   0 included, leaves one root in the right half plane (the plant's pole at +9.8 for K = 0).
+//   So the ultimate-cycle premise (stable at small gains, oscillating at Ku) fails: the loop is
+//   unstable for small gains, becomes stable at |K| = 7762 and stays stable for all larger |K|.
+// - -7762.116 is what the thesis's rlocfind(-tfu, 0) returns (printed "-7760"), the gain that
+//   puts a closed-loop pole at s = 0, a non-oscillating boundary. At that gain the other poles
+//   are -0.3335 +- 88.588i, a damped oscillation of period 2 pi / 88.588 = 0.070926 s; the
+//   thesis's Pu = 0.07 s is the peak spacing of that damped oscillation in the impulse response
+//   (appendix .4: findpeaks on the 0.01 s grid over 3 s; the same peak search in GNU Octave gives
+//   42 peaks, mean spacing 0.070976 s), not an ultimate period.
+// - Table 3.2 with Ku = -7762.116, P = 0.070926 gives PID Kp = -4657.27, Ti = 0.035463,
+//   Td = 0.0088657, Ki = 2 Kp / P = -131328, Kd = -41.290 (printed -4657, -130000, -41.3: Ki is
+//   rounded to two digits; with P = 0.07 exactly, Ki would be -133065 and Kd -40.75, so the
+//   thesis's Kd shows it used P = 0.0709..., not 0.07) and PD Kp = -6209.69, Kd = -55.05
+//   (printed -6209, -55.1). Ki = 2 Kp / Pu is Kp / Ti with Ti = Pu / 2, consistent.
+// - Closed loops with the printed gains: PID -4657/-130000/-41.3: poles -5.9965 +- 65.291i,
+//   -30.937, -0.0078718 (stable); PD -6209/-55.1: -28.532 +- 73.789i and +0.0019983 (unstable,
+//   printed "-28.5 +- 73i, 0"); PD -2209/-70: -36.166 +- 29.299i and +0.020642 (unstable,
+//   printed "-36 +- 29.2i, 0"). A PD needs |Kp| > 7762.1 for its constant coefficient
+//   -62.509 - 0.0080531 Kp to be positive, so both printed PD loops keep a slow unstable pole.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motobalance/core/types.hpp"
+#include "motobalance/design/pid.hpp"
+#include "motobalance/lti/state_space.hpp"
+#include "motobalance/lti/transfer_function.hpp"
+
+namespace motobalance::design {
+
+/// How a closed-loop root moves through the imaginary axis as the gain K increases.
+enum class CrossingDirection {
+  kEntersRhp,  ///< Re ds/dK > 0: it moves into the right half plane as K grows
+  kLeavesRhp,  ///< Re ds/dK < 0: it moves into the left half plane as K grows
+  kTouches,    ///< Re ds/dK = 0 (within 1e-9 |ds/dK|) or a multiple root: no clear direction
+};
+
+/// A gain K for which den G + K num G has the root s = j w (and its conjugate) on the axis.
+struct AxisCrossing {
+  double gain;                  ///< K (u = -K y)
+  double frequency;             ///< w >= 0, rad/s
+  Complex root_velocity;        ///< ds/dK = -num(s) / (den'(s) + K num'(s)) at s = j w
+  CrossingDirection direction;  ///< as K increases
+};
+
+/// An open interval of gains (lower, upper); either end may be infinite.
+struct GainInterval {
+  double lower;
+  double upper;
+};
+
+/// Every imaginary-axis crossing of the proportional loop feedback(G, K), ascending gain.
+/// Includes w = 0 (K = -den(0)/num(0)) when num(0) != 0. Throws TimebaseError for a discrete G,
+/// InvalidArgument when num G is the zero polynomial.
+std::vector<AxisCrossing> axis_crossings(const lti::TransferFunction& G);
+
+/// The open intervals of K for which every root of den G + K num G has Re s < -1e-9
+/// (analysis::classify), ascending. The boundaries are the crossing gains and, when
+/// deg num = deg den, the gain at which the leading coefficient vanishes; each interval between
+/// them is tested once (midpoint, or a point beyond the last boundary). Empty when no
+/// proportional gain stabilizes the loop. Throws as axis_crossings.
+std::vector<GainInterval> stabilizing_gains(const lti::TransferFunction& G);
+
+/// The sign of the gains the ultimate-cycle experiment raises.
+enum class GainSign {
+  kAuto,  ///< the sign of the plant's high-frequency gain (leading num / leading den)
+  kPositive,
+  kNegative,
+};
+
+/// The ultimate gain and period of the proportional loop, computed exactly.
+struct ZieglerNicholsResult {
+  /// The gain of the chosen sign, smallest in magnitude, at which a closed-loop root reaches the
+  /// imaginary axis; empty when no gain of that sign does.
+  std::optional<double> Ku;
+  /// 2 pi / w of that crossing when w > 0 (a sustained oscillation); empty when the crossing is
+  /// at w = 0 (a real root through s = 0: no oscillation, no ultimate period) or Ku is empty.
+  std::optional<double> Pu;
+  /// True when every gain strictly between 0 and Ku gives a stable loop, the premise of the
+  /// method (the loop is stable for small gains and goes unstable at Ku).
+  bool premise_holds = false;
+  /// Why Ku / Pu are what they are, in words, with the stabilizing range.
+  std::string reason;
+  std::vector<AxisCrossing> crossings;    ///< all of them (axis_crossings)
+  std::vector<GainInterval> stabilizing;  ///< stabilizing_gains
+  CVector boundary_poles;                 ///< closed-loop poles at K = Ku (empty without Ku)
+  /// At K = Ku, 2 pi / Im p of the least damped complex pole pair p off the axis, if any: the
+  /// period a simulated impulse response at Ku shows (the thesis's "Pu" for its plant).
+  std::optional<double> boundary_oscillation_period;
+};
+
+/// Ultimate gain Ku and period Pu of feedback(G, K) for gains of sign `sign` (see
+/// ZieglerNicholsResult). Throws TimebaseError for a discrete G, InvalidArgument when num G is
+/// zero. Reference: J. G. Ziegler, N. B. Nichols, "Optimum settings for automatic controllers",
+/// Trans. ASME 64 (1942); Aström & Hägglund, "PID Controllers: Theory, Design and Tuning" (1995).
+ZieglerNicholsResult ziegler_nichols(const lti::TransferFunction& G, GainSign sign = GainSign::kAuto);
+/// The same for a SISO state-space plant (via lti::tf). Throws DimensionError for MIMO.
+ZieglerNicholsResult ziegler_nichols(const lti::StateSpace& G, GainSign sign = GainSign::kAuto);
+
+/// The controller types of Table 3.2.
+enum class ZieglerNicholsRule { kP, kPI, kPD, kPID };
+
+/// Gains from Table 3.2: P: Kp = 0.5 Ku; PI: Kp = 0.45 Ku, Ti = Pu / 1.2; PD: Kp = 0.8 Ku,
+/// Td = Pu / 8; PID: Kp = 0.6 Ku, Ti = Pu / 2, Td = Pu / 8; Ki = Kp / Ti, Kd = Kp Td (zero for
+/// the absent terms; Ti, Td empty for them).
+struct ZieglerNicholsGains {
+  double Kp;
+  std::optional<double> Ti;
+  std::optional<double> Td;
+  double Ki;
+  double Kd;
+  /// The ideal-derivative PID (Tf = 0) with these gains.
+  Pid pid() const { return Pid{Kp, Ki, Kd, 0.0}; }
+};
+
+/// Table 3.2 for the given Ku (any sign, non-zero, finite) and Pu (> 0). Throws InvalidArgument
+/// otherwise.
+ZieglerNicholsGains ziegler_nichols_gains(ZieglerNicholsRule rule, double Ku, double Pu);
+
+}  // namespace motobalance::design
