@@ -109,6 +109,25 @@ TEST(C2d, FohIsExactForRampInputs) {
   }
 }
 
+// The first-order-hold case of Octave's control package self-tests (@lti/c2d.m, control 3.4.0),
+// printed there to 4 decimals.
+TEST(C2d, FohMatchesOctaveSelfTest) {
+  Matrix A(2, 2), B(2, 2), C(2, 2), D(2, 2);
+  A << 1.0, 0.5, 0.5, 1.0;
+  B << 0.0, -1.0, 1.0, 0.0;
+  C << -1.0, 0.0, 0.0, 1.0;
+  D << 1.0, 0.0, 0.0, -1.0;
+  const StateSpace d = c2d(ss(A, B, C, D), 2.0, C2dMethod::kFoh);
+  Matrix Ae(2, 2), Be(2, 2), De(2, 2);
+  Ae << 11.4019, 8.6836, 8.6836, 11.4019;
+  Be << 37.5206, -43.4256, 43.4256, -37.5206;
+  De << -0.0690, 2.5056, 2.5056, -2.0690;
+  EXPECT_LE((d.A() - Ae).cwiseAbs().maxCoeff(), 0.5e-4);
+  EXPECT_LE((d.B() - Be).cwiseAbs().maxCoeff(), 0.5e-4);
+  EXPECT_EQ(d.C(), C);
+  EXPECT_LE((d.D() - De).cwiseAbs().maxCoeff(), 0.5e-4);
+}
+
 TEST(C2d, TustinIsTheBilinearSubstitution) {
   // G(s) = (s + 3) / (s^2 + 2 s + 10); H(z) = G(2/Ts (z - 1)/(z + 1)) at a few points.
   const TransferFunction g = tf(poly({1, 3}), poly({1, 2, 10}));
@@ -324,33 +343,65 @@ TEST(C2d, StaticGain) {
   }
 }
 
-// Octave reference: c2d of the thesis-printed model at Ts = 0.01 (tests/oracle/design_reference.m,
-// key "discrete"). Present once branch `oracle` is merged.
-TEST(C2d, MatchesOctaveOnThesisModel) {
-  const std::filesystem::path file =
-      std::filesystem::path(MOTOBALANCE_SOURCE_DIR) / "tests/oracle/data/design_thesis-printed.json";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no Octave reference data at " << file;
-  std::ifstream in(file);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  const auto& disc = j.at("discrete");
+Matrix json_matrix(const nlohmann::json& rows) {
+  Matrix M(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.at(0).size()));
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index k = 0; k < M.cols(); ++k) M(i, k) = rows.at(i).at(k).get<double>();
+  return M;
+}
+
+nlohmann::json read_oracle(const std::string& file) {
+  const std::filesystem::path path =
+      std::filesystem::path(MOTOBALANCE_SOURCE_DIR) / "tests/oracle/data" / file;
+  if (!std::filesystem::exists(path)) return nullptr;
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// Compares c2d(plant, Ts, zoh / tustin) with the matrices under `disc` ({"Ts", "zoh": {A, B, C,
+// D}, "tustin": {...}}), entrywise relative to the largest entry of each matrix.
+void expect_discrete_matches(const StateSpace& plant, const nlohmann::json& disc, const std::string& label) {
   const double Ts = disc.at("Ts").get<double>();
-  auto mat = [](const nlohmann::json& rows) {
-    Matrix M(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.at(0).size()));
-    for (Eigen::Index i = 0; i < M.rows(); ++i)
-      for (Eigen::Index k = 0; k < M.cols(); ++k) M(i, k) = rows.at(i).at(k).get<double>();
-    return M;
-  };
-  const StateSpace s = ss(mat(j.at("plant").at("A")), mat(j.at("plant").at("B")), mat(j.at("plant").at("C")),
-                          mat(j.at("plant").at("D")));
   for (auto [key, method] : {std::pair{"zoh", C2dMethod::kZoh}, std::pair{"tustin", C2dMethod::kTustin}}) {
     const auto& ref = disc.at(key);
-    const StateSpace d = c2d(s, Ts, method);
+    const StateSpace d = c2d(plant, Ts, method);
     for (auto [name, ours] :
          {std::pair{"A", &d.A()}, std::pair{"B", &d.B()}, std::pair{"C", &d.C()}, std::pair{"D", &d.D()}}) {
-      const Matrix theirs = mat(ref.at(name));
+      const Matrix theirs = json_matrix(ref.at(name));
+      ASSERT_EQ(ours->rows(), theirs.rows()) << label << " " << key << " " << name;
+      ASSERT_EQ(ours->cols(), theirs.cols()) << label << " " << key << " " << name;
       EXPECT_LE((*ours - theirs).cwiseAbs().maxCoeff(), 1e-13 * std::max(1.0, theirs.cwiseAbs().maxCoeff()))
-          << key << " " << name;
+          << label << " " << key << " " << name;
     }
+  }
+}
+
+// Octave reference (tests/oracle/design_reference.m, key "discrete"): c2d at Ts = 0.01 of the
+// motorcycle model of every robot file, zoh and tustin.
+TEST(C2d, MatchesOctaveOnMotorcycleModels) {
+  int checked = 0;
+  for (const char* robot : {"thesis-printed", "arduino-kit-rev2", "appendix-geometry", "heavy-wheel"}) {
+    const nlohmann::json j = read_oracle(std::string("design_") + robot + ".json");
+    if (j.is_null()) continue;
+    const auto& p = j.at("plant");
+    const StateSpace plant =
+        ss(json_matrix(p.at("A")), json_matrix(p.at("B")), json_matrix(p.at("C")), json_matrix(p.at("D")));
+    expect_discrete_matches(plant, j.at("discrete"), robot);
+    ++checked;
+  }
+  if (checked == 0) GTEST_SKIP() << "no Octave reference data in tests/oracle/data";
+}
+
+// Octave reference (tests/oracle/generic_reference.m): three plants that are not the motorcycle,
+// among them a MIMO one.
+TEST(C2d, MatchesOctaveOnGenericPlants) {
+  const nlohmann::json j = read_oracle("generic.json");
+  if (j.is_null()) GTEST_SKIP() << "no Octave reference data in tests/oracle/data";
+  for (const char* name : {"mimo4", "double_integrator", "oscillator"}) {
+    const auto& p = j.at(name);
+    const StateSpace plant =
+        ss(json_matrix(p.at("A")), json_matrix(p.at("B")), json_matrix(p.at("C")), json_matrix(p.at("D")));
+    expect_discrete_matches(plant, p.at("discrete"), name);
   }
 }
 
