@@ -1,0 +1,32 @@
+// Helpers shared by the design sources (not part of the public API).
+#pragma once
+
+#include <string_view>
+
+#include "motobalance/core/types.hpp"
+
+namespace motobalance::design::detail {
+
+/// eig(M), sorted by descending real part, then descending imaginary part.
+CVector eigenvalues(const MatrixRef& M);
+
+/// (M + M') / 2.
+Matrix symmetrize(const MatrixRef& M);
+
+/// Solves the continuous Lyapunov equation F' X + X F = C (F n x n, C n x n) by Bartels-Stewart:
+/// real Schur form of F (Eigen) and the quasi-triangular Sylvester solver dtrsyl (LAPACK).
+/// Throws NoSolution when F and -F share an eigenvalue (dtrsyl reports a perturbed problem).
+Matrix lyapunov_continuous(const MatrixRef& F, const MatrixRef& C);
+
+/// Validates the common inputs of the Riccati solvers: A n x n, B n x m, Q n x n, R m x m,
+/// N n x m, all finite; R symmetric positive definite; Q symmetric and [Q N; N' R] positive
+/// semidefinite. `q_name`, `r_name`, `n_name` name the weights in messages.
+void check_riccati_data(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                        const MatrixRef& N, std::string_view q_name = "Q", std::string_view r_name = "R",
+                        std::string_view n_name = "N");
+
+/// Greedy matching of `achieved` to `desired` (each achieved value used once, desired values
+/// taken in order): the largest |d - a| / |d| (absolute distance where d = 0).
+double max_matched_relative_error(const CVector& desired, const CVector& achieved);
+
+}  // namespace motobalance::design::detail
