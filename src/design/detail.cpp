@@ -14,8 +14,33 @@
 namespace motobalance::design::detail {
 
 CVector eigenvalues(const MatrixRef& M) {
-  if (M.rows() == 0) return CVector(0);
-  return analysis::sort_desc_real(Eigen::EigenSolver<Matrix>(M, false).eigenvalues());
+  const Eigen::Index n = M.rows();
+  if (n == 0) return CVector(0);
+  // dgeev balances (permutation and scaling) before the QR algorithm, which keeps the
+  // eigenvalues of badly scaled closed loops (gains of 1e9 next to entries of 1) accurate.
+  Matrix W = M;
+  Vector wr(n), wi(n);
+  double dummy = 0.0;
+  const lapack_int nn = static_cast<lapack_int>(n);
+  const lapack_int info =
+      LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', nn, W.data(), nn, wr.data(), wi.data(), &dummy, 1, &dummy, 1);
+  if (info != 0)
+    throw NoSolution(fmt::format("eigenvalues: the QR algorithm did not converge (dgeev info {})", info));
+  CVector ev(n);
+  for (Eigen::Index i = 0; i < n; ++i) ev(i) = Complex(wr(i), wi(i));
+  return analysis::sort_desc_real(ev);
+}
+
+Vector balancing_scale(const MatrixRef& M) {
+  const Eigen::Index n = M.rows();
+  Matrix W = M;
+  Vector scale = Vector::Ones(n);
+  lapack_int ilo = 0, ihi = 0;
+  const lapack_int nn = static_cast<lapack_int>(n);
+  if (n == 0 || LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', nn, W.data(), nn, &ilo, &ihi, scale.data()) != 0) {
+    return Vector::Ones(n);
+  }
+  return scale;
 }
 
 Matrix symmetrize(const MatrixRef& M) { return 0.5 * (M + M.transpose()); }

@@ -7,8 +7,12 @@
 
 namespace motobalance::design::detail {
 
-/// eig(M), sorted by descending real part, then descending imaginary part.
+/// eig(M) by LAPACK dgeev (balanced), sorted by descending real part, then descending imaginary part.
 CVector eigenvalues(const MatrixRef& M);
+
+/// The diagonal D of LAPACK's scaling-only balance (dgebal 'S'): D^{-1} M D has rows and
+/// columns of comparable norms. Powers of 2, so scaling by D is exact.
+Vector balancing_scale(const MatrixRef& M);
 
 /// (M + M') / 2.
 Matrix symmetrize(const MatrixRef& M);

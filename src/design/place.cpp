@@ -1,0 +1,272 @@
+// Robust pole placement (Kautsky-Nichols-Van Dooren, method 0) for single- and multi-input pairs.
+#include "motobalance/design/place.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "detail.hpp"
+#include "motobalance/analysis/controllability.hpp"
+#include "motobalance/core/check.hpp"
+#include "motobalance/core/error.hpp"
+
+namespace motobalance::design {
+namespace {
+
+constexpr double kConjugateTol = 1e-10;
+constexpr double kRepeatTol = 1e-8;
+constexpr int kMaxSweeps = 50;
+
+// One column (real pole) or two columns (complex pair: real and imaginary part of the
+// eigenvector of `lambda`, imag > 0) of the eigenvector matrix.
+struct Slot {
+  Complex lambda;
+  bool pair = false;
+  Eigen::Index col = 0;  // first column in X
+  int repetition = 0;    // how many earlier slots hold the same value
+  Matrix Sr;             // real basis of S_lambda (real pole), n x m
+  CMatrix Sc;            // complex basis of S_lambda (complex pole), n x m
+};
+
+bool same_value(Complex a, Complex b) {
+  const double scale = std::max(std::abs(a), std::abs(b));
+  return std::abs(a - b) <= kRepeatTol * scale;
+}
+
+// Pairs up the conjugates and returns one slot per real pole or conjugate pair.
+std::vector<Slot> make_slots(const CVector& poles) {
+  const Eigen::Index n = poles.size();
+  std::vector<bool> used(static_cast<size_t>(n), false);
+  std::vector<Slot> slots;
+  Eigen::Index col = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (used[static_cast<size_t>(i)]) continue;
+    used[static_cast<size_t>(i)] = true;
+    const Complex p = poles(i);
+    Slot s;
+    s.col = col;
+    if (p.imag() == 0.0) {
+      s.lambda = p;
+      col += 1;
+    } else {
+      Eigen::Index partner = -1;
+      double best = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        if (used[static_cast<size_t>(j)]) continue;
+        const double d = std::abs(poles(j) - std::conj(p));
+        if (d < best) {
+          best = d;
+          partner = j;
+        }
+      }
+      if (partner < 0 || best > kConjugateTol * std::abs(p)) {
+        throw InvalidArgument(
+            fmt::format("poles: the set is not closed under complex conjugation ({:.6g}{:+.6g}i has no "
+                        "conjugate partner)",
+                        p.real(), p.imag()));
+      }
+      used[static_cast<size_t>(partner)] = true;
+      s.lambda = p.imag() > 0.0 ? p : std::conj(p);
+      s.pair = true;
+      col += 2;
+    }
+    slots.push_back(std::move(s));
+  }
+  return slots;
+}
+
+// Orthonormal basis of null(M) for M = U1'(A - lambda I) of full row rank n - m: the last m right
+// singular vectors.
+template <typename Mat>
+Mat null_basis(const Mat& M, Eigen::Index n, Eigen::Index m) {
+  if (M.rows() == 0) return Mat::Identity(n, n);
+  const Eigen::JacobiSVD<Mat> svd(M, Eigen::ComputeFullV);
+  return svd.matrixV().rightCols(m);
+}
+
+// Orthonormal basis (n x k) of the orthogonal complement of range(Xo), Xo n x (n - k) with full
+// column rank (numerically: the last k columns of a full QR).
+Matrix complement(const Matrix& Xo, Eigen::Index n) {
+  if (Xo.cols() == 0) return Matrix::Identity(n, n);
+  const Matrix Qf = Eigen::HouseholderQR<Matrix>(Xo).householderQ();
+  return Qf.rightCols(n - Xo.cols());
+}
+
+Matrix without_columns(const Matrix& X, Eigen::Index first, Eigen::Index count) {
+  Matrix out(X.rows(), X.cols() - count);
+  out.leftCols(first) = X.leftCols(first);
+  out.rightCols(X.cols() - first - count) = X.rightCols(X.cols() - first - count);
+  return out;
+}
+
+// Stores the complex eigenvector x of a pair as [Re x, Im x], rotated so that the two parts are
+// orthogonal (x^T x real), scaled so that ||Re x||^2 + ||Im x||^2 = 2.
+void store_pair(Matrix& X, Eigen::Index col, CVector x) {
+  const Complex xtx = x.transpose() * x;
+  if (std::abs(xtx) > 0.0) x *= std::exp(Complex(0.0, -0.5 * std::arg(xtx)));
+  x *= std::sqrt(2.0) / x.norm();
+  X.col(col) = x.real();
+  X.col(col + 1) = x.imag();
+}
+
+double condition(const Matrix& X) {
+  const Eigen::JacobiSVD<Matrix> svd(X);
+  const Vector& s = svd.singularValues();
+  return s(s.size() - 1) > 0.0 ? s(0) / s(s.size() - 1) : std::numeric_limits<double>::infinity();
+}
+
+// One KNV sweep over all slots.
+void sweep(Matrix& X, const std::vector<Slot>& slots) {
+  const Eigen::Index n = X.rows();
+  for (const Slot& s : slots) {
+    if (!s.pair) {
+      const Vector y = complement(without_columns(X, s.col, 1), n).col(0);
+      const Vector x = s.Sr * (s.Sr.transpose() * y);
+      const double nx = x.norm();
+      if (nx > 1e-12) X.col(s.col) = x / nx;
+    } else {
+      const Matrix Y = complement(without_columns(X, s.col, 2), n);
+      const CVector yp = Y.col(0).cast<Complex>() + Complex(0.0, 1.0) * Y.col(1).cast<Complex>();
+      const CVector ym = Y.col(0).cast<Complex>() - Complex(0.0, 1.0) * Y.col(1).cast<Complex>();
+      const CVector xp = s.Sc * (s.Sc.adjoint() * yp);
+      const CVector xm = s.Sc * (s.Sc.adjoint() * ym);
+      const CVector& x = xp.norm() >= xm.norm() ? xp : xm;
+      if (x.norm() > 1e-12) store_pair(X, s.col, x);
+    }
+  }
+}
+
+// Placement for B of full column rank m.
+Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
+  const Eigen::Index n = A.rows(), m = B.cols();
+  const Eigen::HouseholderQR<Matrix> qr(B);
+  const Matrix Uf = qr.householderQ();
+  const Matrix U0 = Uf.leftCols(m), U1 = Uf.rightCols(n - m);
+  const Matrix Z = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+
+  std::vector<Slot> slots = make_slots(poles);
+  for (size_t i = 0; i < slots.size(); ++i) {
+    Slot& s = slots[i];
+    for (size_t j = 0; j < i; ++j) {
+      if (slots[j].pair == s.pair && same_value(slots[j].lambda, s.lambda)) ++s.repetition;
+    }
+    if (s.pair) {
+      const CMatrix M =
+          U1.transpose().cast<Complex>() * (A.cast<Complex>() - s.lambda * CMatrix::Identity(n, n));
+      s.Sc = null_basis<CMatrix>(M, n, m);
+    } else {
+      const Matrix M = U1.transpose() * (A - s.lambda.real() * Matrix::Identity(n, n));
+      s.Sr = null_basis<Matrix>(M, n, m);
+    }
+  }
+
+  // Start: the repetition-th basis vector of each space (independent for repeated poles).
+  Matrix X(n, n);
+  for (const Slot& s : slots) {
+    const Eigen::Index k = s.repetition % m;
+    if (s.pair) {
+      store_pair(X, s.col, s.Sc.col(k));
+    } else {
+      X.col(s.col) = s.Sr.col(k);
+    }
+  }
+  if (m > 1) {
+    Matrix best = X;
+    double best_cond = condition(X), last = best_cond;
+    for (int it = 0; it < kMaxSweeps; ++it) {
+      sweep(X, slots);
+      const double c = condition(X);
+      if (c < best_cond) {
+        best_cond = c;
+        best = X;
+      }
+      if (std::abs(last - c) <= 1e-6 * last) break;
+      last = c;
+    }
+    X = best;
+  }
+
+  // Lambda: real block diagonal matching the columns of X.
+  Matrix L = Matrix::Zero(n, n);
+  for (const Slot& s : slots) {
+    const Eigen::Index c = s.col;
+    if (s.pair) {
+      const double a = s.lambda.real(), b = s.lambda.imag();
+      L(c, c) = a;
+      L(c, c + 1) = b;
+      L(c + 1, c) = -b;
+      L(c + 1, c + 1) = a;
+    } else {
+      L(c, c) = s.lambda.real();
+    }
+  }
+  // Acl = X L X^{-1}  <=>  X' Acl' = (X L)'.
+  const Matrix Acl = X.transpose().fullPivLu().solve((X * L).transpose()).transpose();
+  return Z.triangularView<Eigen::Upper>().solve(U0.transpose() * (A - Acl));
+}
+
+}  // namespace
+
+PlaceResult place(const MatrixRef& A, const MatrixRef& B, const CVector& poles) {
+  check::square("A", A);
+  const Eigen::Index n = A.rows();
+  if (B.rows() != n) throw DimensionError(fmt::format("B must have {} rows (as A), got {}", n, B.rows()));
+  const Eigen::Index m = B.cols();
+  if (m == 0) throw DimensionError("B must have at least one column");
+  if (poles.size() != n) {
+    throw DimensionError(fmt::format("poles: {} values given for {} states", poles.size(), n));
+  }
+  check::finite("A", A);
+  check::finite("B", B);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!std::isfinite(poles(i).real()) || !std::isfinite(poles(i).imag())) {
+      throw InvalidArgument(fmt::format("poles({}) is not finite", i));
+    }
+  }
+  (void)make_slots(poles);  // conjugate closure, reported before the solvability questions
+  if (n == 0) return PlaceResult{Matrix(m, 0), CVector(0), 0.0};
+  if (!analysis::is_controllable(A, B)) {
+    throw NoSolution("place: (A, B) is not controllable, so its poles cannot all be placed");
+  }
+
+  // Reduce B to its range: B = U_r S_r V_r'.
+  const Eigen::JacobiSVD<Matrix> svd(B, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::Index r = analysis::rank(B);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    int count = 0;
+    for (Eigen::Index j = 0; j < n; ++j) count += same_value(poles(i), poles(j)) ? 1 : 0;
+    if (count > r) {
+      throw NoSolution(
+          fmt::format("place: the pole {:.6g}{:+.6g}i is repeated {} times, more than rank(B) = {}",
+                      poles(i).real(), poles(i).imag(), count, r));
+    }
+  }
+  const Matrix Vr = svd.matrixV().leftCols(r);
+  const Matrix Br = svd.matrixU().leftCols(r) * svd.singularValues().head(r).asDiagonal();
+  auto evaluate = [&](Matrix K) {
+    PlaceResult res;
+    res.achieved_poles = detail::eigenvalues(A - B * K);
+    res.max_relative_error = detail::max_matched_relative_error(poles, res.achieved_poles);
+    res.K = std::move(K);
+    return res;
+  };
+  PlaceResult first = evaluate(Vr * place_full_rank(A, Br, poles));
+  // Second pass in the coordinates that balance the closed loop just found: with large gains
+  // the eigenvectors are strongly graded and the first pass loses their small components.
+  // x = D x~ gives A~ = D^{-1} A D, B~ = D^{-1} B and K = K~ D^{-1}.
+  const Vector d = detail::balancing_scale(A - B * first.K);
+  const Matrix As = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
+  const Matrix Bs = d.cwiseInverse().asDiagonal() * Br;
+  PlaceResult second = evaluate(Vr * place_full_rank(As, Bs, poles) * d.cwiseInverse().asDiagonal());
+  return second.max_relative_error <= first.max_relative_error ? second : first;
+}
+
+PlaceResult place(const MatrixRef& A, const MatrixRef& B, const Vector& poles) {
+  return place(A, B, CVector(poles.cast<Complex>()));
+}
+
+PlaceResult place(const lti::StateSpace& sys, const CVector& poles) { return place(sys.A(), sys.B(), poles); }
+
+}  // namespace motobalance::design
