@@ -1,6 +1,8 @@
 // JSON output of results, in the shapes of CONTRACT.md.
 #include "motobalance/report/json.hpp"
 
+#include <cmath>
+
 namespace motobalance::report {
 
 using nlohmann::json;
@@ -80,6 +82,99 @@ json chapter2_json(const study::Chapter2& ch2) {
   json findings = json::array();
   for (const auto& f : ch2.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
   return json{{"comparisons", groups}, {"findings", findings}};
+}
+
+namespace {
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json margins_json(const analysis::Margins& m) {
+  json gm = json::array(), pm = json::array();
+  for (const auto& g : m.gain_margins)
+    gm.push_back({{"frequency", g.frequency}, {"gain", finite_or_null(g.gain)}});
+  for (const auto& p : m.phase_margins)
+    pm.push_back({{"frequency", p.frequency}, {"phase_deg", p.phase_deg}});
+  return json{{"gain_margins", gm},
+              {"phase_margins", pm},
+              {"crossover", m.phase_margin ? json(m.phase_margin->frequency) : json(nullptr)},
+              {"phase_margin_deg", m.phase_margin ? json(m.phase_margin->phase_deg) : json(nullptr)},
+              {"open_loop_unstable", m.open_loop_unstable},
+              {"closed_loop_unstable", m.closed_loop_unstable}};
+}
+
+}  // namespace
+
+json design_json(const study::DesignResult& d) {
+  const auto& s = d.spec;
+  json j{{"id", s.id}, {"kind", study::to_string(s.kind)}, {"thesis", s.thesis}, {"window", s.window}};
+  switch (s.kind) {
+    case study::DesignKind::kPid:
+      j["Kp"] = s.pid.Kp;
+      j["Ki"] = s.pid.Ki;
+      j["Kd"] = s.pid.Kd;
+      j["Tf"] = s.pid.Tf;
+      if (d.margins) j["margins"] = margins_json(*d.margins);
+      if (d.pidtune_gains) {
+        j["pidtune"] = {{"wc", s.pidtune->first},    {"pm_deg", s.pidtune->second},
+                        {"Kp", d.pidtune_gains->Kp}, {"Ki", d.pidtune_gains->Ki},
+                        {"Kd", d.pidtune_gains->Kd}, {"margins", margins_json(*d.pidtune_margins)}};
+      }
+      break;
+    case study::DesignKind::kPlace:
+      j["poles"] = to_json(s.poles);
+      break;
+    case study::DesignKind::kLqr:
+      j["Q"] = to_json(d.Q);
+      j["R"] = to_json(d.R);
+      break;
+    case study::DesignKind::kCompensator:
+      j["controller"] = s.controller;
+      j["observer_factor"] = s.observer_factor;
+      j["observer_poles"] = to_json(d.observer_poles);
+      break;
+    case study::DesignKind::kLqg:
+      j["controller"] = s.controller;
+      j["Qn"] = to_json(s.Qn);
+      j["Rn"] = to_json(s.Rn);
+      j["x0"] = to_json(Matrix(s.x0));
+      j["e0"] = to_json(Matrix(s.e0));
+      j["estimator_poles"] = to_json(d.observer_poles);
+      break;
+  }
+  if (d.K.size() > 0) j["K"] = to_json(d.K);
+  if (d.L.size() > 0) j["L"] = to_json(d.L);
+  if (d.controller_poles.size() > 0) j["controller_poles"] = to_json(d.controller_poles);
+  j["closed_loop_poles"] = to_json(d.closed_loop_poles);
+  j["stability"] = analysis::to_string(d.stability);
+  j["design_error"] = d.design_error;
+  json responses = json::object();
+  for (const auto& r : d.responses) {
+    responses[r.name] = {{"min", r.metrics.min},
+                         {"max", r.metrics.max},
+                         {"peak_time", r.metrics.peak_time},
+                         {"settling_time", optional_number(r.metrics.settling_time)}};
+  }
+  j["responses"] = responses;
+  json cmp = json::array();
+  for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));
+  j["comparisons"] = cmp;
+  return j;
+}
+
+json ziegler_nichols_json(const design::ZieglerNicholsResult& zn) {
+  json crossings = json::array(), stab = json::array();
+  for (const auto& x : zn.crossings) crossings.push_back({{"gain", x.gain}, {"frequency", x.frequency}});
+  for (const auto& g : zn.stabilizing) stab.push_back({finite_or_null(g.lower), finite_or_null(g.upper)});
+  return json{{"Ku", optional_number(zn.Ku)},
+              {"Pu", optional_number(zn.Pu)},
+              {"reason", zn.reason},
+              {"premise_holds", zn.premise_holds},
+              {"crossings", crossings},
+              {"stabilizing_gains", stab},
+              {"boundary_poles", to_json(zn.boundary_poles)},
+              {"boundary_oscillation_period", optional_number(zn.boundary_oscillation_period)}};
 }
 
 std::string dump(const json& j) { return j.dump(2) + "\n"; }

@@ -18,9 +18,19 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json reproduction_json(const study::Reproduction& r) {
-  return json{{"schema", "motobalance.reproduction/1"}, {"study", r.study_name},
-              {"robot", robot_json(r.model.source)},    {"model", model_body_json(r.model)},
-              {"chapter2", chapter2_json(r.chapter2)},  {"designs", json::array()}};
+  json designs = json::array();
+  for (const auto& d : r.designs) designs.push_back(design_json(d));
+  json findings = json::array();
+  for (const auto& f : r.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
+  return json{{"schema", "motobalance.reproduction/1"},
+              {"study", r.study_name},
+              {"grid", r.grid},
+              {"robot", robot_json(r.model.source)},
+              {"model", model_body_json(r.model)},
+              {"chapter2", chapter2_json(r.chapter2)},
+              {"ziegler_nichols", ziegler_nichols_json(r.ziegler_nichols)},
+              {"designs", designs},
+              {"findings", findings}};
 }
 
 namespace {

@@ -2,12 +2,12 @@
 #include "motobalance/study/printed.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <regex>
 
 #include "motobalance/core/error.hpp"
+#include "toml_util.hpp"
 
 namespace motobalance::study {
 
@@ -59,20 +59,25 @@ std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatr
   std::vector<Comparison> out;
   size_t k = 0;
   for (const auto& row : printed) {
-    for (const auto& pv : row) {
-      ++k;
-      Eigen::Index best = -1;
-      for (Eigen::Index i = 0; i < computed.size(); ++i) {
-        if (used[static_cast<size_t>(i)]) continue;
-        if (best < 0 || std::abs(computed(i) - pv.value) < std::abs(computed(best) - pv.value)) best = i;
-      }
-      if (best < 0) {
-        throw DimensionError(
-            fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
-      }
-      used[static_cast<size_t>(best)] = true;
-      Comparison c = compare(fmt::format("{} {}", name, k), pv, computed(best).real());
-      const bool real_root = std::abs(computed(best).imag()) <= pv.half_unit;
+    ++k;
+    const bool complex_printed = row.size() == 2;
+    const Complex target(row[0].value, complex_printed ? row[1].value : 0.0);
+    Eigen::Index best = -1;
+    for (Eigen::Index i = 0; i < computed.size(); ++i) {
+      if (used[static_cast<size_t>(i)]) continue;
+      if (best < 0 || std::abs(computed(i) - target) < std::abs(computed(best) - target)) best = i;
+    }
+    if (best < 0) {
+      throw DimensionError(
+          fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
+    }
+    used[static_cast<size_t>(best)] = true;
+    if (complex_printed) {
+      out.push_back(compare(fmt::format("{} {} (re)", name, k), row[0], computed(best).real()));
+      out.push_back(compare(fmt::format("{} {} (im)", name, k), row[1], computed(best).imag()));
+    } else {
+      Comparison c = compare(fmt::format("{} {}", name, k), row[0], computed(best).real());
+      const bool real_root = std::abs(computed(best).imag()) <= row[0].half_unit;
       c.within_rounding = c.within_rounding && real_root;
       c.truncated = c.truncated && real_root;
       out.push_back(c);
@@ -80,19 +85,6 @@ std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatr
   }
   return out;
 }
-
-namespace {
-
-std::vector<PrintedValue> row_of(const toml::array& a, const std::string& where) {
-  std::vector<PrintedValue> r;
-  for (const auto& v : a) {
-    if (!v.is_string()) throw ParseError(fmt::format("{}: printed values must be strings", where));
-    r.push_back(parse_printed(v.value<std::string>().value()));
-  }
-  return r;
-}
-
-}  // namespace
 
 PrintedValues PrintedValues::parse(const std::string& toml_text, const std::string& origin) {
   toml::table root;
@@ -110,21 +102,7 @@ PrintedValues PrintedValues::parse(const std::string& toml_text, const std::stri
     if (t == nullptr) throw ParseError(fmt::format("{}: printed.{} must be a table", origin, id.str()));
     for (const auto& [key, v] : *t) {
       const std::string where = fmt::format("{}: printed.{}.{}", origin, id.str(), key.str());
-      PrintedMatrix m;
-      if (v.is_string()) {
-        m.push_back({parse_printed(v.value<std::string>().value())});
-      } else if (const toml::array* a = v.as_array(); a != nullptr && !a->empty() && (*a)[0].is_array()) {
-        for (const auto& row : *a) {
-          if (!row.is_array()) throw ParseError(where + ": mixed rows");
-          m.push_back(row_of(*row.as_array(), where));
-          if (m.back().size() != m.front().size()) throw ParseError(where + ": rows of different lengths");
-        }
-      } else if (a != nullptr) {
-        for (const auto& pv : row_of(*a, where)) m.push_back({pv});
-      } else {
-        throw ParseError(where + ": expected a string or an array of strings");
-      }
-      out.values_[fmt::format("{}.{}", id.str(), key.str())] = std::move(m);
+      out.values_[fmt::format("{}.{}", id.str(), key.str())] = detail::printed(v, where);
     }
   }
   return out;

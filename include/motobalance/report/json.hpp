@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "motobalance/study/chapter2.hpp"
+#include "motobalance/study/designs.hpp"
 #include "motobalance/study/model_analysis.hpp"
 
 namespace motobalance::report {
@@ -20,6 +21,10 @@ nlohmann::json model_body_json(const study::ModelAnalysis& model);
 nlohmann::json model_json(const study::ModelAnalysis& model);
 /// Comparisons and findings of chapter 2.
 nlohmann::json chapter2_json(const study::Chapter2& ch2);
+/// One design of CONTRACT.md: id, thesis, inputs, K/L, poles, stability, responses, comparisons.
+nlohmann::json design_json(const study::DesignResult& d);
+/// `ziegler_nichols`: {Ku, Pu (or null), reason, crossings, stabilizing gain intervals}.
+nlohmann::json ziegler_nichols_json(const design::ZieglerNicholsResult& zn);
 /// Text with fixed formatting (2-space indent, shortest round-trip numbers): deterministic.
 std::string dump(const nlohmann::json& j);
 

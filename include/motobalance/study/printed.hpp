@@ -39,8 +39,9 @@ Comparison compare(const std::string& quantity, const PrintedValue& printed, dou
 /// Element-wise comparison of a matrix; names entries `name(i,j)` (1-based) or `name(i)` for vectors.
 std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& printed,
                                 const Matrix& computed);
-/// Complex values against printed real values: each printed value is matched with the nearest
-/// computed value (each used once); the imaginary part must round to zero to be "within rounding".
+/// Complex values against printed ones: each printed row (one real value, or [re, im]) is matched
+/// with the nearest computed value (each used once). A printed real value must have a computed
+/// imaginary part that rounds to zero; a printed pair gives two comparisons, (re) and (im).
 std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed,
                                       const CVector& computed);
 

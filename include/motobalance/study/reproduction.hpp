@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "motobalance/study/chapter2.hpp"
+#include "motobalance/study/designs.hpp"
 #include "motobalance/study/printed.hpp"
 
 namespace motobalance::study {
@@ -16,9 +17,16 @@ std::string_view builtin_thesis_study();
 struct Reproduction {
   std::string study_name;
   std::string study_origin;
+  double grid = 0.01;  ///< s, time grid of every response
   ModelAnalysis model;
   Chapter2 chapter2;
+  design::ZieglerNicholsResult ziegler_nichols;  ///< on this model (§3.1.2)
+  std::vector<DesignResult> designs;             ///< chapters 3-5, in study order
+  std::vector<Finding> findings;                 ///< chapters 3-5: where the thesis does not hold
 };
+
+/// The findings of chapters 3-5 from the design results (computed, with numbers).
+std::vector<Finding> design_findings(const Reproduction& r);
 
 /// Runs the study in `study_text` (TOML; `origin` names it in messages) on `robot`.
 /// Throws ParseError for a malformed study.

@@ -1,0 +1,87 @@
+// The designs of a study (thesis chapters 3-5): their inputs, and everything computed for them.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motobalance/analysis/margins.hpp"
+#include "motobalance/analysis/stability.hpp"
+#include "motobalance/design/pid.hpp"
+#include "motobalance/design/ziegler_nichols.hpp"
+#include "motobalance/sim/metrics.hpp"
+#include "motobalance/study/chapter2.hpp"
+#include "motobalance/study/model_analysis.hpp"
+#include "motobalance/study/printed.hpp"
+
+namespace motobalance::study {
+
+enum class DesignKind { kPid, kPlace, kLqr, kCompensator, kLqg };
+/// "pid", "place", "lqr", "compensator", "lqg".
+std::string to_string(DesignKind kind);
+
+/// One `[[design]]` of a study file: the inputs that define it.
+struct DesignSpec {
+  std::string id;
+  DesignKind kind = DesignKind::kPid;
+  std::string thesis;   ///< where the thesis has it
+  double window = 5.0;  ///< response horizon, s
+  // pid
+  design::Pid pid;
+  std::optional<std::pair<double, double>> pidtune;  ///< (wc rad/s, PM deg) the gains were tuned for
+  // place
+  CVector poles;
+  // lqr: Q and R, or Bryson's rule from x_max/u_max (an explicit R overrides Bryson's r)
+  Matrix Q, R;
+  Vector bryson_x_max, bryson_u_max;
+  // compensator / lqg
+  std::string controller;  ///< id of the state-feedback design whose K is used
+  double observer_factor = 0;
+  Matrix Qn, Rn;
+  Vector x0, e0;
+  /// Printed values: "K", "L", "closed_loop_poles", "observer_poles", "crossover",
+  /// "phase_margin_deg", and "<response>.<metric>[_deg]".
+  std::map<std::string, PrintedMatrix> printed;
+};
+
+/// A response on the study's grid and its metrics (CONTRACT.md).
+struct ResponseResult {
+  std::string name;  ///< e.g. "impulse.theta"
+  Vector t, y;
+  sim::ResponseMetrics metrics;
+};
+
+/// Everything computed for one design.
+struct DesignResult {
+  DesignSpec spec;
+  Matrix K;                   ///< 1 x n (state feedback, compensators, LQG)
+  Matrix L;                   ///< n x 1 (observers, Kalman filters)
+  Matrix Q, R;                ///< the weights used (lqr)
+  CVector controller_poles;   ///< eig(A - BK)
+  CVector observer_poles;     ///< the poles asked of the observer (N x controller poles)
+  CVector closed_loop_poles;  ///< every pole of the interconnection, none cancelled
+  analysis::Stability stability = analysis::Stability::kUnstable;
+  double design_error = 0;                   ///< placement error or Riccati residual of the design step
+  std::optional<analysis::Margins> margins;  ///< PID loops
+  std::optional<design::Pid> pidtune_gains;  ///< motobalance's own tuning for the same targets
+  std::optional<analysis::Margins> pidtune_margins;
+  std::vector<ResponseResult> responses;
+  std::vector<Comparison> comparisons;
+};
+
+/// Parses the `[[design]]` array of a study. Throws ParseError naming the file, design and key
+/// for unknown kinds, missing or unknown keys, bad shapes, duplicate ids and references to a
+/// controller that is not an earlier state-feedback design.
+std::vector<DesignSpec> parse_designs(const std::string& toml_text, const std::string& origin);
+
+/// Runs one design on the model. `earlier` holds the results of the designs before it (the
+/// controllers that compensators and LQG refer to). Grid step `dt` (s).
+/// Throws NoSolution / InvalidArgument from the design functions (uncontrollable, bad weights).
+DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
+                        const std::map<std::string, DesignResult>& earlier, double dt);
+
+/// Ziegler-Nichols on the model (thesis §3.1.2): exact crossings; Ku/Pu or the reason why not.
+design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model);
+
+}  // namespace motobalance::study

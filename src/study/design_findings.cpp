@@ -1,0 +1,119 @@
+// Findings of chapters 3-5: computed from the design results, each with its numbers.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/design/bryson.hpp"
+#include "motobalance/study/reproduction.hpp"
+
+namespace motobalance::study {
+
+namespace {
+
+std::string c(Complex z) {
+  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
+  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
+}
+
+std::string list(const CVector& v) {
+  std::string out;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + c(v(i));
+  return out;
+}
+
+Finding ziegler_nichols_finding(const Reproduction& r) {
+  const auto& zn = r.ziegler_nichols;
+  std::string crossings;
+  for (const auto& x : zn.crossings) {
+    crossings +=
+        fmt::format("{}K = {:.6g} at w = {:.5g} rad/s", crossings.empty() ? "" : "; ", x.gain, x.frequency);
+  }
+  std::string stabilizing;
+  for (const auto& g : zn.stabilizing) {
+    stabilizing += fmt::format("{}({:.6g}, {:.6g})", stabilizing.empty() ? "" : ", ", g.lower, g.upper);
+  }
+  std::string text = fmt::format(
+      "The thesis reports Ku = -7760 and Pu = 0.07 s. Computed exactly on this model (u = -K y): the roots "
+      "of the proportional loop cross the imaginary axis at {}; proportional gains that stabilize the loop: "
+      "{}. {}",
+      crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing, zn.reason);
+  if (zn.boundary_poles.size() > 0) {
+    text += fmt::format(" Closed-loop poles at the boundary gain: {}", list(zn.boundary_poles));
+    if (zn.boundary_oscillation_period) {
+      text += fmt::format(
+          "; the lightly damped pair has period {:.5g} s, which is what the thesis measured as Pu "
+          "from the peaks of an impulse response",
+          *zn.boundary_oscillation_period);
+    }
+    text += ".";
+  }
+  return Finding{"§3.1.2, Ziegler-Nichols", text};
+}
+
+}  // namespace
+
+std::vector<Finding> design_findings(const Reproduction& r) {
+  std::vector<Finding> out{ziegler_nichols_finding(r)};
+  for (const DesignResult& d : r.designs) {
+    const std::string where = fmt::format("{} ({})", d.spec.id, d.spec.thesis);
+    if (d.stability != analysis::Stability::kStable) {
+      Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
+      for (auto p : d.closed_loop_poles)
+        if (p.real() > worst.real()) worst = p;
+      out.push_back(
+          {where, fmt::format("The closed loop is {}, not stable as the thesis concludes: its rightmost "
+                              "pole is {} (every pole: {}).",
+                              analysis::to_string(d.stability), c(worst), list(d.closed_loop_poles))});
+    } else {
+      for (auto p : d.closed_loop_poles) {
+        if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
+        out.push_back(
+            {where, fmt::format("Stable, but with a slow pole {} (time constant {:.3g} s): the {:g} s "
+                                "window shows a settled response while this mode has barely started to "
+                                "decay; the robot must stand for minutes.",
+                                c(p), 1.0 / std::abs(p.real()), d.spec.window)});
+      }
+    }
+    size_t off = 0;
+    const Comparison* worst = nullptr;
+    double worst_rel = -1;
+    for (const Comparison& cmp : d.comparisons) {
+      if (cmp.within_rounding || cmp.truncated) continue;
+      ++off;
+      const double rel = std::abs(cmp.deviation) / std::max(std::abs(cmp.printed.value), 1e-300);
+      if (!std::isfinite(cmp.computed) || rel > worst_rel) {
+        worst_rel = std::isfinite(cmp.computed) ? rel : 1e300;
+        worst = &cmp;
+      }
+      const double ratio = cmp.computed / cmp.printed.value;
+      if (std::isfinite(ratio) && (std::abs(ratio / 10 - 1) < 0.03 || std::abs(ratio * 10 - 1) < 0.03)) {
+        out.push_back(
+            {where, fmt::format("{}: printed {}, computed {:.4g}: a factor of ten, most likely a misplaced "
+                                "decimal point in the thesis.",
+                                cmp.quantity, cmp.printed.text, cmp.computed)});
+      }
+    }
+    if (off > 0 && worst != nullptr) {
+      out.push_back(
+          {where, fmt::format("{} of {} printed values are not reproduced within rounding; the largest "
+                              "difference is {}: printed {}, computed {}.",
+                              off, d.comparisons.size(), worst->quantity, worst->printed.text,
+                              std::isfinite(worst->computed) ? fmt::format("{:.6g}", worst->computed)
+                                                             : std::string("none (does not settle)"))});
+    }
+    if (d.spec.kind == DesignKind::kLqr && d.spec.bryson_x_max.size() > 0) {
+      const design::BrysonWeights w = design::bryson(d.spec.bryson_x_max, d.spec.bryson_u_max);
+      if ((w.Q - d.Q).norm() > 1e-12 * w.Q.norm() || (w.R - d.R).norm() > 1e-12 * w.R.norm()) {
+        out.push_back(
+            {where, fmt::format("Bryson's rule with these maxima gives Q = diag({:.6g}, {:.6g}, {:.6g}) and "
+                                "R = {:.6g}; the thesis computes with Q = diag({:g}, {:g}, {:g}), R = {:g} "
+                                "(eqs. (4.26)-(4.28) round them), and so does this study to reproduce it.",
+                                w.Q(0, 0), w.Q(1, 1), w.Q(2, 2), w.R(0, 0), d.Q(0, 0), d.Q(1, 1), d.Q(2, 2),
+                                d.R(0, 0))});
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace motobalance::study
