@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "motobalance 0.1.0");
   motobalance::cli::add_model_command(app);
   motobalance::cli::add_reproduce_command(app);
+  motobalance::cli::add_design_command(app);
+  motobalance::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

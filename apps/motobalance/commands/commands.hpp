@@ -13,5 +13,9 @@ plant::RobotSource load_robot(const std::string& path);
 
 void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
+/// `motobalance design <pid|place|lqr|observer|kalman|lqg>`: one design on a robot.
+void add_design_command(CLI::App& app);
+/// `motobalance simulate`: the closed-loop response of a given state feedback or PID.
+void add_simulate_command(CLI::App& app);
 
 }  // namespace motobalance::cli

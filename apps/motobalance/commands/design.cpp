@@ -1,0 +1,303 @@
+// `motobalance design <kind>`: one controller or estimator designed on a robot, as in the thesis's
+// chapters 3-5, with its closed loop and responses (the machinery of `motobalance reproduce`).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "commands.hpp"
+#include "design_options.hpp"
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/design/kalman.hpp"
+#include "motobalance/report/format.hpp"
+#include "motobalance/report/json.hpp"
+#include "options.hpp"
+#include "output.hpp"
+
+namespace motobalance::cli {
+
+namespace {
+
+enum class Kind { kPid, kPlace, kLqr, kObserver, kKalman, kLqg };
+
+struct Options {
+  Common common;
+  PidOptions pid;
+  std::string poles;
+  WeightOptions weights;  // lqr, or the controller of observer / lqg
+  std::string K, controller_poles;
+  std::string factor;
+  std::string Qn, Rn, x0, e0;
+};
+
+// Readable text of a design: its inputs and what was computed.
+std::string design_text(Kind kind, const study::DesignResult& d, const study::DesignResult* controller,
+                        const plant::RobotSource& source, double dt) {
+  const auto& s = d.spec;
+  Lines lines;
+  std::string title;
+  switch (kind) {
+    case Kind::kPid:
+      title = "PID controller C(s) = Kp + Ki/s + Kd s/(Tf s + 1), loop feedback(G, C) (thesis §3.1)";
+      lines = pid_lines(d);
+      break;
+    case Kind::kPlace:
+      title = "pole placement u = -K x (thesis §4.4)";
+      lines = {{"requested poles", pole_list(s.poles)},
+               {"K", report::matrix(d.K, 5)},
+               {"closed-loop poles", pole_list(d.closed_loop_poles)},
+               {"placement error", report::num(d.design_error, 3) + " (largest relative pole error)"}};
+      break;
+    case Kind::kLqr:
+      title = "linear-quadratic regulator u = -K x (thesis §4.5)";
+      lines = {{"Q", weights(d.Q)},
+               {"R", weights(d.R)},
+               {"K", report::matrix(d.K, 5)},
+               {"closed-loop poles", pole_list(d.closed_loop_poles)},
+               {"Riccati residual", report::num(d.design_error, 3) + " (relative)"}};
+      break;
+    case Kind::kObserver:
+    case Kind::kLqg: {
+      title = kind == Kind::kObserver
+                  ? "Luenberger observer and state feedback u = -K x_hat (thesis §4.6-4.7)"
+                  : "LQG: Kalman filter and state feedback u = -K x_hat (thesis §5.2-5.3)";
+      lines = controller_lines(*controller);
+      lines.push_back({"controller poles", pole_list(d.controller_poles)});
+      if (kind == Kind::kObserver) {
+        lines.push_back({"observer factor", report::num(s.observer_factor, 6)});
+        lines.push_back({"observer poles", pole_list(d.observer_poles)});
+        lines.push_back({"L", report::matrix(d.L, 5)});
+        lines.push_back(
+            {"observer error", report::num(d.design_error, 3) + " (largest relative pole error)"});
+      } else {
+        lines.push_back({"Qn", weights(s.Qn)});
+        lines.push_back({"Rn", weights(s.Rn)});
+        lines.push_back({"L", report::matrix(d.L, 5)});
+        lines.push_back({"estimator poles", pole_list(d.observer_poles)});
+        lines.push_back({"Riccati residual", report::num(d.design_error, 3) + " (relative, filter)"});
+        lines.push_back({"x0", report::matrix(Matrix(s.x0.transpose()), 6)});
+        lines.push_back({"e0", report::matrix(Matrix(s.e0.transpose()), 6)});
+      }
+      lines.push_back({"closed-loop poles", pole_list(d.closed_loop_poles)});
+      break;
+    }
+    case Kind::kKalman:
+      break;
+  }
+  lines.push_back({"stability", analysis::to_string(d.stability)});
+  std::string out = robot_line(source) + "Design: " + title + "\n" + aligned(lines) + "\n";
+  const char* excitation = kind == Kind::kLqg   ? "initial response of [x; e] from [x0; e0]"
+                           : kind == Kind::kPid ? "impulse at the plant input u, output theta"
+                                                : "impulse at the plant input u, every state";
+  out += fmt::format("{}:\n", excitation) + metrics_text(d.responses, s.window, dt);
+  return out;
+}
+
+void run_kalman(const Options& o) {
+  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  const Matrix& A = model.sys.A();
+  const Matrix& C = model.sys.C();
+  const Eigen::Index n = A.rows(), p = C.rows();
+  const Vector qn = parse_numbers("--Qn", o.Qn, n);
+  const Vector rn = parse_numbers("--Rn", o.Rn, p);
+  require_positive("--Qn", qn, false);
+  require_positive("--Rn", rn, true);
+  const Matrix Qn = diagonal_matrix(qn), Rn = diagonal_matrix(rn);
+  const design::LqeResult k =
+      in_context("design kalman", [&] { return design::lqe(A, Matrix::Identity(n, n), C, Qn, Rn); });
+  const analysis::Stability stability = analysis::classify(k.estimator_poles, model.sys.timebase());
+  std::string out;
+  if (o.common.json) {
+    nlohmann::json j{{"schema", kDesignSchema},
+                     {"id", "kalman"},
+                     {"kind", "kalman"},
+                     {"robot", report::robot_json(model.source)},
+                     {"Qn", report::to_json(Qn)},
+                     {"Rn", report::to_json(Rn)},
+                     {"L", report::to_json(k.L)},
+                     {"P", report::to_json(k.P)},
+                     {"estimator_poles", report::to_json(k.estimator_poles)},
+                     {"stability", analysis::to_string(stability)},
+                     {"design_error", k.residual}};
+    out = report::dump(j);
+  } else {
+    const Lines lines{
+        {"Qn", weights(Qn)},
+        {"Rn", weights(Rn)},
+        {"L", report::matrix(k.L, 5)},
+        {"P", report::matrix(k.P, 5)},
+        {"estimator poles", pole_list(k.estimator_poles)},
+        {"stability", analysis::to_string(stability) + " (of the estimator error, eig(A - LC))"},
+        {"Riccati residual", report::num(k.residual, 3) + " (relative)"}};
+    out = robot_line(model.source) +
+          "Design: steady-state Kalman filter x_hat' = A x_hat + B u + L (y - C x_hat), noise on every "
+          "state (thesis §5.2)\n" +
+          aligned(lines);
+  }
+  std::cout << out;
+}
+
+void run(Kind kind, const Options& o) {
+  if (kind == Kind::kKalman) return run_kalman(o);
+  const Grid grid = parse_grid(o.common);
+  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  const Eigen::Index n = model.sys.nx(), m = model.sys.nu(), p = model.sys.ny();
+  study::DesignSpec spec;
+  spec.window = grid.window;
+  std::map<std::string, study::DesignResult> earlier;
+  const study::DesignResult* controller = nullptr;
+  switch (kind) {
+    case Kind::kPid:
+      spec.id = "pid";
+      spec.kind = study::DesignKind::kPid;
+      spec.pid = parse_pid(o.pid);
+      break;
+    case Kind::kPlace:
+      spec.id = "place";
+      spec.kind = study::DesignKind::kPlace;
+      spec.poles = parse_complex_numbers("--poles", o.poles, n);
+      break;
+    case Kind::kLqr:
+      spec = lqr_spec(o.weights, n, m);
+      spec.window = grid.window;
+      break;
+    case Kind::kObserver:
+    case Kind::kLqg: {
+      study::DesignResult c = state_feedback(o.K, o.controller_poles, o.weights, model, grid);
+      spec.controller = c.spec.id;
+      controller = &earlier.emplace(c.spec.id, std::move(c)).first->second;
+      if (kind == Kind::kObserver) {
+        spec.id = "observer";
+        spec.kind = study::DesignKind::kCompensator;
+        spec.observer_factor = parse_number("--factor", o.factor);
+        require_positive("--factor", spec.observer_factor);
+      } else {
+        spec.id = "lqg";
+        spec.kind = study::DesignKind::kLqg;
+        const Vector qn = parse_numbers("--Qn", o.Qn, n);
+        const Vector rn = parse_numbers("--Rn", o.Rn, p);
+        require_positive("--Qn", qn, false);
+        require_positive("--Rn", rn, true);
+        spec.Qn = diagonal_matrix(qn);
+        spec.Rn = diagonal_matrix(rn);
+        spec.x0 = parse_numbers("--x0", o.x0, n);
+        spec.e0 = parse_numbers("--e0", o.e0, n);
+      }
+      break;
+    }
+    case Kind::kKalman:
+      break;
+  }
+  const std::string context = fmt::format("design {}", spec.id);
+  const study::DesignResult d =
+      in_context(context, [&] { return study::run_design(spec, model, earlier, grid.dt); });
+  std::string out;
+  if (o.common.json) {
+    nlohmann::json j = report::design_json(d);
+    j["schema"] = kDesignSchema;
+    j["robot"] = report::robot_json(model.source);
+    j["dt"] = grid.dt;
+    if (controller != nullptr) j["controller_design"] = controller_json(*controller);
+    out = report::dump(j);
+  } else {
+    out = design_text(kind, d, controller, model.source, grid.dt);
+  }
+  // Nothing is written before everything has been computed; the CSV is written whole.
+  if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
+  std::cout << out;
+}
+
+void add_kind(CLI::App* design, Kind kind, const std::string& name, const std::string& description,
+              const std::string& examples) {
+  auto* cmd = design->add_subcommand(name, description);
+  cmd->footer("Examples:\n" + examples);
+  auto o = std::make_shared<Options>();
+  add_common(cmd, o->common, kind != Kind::kKalman);
+  switch (kind) {
+    case Kind::kPid:
+      add_pid_options(cmd, o->pid);
+      break;
+    case Kind::kPlace:
+      cmd->add_option("--poles", o->poles,
+                      "the n closed-loop poles of A - BK, comma-separated; complex ones in conjugate pairs "
+                      "as a+bi,a-bi")
+          ->type_name("LIST")
+          ->required();
+      break;
+    case Kind::kLqr:
+      add_weight_options(cmd, o->weights, "");
+      break;
+    case Kind::kObserver:
+    case Kind::kLqg:
+      cmd->add_option("--K", o->K, "the state feedback gain K (1 x n), comma-separated")->type_name("LIST");
+      cmd->add_option("--controller-poles", o->controller_poles,
+                      "or: place the controller's poles here first (as design place --poles)")
+          ->type_name("LIST");
+      add_weight_options(cmd, o->weights, "or, for an LQR controller: ");
+      if (kind == Kind::kObserver) {
+        cmd->add_option(
+               "--factor", o->factor,
+               "observer poles = factor x the controller's closed-loop poles (thesis §4.7: 5, 8, 10)")
+            ->type_name("NUMBER")
+            ->required();
+      } else {
+        add_noise_options(cmd, o->Qn, o->Rn);
+        cmd->add_option("--x0", o->x0, "initial state x(0) = [theta, theta_dot, omega] (eq. (5.19))")
+            ->type_name("LIST")
+            ->required();
+        cmd->add_option("--e0", o->e0, "initial estimation error e(0) = x(0) - x_hat(0)")
+            ->type_name("LIST")
+            ->required();
+      }
+      break;
+    case Kind::kKalman:
+      add_noise_options(cmd, o->Qn, o->Rn);
+      break;
+  }
+  cmd->callback([kind, o] { run(kind, *o); });
+}
+
+}  // namespace
+
+void add_design_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("design",
+                                 "Design one controller or estimator on a robot: gains, closed-loop poles, "
+                                 "stability and response metrics");
+  cmd->require_subcommand(1);
+  const std::string robot = "--robot robots/thesis-printed.toml";
+  cmd->footer(
+      "Kinds: pid, place, lqr, observer, kalman, lqg ('motobalance design <kind> --help' for each).\n"
+      "Examples:\n"
+      "  motobalance design lqr --Q 1,1,1 --R 0.01\n"
+      "  motobalance design place --poles -9.67+0.14i,-9.67-0.14i,-350 --json > place.json");
+  add_kind(cmd, Kind::kPid, "pid", "PID (or PD, PI) controller in the thesis's loop feedback(G, C)",
+           "  motobalance design pid --Kp -256 --Ki -733 --Kd -22.4           # pidtune's gains, §3.1.3\n"
+           "  motobalance design pid --Kp -2209 --Kd -70 --window 3 --csv pd.csv\n");
+  add_kind(cmd, Kind::kPlace, "place", "Pole placement u = -K x (place)",
+           "  motobalance design place --poles -9.835,-9.816,-0.6475 " + robot +
+               "\n"
+               "  motobalance design place --poles -9.67+0.14i,-9.67-0.14i,-347 --json\n");
+  add_kind(cmd, Kind::kLqr, "lqr",
+           "Linear-quadratic regulator u = -K x (lqr), diagonal weights or Bryson's rule",
+           "  motobalance design lqr --Q 1,1,1 --R 0.01 " + robot +
+               "   # eq. (4.23)\n"
+               "  motobalance design lqr --bryson-x-max 0.1,2,300 --bryson-u-max 12\n"
+               "  motobalance design lqr --bryson-x-max 0.1,2,300 --R 0.000069 --csv lqr.csv\n");
+  add_kind(cmd, Kind::kObserver, "observer",
+           "Luenberger observer N times faster than a state feedback, and the compensator's closed loop",
+           "  motobalance design observer --Q 1,1,1 --R 0.01 --factor 5\n"
+           "  motobalance design observer --controller-poles -9.835,-9.816,-0.6475 --factor 8\n"
+           "  motobalance design observer --K -6758.2,-698,-10 --factor 10 --json\n");
+  add_kind(cmd, Kind::kKalman, "kalman", "Steady-state Kalman filter (lqe) with noise on every state",
+           "  motobalance design kalman --Qn 1e-5,1e-4,1e-4 --Rn 1e-7      # eq. (5.17)\n"
+           "  motobalance design kalman --Qn 1e-2,1e-2,1e-2 --Rn 1e-9 --json\n");
+  add_kind(cmd, Kind::kLqg, "lqg", "LQG: Kalman filter with a state feedback, initial response of [x; e]",
+           "  motobalance design lqg --bryson-x-max 0.1,2,300 --R 0.000069 --Qn 1e-5,1e-4,1e-4 --Rn 1e-7 \\\n"
+           "      --x0 0.05,0.1,0 --e0 0.1,0.1,0.1 --window 4                # Table 5.2\n"
+           "  motobalance design lqg --K -6758.2,-698,-10 --Qn 1e-2,1e-2,1e-2 --Rn 1e-9 --x0 0.05,0.1,0 \\\n"
+           "      --e0 0.1,0.1,0.1 --csv lqg.csv\n");
+}
+
+}  // namespace motobalance::cli

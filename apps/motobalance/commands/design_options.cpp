@@ -1,0 +1,187 @@
+// Options shared by `motobalance design` and `motobalance simulate`, turned into study inputs.
+#include "design_options.hpp"
+
+#include <fmt/format.h>
+
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/report/format.hpp"
+#include "motobalance/report/json.hpp"
+#include "options.hpp"
+
+namespace motobalance::cli {
+
+void add_common(CLI::App* cmd, Common& c, bool responses) {
+  cmd->add_option("--robot", c.robot,
+                  "robot file (TOML: [robot] parameters or [model] matrices); default: the kit (Table 2.1)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", c.json, "print JSON instead of text");
+  if (!responses) return;
+  cmd->add_option("--window", c.window, "response window, s")->type_name("SECONDS")->capture_default_str();
+  cmd->add_option("--dt", c.dt, "grid step of the responses, s")->type_name("SECONDS")->capture_default_str();
+  cmd->add_option("--csv", c.csv, "also write the response traces to this CSV file (t and one column each)")
+      ->type_name("FILE");
+}
+
+Grid parse_grid(const Common& c) {
+  const Grid g{parse_number("--window", c.window), parse_number("--dt", c.dt)};
+  check_grid(g.window, g.dt);
+  return g;
+}
+
+void add_pid_options(CLI::App* cmd, PidOptions& o) {
+  cmd->add_option("--Kp", o.Kp, "proportional gain (negative for the motorcycle, V/rad)")
+      ->type_name("NUMBER");
+  cmd->add_option("--Ki", o.Ki, "integral gain, V/(rad s)")->type_name("NUMBER");
+  cmd->add_option("--Kd", o.Kd, "derivative gain, V s/rad")->type_name("NUMBER");
+  cmd->add_option("--Tf", o.Tf, "derivative filter time constant, s (default 0: ideal derivative)")
+      ->type_name("NUMBER");
+}
+
+design::Pid parse_pid(const PidOptions& o) {
+  if (o.Kp.empty() && o.Ki.empty() && o.Kd.empty()) {
+    throw InvalidArgument("--Kp, --Ki, --Kd: give at least one gain");
+  }
+  design::Pid c;
+  if (!o.Kp.empty()) c.Kp = parse_number("--Kp", o.Kp);
+  if (!o.Ki.empty()) c.Ki = parse_number("--Ki", o.Ki);
+  if (!o.Kd.empty()) c.Kd = parse_number("--Kd", o.Kd);
+  if (!o.Tf.empty()) c.Tf = parse_number("--Tf", o.Tf);
+  if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf: must be >= 0, got {}", c.Tf));
+  return c;
+}
+
+Lines pid_lines(const study::DesignResult& d) {
+  const design::Pid& c = d.spec.pid;
+  Lines lines{{"Kp", report::num(c.Kp, 6)},
+              {"Ki", report::num(c.Ki, 6)},
+              {"Kd", report::num(c.Kd, 6)},
+              {"Tf", report::num(c.Tf, 6)},
+              {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+  if (d.margins) {
+    const auto& pm = d.margins->phase_margin;
+    const auto& gm = d.margins->gain_margin;
+    lines.push_back({"phase margin", pm ? fmt::format("{} deg at {} rad/s", report::num(pm->phase_deg, 4),
+                                                      report::num(pm->frequency, 5))
+                                        : "none (|L| never crosses 1)"});
+    lines.push_back(
+        {"gain margin", gm ? fmt::format("{} ({} dB) at {} rad/s", report::num(gm->gain, 4),
+                                         report::num(gm->gain_db, 4), report::num(gm->frequency, 5))
+                           : "infinite (L never reaches the negative real axis)"});
+  }
+  return lines;
+}
+
+void add_weight_options(CLI::App* cmd, WeightOptions& o, const std::string& prefix) {
+  cmd->add_option("--Q", o.Q, prefix + "state weight Q = diag(LIST), n values >= 0")->type_name("LIST");
+  cmd->add_option("--R", o.R, prefix + "input weight R = diag(LIST), m values > 0 (overrides Bryson's R)")
+      ->type_name("LIST");
+  cmd->add_option(
+         "--bryson-x-max", o.bryson_x_max,
+         prefix + "Bryson's rule: Q = diag(1/x_max^2) from the largest acceptable |x_i| (eq. (4.24))")
+      ->type_name("LIST");
+  cmd->add_option("--bryson-u-max", o.bryson_u_max,
+                  prefix + "Bryson's rule: R = diag(1/u_max^2) from the largest acceptable |u_j|, V")
+      ->type_name("LIST");
+}
+
+study::DesignSpec lqr_spec(const WeightOptions& o, Eigen::Index n, Eigen::Index m) {
+  study::DesignSpec s;
+  s.id = "lqr";
+  s.kind = study::DesignKind::kLqr;
+  if (!o.Q.empty() && !o.bryson_x_max.empty()) {
+    throw InvalidArgument("--Q, --bryson-x-max: give one of them, not both");
+  }
+  if (o.Q.empty() && o.bryson_x_max.empty()) throw InvalidArgument("--Q or --bryson-x-max is required");
+  if (!o.R.empty() && !o.bryson_u_max.empty()) {
+    throw InvalidArgument("--R, --bryson-u-max: give one of them, not both");
+  }
+  if (o.R.empty() && o.bryson_u_max.empty()) throw InvalidArgument("--R or --bryson-u-max is required");
+  if (!o.bryson_u_max.empty() && o.bryson_x_max.empty()) {
+    throw InvalidArgument("--bryson-u-max: only with --bryson-x-max (with --Q give --R)");
+  }
+  if (!o.Q.empty()) {
+    const Vector q = parse_numbers("--Q", o.Q, n);
+    require_positive("--Q", q, false);
+    s.Q = diagonal_matrix(q);
+  } else {
+    s.bryson_x_max = parse_numbers("--bryson-x-max", o.bryson_x_max, n);
+    require_positive("--bryson-x-max", s.bryson_x_max, true);
+  }
+  if (!o.R.empty()) {
+    const Vector r = parse_numbers("--R", o.R, m);
+    require_positive("--R", r, true);
+    s.R = diagonal_matrix(r);
+  } else {
+    s.bryson_u_max = parse_numbers("--bryson-u-max", o.bryson_u_max, m);
+    require_positive("--bryson-u-max", s.bryson_u_max, true);
+  }
+  return s;
+}
+
+study::DesignResult state_feedback(const std::string& K_text, const std::string& poles_text,
+                                   const WeightOptions& weights, const study::ModelAnalysis& model,
+                                   const Grid& grid) {
+  const int sources = int(!K_text.empty()) + int(!poles_text.empty()) + int(weights.any());
+  if (sources != 1) {
+    throw InvalidArgument(fmt::format(
+        "--K, --controller-poles, --Q/--R: give the state feedback in exactly one way ({} given)", sources));
+  }
+  const Matrix& A = model.sys.A();
+  const Matrix& B = model.sys.B();
+  const Eigen::Index n = A.rows(), m = B.cols();
+  if (!K_text.empty()) {
+    if (m != 1) throw InvalidArgument(fmt::format("--K: takes a 1 x n gain, the model has {} inputs", m));
+    study::DesignResult c;
+    c.spec.id = "given";
+    c.spec.kind = study::DesignKind::kPlace;
+    c.K = parse_numbers("--K", K_text, n).transpose();
+    c.controller_poles = analysis::pole(lti::StateSpace(A - B * c.K, B, model.sys.C(), model.sys.D()));
+    c.closed_loop_poles = c.controller_poles;
+    return c;
+  }
+  study::DesignSpec s;
+  if (!poles_text.empty()) {
+    s.id = "place";
+    s.kind = study::DesignKind::kPlace;
+    s.poles = parse_complex_numbers("--controller-poles", poles_text, n);
+  } else {
+    s = lqr_spec(weights, n, m);
+  }
+  s.window = grid.window;
+  return in_context("controller " + s.id, [&] { return study::run_design(s, model, {}, grid.dt); });
+}
+
+Lines controller_lines(const study::DesignResult& c) {
+  if (c.spec.id == "given")
+    return {{"controller", "the given state feedback"}, {"K", report::matrix(c.K, 5)}};
+  if (c.spec.kind == study::DesignKind::kPlace) {
+    return {{"controller", "pole placement"},
+            {"requested poles", pole_list(c.spec.poles)},
+            {"K", report::matrix(c.K, 5)}};
+  }
+  return {{"controller", "LQR"},
+          {"Q", weights(c.Q)},
+          {"R", weights(c.R)},
+          {"K", report::matrix(c.K, 5)},
+          {"Riccati residual", report::num(c.design_error, 3) + " (relative)"}};
+}
+
+nlohmann::json controller_json(const study::DesignResult& c) {
+  if (c.spec.id == "given") {
+    return {{"id", "given"},
+            {"K", report::to_json(c.K)},
+            {"controller_poles", report::to_json(c.controller_poles)}};
+  }
+  return report::design_json(c);
+}
+
+void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn) {
+  cmd->add_option("--Qn", Qn, "process noise intensity Qn = diag(LIST), n values >= 0 (noise on every state)")
+      ->type_name("LIST")
+      ->required();
+  cmd->add_option("--Rn", Rn, "measurement noise intensity Rn = diag(LIST), p values > 0")
+      ->type_name("LIST")
+      ->required();
+}
+
+}  // namespace motobalance::cli

@@ -1,0 +1,87 @@
+// The options `motobalance design` and `motobalance simulate` share (robot, grid, output, PID
+// gains, LQR weights, the state feedback an observer or LQG uses) and how they become inputs of
+// study::run_design.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "motobalance/core/error.hpp"
+#include "motobalance/study/designs.hpp"
+#include "output.hpp"
+
+namespace motobalance::cli {
+
+/// Schema tags of the JSON the two commands print (a design is the CONTRACT.md design object).
+inline constexpr const char* kDesignSchema = "motobalance.design/1";
+inline constexpr const char* kSimulationSchema = "motobalance.simulation/1";
+
+/// --robot, --json, and for commands with responses --window, --dt, --csv (kept as text and
+/// parsed strictly by parse_grid).
+struct Common {
+  std::string robot, csv, window = "5", dt = "0.01";
+  bool json = false;
+};
+void add_common(CLI::App* cmd, Common& c, bool responses);
+
+/// The response grid: window (s) and step (s).
+struct Grid {
+  double window, dt;
+};
+/// --window and --dt as numbers, checked by check_grid. Throws InvalidArgument naming the option.
+Grid parse_grid(const Common& c);
+
+/// --Kp, --Ki, --Kd, --Tf as given.
+struct PidOptions {
+  std::string Kp, Ki, Kd, Tf;
+};
+void add_pid_options(CLI::App* cmd, PidOptions& o);
+/// The gains (absent ones 0). Throws InvalidArgument when none of --Kp, --Ki, --Kd is given, for
+/// a bad number, or a negative --Tf.
+design::Pid parse_pid(const PidOptions& o);
+/// Readable lines of a PID design: gains, closed-loop poles, the critical margins.
+Lines pid_lines(const study::DesignResult& d);
+
+/// --Q, --R (diagonals) and Bryson's --bryson-x-max, --bryson-u-max.
+struct WeightOptions {
+  std::string Q, R, bryson_x_max, bryson_u_max;
+  bool any() const { return !Q.empty() || !R.empty() || !bryson_x_max.empty() || !bryson_u_max.empty(); }
+};
+/// Adds the four options; `prefix` starts their help texts.
+void add_weight_options(CLI::App* cmd, WeightOptions& o, const std::string& prefix);
+/// An lqr design (id "lqr") for n states and m inputs: Q from --Q (n values >= 0) or Bryson's
+/// rule on --bryson-x-max (n values > 0); R from --R (m values > 0) or --bryson-u-max (m values
+/// > 0). Throws InvalidArgument naming the option for a missing, conflicting or bad weight.
+study::DesignSpec lqr_spec(const WeightOptions& o, Eigen::Index n, Eigen::Index m);
+
+/// The state feedback that an observer or LQG design uses, from exactly one of: `K_text` (--K,
+/// 1 x n, id "given", with eig(A - BK) as its controller poles), `poles_text`
+/// (--controller-poles, a place design, id "place") or the weights (an lqr design, id "lqr").
+/// Throws InvalidArgument when none or several are given or one is bad; NoSolution from the
+/// design.
+study::DesignResult state_feedback(const std::string& K_text, const std::string& poles_text,
+                                   const WeightOptions& weights, const study::ModelAnalysis& model,
+                                   const Grid& grid);
+/// Readable lines of that state feedback: where it comes from, its inputs and K.
+Lines controller_lines(const study::DesignResult& c);
+/// Its JSON: the design object, or {id: "given", K, controller_poles} for a given K.
+nlohmann::json controller_json(const study::DesignResult& c);
+
+/// --Qn and --Rn, the diagonal noise intensities (required).
+void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn);
+
+/// Runs `f`, prefixing the message of an InvalidArgument or NoSolution it throws with
+/// "`context`: " (the type is kept at that level), so that the user sees which step failed.
+template <class F>
+auto in_context(const std::string& context, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const NoSolution& e) {
+    throw NoSolution(context + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(context + ": " + e.what());
+  }
+}
+
+}  // namespace motobalance::cli

@@ -1,0 +1,42 @@
+// What `motobalance design` and `motobalance simulate` print and write: readable summaries of a
+// design, the metrics table of its responses, the CSV of the traces, and files written whole.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "motobalance/plant/robot.hpp"
+#include "motobalance/study/designs.hpp"
+
+namespace motobalance::cli {
+
+/// Lines "label = value" of a readable summary, aligned on the '='.
+using Lines = std::vector<std::pair<std::string, std::string>>;
+
+/// "label = value" lines with the labels padded to a common width, two spaces of indent.
+std::string aligned(const Lines& lines);
+
+/// "diag(a, b, c)" for a diagonal matrix, "[a, b; c, d]" otherwise.
+std::string weights(const Matrix& m);
+/// "p1, p2, a + bi, a - bi" (5 significant digits).
+std::string pole_list(const CVector& poles);
+
+/// "Robot: NAME (ORIGIN)" line.
+std::string robot_line(const plant::RobotSource& source);
+
+/// The table of response metrics (min, max, peak time, settling time, or "does not settle in
+/// the window"), with the window and grid step in its title.
+std::string metrics_text(const std::vector<study::ResponseResult>& responses, double window, double dt);
+
+/// The traces as CSV: a header "t,<name>,<name>,..." and one line per grid point, every value
+/// printed with 10 significant digits ("{:.10g}"). The responses must share the same grid (all
+/// responses of one design do); throws InvalidArgument otherwise or when there are none.
+std::string responses_csv(const std::vector<study::ResponseResult>& responses);
+
+/// Writes `text` to `path` completely or not at all: into a temporary file beside it, renamed
+/// over `path` when written. Throws InvalidArgument naming `option` and the path when it
+/// cannot be written.
+void write_file_whole(const std::string& option, const std::string& path, const std::string& text);
+
+}  // namespace motobalance::cli

@@ -1,0 +1,151 @@
+// `motobalance simulate`: the linear closed-loop response of a given state feedback or PID.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "design_options.hpp"
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/report/format.hpp"
+#include "motobalance/report/json.hpp"
+#include "motobalance/sim/metrics.hpp"
+#include "motobalance/sim/response.hpp"
+#include "options.hpp"
+#include "output.hpp"
+
+namespace motobalance::cli {
+
+namespace {
+
+struct Options {
+  Common common;
+  std::string K;
+  PidOptions pid;
+  std::string x0;
+  bool impulse = false, initial = false;
+};
+
+// The response names of CONTRACT.md for the states, x<i> beyond the motorcycle's three.
+std::string state_name(Eigen::Index i) {
+  static const char* names[] = {"theta", "theta_dot", "omega"};
+  return i < 3 ? names[i] : fmt::format("x{}", i + 1);
+}
+
+// x' = (A - BK) x + B u, y = x: an impulse at u, or the free response from x0 (u = 0).
+study::DesignResult simulate_state_feedback(const study::ModelAnalysis& model, const Matrix& K,
+                                            const std::optional<Vector>& x0, const Grid& grid) {
+  const Matrix& A = model.sys.A();
+  const Matrix& B = model.sys.B();
+  const Eigen::Index n = A.rows();
+  study::DesignResult d;
+  d.spec.id = "simulate";
+  d.spec.kind = study::DesignKind::kPlace;
+  d.spec.window = grid.window;
+  d.K = K;
+  const lti::StateSpace cl(A - B * K, B, Matrix::Identity(n, n), Matrix::Zero(n, B.cols()),
+                           model.sys.timebase());
+  d.controller_poles = analysis::pole(cl);
+  d.closed_loop_poles = d.controller_poles;
+  d.stability = analysis::classify(d.closed_loop_poles, cl.timebase());
+  const sim::Response r =
+      x0 ? sim::initial(cl, *x0, grid.window, grid.dt) : sim::impulse(cl, grid.window, grid.dt);
+  const std::string prefix = x0 ? "initial." : "impulse.";
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vector y = r.output(i);
+    d.responses.push_back({prefix + state_name(i), r.t, y, sim::response_metrics(r.t, y, 0.0)});
+  }
+  return d;
+}
+
+void run(const Options& o) {
+  const bool pid = !o.pid.Kp.empty() || !o.pid.Ki.empty() || !o.pid.Kd.empty() || !o.pid.Tf.empty();
+  if (o.K.empty() == !pid) {
+    throw InvalidArgument("--K, --Kp/--Ki/--Kd: give either a state feedback --K or PID gains");
+  }
+  if (o.impulse && o.initial) throw InvalidArgument("--impulse, --initial: give one of them");
+  if (o.impulse && !o.x0.empty()) throw InvalidArgument("--x0: an impulse response starts from x = 0");
+  if (o.initial && o.x0.empty()) throw InvalidArgument("--initial: needs --x0");
+  const bool initial = !o.x0.empty();
+  if (initial && pid) {
+    throw InvalidArgument(
+        "--x0: initial responses are for a state feedback --K (the PID loop is G/(1 + G C))");
+  }
+  const Grid grid = parse_grid(o.common);
+  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  const Eigen::Index n = model.sys.nx();
+  study::DesignResult d;
+  std::optional<Vector> x0;
+  if (pid) {
+    study::DesignSpec spec;
+    spec.id = "simulate";
+    spec.kind = study::DesignKind::kPid;
+    spec.window = grid.window;
+    spec.pid = parse_pid(o.pid);
+    d = in_context("simulate pid", [&] { return study::run_design(spec, model, {}, grid.dt); });
+  } else {
+    if (model.sys.nu() != 1) {
+      throw InvalidArgument(fmt::format("--K: takes a 1 x n gain, the model has {} inputs", model.sys.nu()));
+    }
+    const Matrix K = parse_numbers("--K", o.K, n).transpose();
+    if (initial) x0 = parse_numbers("--x0", o.x0, n);
+    d = in_context("simulate", [&] { return simulate_state_feedback(model, K, x0, grid); });
+  }
+  std::string out;
+  if (o.common.json) {
+    nlohmann::json j = report::design_json(d);
+    j.erase("design_error");
+    j.erase("comparisons");
+    j.erase("thesis");
+    if (!pid) {
+      j.erase("poles");
+      j["kind"] = "state_feedback";
+    }
+    j["schema"] = kSimulationSchema;
+    j["robot"] = report::robot_json(model.source);
+    j["dt"] = grid.dt;
+    j["excitation"] = initial ? "initial" : "impulse";
+    if (x0) j["x0"] = report::to_json(Matrix(*x0));
+    out = report::dump(j);
+  } else {
+    Lines lines;
+    std::string title;
+    if (pid) {
+      title = "PID loop feedback(G, C), C(s) = Kp + Ki/s + Kd s/(Tf s + 1); impulse at u, output theta";
+      lines = pid_lines(d);
+    } else {
+      title = fmt::format("state feedback u = -K x, x' = (A - BK) x; {}",
+                          initial ? "free response from x0" : "impulse at u, every state");
+      lines = {{"K", report::matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+      if (x0) lines.push_back({"x0", report::matrix(Matrix(x0->transpose()), 6)});
+    }
+    lines.push_back({"stability", analysis::to_string(d.stability)});
+    out = robot_line(model.source) + "Simulation: " + title + "\n" + aligned(lines) + "\n" +
+          metrics_text(d.responses, grid.window, grid.dt);
+  }
+  if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
+  std::cout << out;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "simulate", "Linear closed-loop response of a given state feedback K or PID: poles and metrics");
+  cmd->footer(
+      "Examples:\n"
+      "  motobalance simulate --K -6758.2,-698,-10                      # impulse at u\n"
+      "  motobalance simulate --K -6758.2,-698,-10 --x0 0.05,0,0 --csv free.csv\n"
+      "  motobalance simulate --Kp -256 --Ki -733 --Kd -22.4 --window 3 --json");
+  auto o = std::make_shared<Options>();
+  add_common(cmd, o->common, true);
+  cmd->add_option("--K", o->K, "state feedback gain K (1 x n), u = -K x, comma-separated")->type_name("LIST");
+  add_pid_options(cmd, o->pid);
+  cmd->add_option("--x0", o->x0, "initial state [theta, theta_dot, omega] for the free response (--initial)")
+      ->type_name("LIST");
+  cmd->add_flag("--impulse", o->impulse, "impulse at the plant input u (the default)");
+  cmd->add_flag("--initial", o->initial, "free response from --x0 (state feedback only)");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace motobalance::cli
