@@ -88,10 +88,10 @@ std::string design_text(Kind kind, const study::DesignResult& d, const study::De
   }
   lines.push_back({"stability", analysis::to_string(d.stability)});
   std::string out = robot_line(source) + "Design: " + title + "\n" + aligned(lines) + "\n";
-  const char* excitation = kind == Kind::kLqg   ? "initial response of [x; e] from [x0; e0]"
-                           : kind == Kind::kPid ? "impulse at the plant input u, output theta"
-                                                : "impulse at the plant input u, every state";
-  out += fmt::format("{}:\n", excitation) + metrics_text(d.responses, s.window, dt);
+  const char* what = kind == Kind::kLqg   ? "Initial response of [x; e] from [x0; e0]"
+                     : kind == Kind::kPid ? "Response of theta to an impulse at the plant input u"
+                                          : "Response of every state to an impulse at the plant input u";
+  out += metrics_text(what, d.responses, s.window, dt);
   return out;
 }
 
@@ -190,7 +190,9 @@ void run(Kind kind, const Options& o) {
     case Kind::kKalman:
       break;
   }
-  const std::string context = fmt::format("design {}", spec.id);
+  // The step that failed, and the option behind it where there is a single one.
+  const std::string context =
+      kind == Kind::kPlace ? "design place --poles" : fmt::format("design {}", spec.id);
   const study::DesignResult d =
       in_context(context, [&] { return study::run_design(spec, model, earlier, grid.dt); });
   std::string out;
@@ -294,7 +296,7 @@ void add_design_command(CLI::App& app) {
            "  motobalance design kalman --Qn 1e-5,1e-4,1e-4 --Rn 1e-7      # eq. (5.17)\n"
            "  motobalance design kalman --Qn 1e-2,1e-2,1e-2 --Rn 1e-9 --json\n");
   add_kind(cmd, Kind::kLqg, "lqg", "LQG: Kalman filter with a state feedback, initial response of [x; e]",
-           "  motobalance design lqg --bryson-x-max 0.1,2,300 --R 0.000069 --Qn 1e-5,1e-4,1e-4 --Rn 1e-7 \\\n"
+           "  motobalance design lqg --Q 100,0.25,1e-5 --R 0.000069 --Qn 1e-5,1e-4,1e-4 --Rn 1e-7 \\\n"
            "      --x0 0.05,0.1,0 --e0 0.1,0.1,0.1 --window 4                # Table 5.2\n"
            "  motobalance design lqg --K -6758.2,-698,-10 --Qn 1e-2,1e-2,1e-2 --Rn 1e-9 --x0 0.05,0.1,0 \\\n"
            "      --e0 0.1,0.1,0.1 --csv lqg.csv\n");

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/design/bryson.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 #include "options.hpp"
@@ -103,17 +104,24 @@ study::DesignSpec lqr_spec(const WeightOptions& o, Eigen::Index n, Eigen::Index 
     const Vector q = parse_numbers("--Q", o.Q, n);
     require_positive("--Q", q, false);
     s.Q = diagonal_matrix(q);
-  } else {
-    s.bryson_x_max = parse_numbers("--bryson-x-max", o.bryson_x_max, n);
-    require_positive("--bryson-x-max", s.bryson_x_max, true);
   }
   if (!o.R.empty()) {
     const Vector r = parse_numbers("--R", o.R, m);
     require_positive("--R", r, true);
     s.R = diagonal_matrix(r);
-  } else {
-    s.bryson_u_max = parse_numbers("--bryson-u-max", o.bryson_u_max, m);
-    require_positive("--bryson-u-max", s.bryson_u_max, true);
+  }
+  if (!o.bryson_x_max.empty()) {
+    const Vector x_max = parse_numbers("--bryson-x-max", o.bryson_x_max, n);
+    require_positive("--bryson-x-max", x_max, true);
+    if (!o.bryson_u_max.empty()) {
+      // Both limits: Bryson's rule gives Q and R (study::run_design applies it).
+      s.bryson_x_max = x_max;
+      s.bryson_u_max = parse_numbers("--bryson-u-max", o.bryson_u_max, m);
+      require_positive("--bryson-u-max", s.bryson_u_max, true);
+    } else {
+      // Q from Bryson's rule with the explicit R (its R part is not used).
+      s.Q = design::bryson(x_max, Vector::Ones(m)).Q;
+    }
   }
   return s;
 }
@@ -148,7 +156,8 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
     s = lqr_spec(weights, n, m);
   }
   s.window = grid.window;
-  return in_context("controller " + s.id, [&] { return study::run_design(s, model, {}, grid.dt); });
+  const std::string context = poles_text.empty() ? "controller lqr --Q/--R" : "--controller-poles";
+  return in_context(context, [&] { return study::run_design(s, model, {}, grid.dt); });
 }
 
 Lines controller_lines(const study::DesignResult& c) {

@@ -37,6 +37,7 @@ std::string aligned(const Lines& lines) {
 }
 
 std::string weights(const Matrix& m) {
+  if (m.size() == 1) return report::num(m(0, 0), 6);
   if (m.rows() == m.cols() && m.rows() > 0 && Matrix(m.diagonal().asDiagonal()) == m) {
     std::string out = "diag(";
     for (Eigen::Index i = 0; i < m.rows(); ++i) out += (i ? ", " : "") + report::num(m(i, i), 6);
@@ -57,9 +58,10 @@ std::string robot_line(const plant::RobotSource& source) {
   return fmt::format("Robot: {} ({})\n", source.name, source.origin);
 }
 
-std::string metrics_text(const std::vector<study::ResponseResult>& responses, double window, double dt) {
+std::string metrics_text(const std::string& title, const std::vector<study::ResponseResult>& responses,
+                         double window, double dt) {
   std::string out =
-      fmt::format("Responses (window {} s, grid step {} s):\n", report::num(window, 6), report::num(dt, 6));
+      fmt::format("{} (window {} s, grid step {} s):\n", title, report::num(window, 6), report::num(dt, 6));
   size_t width = 8;
   for (const auto& r : responses) width = std::max(width, r.name.size());
   out += fmt::format("  {:<{}}  {:>12}  {:>12}  {:>6}  {:>10}  {}\n", "response", width, "min", "max", "unit",

@@ -17,7 +17,7 @@ using Lines = std::vector<std::pair<std::string, std::string>>;
 /// "label = value" lines with the labels padded to a common width, two spaces of indent.
 std::string aligned(const Lines& lines);
 
-/// "diag(a, b, c)" for a diagonal matrix, "[a, b; c, d]" otherwise.
+/// "a" for a 1 x 1 matrix, "diag(a, b, c)" for a diagonal one, "[a, b; c, d]" otherwise.
 std::string weights(const Matrix& m);
 /// "p1, p2, a + bi, a - bi" (5 significant digits).
 std::string pole_list(const CVector& poles);
@@ -26,8 +26,9 @@ std::string pole_list(const CVector& poles);
 std::string robot_line(const plant::RobotSource& source);
 
 /// The table of response metrics (min, max, peak time, settling time, or "does not settle in
-/// the window"), with the window and grid step in its title.
-std::string metrics_text(const std::vector<study::ResponseResult>& responses, double window, double dt);
+/// the window") under "`title` (window W s, grid step dt s):".
+std::string metrics_text(const std::string& title, const std::vector<study::ResponseResult>& responses,
+                         double window, double dt);
 
 /// The traces as CSV: a header "t,<name>,<name>,..." and one line per grid point, every value
 /// printed with 10 significant digits ("{:.10g}"). The responses must share the same grid (all

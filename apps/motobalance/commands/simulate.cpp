@@ -111,17 +111,19 @@ void run(const Options& o) {
     Lines lines;
     std::string title;
     if (pid) {
-      title = "PID loop feedback(G, C), C(s) = Kp + Ki/s + Kd s/(Tf s + 1); impulse at u, output theta";
+      title = "PID loop feedback(G, C), C(s) = Kp + Ki/s + Kd s/(Tf s + 1)";
       lines = pid_lines(d);
     } else {
-      title = fmt::format("state feedback u = -K x, x' = (A - BK) x; {}",
-                          initial ? "free response from x0" : "impulse at u, every state");
+      title = "state feedback u = -K x, x' = (A - BK) x";
       lines = {{"K", report::matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
       if (x0) lines.push_back({"x0", report::matrix(Matrix(x0->transpose()), 6)});
     }
     lines.push_back({"stability", analysis::to_string(d.stability)});
+    const char* what = pid       ? "Response of theta to an impulse at the plant input u"
+                       : initial ? "Free response of every state from x0 (u = 0)"
+                                 : "Response of every state to an impulse at the plant input u";
     out = robot_line(model.source) + "Simulation: " + title + "\n" + aligned(lines) + "\n" +
-          metrics_text(d.responses, grid.window, grid.dt);
+          metrics_text(what, d.responses, grid.window, grid.dt);
   }
   if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
   std::cout << out;
