@@ -8,8 +8,6 @@
 
 #include "commands.hpp"
 #include "design_options.hpp"
-#include "motobalance/analysis/poles_zeros.hpp"
-#include "motobalance/core/error.hpp"
 #include "motobalance/design/kalman.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
@@ -165,9 +163,6 @@ void run(Kind kind, const Options& o) {
       break;
     case Kind::kObserver:
     case Kind::kLqg: {
-      study::DesignResult c = state_feedback(o.K, o.controller_poles, o.weights, model, grid);
-      spec.controller = c.spec.id;
-      controller = &earlier.emplace(c.spec.id, std::move(c)).first->second;
       if (kind == Kind::kObserver) {
         spec.id = "observer";
         spec.kind = study::DesignKind::kCompensator;
@@ -185,6 +180,10 @@ void run(Kind kind, const Options& o) {
         spec.x0 = parse_numbers("--x0", o.x0, n);
         spec.e0 = parse_numbers("--e0", o.e0, n);
       }
+      // The state feedback first, as the `earlier` design the observer or filter refers to.
+      study::DesignResult c = state_feedback(o.K, o.controller_poles, o.weights, model, grid);
+      spec.controller = c.spec.id;
+      controller = &earlier.emplace(c.spec.id, std::move(c)).first->second;
       break;
     }
     case Kind::kKalman:
