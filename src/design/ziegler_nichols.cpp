@@ -76,7 +76,11 @@ std::vector<AxisCrossing> axis_crossings(const lti::TransferFunction& G) {
   for (double w : ws) {
     const Complex s(0.0, w);
     const Complex nv = lti::poly_eval(G.num(), s), dv = lti::poly_eval(G.den(), s);
-    if (std::abs(nv) == 0.0) continue;  // a zero of G on the axis: no finite gain puts a root there
+    // A zero of G on the axis (to rounding: |num(jw)| within 1e-12 of the sum of its terms' sizes):
+    // no finite gain puts a root there. The motorcycle's exact model has its zero at s = 0.
+    const lti::Polynomial abs_num = G.num().cwiseAbs();
+    if (std::abs(nv) <= 1e-12 * std::abs(lti::poly_eval(abs_num, Complex(std::max(std::abs(w), 1.0), 0.0))))
+      continue;
     const Complex k = -dv / nv;
     if (std::abs(k.imag()) > 1e-6 * std::abs(k)) continue;  // spurious root of the eliminant
     const double K = k.real();

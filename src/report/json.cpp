@@ -31,6 +31,8 @@ json poly_json(const Vector& p) {
   return a;
 }
 
+}  // namespace
+
 json comparison_json(const study::Comparison& c) {
   return json{{"quantity", c.quantity},
               {"printed", c.printed.text},
@@ -39,8 +41,6 @@ json comparison_json(const study::Comparison& c) {
               {"within_rounding", c.within_rounding},
               {"truncated", c.truncated}};
 }
-
-}  // namespace
 
 json robot_json(const plant::RobotSource& source) {
   if (!source.robot) return json{{"name", source.name}, {"origin", source.origin}, {"V_max", source.V_max}};

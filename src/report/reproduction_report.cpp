@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "motobalance/core/error.hpp"
@@ -22,6 +23,8 @@ json reproduction_json(const study::Reproduction& r) {
   for (const auto& d : r.designs) designs.push_back(design_json(d));
   json findings = json::array();
   for (const auto& f : r.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
+  json zn = json::array();
+  for (const auto& c : r.zn_comparisons) zn.push_back(comparison_json(c));
   return json{{"schema", "motobalance.reproduction/1"},
               {"study", r.study_name},
               {"grid", r.grid},
@@ -29,6 +32,7 @@ json reproduction_json(const study::Reproduction& r) {
               {"model", model_body_json(r.model)},
               {"chapter2", chapter2_json(r.chapter2)},
               {"ziegler_nichols", ziegler_nichols_json(r.ziegler_nichols)},
+              {"ziegler_nichols_comparisons", zn},
               {"designs", designs},
               {"findings", findings}};
 }
@@ -52,6 +56,105 @@ std::string roots_list(const CVector& v) {
   std::string out;
   for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + complex(v(i), 6);
   return out.empty() ? "none" : out;
+}
+
+std::string comparison_rows(const std::vector<study::Comparison>& rows) {
+  study::ComparisonGroup g{"", "", rows, ""};
+  return comparison_table(g);
+}
+
+std::string metric(const std::optional<double>& v) { return v ? num(*v, 4) : std::string("does not settle"); }
+
+std::string inputs_of(const study::DesignResult& d) {
+  const auto& s = d.spec;
+  switch (s.kind) {
+    case study::DesignKind::kPid:
+      return fmt::format("PID, parallel form, closed as feedback(G, C): Kp = {}, Ki = {}, Kd = {}{}",
+                         num(s.pid.Kp), num(s.pid.Ki), num(s.pid.Kd),
+                         s.pid.Tf > 0 ? fmt::format(", Tf = {}", num(s.pid.Tf)) : "");
+    case study::DesignKind::kPlace:
+      return fmt::format("pole placement at {}", roots_list(s.poles));
+    case study::DesignKind::kLqr:
+      return fmt::format("LQR with Q = {}, R = {}", matrix(d.Q, 4), matrix(d.R, 4));
+    case study::DesignKind::kCompensator:
+      return fmt::format(
+          "controller {} with a Luenberger observer {}x faster (observer poles = {} x controller poles)",
+          s.controller, num(s.observer_factor), num(s.observer_factor));
+    case study::DesignKind::kLqg:
+      return fmt::format("LQG: K of {}, Kalman filter with Qn = {}, Rn = {}; initial state x0 = {}, e0 = {}",
+                         s.controller, matrix(s.Qn, 3), matrix(s.Rn, 3), matrix(s.x0.transpose(), 3),
+                         matrix(s.e0.transpose(), 3));
+  }
+  return "";
+}
+
+std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
+  if (r.designs.empty()) return "";
+  std::string md = "## Chapters 3-5: the controllers\n\n";
+  md +=
+      "Every closed-loop pole below is a pole of the whole interconnection (controller and observer states "
+      "included, none cancelled); *stable* means every pole has Re p < -1e-9.\n\n";
+  md +=
+      "| design | thesis | stability | rightmost pole | printed values reproduced "
+      "|\n|---|---|---|---:|---:|\n";
+  for (const auto& d : r.designs) {
+    Complex worst(-1e300, 0);
+    for (auto p : d.closed_loop_poles)
+      if (p.real() > worst.real()) worst = p;
+    size_t ok = 0;
+    for (const auto& c : d.comparisons) ok += (c.within_rounding || c.truncated) ? 1 : 0;
+    md += fmt::format("| {} | {} | {} | {} | {} of {} |\n", d.spec.id, d.spec.thesis,
+                      d.stability == analysis::Stability::kStable
+                          ? std::string("stable")
+                          : "**" + analysis::to_string(d.stability) + "**",
+                      complex(worst, 5), ok, d.comparisons.size());
+  }
+  md += "\n### §3.1.2: Ziegler-Nichols on the model\n\n";
+  md += fmt::format("{}\n\n", r.ziegler_nichols.reason);
+  if (!r.zn_comparisons.empty()) md += comparison_rows(r.zn_comparisons);
+  std::map<std::string, std::string> figure_of;
+  if (with_figures) {
+    for (const auto& f : design_figures(r)) {
+      figure_of[f.plot.stem] = f.number;
+    }
+  }
+  for (const auto& d : r.designs) {
+    md += fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
+    md += inputs_of(d) + ".\n\n";
+    if (d.K.size() > 0) md += fmt::format("- K = {}\n", matrix(d.K, 6));
+    if (d.L.size() > 0) md += fmt::format("- L = {}\n", matrix(d.L.transpose(), 6));
+    if (d.observer_poles.size() > 0)
+      md += fmt::format("- observer poles: {}\n", roots_list(d.observer_poles));
+    md += fmt::format("- closed-loop poles: {}\n", roots_list(d.closed_loop_poles));
+    md += fmt::format("- stability: **{}**\n", analysis::to_string(d.stability));
+    if (d.margins && d.margins->phase_margin) {
+      md +=
+          fmt::format("- loop crossover {} rad/s, phase margin {} deg\n",
+                      num(d.margins->phase_margin->frequency, 5), num(d.margins->phase_margin->phase_deg, 4));
+    }
+    if (d.pidtune_gains) {
+      md += fmt::format("- motobalance's pidtune for wc = {} rad/s, PM = {} deg: Kp = {}, Ki = {}, Kd = {}\n",
+                        num(d.spec.pidtune->first), num(d.spec.pidtune->second), num(d.pidtune_gains->Kp, 6),
+                        num(d.pidtune_gains->Ki, 6), num(d.pidtune_gains->Kd, 6));
+    }
+    md += "\n| response | min | max | peak time (s) | settling time (s) |\n|---|---:|---:|---:|---:|\n";
+    for (const auto& x : d.responses) {
+      md += fmt::format("| {} | {} | {} | {} | {} |\n", x.name, num(x.metrics.min, 4), num(x.metrics.max, 4),
+                        num(x.metrics.peak_time, 3), metric(x.metrics.settling_time));
+    }
+    md += "\n";
+    if (!d.comparisons.empty()) md += comparison_rows(d.comparisons);
+  }
+  if (with_figures) {
+    md += "### Figures\n\n";
+    for (const auto& f : design_figures(r)) {
+      md += fmt::format("![Figure {}](figures/{}.png)\n\n*{} ([SVG](figures/{}.svg)).*\n\n", f.number,
+                        f.plot.stem, f.caption, f.plot.stem);
+    }
+  }
+  md += "### Findings (chapters 3-5)\n\n";
+  for (const auto& f : r.findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
+  return md + "\n";
 }
 
 }  // namespace
@@ -119,7 +222,9 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
   }
   md += "### Findings\n\n";
   for (const auto& f : ch2.findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
-  return md + "\n";
+  md += "\n";
+  md += designs_markdown(r, with_figures);
+  return md;
 }
 
 namespace {
@@ -157,8 +262,10 @@ std::vector<std::string> write_reproduction(const study::Reproduction& r, const 
     files.push_back("reproduction.json");
     if (options.figures) {
       fs::create_directories(tmp / "figures");
-      for (const Plot& p :
-           {pole_zero_figure(r.model, "fig2_4_pole_zero"), root_locus_figure(r.model, "fig2_5_root_locus")}) {
+      std::vector<Plot> plots{pole_zero_figure(r.model, "fig2_4_pole_zero"),
+                              root_locus_figure(r.model, "fig2_5_root_locus")};
+      for (const auto& f : design_figures(r)) plots.push_back(f.plot);
+      for (const Plot& p : plots) {
         render(p, tmp / "figures");
         files.push_back("figures/" + p.stem + ".png");
         files.push_back("figures/" + p.stem + ".svg");

@@ -37,7 +37,24 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
                  std::move(ch2),
                  ziegler_nichols_on(model),
                  {},
+                 {},
                  {}};
+  // §3.1.2 and Table 3.2: the thesis's Ku is the gain at the s = 0 crossing and its Pu the period
+  // of the lightly damped pair there, so those are what the printed values are set beside.
+  const auto& zn = r.ziegler_nichols;
+  if (zn.Ku && zn.boundary_oscillation_period && printed.contains("zn.Ku")) {
+    const double Ku = *zn.Ku, Pu = *zn.boundary_oscillation_period;
+    auto& z = r.zn_comparisons;
+    z.push_back(compare("Ku", printed.at("zn.Ku")[0][0], Ku));
+    z.push_back(compare("Pu (s)", printed.at("zn.Pu")[0][0], Pu));
+    const auto pid = design::ziegler_nichols_gains(design::ZieglerNicholsRule::kPID, Ku, Pu);
+    const auto pd = design::ziegler_nichols_gains(design::ZieglerNicholsRule::kPD, Ku, Pu);
+    z.push_back(compare("PID Kp = 0.6 Ku", printed.at("zn.pid_Kp")[0][0], pid.Kp));
+    z.push_back(compare("PID Ki = 2 Kp / Pu", printed.at("zn.pid_Ki")[0][0], pid.Ki));
+    z.push_back(compare("PID Kd = Kp Pu / 8", printed.at("zn.pid_Kd")[0][0], pid.Kd));
+    z.push_back(compare("PD Kp = 0.8 Ku", printed.at("zn.pd_Kp")[0][0], pd.Kp));
+    z.push_back(compare("PD Kd = Kp Pu / 8", printed.at("zn.pd_Kd")[0][0], pd.Kd));
+  }
   std::map<std::string, DesignResult> done;
   for (const DesignSpec& spec : specs) {
     DesignResult d = run_design(spec, r.model, done, r.grid);

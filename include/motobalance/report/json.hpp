@@ -25,6 +25,8 @@ nlohmann::json chapter2_json(const study::Chapter2& ch2);
 nlohmann::json design_json(const study::DesignResult& d);
 /// `ziegler_nichols`: {Ku, Pu (or null), reason, crossings, stabilizing gain intervals}.
 nlohmann::json ziegler_nichols_json(const design::ZieglerNicholsResult& zn);
+/// A printed/computed comparison row.
+nlohmann::json comparison_json(const study::Comparison& c);
 /// Text with fixed formatting (2-space indent, shortest round-trip numbers): deterministic.
 std::string dump(const nlohmann::json& j);
 

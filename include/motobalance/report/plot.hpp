@@ -28,6 +28,8 @@ struct Plot {
   bool equal_axes = false;   ///< same scale on both axes (pole-zero maps)
   bool unit_circle = false;  ///< draw |z| = 1 (discrete pole-zero maps)
   bool zero_axes = true;     ///< draw the x = 0 and y = 0 axes
+  /// Further panels stacked below this one in the same figure (their `stem` is ignored).
+  std::vector<Plot> below;
 };
 
 /// Writes `<dir>/<stem>.dat`, `.gp`, and runs gnuplot to produce `.svg` and `.png` (1000x700).

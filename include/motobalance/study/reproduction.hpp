@@ -21,8 +21,10 @@ struct Reproduction {
   ModelAnalysis model;
   Chapter2 chapter2;
   design::ZieglerNicholsResult ziegler_nichols;  ///< on this model (§3.1.2)
-  std::vector<DesignResult> designs;             ///< chapters 3-5, in study order
-  std::vector<Finding> findings;                 ///< chapters 3-5: where the thesis does not hold
+  /// Ku, Pu (the boundary pair's period) and the Table 3.2 PID/PD gains from them, vs printed.
+  std::vector<Comparison> zn_comparisons;
+  std::vector<DesignResult> designs;  ///< chapters 3-5, in study order
+  std::vector<Finding> findings;      ///< chapters 3-5: where the thesis does not hold
 };
 
 /// The findings of chapters 3-5 from the design results (computed, with numbers).
