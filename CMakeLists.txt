@@ -38,7 +38,7 @@ add_library(motobalance::embedded ALIAS motobalance_embedded)
 # One static library per layer; the dependency lists are the allowed include directions
 # (docs/architecture.md), checked by the `layering` test.
 motobalance_layer(core)
-target_link_libraries(motobalance_core PUBLIC Eigen3::Eigen fmt::fmt)
+target_link_libraries(motobalance_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE motobalance_lapack)
 motobalance_layer(lti core)
 motobalance_layer(analysis lti core)
 target_link_libraries(motobalance_analysis PRIVATE motobalance_lapack)

@@ -40,3 +40,36 @@ void BM_ReproduceStudyNoFigures(benchmark::State& state) {
 BENCHMARK(BM_ReproduceStudyNoFigures)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+#include "motobalance/design/lqr.hpp"
+#include "motobalance/design/place.hpp"
+#include "motobalance/sim/response.hpp"
+
+namespace {
+
+void BM_Lqr(benchmark::State& state) {
+  const auto m = plant::Motorcycle(plant::kit_rev2()).linearize();
+  const Matrix Q = Matrix::Identity(3, 3), R = Matrix::Constant(1, 1, 0.01);
+  for (auto _ : state) benchmark::DoNotOptimize(design::lqr(m.A, m.B, Q, R));
+}
+BENCHMARK(BM_Lqr)->Unit(benchmark::kMicrosecond);
+
+void BM_Place(benchmark::State& state) {
+  const auto m = plant::Motorcycle(plant::kit_rev2()).linearize();
+  CVector p(3);
+  p << -60.0, -30.0, -20.0;
+  for (auto _ : state) benchmark::DoNotOptimize(design::place(m.A, m.B, p));
+}
+BENCHMARK(BM_Place)->Unit(benchmark::kMicrosecond);
+
+void BM_Impulse5s(benchmark::State& state) {
+  const auto m = plant::Motorcycle(plant::kit_rev2()).linearize();
+  CVector p(3);
+  p << -60.0, -30.0, -20.0;
+  const Matrix K = design::place(m.A, m.B, p).K;
+  const lti::StateSpace cl(m.A - m.B * K, m.B, Matrix::Identity(3, 3), Matrix::Zero(3, 1));
+  for (auto _ : state) benchmark::DoNotOptimize(sim::impulse(cl, 5.0, 0.01));
+}
+BENCHMARK(BM_Impulse5s)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

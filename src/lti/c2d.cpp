@@ -10,6 +10,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/expm.hpp"
 #include "motobalance/lti/conversions.hpp"
 
 namespace motobalance::lti {
@@ -59,7 +60,7 @@ StateSpace c2d_zoh(const StateSpace& sys, double Ts) {
   Matrix M = Matrix::Zero(n + m, n + m);
   M.topLeftCorner(n, n) = sys.A() * Ts;
   M.topRightCorner(n, m) = sys.B() * Ts;
-  const Matrix E = M.exp();
+  const Matrix E = expm(M);
   return StateSpace(E.topLeftCorner(n, n), E.topRightCorner(n, m), sys.C(), sys.D(), Timebase(Ts));
 }
 
@@ -69,7 +70,7 @@ StateSpace c2d_foh(const StateSpace& sys, double Ts) {
   M.block(0, 0, n, n) = sys.A() * Ts;
   M.block(0, n, n, m) = sys.B() * Ts;
   M.block(n, n + m, m, m) = Matrix::Identity(m, m);  // (I / Ts) * Ts
-  const Matrix E = M.exp();
+  const Matrix E = expm(M);
   const Matrix Phi = E.block(0, 0, n, n);
   const Matrix Gamma1 = E.block(0, n, n, m);
   const Matrix Gamma2 = E.block(0, n + m, n, m);

@@ -5,10 +5,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/expm.hpp"
 #include "motobalance/lti/conversions.hpp"
 
 namespace motobalance::sim {
@@ -30,7 +30,7 @@ Propagator propagator(const lti::StateSpace& sys, double h, bool first_order) {
   M.block(0, 0, n, n) = sys.A() * h;
   M.block(0, n, n, m) = sys.B() * h;
   if (first_order) M.block(n, n + m, m, m).setIdentity();  // (I / h) * h
-  const Matrix E = M.exp();
+  const Matrix E = expm(M);
   Propagator p;
   p.Phi = E.block(0, 0, n, n);
   p.Gamma1 = E.block(0, n, n, m);
