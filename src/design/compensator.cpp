@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "detail.hpp"
+#include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
 
 namespace motobalance::design {
@@ -54,7 +56,7 @@ lti::StateSpace compensator(const MatrixRef& A, const MatrixRef& B, const Matrix
   return compensator(plant, K, L, EstimatorForm::kPredictor);
 }
 
-lti::StateSpace compensator_closed_loop(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
+CompensatorLoop compensator_closed_loop(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                                         EstimatorForm form, LoopCoordinates coordinates) {
   check_gains(plant, K, L);
   const Eigen::Index n = plant.nx(), m = plant.nu();
@@ -78,6 +80,9 @@ lti::StateSpace compensator_closed_loop(const lti::StateSpace& plant, const Matr
     Acl.bottomRightCorner(n, n) = A * ImMC;
     Bcl << B * (Matrix::Identity(m, m) - K * L * D), B - A * L * D;
   }
+  CVector poles(2 * n);
+  poles << detail::eigenvalues(Acl.topLeftCorner(n, n)), detail::eigenvalues(Acl.bottomRightCorner(n, n));
+  poles = analysis::sort_desc_real(poles);
   if (coordinates == LoopCoordinates::kStateEstimate) {
     // [x; x_c] = T [x; e] with T = [I 0; I -I] = T^{-1}.
     Matrix T = Matrix::Zero(2 * n, 2 * n);
@@ -87,7 +92,9 @@ lti::StateSpace compensator_closed_loop(const lti::StateSpace& plant, const Matr
     Acl = T * Acl * T;
     Bcl = T * Bcl;
   }
-  return lti::StateSpace(Acl, Bcl, Matrix::Identity(2 * n, 2 * n), Matrix::Zero(2 * n, m), plant.timebase());
+  return CompensatorLoop{
+      lti::StateSpace(Acl, Bcl, Matrix::Identity(2 * n, 2 * n), Matrix::Zero(2 * n, m), plant.timebase()),
+      std::move(poles)};
 }
 
 }  // namespace motobalance::design

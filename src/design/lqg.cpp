@@ -2,6 +2,7 @@
 #include "motobalance/design/lqg.hpp"
 
 #include "detail.hpp"
+#include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
 #include "motobalance/design/compensator.hpp"
 #include "motobalance/design/kalman.hpp"
@@ -36,7 +37,12 @@ LqgResult lqg(const lti::StateSpace& sys, const MatrixRef& Q, const MatrixRef& R
   KalmanResult est = kalman(sys, Qn, Rn);
   lti::StateSpace regulator = compensator(sys, reg.K, est.L, EstimatorForm::kPredictor);
   lti::StateSpace loop = lqg_closed_loop(sys, reg.K, est.L);
-  CVector poles = detail::eigenvalues(loop.A());
+  // Block by block: exact for the block-triangular (5.16), accurate for large gains.
+  const Eigen::Index n = sys.nx();
+  CVector poles(2 * n);
+  poles << detail::eigenvalues(loop.A().topLeftCorner(n, n)),
+      detail::eigenvalues(loop.A().bottomRightCorner(n, n));
+  poles = analysis::sort_desc_real(poles);
   return LqgResult{std::move(reg.K),     std::move(reg.S), std::move(est.L), std::move(est.P),
                    std::move(regulator), std::move(loop),  std::move(poles)};
 }

@@ -45,6 +45,18 @@ lti::StateSpace compensator(const lti::StateSpace& plant, const MatrixRef& K, co
 lti::StateSpace compensator(const MatrixRef& A, const MatrixRef& B, const MatrixRef& C, const MatrixRef& K,
                             const MatrixRef& L);
 
+/// A closed loop with its poles.
+///
+/// - `system`: the closed-loop model.
+/// - `poles`: its 2n poles, eig(A - BK) ∪ eig(A - LC) (resp. eig(A - MCA)), computed block by
+///   block (balanced QR on each diagonal block; exact for the block-triangular [x; e] form), so
+///   that they stay accurate when the observer gain is large (|L| ~ 1e9 next to entries of 1);
+///   sorted by descending real part, then imaginary part.
+struct CompensatorLoop {
+  lti::StateSpace system;
+  CVector poles;
+};
+
 /// The closed loop of the plant and its observer-based compensator, driven by an input r added at
 /// the plant input (u = r - K x̂, the impulse input of thesis Tables 4.7-4.15), with all 2n states
 /// as outputs (C = I, D = 0), on the plant's timebase. No pole is cancelled.
@@ -56,7 +68,7 @@ lti::StateSpace compensator(const MatrixRef& A, const MatrixRef& B, const Matrix
 /// [x; x_c] coordinates the same system is transformed by the involution [I 0; I -I].
 ///
 /// Throws as compensator.
-lti::StateSpace compensator_closed_loop(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
+CompensatorLoop compensator_closed_loop(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                                         EstimatorForm form = EstimatorForm::kPredictor,
                                         LoopCoordinates coordinates = LoopCoordinates::kStateError);
 

@@ -18,8 +18,8 @@ namespace motobalance::design {
 ///   2n states:  A_cl = [A - BK, BK; 0, A - LC], B_cl = [I, 0; I, -L], C_cl = I, D_cl = 0;
 ///   the model `ss([A-B*KK B*KK; zeros(3,3) A-LLL*C], ...)` of appendix .6, whose initial
 ///   response from [x(0); e(0)] (eq. (5.19)) is Figures 5.3-5.6.
-/// - `closed_loop_poles`: eig(A_cl) = eig(A - BK) ∪ eig(A - LC), sorted by descending real part,
-///   then imaginary part.
+/// - `closed_loop_poles`: eig(A_cl) = eig(A - BK) ∪ eig(A - LC) (computed block by block),
+///   sorted by descending real part, then imaginary part.
 struct LqgResult {
   Matrix K;
   Matrix S;

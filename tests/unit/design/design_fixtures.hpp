@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "motobalance/core/types.hpp"
 
@@ -83,6 +84,55 @@ inline double rel_diff(const MatrixRef& X, const MatrixRef& Y) { return (X - Y).
 inline bool is_psd(const MatrixRef& M, double tol = 1e-12) {
   const Eigen::SelfAdjointEigenSolver<Matrix> es(0.5 * (M + M.transpose()));
   return es.eigenvalues().minCoeff() >= -tol * std::max(1.0, M.norm());
+}
+
+/// Eigenvalues of M after Osborne balancing by powers of 2 (D^{-1} M D with rows and columns of
+/// equal 1-norms off the diagonal): a test-side check independent of the library's LAPACK
+/// eigenvalue routine, accurate on closed loops with gains of 1e9 next to entries of 1.
+inline CVector balanced_eigenvalues(const MatrixRef& M) {
+  Matrix W = M;
+  const Eigen::Index n = W.rows();
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = W.col(i).cwiseAbs().sum() - std::abs(W(i, i));
+      const double r = W.row(i).cwiseAbs().sum() - std::abs(W(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      const double g0 = r / 2.0, g1 = r * 2.0;
+      double cc = c;
+      while (cc < g0) cc *= 4.0, f *= 2.0;
+      while (cc >= g1) cc /= 4.0, f /= 2.0;
+      if (f != 1.0 && (c * f + r / f) < 0.95 * (c + r)) {
+        W.col(i) *= f;
+        W.row(i) /= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return Eigen::EigenSolver<Matrix>(W, false).eigenvalues();
+}
+
+/// True when every value of `a` has a partner in `b` within rel * max(1, |a|) (greedy matching).
+inline bool same_multiset(const CVector& a, const CVector& b, double rel) {
+  if (a.size() != b.size()) return false;
+  std::vector<bool> used(static_cast<size_t>(b.size()), false);
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    Eigen::Index best = -1;
+    double bd = INFINITY;
+    for (Eigen::Index j = 0; j < b.size(); ++j) {
+      if (used[static_cast<size_t>(j)]) continue;
+      const double d = std::abs(a(i) - b(j));
+      if (d < bd) {
+        bd = d;
+        best = j;
+      }
+    }
+    if (best < 0 || bd > rel * std::max(1.0, std::abs(a(i)))) return false;
+    used[static_cast<size_t>(best)] = true;
+  }
+  return true;
 }
 
 }  // namespace motobalance::design::testing

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "design_fixtures.hpp"
@@ -187,6 +188,52 @@ TEST(PlaceErrors, BadInputThrows) {
 TEST(PlaceErrors, UncontrollablePairThrows) {
   const Matrix A{{-1.0, 0.0}, {0.0, 2.0}}, B{{1.0}, {0.0}};
   EXPECT_THROW(place(A, B, Vector{{-1.0, -2.0}}), NoSolution);
+}
+
+// Octave 7.3.0 (SLICOT SB01BD) reference data for Table 4.1 on every robot file, continuous and
+// on the ZOH model (poles exp(p Ts)). For m = 1 the gain is unique, so K itself is compared.
+TEST(PlaceOracle, SingleInputGainsAgreeWithOctave) {
+  for (const std::string robot : {"thesis-printed", "arduino-kit-rev2", "appendix-geometry", "heavy-wheel"}) {
+    const auto d = testing::oracle("design_" + robot);
+    ASSERT_TRUE(d.has_value()) << robot;
+    const Matrix A = testing::to_matrix((*d)["plant"]["A"]), B = testing::to_matrix((*d)["plant"]["B"]);
+    for (const auto& [id, v] : (*d)["place"].items()) {
+      const PlaceResult r = place(A, B, testing::to_cvector(v["poles"]));
+      EXPECT_LT(testing::rel_diff(r.K, testing::to_matrix(v["K"])), 1e-10) << robot << " " << id;
+      EXPECT_LT(r.max_relative_error, 1e-10) << robot << " " << id;
+    }
+    const auto& zoh = (*d)["discrete"]["zoh"];
+    const Matrix Ad = testing::to_matrix(zoh["A"]), Bd = testing::to_matrix(zoh["B"]);
+    for (const auto& [id, v] : (*d)["discrete"]["place"].items()) {
+      const PlaceResult r = place(Ad, Bd, testing::to_cvector(v["poles"]));
+      EXPECT_LT(testing::rel_diff(r.K, testing::to_matrix(v["K"])), 1e-10) << robot << " discrete " << id;
+      EXPECT_LT(r.max_relative_error, 1e-10) << robot << " discrete " << id;
+    }
+  }
+}
+
+// Generic plants: unique gains where m = 1; for the two-input mimo4 only the achieved poles
+// (the gain is not unique and SB01BD chooses differently).
+TEST(PlaceOracle, GenericPlants) {
+  const auto g = testing::oracle("generic");
+  ASSERT_TRUE(g.has_value());
+  for (const std::string id : {"mimo4", "double_integrator", "oscillator"}) {
+    for (const bool discrete : {false, true}) {
+      const auto& v = discrete ? (*g)[id]["discrete"]["place"] : (*g)[id]["place"];
+      const auto& sys = discrete ? (*g)[id]["discrete"]["zoh"] : (*g)[id];
+      const PlaceResult r =
+          place(testing::to_matrix(sys["A"]), testing::to_matrix(sys["B"]), testing::to_cvector(v["poles"]));
+      EXPECT_LT(r.max_relative_error, 1e-12) << id;
+      if (v["K_unique"].get<bool>()) {
+        EXPECT_LT(testing::rel_diff(r.K, testing::to_matrix(v["K"])), 1e-10) << id;
+      }
+    }
+  }
+  // Analytic: double integrator, poles -1, -2 -> K = [2, 3]; oscillator -1 +- i -> K = [-2, 1.96].
+  const auto& di = (*g)["double_integrator"];
+  const PlaceResult r = place(testing::to_matrix(di["A"]), testing::to_matrix(di["B"]), Vector{{-1.0, -2.0}});
+  EXPECT_NEAR(r.K(0, 0), 2.0, 1e-13);
+  EXPECT_NEAR(r.K(0, 1), 3.0, 1e-13);
 }
 
 }  // namespace
