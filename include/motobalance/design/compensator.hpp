@@ -7,7 +7,8 @@
 
 namespace motobalance::design {
 
-/// Which estimate the control law u = -K x̂ uses in discrete time.
+/// Which estimate the control law u = -K x̂ uses in discrete time. In the equations u is the
+/// compensator's own output -K x̂: an input r added at the plant input is unknown to it.
 enum class EstimatorForm {
   /// x̂[k+1] = A x̂[k] + B u[k] + L (y[k] - C x̂[k] - D u[k]); in continuous time the only form.
   kPredictor,
