@@ -314,8 +314,9 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       r.L = obs.L;
       r.design_error = obs.max_relative_error;
       // The closed loop of appendix .5 in [x; e] coordinates, eq. (4.39); impulse at the plant input.
-      const lti::StateSpace cl = design::compensator_closed_loop(sys, r.K, r.L);
-      r.closed_loop_poles = analysis::pole(cl);
+      const design::CompensatorLoop loop = design::compensator_closed_loop(sys, r.K, r.L);
+      const lti::StateSpace& cl = loop.system;
+      r.closed_loop_poles = analysis::sort_desc_real(loop.poles);  // eig(A - BK) and eig(A - LC), block-wise
       r.stability = analysis::classify(r.closed_loop_poles, cl.timebase());
       const sim::Response resp = sim::impulse(cl, spec.window, dt);
       add_response(r, "impulse.theta", resp.t, resp.output(0));
