@@ -21,6 +21,12 @@ std::string list(const CVector& v) {
   return out;
 }
 
+std::string capitalized(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  if (!s.empty() && s.back() != '.') s += '.';
+  return s;
+}
+
 Finding ziegler_nichols_finding(const Reproduction& r) {
   const auto& zn = r.ziegler_nichols;
   std::string crossings;
@@ -36,7 +42,8 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
       "The thesis reports Ku = -7760 and Pu = 0.07 s. Computed exactly on this model (u = -K y): the roots "
       "of the proportional loop cross the imaginary axis at {}; proportional gains that stabilize the loop: "
       "{}. {}",
-      crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing, zn.reason);
+      crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing,
+      capitalized(zn.reason));
   if (zn.boundary_poles.size() > 0) {
     text += fmt::format(" Closed-loop poles at the boundary gain: {}", list(zn.boundary_poles));
     if (zn.boundary_oscillation_period) {
@@ -60,10 +67,26 @@ std::vector<Finding> design_findings(const Reproduction& r) {
       Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
       for (auto p : d.closed_loop_poles)
         if (p.real() > worst.real()) worst = p;
+      std::string why;
+      double scale = 1.0;
+      for (auto p : d.closed_loop_poles) scale = std::max(scale, std::abs(p));
+      bool origin = false;
+      for (auto p : d.closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
+      bool plant_zero_at_origin = false;
+      for (auto z : r.model.zeros)
+        plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
+      if (origin && plant_zero_at_origin && d.spec.kind == DesignKind::kPid && d.spec.pid.Ki != 0) {
+        why =
+            " The pole at s = 0 is the PID's integrator meeting the plant's zero at s = 0 (chapter 2): it "
+            "cancels "
+            "in θ(s), so the angle's impulse response looks settled, but the integrator state and the wheel "
+            "speed "
+            "never return to zero.";
+      }
       out.push_back(
           {where, fmt::format("The closed loop is {}, not stable as the thesis concludes: its rightmost "
-                              "pole is {} (every pole: {}).",
-                              analysis::to_string(d.stability), c(worst), list(d.closed_loop_poles))});
+                              "pole is {} (every pole: {}).{}",
+                              analysis::to_string(d.stability), c(worst), list(d.closed_loop_poles), why)});
     } else {
       for (auto p : d.closed_loop_poles) {
         if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
