@@ -1,0 +1,267 @@
+// Sampled-data loops built in closed form from the ZOH plant and the discrete controller, and the
+// Ts_max scan.
+#include "motobalance/sim/sampled_data.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/check.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/lti/conversions.hpp"
+#include "motobalance/lti/interconnect.hpp"
+
+namespace motobalance::sim {
+
+namespace {
+
+constexpr double kTsMatchTolerance = 1e-12;
+
+SampledLoop finish(lti::StateSpace closed_loop, lti::StateSpace plant, Eigen::Index nc, Eigen::Index nd) {
+  const Eigen::Index n = plant.nx();
+  CVector poles = analysis::pole(closed_loop);
+  const double rho = analysis::stability_abscissa(poles, closed_loop.timebase());
+  const analysis::Stability verdict = analysis::classify(poles, closed_loop.timebase());
+  return SampledLoop{std::move(closed_loop), std::move(plant), n, nc, nd, std::move(poles), rho, verdict};
+}
+
+}  // namespace
+
+lti::StateSpace zoh_model(const lti::StateSpace& plant, double Ts) {
+  lti::check_sampling_time("Ts", Ts);
+  if (!plant.is_discrete()) return lti::c2d(plant, Ts, lti::C2dMethod::kZoh);
+  if (std::abs(plant.ts() - Ts) > kTsMatchTolerance * Ts) {
+    throw TimebaseError(fmt::format(
+        "zoh_model: the plant is discrete with Ts = {} s but the loop runs at Ts = {} s; give the "
+        "continuous plant or its model at the loop's sampling time",
+        plant.ts(), Ts));
+  }
+  return plant;
+}
+
+SampledLoop sampled_loop(const lti::StateSpace& plant, const lti::StateSpace& controller,
+                         ComputationDelay delay) {
+  if (!controller.is_discrete()) {
+    throw TimebaseError(
+        "sampled_loop: the controller is continuous; a sampled-data loop needs a discrete controller "
+        "(discretize it with lti::c2d or use emulated_controller)");
+  }
+  const double Ts = controller.ts();
+  const lti::StateSpace Pd = zoh_model(plant, Ts);
+  const Eigen::Index n = Pd.nx(), m = Pd.nu(), p = Pd.ny();
+  const Eigen::Index nc = controller.nx();
+  if (controller.nu() != p || controller.ny() != m) {
+    throw DimensionError(fmt::format(
+        "sampled_loop: the controller has {} inputs and {} outputs; the plant has {} outputs and {} inputs, "
+        "so the controller must have {} inputs and {} outputs",
+        controller.nu(), controller.ny(), p, m, p, m));
+  }
+  const Matrix& Ad = Pd.A();
+  const Matrix& Bd = Pd.B();
+  const Matrix& Cp = Pd.C();
+  const Matrix& Dp = Pd.D();
+  const Matrix& Ac = controller.A();
+  const Matrix& Bc = controller.B();
+  const Matrix& Cc = controller.C();
+  const Matrix& Dc = controller.D();
+
+  const Eigen::Index nd = delay == ComputationDelay::kOneSample ? m : 0;
+  const Eigen::Index N = n + nc + nd;
+  // The plant input u and output y as linear maps of the loop state z = [x; x_c; w] and of r:
+  // u = Uz z + Ur r, y = Yz z + Yr r, and the controller output v = Vz z + Vr r.
+  Matrix Uz = Matrix::Zero(m, N), Ur(m, m);
+  if (delay == ComputationDelay::kNone) {
+    // u = r - Cc x_c - Dc (C x + D u)  =>  u = E (r - Dc C x - Cc x_c), E = (I + Dc D)^{-1}.
+    const Matrix W = Matrix::Identity(m, m) + Dc * Dp;
+    const Eigen::FullPivLU<Matrix> lu(W);
+    if (!lu.isInvertible()) {
+      throw NoSolution(
+          "sampled_loop: I + Dc D is singular, the loop u = r - Dc (C x + D u) - Cc x_c has no solution");
+    }
+    const Matrix E = lu.inverse();
+    Uz.leftCols(n) = -E * Dc * Cp;
+    Uz.middleCols(n, nc) = -E * Cc;
+    Ur = E;
+  } else {
+    Uz.rightCols(m) = -Matrix::Identity(m, m);
+    Ur.setIdentity();
+  }
+  Matrix Yz = Dp * Uz, Yr = Dp * Ur;
+  Yz.leftCols(n) += Cp;
+  Matrix Vz = Dc * Yz, Vr = Dc * Yr;
+  Vz.middleCols(n, nc) += Cc;
+
+  Matrix A = Matrix::Zero(N, N), B(N, m);
+  A.topRows(n) = Bd * Uz;
+  A.topLeftCorner(n, n) += Ad;
+  B.topRows(n) = Bd * Ur;
+  A.middleRows(n, nc) = Bc * Yz;
+  A.block(n, n, nc, nc) += Ac;
+  B.middleRows(n, nc) = Bc * Yr;
+  if (nd > 0) {
+    A.bottomRows(nd) = Vz;
+    B.bottomRows(nd) = Vr;
+  }
+  Matrix C(p + m, N), D(p + m, m);
+  C << Yz, Uz;
+  D << Yr, Ur;
+  return finish(lti::StateSpace(A, B, C, D, Pd.timebase()), Pd, nc, nd);
+}
+
+SampledLoop sampled_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts,
+                                   ComputationDelay delay) {
+  check::size("K", K, plant.nu(), plant.nx());
+  check::finite("K", K);
+  const Eigen::Index n = plant.nx(), m = plant.nu();
+  const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
+                             plant.timebase());
+  const lti::StateSpace Pd = zoh_model(full, Ts);
+  return sampled_loop(Pd, lti::ss(K, Ts), delay);
+}
+
+SampledLoop sampled_compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
+                                double Ts, design::EstimatorForm form, ComputationDelay delay) {
+  const lti::StateSpace Pd = zoh_model(plant, Ts);
+  return sampled_loop(Pd, design::compensator(Pd, K, L, form), delay);
+}
+
+lti::StateSpace pid_realization(const design::Pid& pid, double Ts,
+                                const design::DiscretePidOptions& options) {
+  // Each term on its own (discrete_pid of that term alone), realized and put in parallel, so that
+  // Ki and Kp keep their own entries instead of vanishing in the Kd / Ts-sized coefficients of
+  // the combined polynomial.
+  lti::StateSpace c = lti::ss(Matrix::Constant(1, 1, pid.Kp), Ts);
+  if (pid.Ki != 0.0) {
+    const design::Pid term{0.0, pid.Ki, 0.0, 0.0};
+    c = lti::parallel(c, lti::ss(design::discrete_pid(term, Ts, options).controller));
+  }
+  if (pid.Kd != 0.0) {
+    const design::Pid term{0.0, 0.0, pid.Kd, pid.Tf};
+    c = lti::parallel(c, lti::ss(design::discrete_pid(term, Ts, options).controller));
+  }
+  return c;
+}
+
+SampledLoop sampled_pid(const lti::StateSpace& plant, const design::Pid& pid, double Ts,
+                        const design::DiscretePidOptions& options, ComputationDelay delay) {
+  lti::require_siso(plant, "sampled_pid");
+  design::discrete_pid(pid, Ts, options);  // validates the gains, Ts and the options
+  return sampled_loop(plant, pid_realization(pid, Ts, options), delay);
+}
+
+SampledLoop emulated_controller(const lti::StateSpace& plant, const lti::StateSpace& controller, double Ts,
+                                lti::C2dMethod method, ComputationDelay delay) {
+  lti::require_continuous(controller.timebase(), "emulated_controller (the controller to discretize)");
+  lti::check_sampling_time("Ts", Ts);
+  return sampled_loop(plant, lti::c2d(controller, Ts, method), delay);
+}
+
+SampledLoop emulated_compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
+                                 double Ts, lti::C2dMethod method, ComputationDelay delay) {
+  lti::require_continuous(plant.timebase(), "emulated_compensator (the plant the gains were designed on)");
+  return emulated_controller(plant, design::compensator(plant, K, L), Ts, method, delay);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ts_max
+
+namespace {
+
+void check_options(const TsMaxOptions& o) {
+  check::positive("TsMaxOptions::ts_lo", o.ts_lo);
+  check::positive("TsMaxOptions::ts_hi", o.ts_hi);
+  if (!(o.ts_hi > o.ts_lo)) {
+    throw InvalidArgument(
+        fmt::format("ts_max: TsMaxOptions::ts_hi = {} must exceed ts_lo = {}", o.ts_hi, o.ts_lo));
+  }
+  if (o.grid_points < 2) {
+    throw InvalidArgument(fmt::format("ts_max: TsMaxOptions::grid_points = {} must be >= 2", o.grid_points));
+  }
+  if (!(o.rel_tol > 0.0 && o.rel_tol < 1.0)) {
+    throw InvalidArgument(fmt::format("ts_max: TsMaxOptions::rel_tol = {} must lie in (0, 1)", o.rel_tol));
+  }
+  if (!(std::isfinite(o.stability_tol) && o.stability_tol >= 0.0 && o.stability_tol < 1.0)) {
+    throw InvalidArgument(
+        fmt::format("ts_max: TsMaxOptions::stability_tol = {} must lie in [0, 1)", o.stability_tol));
+  }
+}
+
+double checked_radius(const std::function<double(double)>& f, double Ts) {
+  const double rho = f(Ts);
+  if (!std::isfinite(rho) || rho < 0.0) {
+    throw InvalidArgument(
+        fmt::format("ts_max: the spectral radius at Ts = {} s is {}, not a finite value >= 0", Ts, rho));
+  }
+  return rho;
+}
+
+TsMaxResult search(const std::function<bool(double)>& stable, const TsMaxOptions& o) {
+  check_options(o);
+  TsMaxResult r;
+  const Vector grid = log_grid(o.ts_lo, o.ts_hi, o.grid_points);
+  double lo = 0.0;
+  for (Eigen::Index k = 0; k < grid.size(); ++k) {
+    ++r.evaluations;
+    if (stable(grid(k))) {
+      lo = grid(k);
+      continue;
+    }
+    if (k == 0) return r;  // not stable at ts_lo: no stable range
+    double hi = grid(k);
+    while (hi - lo > o.rel_tol * lo) {
+      const double mid = std::sqrt(lo * hi);
+      ++r.evaluations;
+      (stable(mid) ? lo : hi) = mid;
+    }
+    r.ts_max = lo;
+    r.first_unstable = hi;
+    return r;
+  }
+  r.ts_max = o.ts_hi;
+  return r;
+}
+
+}  // namespace
+
+TsMaxResult ts_max(const std::function<double(double)>& spectral_radius, const TsMaxOptions& options) {
+  if (!spectral_radius) throw InvalidArgument("ts_max: the spectral-radius function is empty");
+  const double limit = 1.0 - options.stability_tol;
+  return search([&](double Ts) { return checked_radius(spectral_radius, Ts) < limit; }, options);
+}
+
+TsMaxResult ts_max(const std::function<analysis::Stability(double)>& verdict, const TsMaxOptions& options) {
+  if (!verdict) throw InvalidArgument("ts_max: the verdict function is empty");
+  return search([&](double Ts) { return verdict(Ts) == analysis::Stability::kStable; }, options);
+}
+
+Vector log_grid(double lo, double hi, int count) {
+  check::positive("log_grid: lo", lo);
+  check::positive("log_grid: hi", hi);
+  if (!(hi > lo)) throw InvalidArgument(fmt::format("log_grid: hi = {} must exceed lo = {}", hi, lo));
+  if (count < 2) throw InvalidArgument(fmt::format("log_grid: count = {} must be >= 2", count));
+  Vector g(count);
+  const double span = std::log(hi / lo);
+  for (int k = 0; k < count; ++k) g(k) = lo * std::exp(span * k / (count - 1));
+  g(count - 1) = hi;
+  return g;
+}
+
+SpectralRadiusCurve spectral_radius_curve(const std::function<double(double)>& spectral_radius,
+                                          const VectorRef& Ts_grid) {
+  if (!spectral_radius) throw InvalidArgument("spectral_radius_curve: the function is empty");
+  SpectralRadiusCurve c{Ts_grid, Vector(Ts_grid.size())};
+  for (Eigen::Index k = 0; k < Ts_grid.size(); ++k) {
+    lti::check_sampling_time(fmt::format("spectral_radius_curve: Ts_grid[{}]", k), Ts_grid(k));
+    const double rho = spectral_radius(Ts_grid(k));
+    if (!std::isfinite(rho) || rho < 0.0) {
+      throw InvalidArgument(fmt::format(
+          "spectral_radius_curve: the spectral radius at Ts = {} s is {}, not a finite value >= 0",
+          Ts_grid(k), rho));
+    }
+    c.spectral_radius(k) = rho;
+  }
+  return c;
+}
+
+}  // namespace motobalance::sim
