@@ -44,6 +44,27 @@ LqrResult redesign_lqr(const lti::StateSpace& sys, const MatrixRef& Q, const Mat
   return dlqr(zoh(sys, Ts, "redesign_lqr (the continuous plant)"), Q, R);
 }
 
+lti::StateSpace zoh_with_input_delay(const lti::StateSpace& sys, double Ts) {
+  const lti::StateSpace Pd = zoh(sys, Ts, "zoh_with_input_delay (the continuous plant)");
+  const Eigen::Index n = Pd.nx(), m = Pd.nu(), p = Pd.ny();
+  Matrix A = Matrix::Zero(n + m, n + m), B = Matrix::Zero(n + m, m), C(p, n + m);
+  A.topLeftCorner(n, n) = Pd.A();
+  A.topRightCorner(n, m) = Pd.B();
+  B.bottomRows(m).setIdentity();
+  C << Pd.C(), Pd.D();
+  return lti::StateSpace(A, B, C, Matrix::Zero(p, m), Pd.timebase());
+}
+
+LqrResult redesign_lqr_delayed(const lti::StateSpace& sys, const MatrixRef& Q, const MatrixRef& R,
+                               double Ts) {
+  const lti::StateSpace Pa = zoh_with_input_delay(sys, Ts);
+  const Eigen::Index n = sys.nx(), m = sys.nu();
+  check::size("Q", Q, n, n);
+  Matrix Qa = Matrix::Zero(n + m, n + m);
+  Qa.topLeftCorner(n, n) = Q;
+  return dlqr(Pa, Qa, R);
+}
+
 PlaceResult redesign_place(const lti::StateSpace& sys, const CVector& poles, double Ts) {
   const lti::StateSpace Pd = zoh(sys, Ts, "redesign_place (the continuous plant)");
   return place(Pd, map_poles(poles, Ts));

@@ -120,6 +120,18 @@ SampledLoop sampled_state_feedback(const lti::StateSpace& plant, const MatrixRef
   return sampled_loop(Pd, lti::ss(K, Ts), delay);
 }
 
+SampledLoop sampled_delay_aware_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts) {
+  const Eigen::Index n = plant.nx(), m = plant.nu();
+  check::size("K", K, m, n + m);
+  check::finite("K", K);
+  const Matrix Kx = K.leftCols(n), Ku = K.rightCols(m);
+  const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
+                             plant.timebase());
+  const lti::StateSpace Pd = zoh_model(full, Ts);
+  const lti::StateSpace controller(-Ku, Kx, -Ku, Kx, Pd.timebase());
+  return sampled_loop(Pd, controller, ComputationDelay::kOneSample);
+}
+
 SampledLoop sampled_compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                                 double Ts, design::EstimatorForm form, ComputationDelay delay) {
   const lti::StateSpace Pd = zoh_model(plant, Ts);

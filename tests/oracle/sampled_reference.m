@@ -42,6 +42,11 @@ function sampled_reference ()
         g = @(T, dly) loop_poles (Gfull, ss ([], [], [], dlqr_zoh (A, B, Q, R, T), T), T, dly);
         ds = obj_set (ds, ["redesign." id], entry (g, Ts, scan, "Q", jmat (Q), "R", jmat (R), ...
                                                    "K", jmat (dlqr_zoh (A, B, Q, R, Ts))));
+        ## delay-aware: dlqr on the ZOH model with one sample of input delay, always run with the
+        ## delay (its "none" and "one_sample" entries are the same loop)
+        h = @(T, dly) loop_poles (Gfull, delay_aware (dlqr_delayed (A, B, Q, R, T), n, T), T, 1);
+        ds = obj_set (ds, ["redesign_delayed." id], entry (h, Ts, scan, "Q", jmat (Q), "R", jmat (R), ...
+                                                           "K", jmat (dlqr_delayed (A, B, Q, R, Ts))));
       else
         g = @(T, dly) loop_poles (Gfull, ss ([], [], [], place_zoh (A, B, pc, T), T), T, dly);
         ds = obj_set (ds, ["redesign." id], entry (g, Ts, scan, "poles", jcplx (pc), ...
@@ -192,6 +197,21 @@ endfunction
 function K = dlqr_zoh (A, B, Q, R, T)
   [Ad, Bd] = zoh_ab (A, B, T);
   K = dlqr (Ad, Bd, Q, R);
+endfunction
+
+## K = dlqr_delayed (A, B, Q, R, T): dlqr on xi = [x; u_a], xi+ = [Ad, Bd; 0, 0] xi + [0; I] u,
+## with the weight blkdiag(Q, 0): the gain [Kx, Ku] of u = -Kx x - Ku u_a.
+function K = dlqr_delayed (A, B, Q, R, T)
+  [Ad, Bd] = zoh_ab (A, B, T);
+  n = rows (A); m = columns (B);
+  K = dlqr ([Ad, Bd; zeros(m, n + m)], [zeros(n, m); eye(m)], blkdiag (Q, zeros (m)), R);
+endfunction
+
+## Cd = delay_aware (K, n, T): the controller from x to v (u_applied = -v one sample later) that
+## feeds back its own previous output c = v[k-1] = -u_a: v = Kx x - Ku c, c+ = v.
+function Cd = delay_aware (K, n, T)
+  Kx = K(:, 1:n); Ku = K(:, n+1:end);
+  Cd = ss (-Ku, Kx, -Ku, Kx, T);
 endfunction
 
 ## K = place_zoh (A, B, p, T): placement of exp(p T) on the ZOH model at T.

@@ -28,6 +28,21 @@ CVector map_poles(const Vector& s_poles, double Ts);
 /// bad Ts, and as dlqr.
 LqrResult redesign_lqr(const lti::StateSpace& sys, const MatrixRef& Q, const MatrixRef& R, double Ts);
 
+/// The zero-order-hold model of the continuous `sys` at Ts with one sample of input delay, the
+/// input held for a full period after it was computed: with ξ = [x; u_a] (n + m states, u_a the
+/// input being applied),
+///   ξ[k+1] = [[Ad, Bd], [0, 0]] ξ[k] + [0; I] u[k],   y = [C, D] ξ[k],
+/// so the command u[k] computed at k is applied on [(k+1) Ts, (k+2) Ts) (Franklin, Powell &
+/// Workman, "Digital Control of Dynamic Systems", 3rd ed., §4.3.4, a delay of one period).
+/// Throws TimebaseError when `sys` is discrete, InvalidArgument for a bad Ts.
+lti::StateSpace zoh_with_input_delay(const lti::StateSpace& sys, double Ts);
+
+/// dlqr on zoh_with_input_delay(sys, Ts) with the state weight Q on x and none on the applied
+/// input (Q_ξ = blkdiag(Q, 0), R on the new command): the gain K_ξ = [K_x, K_u] (m x (n + m))
+/// of u[k] = -K_x x[k] - K_u u_a[k] for a controller that knows its one-sample computation
+/// delay (it uses its previous command u_a[k] = u[k-1]). Throws as redesign_lqr.
+LqrResult redesign_lqr_delayed(const lti::StateSpace& sys, const MatrixRef& Q, const MatrixRef& R, double Ts);
+
 /// Pole placement on the zero-order-hold model at Ts with the continuous poles mapped by
 /// z = e^{s Ts}: place(c2d(sys, Ts, kZoh), map_poles(poles, Ts)). Throws TimebaseError when
 /// `sys` is discrete, InvalidArgument for a bad Ts, and as place.

@@ -90,6 +90,16 @@ SampledLoop sampled_loop(const lti::StateSpace& plant, const lti::StateSpace& co
 SampledLoop sampled_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts,
                                    ComputationDelay delay = ComputationDelay::kNone);
 
+/// State feedback that knows its one-sample computation delay: the gain K_ξ = [K_x, K_u]
+/// (m x (n + m)) of design::redesign_lqr_delayed (or any gain for the model
+/// design::zoh_with_input_delay), run with the delay. The controller keeps its previous output
+/// c[k] = v[k-1] (the command being applied is u_a = -c): c[k+1] = v[k], v[k] = K_x x[k] - K_u c[k],
+/// i.e. Ac = -K_u, Bc = K_x, Cc = -K_u, Dc = K_x on the full state; closed with kOneSample.
+/// The loop's states are [x; c; w]; since c = w along every trajectory from equal initial
+/// values, its poles are eig of the augmented design loop plus m poles at z = 0.
+/// Throws DimensionError unless K_ξ is m x (n + m), and as sampled_state_feedback.
+SampledLoop sampled_delay_aware_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts);
+
 /// Case (b), an observer-based compensator designed on the ZOH model Pd = zoh_model(plant, Ts):
 /// controller design::compensator(Pd, K, L, form), the predictor x̂[k+1] = Ad x̂ + Bd u + L (y - C x̂)
 /// or the current estimate (L is then the measurement-update gain M of
@@ -165,6 +175,13 @@ struct TsMaxOptions {
 ///
 /// The scan has a finite resolution: a stability loss and recovery entirely between two
 /// neighbouring grid points (a ratio of (ts_hi / ts_lo)^(1 / (grid_points - 1)) apart) is not seen.
+///
+/// Numerical reach: at small Ts a pole s of the loop sits at |z| = e^{Re(s) Ts}, so
+/// 1 - |z| ~ |Re s| Ts must exceed both the stability tolerance and the eigenvalue error of the
+/// loop matrix (about eps ||A_cl|| times the eigenvalue condition number). For the thesis's PID
+/// (slowest closed-loop poles -0.0029 ± 0.05i) 1 - rho is 2.9e-9 at Ts = 1e-6, which the parallel
+/// PID realization resolves to 0.2 % (tests/oracle/sampled_mpmath.py); loops with observer gains
+/// of 1e7 or more lose all accuracy near Ts = 1e-7 in the [x; x_c] coordinates used here.
 struct TsMaxResult {
   std::optional<double> ts_max;
   std::optional<double> first_unstable;

@@ -104,6 +104,29 @@ TEST(Redesign, DlqrTendsToTheContinuousGain) {
   EXPECT_LT(e1 / e2, 12.0);
 }
 
+TEST(Redesign, ZohWithInputDelay) {
+  const lti::StateSpace P = thesis_plant();
+  const double Ts = 0.01;
+  const lti::StateSpace Pd = lti::c2d(P, Ts);
+  const lti::StateSpace Pa = zoh_with_input_delay(P, Ts);
+  ASSERT_EQ(Pa.nx(), 4);
+  EXPECT_DOUBLE_EQ(Pa.ts(), Ts);
+  EXPECT_EQ(Pa.A().topLeftCorner(3, 3), Pd.A());
+  EXPECT_EQ(Pa.A().topRightCorner(3, 1), Pd.B());
+  EXPECT_TRUE(Pa.A().bottomRows(1).isZero());
+  EXPECT_EQ(Pa.B(), (Matrix(4, 1) << 0.0, 0.0, 0.0, 1.0).finished());
+  // The impulse of u reaches y two samples later (one of delay, one of the hold).
+  EXPECT_EQ((Pa.C() * Pa.B())(0, 0), 0.0);
+  EXPECT_EQ((Pa.C() * Pa.A() * Pa.B())(0, 0), (Pd.C() * Pd.B())(0, 0));
+  const LqrResult d = redesign_lqr_delayed(P, Matrix::Identity(3, 3), Matrix::Constant(1, 1, 0.01), Ts);
+  EXPECT_EQ(d.K.cols(), 4);
+  EXPECT_LT(d.residual, 1e-10);
+  for (auto p : d.closed_loop_poles) EXPECT_LT(std::abs(p), 1.0);
+  EXPECT_THROW(zoh_with_input_delay(Pd, Ts), TimebaseError);
+  EXPECT_THROW(redesign_lqr_delayed(P, Matrix::Identity(4, 4), Matrix::Constant(1, 1, 0.01), Ts),
+               DimensionError);
+}
+
 TEST(Redesign, ObserversPlaceTheMappedPoles) {
   const lti::StateSpace P = thesis_plant();
   const CVector s = (CVector(3) << -98.35, -98.16, -6.475).finished();

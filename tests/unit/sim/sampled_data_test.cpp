@@ -19,6 +19,7 @@
 #include "motobalance/design/redesign.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/lti/interconnect.hpp"
+#include "motobalance/plant/motorcycle.hpp"
 #include "support/oracle.hpp"
 
 namespace motobalance::sim {
@@ -333,6 +334,27 @@ TEST(SampledDataPid, TinySamplingPeriodsAgreeWithSixtyDigits) {
   }
 }
 
+TEST(SampledDataRedesign, DelayAwareStateFeedback) {
+  // dlqr on the model with the input delay: the loop run with the delay has the poles of the
+  // design loop plus one at z = 0 (controller copy of the held command).
+  const lti::StateSpace P = thesis_plant();
+  const Matrix Q = Matrix::Identity(3, 3), R = Matrix::Constant(1, 1, 0.01);
+  for (double Ts : {0.002, 0.01, 0.02}) {
+    const design::LqrResult d = design::redesign_lqr_delayed(P, Q, R, Ts);
+    ASSERT_EQ(d.K.cols(), 4);
+    const SampledLoop r = sampled_delay_aware_state_feedback(P, d.K, Ts);
+    ASSERT_EQ(r.closed_loop.nx(), 5);
+    EXPECT_EQ(r.delay_states, 1);
+    EXPECT_EQ(r.controller_states, 1);
+    CVector expected(5);
+    expected << d.closed_loop_poles, Complex(0.0, 0.0);
+    EXPECT_LT(multiset_rel_diff(r.poles, expected), 1e-8) << Ts;
+    EXPECT_EQ(r.stability, analysis::Stability::kStable) << Ts;
+  }
+  EXPECT_THROW(sampled_delay_aware_state_feedback(P, Matrix::Ones(1, 3), 0.01), DimensionError);
+  EXPECT_THROW(sampled_delay_aware_state_feedback(P, Matrix::Ones(1, 4), 0.0), InvalidArgument);
+}
+
 // ------------------------------------------------------------------------------------------
 // Errors
 
@@ -492,6 +514,11 @@ std::vector<Design> designs_of(const nlohmann::json& ds, const lti::StateSpace& 
       out.push_back({"redesign." + id, [P, Q, R](double Ts, ComputationDelay d) {
                        return sampled_state_feedback(P, design::redesign_lqr(P, Q, R, Ts).K, Ts, d);
                      }});
+      // Always with the delay: both entries of the file hold the same loop.
+      out.push_back({"redesign_delayed." + id, [P, Q, R](double Ts, ComputationDelay) {
+                       return sampled_delay_aware_state_feedback(
+                           P, design::redesign_lqr_delayed(P, Q, R, Ts).K, Ts);
+                     }});
     } else {
       const CVector poles = complex_of(r["poles"]);
       out.push_back({"redesign." + id, [P, poles](double Ts, ComputationDelay d) {
@@ -540,7 +567,14 @@ class SampledDataOracle : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SampledDataOracle, SpectralRadiusAndTsMaxAgreeWithOctave) {
   const nlohmann::json s = load_oracle("sampled_" + GetParam() + ".json");
-  const lti::StateSpace P = plant_of(load_oracle("design_" + GetParam() + ".json")["plant"]);
+  lti::StateSpace P = plant_of(load_oracle("design_" + GetParam() + ".json")["plant"]);
+  if (GetParam() == "arduino-kit-rev2") {
+    // The kit's plant as the library computes it (Table 2.1 through the linearization).
+    const lti::StateSpace kit = plant::plant_model(plant::Motorcycle(plant::kit_rev2()).linearize());
+    ASSERT_LT(testing::rel_diff(kit.A(), P.A()), 1e-12);
+    ASSERT_LT(testing::rel_diff(kit.B(), P.B()), 1e-12);
+    P = kit;
+  }
   const double Ts = s["Ts"].get<double>();
   TsMaxOptions o;
   o.ts_lo = s["scan"]["ts_lo"].get<double>();
@@ -560,7 +594,7 @@ TEST_P(SampledDataOracle, SpectralRadiusAndTsMaxAgreeWithOctave) {
       // Same inputs (K, L, gains from the file): 1e-8. Redesigns compute their own gains, which
       // differ from Octave's dlqr / place by up to ~3e-9 (tests/oracle/README.md) and more for the
       // 10x observer: 1e-6.
-      const bool redesign = d.id.rfind("redesign.", 0) == 0;
+      const bool redesign = d.id.rfind("redesign", 0) == 0;
       const double rho = e["spectral_radius"][tag].get<double>();
       EXPECT_LT(multiset_rel_diff(r.poles, octave_poles), redesign ? 1e-6 : 1e-8) << what;
       EXPECT_NEAR(r.spectral_radius, rho, (redesign ? 1e-7 : 1e-9) * rho) << what;
@@ -593,6 +627,11 @@ TEST(SampledDataThesis, FindingsAtTenMilliseconds) {
       ts_max([&](double Ts) { return sampled_state_feedback(P, lq.K, Ts).spectral_radius; });
   ASSERT_TRUE(t.ts_max.has_value());
   EXPECT_LT(*t.ts_max, 0.01);
+  // The thesis's §3.2 procedure, c2d(feedback(G, C), Ts, 'zoh') of the continuous closed loop,
+  // only maps its poles by e^{s Ts}: it calls this loop stable (rho = e^{-9.676 Ts} = 0.908).
+  const lti::StateSpace continuous_loop(P.A() - P.B() * lq.K, P.B(), P.C(), P.D());
+  const CVector mapped = analysis::pole(lti::c2d(continuous_loop, 0.01));
+  EXPECT_LT(analysis::stability_abscissa(mapped, lti::Timebase(0.01)), 0.91);
   // The dlqr redesign with the same weights is stable at 0.01 s without delay.
   const SampledLoop d = sampled_state_feedback(
       P, design::redesign_lqr(P, Matrix::Identity(3, 3), Matrix::Constant(1, 1, 0.01), 0.01).K, 0.01);
