@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "motobalance/core/eig.hpp"
 #include "motobalance/lti/polynomial.hpp"
 #include "motobalance/lti/zeros.hpp"
 
@@ -22,7 +23,7 @@ CVector sort_desc_real(CVector v) {
 
 CVector pole(const lti::StateSpace& sys) {
   if (sys.nx() == 0) return CVector(0);
-  return sort_desc_real(Eigen::EigenSolver<Matrix>(sys.A(), false).eigenvalues());
+  return sort_desc_real(eigenvalues(sys.A()));  // balanced dgeev
 }
 
 CVector pole(const lti::TransferFunction& g) { return sort_desc_real(lti::poly_roots(g.den())); }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/eig.hpp"
 #include "motobalance/lti/zeros.hpp"
 
 namespace motobalance::analysis {
@@ -16,7 +17,7 @@ namespace {
 CVector closed_loop_poles(const lti::StateSpace& sys, double k) {
   const double d = sys.D()(0, 0);
   const Matrix Acl = sys.A() - (k / (1.0 + k * d)) * sys.B() * sys.C();
-  return Eigen::EigenSolver<Matrix>(Acl, false).eigenvalues();
+  return eigenvalues(Acl);
 }
 
 // Reorders `next` so that next(i) continues branch i of `prev` (min total distance; exhaustive for

@@ -10,26 +10,11 @@
 
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
+#include "motobalance/core/eig.hpp"
 
 namespace motobalance::design::detail {
 
-CVector eigenvalues(const MatrixRef& M) {
-  const Eigen::Index n = M.rows();
-  if (n == 0) return CVector(0);
-  // dgeev balances (permutation and scaling) before the QR algorithm, which keeps the
-  // eigenvalues of badly scaled closed loops (gains of 1e9 next to entries of 1) accurate.
-  Matrix W = M;
-  Vector wr(n), wi(n);
-  double dummy = 0.0;
-  const lapack_int nn = static_cast<lapack_int>(n);
-  const lapack_int info =
-      LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', nn, W.data(), nn, wr.data(), wi.data(), &dummy, 1, &dummy, 1);
-  if (info != 0)
-    throw NoSolution(fmt::format("eigenvalues: the QR algorithm did not converge (dgeev info {})", info));
-  CVector ev(n);
-  for (Eigen::Index i = 0; i < n; ++i) ev(i) = Complex(wr(i), wi(i));
-  return analysis::sort_desc_real(ev);
-}
+CVector eigenvalues(const MatrixRef& M) { return analysis::sort_desc_real(motobalance::eigenvalues(M)); }
 
 Vector balancing_scale(const MatrixRef& M) {
   const Eigen::Index n = M.rows();

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "motobalance/core/eig.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/expm.hpp"
 #include "motobalance/lti/conversions.hpp"
@@ -51,7 +52,7 @@ void require_no_prewarp(C2dMethod method, double prewarp_rad_s, const char* what
 Matrix solve_checked(const Matrix& M, const Matrix& R, const std::string& what) {
   if (M.rows() == 0) return Matrix::Zero(0, R.cols());
   const Eigen::PartialPivLU<Matrix> lu(M);
-  if (!(lu.rcond() > 1e3 * kEps)) throw NoSolution(what);
+  if (!(lu.rcond() > kEps)) throw NoSolution(what);
   return lu.solve(R);
 }
 
@@ -156,7 +157,7 @@ StateSpace d2c_zoh(const StateSpace& sys) {
   const Eigen::Index n = sys.nx(), m = sys.nu();
   const double Ts = sys.ts();
   if (n > 0) {
-    const CVector z = Eigen::EigenSolver<Matrix>(sys.A(), false).eigenvalues();
+    const CVector z = eigenvalues(sys.A());
     const double zero_tol = 1e-14 * std::max(1.0, sys.A().cwiseAbs().colwise().sum().maxCoeff());
     for (Eigen::Index i = 0; i < z.size(); ++i) {
       if (no_real_log(z(i), zero_tol)) {

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "motobalance/core/eig.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/zeros.hpp"
 
@@ -27,7 +28,7 @@ StateSpace channel(const StateSpace& sys, Eigen::Index output, Eigen::Index inpu
 Zpk ss2zpk(const StateSpace& sys, Eigen::Index output, Eigen::Index input) {
   const StateSpace s = channel(sys, output, input);
   const MarkovLead lead = markov_lead(s.A(), s.B(), s.C(), s.D());
-  CVector poles = s.nx() > 0 ? CVector(Eigen::EigenSolver<Matrix>(s.A(), false).eigenvalues()) : CVector(0);
+  CVector poles = s.nx() > 0 ? eigenvalues(s.A()) : CVector(0);
   CVector zeros = rosenbrock_zeros(s.A(), s.B(), s.C(), s.D());
   return Zpk(zeros, poles, lead.gain, s.timebase());
 }

@@ -7,7 +7,8 @@
 
 namespace motobalance::analysis {
 
-/// Eigenvalues of A, sorted by descending real part, then descending imaginary part.
+/// Eigenvalues of A (balanced LAPACK dgeev, motobalance::eigenvalues), sorted by descending real
+/// part, then descending imaginary part.
 CVector pole(const lti::StateSpace& sys);
 /// Roots of the denominator, sorted as above.
 CVector pole(const lti::TransferFunction& g);

@@ -348,7 +348,10 @@ TEST(SampledDataRedesign, DelayAwareStateFeedback) {
     EXPECT_EQ(r.controller_states, 1);
     CVector expected(5);
     expected << d.closed_loop_poles, Complex(0.0, 0.0);
-    EXPECT_LT(multiset_rel_diff(r.poles, expected), 1e-8) << Ts;
+    // The design loop has a pole at z = 0 (dlqr on the delayed model) and the copy c = w adds
+    // another: a 2x2 Jordan block at 0, whose computed eigenvalues split by ~sqrt(eps ||A||)
+    // (1e-8 at Ts = 0.01, 2e-7 at 0.02, as LAPACK's balanced dgeev returns them).
+    EXPECT_LT(multiset_rel_diff(r.poles, expected), 1e-6) << Ts;
     EXPECT_EQ(r.stability, analysis::Stability::kStable) << Ts;
   }
   EXPECT_THROW(sampled_delay_aware_state_feedback(P, Matrix::Ones(1, 3), 0.01), DimensionError);

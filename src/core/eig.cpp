@@ -1,0 +1,30 @@
+// Eigenvalues via LAPACK dgeev (balanced).
+#include "motobalance/core/eig.hpp"
+
+#include <fmt/format.h>
+#include <lapacke.h>
+
+#include "motobalance/core/check.hpp"
+#include "motobalance/core/error.hpp"
+
+namespace motobalance {
+
+CVector eigenvalues(const MatrixRef& M) {
+  check::square("M", M);
+  check::finite("M", M);
+  const Eigen::Index n = M.rows();
+  if (n == 0) return CVector(0);
+  Matrix W = M;  // column-major, overwritten by dgeev
+  Vector wr(n), wi(n);
+  double dummy = 0.0;
+  const auto nn = static_cast<lapack_int>(n);
+  const lapack_int info =
+      LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', nn, W.data(), nn, wr.data(), wi.data(), &dummy, 1, &dummy, 1);
+  if (info != 0)
+    throw NoSolution(fmt::format("eigenvalues: the QR algorithm did not converge (dgeev info {})", info));
+  CVector ev(n);
+  for (Eigen::Index i = 0; i < n; ++i) ev(i) = Complex(wr(i), wi(i));
+  return ev;
+}
+
+}  // namespace motobalance
