@@ -106,6 +106,17 @@ json margins_json(const analysis::Margins& m) {
 
 }  // namespace
 
+json responses_json(const std::vector<study::ResponseResult>& responses) {
+  json out = json::object();
+  for (const auto& r : responses) {
+    out[r.name] = {{"min", r.metrics.min},
+                   {"max", r.metrics.max},
+                   {"peak_time", r.metrics.peak_time},
+                   {"settling_time", optional_number(r.metrics.settling_time)}};
+  }
+  return out;
+}
+
 json design_json(const study::DesignResult& d) {
   const auto& s = d.spec;
   json j{{"id", s.id}, {"kind", study::to_string(s.kind)}, {"thesis", s.thesis}, {"window", s.window}};
@@ -149,14 +160,7 @@ json design_json(const study::DesignResult& d) {
   j["closed_loop_poles"] = to_json(d.closed_loop_poles);
   j["stability"] = analysis::to_string(d.stability);
   j["design_error"] = d.design_error;
-  json responses = json::object();
-  for (const auto& r : d.responses) {
-    responses[r.name] = {{"min", r.metrics.min},
-                         {"max", r.metrics.max},
-                         {"peak_time", r.metrics.peak_time},
-                         {"settling_time", optional_number(r.metrics.settling_time)}};
-  }
-  j["responses"] = responses;
+  j["responses"] = responses_json(d.responses);
   json cmp = json::array();
   for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));
   j["comparisons"] = cmp;

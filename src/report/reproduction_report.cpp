@@ -9,6 +9,7 @@
 #include <random>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/report/digital_report.hpp"
 #include "motobalance/report/figures.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
@@ -20,7 +21,14 @@ using nlohmann::json;
 
 json reproduction_json(const study::Reproduction& r) {
   json designs = json::array();
-  for (const auto& d : r.designs) designs.push_back(design_json(d));
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    json d = design_json(r.designs[i]);
+    if (i < r.digital.size()) d.update(digital_json(r.digital[i]));
+    designs.push_back(d);
+  }
+  json digital_findings = json::array();
+  for (const auto& f : r.digital_findings)
+    digital_findings.push_back(json{{"where", f.where}, {"text", f.text}});
   json findings = json::array();
   for (const auto& f : r.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
   json zn = json::array();
@@ -28,13 +36,15 @@ json reproduction_json(const study::Reproduction& r) {
   return json{{"schema", "motobalance.reproduction/1"},
               {"study", r.study_name},
               {"grid", r.grid},
+              {"ts", r.ts},
               {"robot", robot_json(r.model.source)},
               {"model", model_body_json(r.model)},
               {"chapter2", chapter2_json(r.chapter2)},
               {"ziegler_nichols", ziegler_nichols_json(r.ziegler_nichols)},
               {"ziegler_nichols_comparisons", zn},
               {"designs", designs},
-              {"findings", findings}};
+              {"findings", findings},
+              {"digital_findings", digital_findings}};
 }
 
 namespace {
@@ -224,6 +234,7 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
   for (const auto& f : ch2.findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
   md += "\n";
   md += designs_markdown(r, with_figures);
+  md += digital_markdown(r, with_figures);
   return md;
 }
 
@@ -265,6 +276,7 @@ std::vector<std::string> write_reproduction(const study::Reproduction& r, const 
       std::vector<Plot> plots{pole_zero_figure(r.model, "fig2_4_pole_zero"),
                               root_locus_figure(r.model, "fig2_5_root_locus")};
       for (const auto& f : design_figures(r)) plots.push_back(f.plot);
+      for (const auto& f : digital_figures(r)) plots.push_back(f.plot);
       for (const Plot& p : plots) {
         render(p, tmp / "figures");
         files.push_back("figures/" + p.stem + ".png");

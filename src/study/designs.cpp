@@ -48,7 +48,7 @@ DesignKind kind_of(const std::string& s, const std::string& where) {
 }
 
 const std::set<std::string>& keys_for(DesignKind k) {
-  static const std::set<std::string> pid{"Kp", "Ki", "Kd", "Tf", "pidtune"}, place{"poles"},
+  static const std::set<std::string> pid{"Kp", "Ki", "Kd", "Tf", "pidtune", "thesis_c2d"}, place{"poles"},
       lqr{"Q", "R", "bryson"}, comp{"controller", "observer_factor"},
       lqg{"controller", "Qn", "Rn", "x0", "e0"};
   switch (k) {
@@ -121,6 +121,24 @@ std::vector<DesignSpec> parse_designs(const std::string& text, const std::string
           d.pidtune = std::make_pair(
               detail::number(required(*pt, "wc", where + " pidtune"), where + " pidtune.wc"),
               detail::number(required(*pt, "pm_deg", where + " pidtune"), where + " pidtune.pm_deg"));
+        }
+        if (const toml::node* c2d = t->get("thesis_c2d")) {
+          const toml::table* ct = c2d->as_table();
+          const std::string w = where + " thesis_c2d";
+          if (ct == nullptr) throw ParseError(w + " must be a table (equation, Ts, num, den)");
+          for (const auto& [k, v] : *ct) {
+            const std::string key(k.str());
+            if (key != "equation" && key != "Ts" && key != "num" && key != "den")
+              throw ParseError(fmt::format("{}: unknown key {} (equation, Ts, num, den)", w, key));
+          }
+          ThesisC2dSpec c;
+          c.equation = (*ct)["equation"].value<std::string>().value_or("");
+          c.Ts = detail::number(required(*ct, "Ts", w), w + ".Ts");
+          if (!(c.Ts > 0) || !std::isfinite(c.Ts))
+            throw ParseError(w + ".Ts must be a positive sampling time");
+          c.num = detail::printed(required(*ct, "num", w), w + ".num");
+          c.den = detail::printed(required(*ct, "den", w), w + ".den");
+          d.thesis_c2d = std::move(c);
         }
         break;
       case DesignKind::kPlace:

@@ -17,7 +17,7 @@ namespace motobalance::study {
 std::string_view builtin_thesis_study() { return data::thesis_study_toml(); }
 
 Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
-                       const std::string& origin) {
+                       const std::string& origin, const ReproduceOptions& options) {
   const std::string text(study_text);
   const toml::table root = detail::parse_toml(text, origin);
   double grid = 0.01;
@@ -26,19 +26,29 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
     if (!(grid > 0) || !std::isfinite(grid))
       throw ParseError(origin + ": study.grid must be a positive time step");
   }
+  double ts = 0.01;
+  if (const toml::node* t = root["study"]["ts"].node()) {
+    ts = detail::number(*t, origin + ": study.ts");
+    if (!(ts > 0) || !std::isfinite(ts))
+      throw ParseError(origin + ": study.ts must be a positive sampling time");
+  }
+  if (options.ts) {
+    if (!(*options.ts > 0) || !std::isfinite(*options.ts)) {
+      throw InvalidArgument(
+          fmt::format("--ts: the sampling time must be finite and > 0, not {}", *options.ts));
+    }
+    ts = *options.ts;
+  }
   const PrintedValues printed = PrintedValues::parse(text, origin);
   const std::vector<DesignSpec> specs = parse_designs(text, origin);
   ModelAnalysis model = analyze_model(robot);
   Chapter2 ch2 = reproduce_chapter2(model, printed);
-  Reproduction r{root["study"]["name"].value<std::string>().value_or(origin),
-                 origin,
-                 grid,
-                 model,
-                 std::move(ch2),
-                 ziegler_nichols_on(model),
-                 {},
-                 {},
-                 {}};
+  Reproduction r{.study_name = root["study"]["name"].value<std::string>().value_or(origin),
+                 .study_origin = origin,
+                 .grid = grid,
+                 .model = model,
+                 .chapter2 = std::move(ch2),
+                 .ziegler_nichols = ziegler_nichols_on(model)};
   // §3.1.2 and Table 3.2: the thesis's Ku is the gain at the s = 0 crossing and its Pu the period
   // of the lightly damped pair there, so those are what the printed values are set beside.
   const auto& zn = r.ziegler_nichols;
@@ -62,6 +72,14 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
     r.designs.push_back(std::move(d));
   }
   r.findings = design_findings(r);
+  r.ts = ts;
+  std::map<std::string, DigitalResult> digital;
+  for (const DesignResult& d : r.designs) {
+    DigitalResult g = digital_implementation(d, r.model, digital, ts, r.ts_max_options);
+    digital.emplace(d.spec.id, g);
+    r.digital.push_back(std::move(g));
+  }
+  r.digital_findings = digital_findings(r);
   return r;
 }
 

@@ -88,6 +88,57 @@ TEST(Cli, ReproduceWritesTheReportAndNothingOnFailure) {
     EXPECT_EQ(e.path().filename().string().find(".rep"), std::string::npos);
 }
 
+// The digital chapter: CONTRACT.md's `discrete` object on every design, the redesign, §3.2's
+// thesis_c2d on pd.tuned and pid.trial, and --ts as a parameter (a bad one: exit 2, nothing written).
+TEST(Cli, ReproduceDigitalJsonAndTsOption) {
+  const fs::path d = temp_dir("digital");
+  const CliRun ok = run("reproduce --no-figures --ts 0.005 --out " + (d / "rep").string() + " --json " +
+                        (d / "r.json").string());
+  ASSERT_EQ(ok.status, 0) << ok.out;
+  const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
+  EXPECT_EQ(j["ts"], 0.005);
+  ASSERT_EQ(j["designs"].size(), 30u);
+  int c2d = 0;
+  for (const auto& x : j["designs"]) {
+    for (const char* key : {"discrete", "discrete_delay1"}) {
+      const auto& s = x[key];
+      EXPECT_EQ(s["Ts"], 0.005) << x["id"];
+      EXPECT_TRUE(s["spectral_radius"].is_number()) << x["id"];
+      EXPECT_TRUE(s["Ts_max"].is_number() || s["Ts_max"].is_null()) << x["id"];
+      EXPECT_TRUE(s["stability"] == "stable" || s["stability"] == "marginal" || s["stability"] == "unstable");
+      EXPECT_FALSE(s["method"].get<std::string>().empty());
+    }
+    if (x["kind"] == "pid") {
+      EXPECT_TRUE(x["redesign"].is_null());
+    } else {
+      ASSERT_TRUE(x["redesign"].is_object()) << x["id"];
+      for (const char* key :
+           {"K", "closed_loop_poles", "stability", "responses", "discrete", "discrete_delay1"})
+        EXPECT_TRUE(x["redesign"].contains(key)) << x["id"] << " " << key;
+    }
+    if (x.contains("thesis_c2d")) {
+      ++c2d;
+      const auto& t = x["thesis_c2d"];
+      EXPECT_TRUE(x["id"] == "pd.tuned" || x["id"] == "pid.trial");
+      EXPECT_EQ(t["den"].size(), t["pole_magnitudes"].size() + 1);
+      EXPECT_EQ(t["Ts"], 0.01);  // the thesis's computation, at the thesis's Ts
+    }
+  }
+  EXPECT_EQ(c2d, 2);
+  const std::string md = [&] {
+    std::ifstream in(d / "rep" / "report.md");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_NE(md.find("## Digital implementation at Ts = 0.005 s"), std::string::npos);
+  for (const char* bad : {"0", "-1", "nan", "x"}) {
+    const CliRun r =
+        run(std::string("reproduce --no-figures --ts ") + bad + " --out " + (d / "bad").string());
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.out.find("--ts"), std::string::npos) << bad << ": " << r.out;
+    EXPECT_FALSE(fs::exists(d / "bad"));
+  }
+}
+
 TEST(Cli, EveryCommandHasHelpWithAnExample) {
   for (const char* cmd : {"model", "reproduce"}) {
     const CliRun r = run(std::string(cmd) + " --help");

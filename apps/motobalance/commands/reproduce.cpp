@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -19,10 +20,12 @@ void add_reproduce_command(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  motobalance reproduce                                    # kit robot -> report/report.md\n"
-      "  motobalance reproduce --robot robots/thesis-printed.toml --out report-printed --json printed.json");
+      "  motobalance reproduce --robot robots/thesis-printed.toml --out report-printed --json printed.json\n"
+      "  motobalance reproduce --ts 0.005 --out report-200hz       # the digital chapter at 200 Hz");
   struct Options {
     std::string robot, study, out = "report", json;
     bool no_figures = false;
+    std::optional<double> ts;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--robot", o->robot, "robot file (TOML); default: the kit's robot (Table 2.1)")
@@ -31,6 +34,9 @@ void add_reproduce_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "report folder (replaced when complete)")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.reproduction/1) to this file");
+  cmd->add_option("--ts", o->ts,
+                  "sampling period of the digital implementation chapter, s (> 0); default: the study's ts "
+                  "(0.01 s, the robot's loop)");
   cmd->add_flag("--no-figures", o->no_figures, "skip the gnuplot figures");
   cmd->callback([o] {
     std::string text(study::builtin_thesis_study()), origin = "built-in thesis study";
@@ -42,7 +48,9 @@ void add_reproduce_command(CLI::App& app) {
       text = ss.str();
       origin = o->study;
     }
-    const study::Reproduction r = study::reproduce(load_robot(o->robot), text, origin);
+    study::ReproduceOptions ro;
+    ro.ts = o->ts;
+    const study::Reproduction r = study::reproduce(load_robot(o->robot), text, origin, ro);
     report::WriteOptions w;
     w.figures = !o->no_figures;
     if (!o->json.empty()) w.json = o->json;

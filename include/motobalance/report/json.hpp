@@ -23,6 +23,8 @@ nlohmann::json model_json(const study::ModelAnalysis& model);
 nlohmann::json chapter2_json(const study::Chapter2& ch2);
 /// One design of CONTRACT.md: id, thesis, inputs, K/L, poles, stability, responses, comparisons.
 nlohmann::json design_json(const study::DesignResult& d);
+/// CONTRACT.md responses: {name: {min, max, peak_time, settling_time (null: not settled)}}.
+nlohmann::json responses_json(const std::vector<study::ResponseResult>& responses);
 /// `ziegler_nichols`: {Ku, Pu (or null), reason, crossings, stabilizing gain intervals}.
 nlohmann::json ziegler_nichols_json(const design::ZieglerNicholsResult& zn);
 /// A printed/computed comparison row.

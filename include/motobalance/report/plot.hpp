@@ -25,9 +25,13 @@ struct Plot {
   std::string xlabel, ylabel;
   std::vector<Series> series;
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
-  bool equal_axes = false;   ///< same scale on both axes (pole-zero maps)
-  bool unit_circle = false;  ///< draw |z| = 1 (discrete pole-zero maps)
-  bool zero_axes = true;     ///< draw the x = 0 and y = 0 axes
+  bool equal_axes = false;                ///< same scale on both axes (pole-zero maps)
+  bool unit_circle = false;               ///< draw |z| = 1 (discrete pole-zero maps)
+  bool zero_axes = true;                  ///< draw the x = 0 and y = 0 axes
+  bool logx = false;                      ///< logarithmic x axis (x values must be > 0)
+  std::string key = "outside right top";  ///< gnuplot legend placement ("inside right bottom", ...)
+  int panel_height = 330;  ///< pixels per panel when the figure has panels `below` (set on the first)
+  double xtic_step = 0;    ///< x tic spacing from xmin (0, or no x range: automatic)
   /// Further panels stacked below this one in the same figure (their `stem` is ignored).
   std::vector<Plot> below;
 };

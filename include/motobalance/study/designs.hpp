@@ -21,6 +21,14 @@ enum class DesignKind { kPid, kPlace, kLqr, kCompensator, kLqg };
 /// "pid", "place", "lqr", "compensator", "lqg".
 std::string to_string(DesignKind kind);
 
+/// Thesis §3.2: a PID design's `[design.thesis_c2d]`, the closed loop feedback(G, C) converted by
+/// c2d(., Ts, 'zoh') as the thesis does, with the printed coefficients of H(z).
+struct ThesisC2dSpec {
+  std::string equation;    ///< e.g. "(3.6)"
+  double Ts = 0.01;        ///< the thesis's sampling period, s
+  PrintedMatrix num, den;  ///< descending powers of z (den monic)
+};
+
 /// One `[[design]]` of a study file: the inputs that define it.
 struct DesignSpec {
   std::string id;
@@ -30,6 +38,7 @@ struct DesignSpec {
   // pid
   design::Pid pid;
   std::optional<std::pair<double, double>> pidtune;  ///< (wc rad/s, PM deg) the gains were tuned for
+  std::optional<ThesisC2dSpec> thesis_c2d;           ///< §3.2's c2d of the closed loop
   // place
   CVector poles;
   // lqr: Q and R, or Bryson's rule from x_max/u_max (an explicit R overrides Bryson's r)

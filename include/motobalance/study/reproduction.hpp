@@ -1,11 +1,13 @@
 // Running a study: the thesis reproduction for one robot, as plain result data.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "motobalance/study/chapter2.hpp"
 #include "motobalance/study/designs.hpp"
+#include "motobalance/study/digital.hpp"
 #include "motobalance/study/printed.hpp"
 
 namespace motobalance::study {
@@ -22,17 +24,30 @@ struct Reproduction {
   Chapter2 chapter2;
   design::ZieglerNicholsResult ziegler_nichols;  ///< on this model (§3.1.2)
   /// Ku, Pu (the boundary pair's period) and the Table 3.2 PID/PD gains from them, vs printed.
-  std::vector<Comparison> zn_comparisons;
-  std::vector<DesignResult> designs;  ///< chapters 3-5, in study order
-  std::vector<Finding> findings;      ///< chapters 3-5: where the thesis does not hold
+  std::vector<Comparison> zn_comparisons{};
+  std::vector<DesignResult> designs{};      ///< chapters 3-5, in study order
+  std::vector<Finding> findings{};          ///< chapters 3-5: where the thesis does not hold
+  double ts = 0.01;                         ///< s, sampling period of the digital implementation
+  sim::TsMaxOptions ts_max_options{};       ///< the Ts_max search range and resolution
+  std::vector<DigitalResult> digital{};     ///< the designs at ts, in the order of `designs`
+  std::vector<Finding> digital_findings{};  ///< §3.2 and the digital implementation
+};
+
+/// Options of reproduce().
+struct ReproduceOptions {
+  /// The sampling period of the digital implementation, s (overrides the study's `ts`).
+  std::optional<double> ts;
 };
 
 /// The findings of chapters 3-5 from the design results (computed, with numbers).
 std::vector<Finding> design_findings(const Reproduction& r);
+/// The findings of §3.2 and of the digital implementation (computed, with numbers).
+std::vector<Finding> digital_findings(const Reproduction& r);
 
 /// Runs the study in `study_text` (TOML; `origin` names it in messages) on `robot`.
 /// Throws ParseError for a malformed study.
+/// Throws ParseError for a malformed study, InvalidArgument for a bad options.ts.
 Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
-                       const std::string& origin);
+                       const std::string& origin, const ReproduceOptions& options = {});
 
 }  // namespace motobalance::study

@@ -1,0 +1,108 @@
+// Every design of a study as the digital controller it must become at a sampling period Ts (thesis
+// §3.2 and its first future work): the continuous design run by a sampler and a zero-order hold,
+// with and without one sample of computation delay, its largest workable sampling period, its
+// discrete redesign, and the thesis's own c2d(feedback(G, C), Ts, 'zoh') computation.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motobalance/analysis/stability.hpp"
+#include "motobalance/lti/transfer_function.hpp"
+#include "motobalance/sim/sampled_data.hpp"
+#include "motobalance/study/designs.hpp"
+
+namespace motobalance::study {
+
+/// One sampled-data closed loop at Ts (CONTRACT.md `discrete`): plant behind a ZOH, the
+/// controller as the microcontroller runs it.
+struct SampledResult {
+  double Ts = 0;
+  /// The discrete form used: "pid_backward_euler", "state_feedback_zoh", "compensator_tustin"
+  /// (continuous designs run digitally); "dlqr", "place_mapped_poles",
+  /// "compensator_mapped_poles", "lqg_kalmd" (redesigns).
+  std::string method;
+  CVector poles;  ///< every pole of the loop (plant, controller and delay states), z-plane
+  double spectral_radius = 0;
+  analysis::Stability stability = analysis::Stability::kUnstable;
+  /// The largest Ts in [ts_lo, ts_hi] (sim::TsMaxOptions) below which the loop stays stable
+  /// (sim::ts_max); nullopt when not stable at ts_lo, or not searched (redesigns).
+  std::optional<double> Ts_max;
+  bool Ts_max_searched = false;
+};
+
+/// The discrete redesign of a design on the ZOH model at Ts (same Q and R, mapped poles
+/// z = e^{s Ts}, Kalman filter from the same noise intensities).
+struct RedesignResult {
+  Matrix K;                       ///< 1 x n discrete state-feedback gain
+  Matrix L;                       ///< n x 1 predictor observer / Kalman gain (compensators, LQG)
+  CVector controller_poles;       ///< eig(Ad - Bd K)
+  CVector observer_poles;         ///< eig(Ad - L C)
+  double design_error = 0;        ///< placement error or Riccati residual
+  SampledResult discrete;         ///< the redesign's loop at Ts (no delay)
+  SampledResult discrete_delay1;  ///< the same gains run with one sample of delay they ignore
+  /// LQR designs: dlqr on the ZOH model augmented with the one-sample delay
+  /// (design::redesign_lqr_delayed), K_ξ = [K_x, K_u] (1 x (n + 1)), and its loop with the delay
+  /// (sim::sampled_delay_aware_state_feedback, method "dlqr_delay_aware").
+  Matrix K_delay_aware;
+  std::optional<SampledResult> delay_aware;
+  std::vector<ResponseResult> responses;  ///< at t = k Ts, the continuous design's response names
+};
+
+/// Thesis §3.2: H(z) = c2d(feedback(G, C), Ts, 'zoh') of a PID design, as printed.
+struct ThesisC2dResult {
+  ThesisC2dSpec spec;
+  lti::TransferFunction H{Vector::Ones(1), Vector::Ones(1)};  ///< the discrete closed loop, on spec.Ts
+  CVector poles, zeros;                                       ///< of H(z)
+  Vector pole_magnitudes;                                     ///< |poles|, in the order of `poles`
+  CVector continuous_poles;             ///< of feedback(G, C): poles = e^{continuous_poles Ts}
+  std::vector<Comparison> comparisons;  ///< num and den beside the printed coefficients
+  ResponseResult impulse;               ///< impulse(H) (MATLAB: unit-area pulse 1/Ts), for Figures 3.9 / 3.11
+};
+
+/// Everything the digital chapter says about one design.
+struct DigitalResult {
+  std::string id;
+  double Ts = 0;
+  /// The largest |s| of the continuous loop's poles (observer poles included), rad/s; with
+  /// Ts it tells whether a loop at 1/Ts can follow the design at all (|s| Ts > pi: beyond the
+  /// Nyquist frequency).
+  double fastest_pole = 0;
+  SampledResult discrete;         ///< the continuous gains run digitally, no delay
+  SampledResult discrete_delay1;  ///< the same with one sample of computation delay
+  /// The sampled-data loop's response (no delay) at t = k Ts, same names as the continuous one.
+  std::vector<ResponseResult> responses;
+  std::optional<RedesignResult> redesign;
+  std::string redesign_note;  ///< why there is no redesign (redesign empty), or ""
+  std::optional<ThesisC2dResult> thesis_c2d;
+};
+
+/// The spectral radius of the sampled-data loop of a continuous design at Ts: PIDs in backward
+/// Euler form (sim::sampled_pid), state feedback through a ZOH (sim::sampled_state_feedback),
+/// compensators and LQG regulators emulated by Tustin (sim::emulated_compensator).
+/// Throws as those functions.
+sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
+                                     sim::ComputationDelay delay);
+
+/// The spectral radius of sampled_design_loop(d, model, Ts, delay) at every Ts of `Ts_grid`
+/// (sim::spectral_radius_curve), for the figure of spectral radius against the sampling period.
+sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const ModelAnalysis& model,
+                                               const VectorRef& Ts_grid,
+                                               sim::ComputationDelay delay = sim::ComputationDelay::kNone);
+
+/// The method name of sampled_design_loop for a design kind ("pid_backward_euler", ...).
+std::string sampled_method(DesignKind kind);
+
+/// The digital implementation of design `d` at Ts: its sampled-data loops (with Ts_max searched
+/// with `ts_max_options`), its redesign (`earlier` holds the digital results of the designs
+/// before it, whose redesigned K a compensator or LQG uses) and, when the spec asks for it, the
+/// thesis's c2d computation. A redesign that fails (e.g. a placement the ZOH model cannot take)
+/// is left empty with the error in redesign_note. Throws InvalidArgument unless Ts is finite and
+/// > 0.
+DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
+                                     const std::map<std::string, DigitalResult>& earlier, double Ts,
+                                     const sim::TsMaxOptions& ts_max_options = {});
+
+}  // namespace motobalance::study

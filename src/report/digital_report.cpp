@@ -1,0 +1,408 @@
+// The digital implementation chapter: every design at the study's Ts, and thesis §3.2.
+#include "motobalance/report/digital_report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/report/format.hpp"
+#include "motobalance/report/json.hpp"
+
+namespace motobalance::report {
+
+using nlohmann::json;
+
+namespace {
+
+json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+const study::ResponseResult* find(const std::vector<study::ResponseResult>& v, const std::string& name) {
+  for (const auto& x : v)
+    if (x.name == name) return &x;
+  return nullptr;
+}
+
+std::string settle(const std::optional<double>& v) { return v ? num(*v, 3) : std::string("—"); }
+
+std::string verdict(const study::SampledResult& s) {
+  const std::string v = analysis::to_string(s.stability);
+  return fmt::format("{} {}", num(s.spectral_radius, 6),
+                     s.stability == analysis::Stability::kStable ? v : "**" + v + "**");
+}
+
+// The redesign run with a delay it ignores, and (LQR) the redesign that knows its delay.
+std::string with_aware(const study::RedesignResult& d) {
+  std::string out = verdict(d.discrete_delay1);
+  if (d.delay_aware) out += fmt::format("; delay-aware dlqr {}", verdict(*d.delay_aware));
+  return out;
+}
+
+std::string ts_max(const study::SampledResult& s) {
+  if (!s.Ts_max_searched) return "—";
+  return s.Ts_max ? num(*s.Ts_max, 3) : std::string("none");
+}
+
+// The headline response of a design: θ after the impulse, or θ from the LQG initial state.
+const study::ResponseResult* headline(const std::vector<study::ResponseResult>& v) {
+  const study::ResponseResult* r = find(v, "impulse.theta");
+  return r ? r : find(v, "initial.theta");
+}
+
+std::string peak_abs(const study::ResponseResult* r) {
+  if (r == nullptr) return "—";
+  return num(std::max(std::abs(r->metrics.min), std::abs(r->metrics.max)), 3);
+}
+
+std::string roots(const CVector& v, int digits = 6) {
+  std::string out;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + complex(v(i), digits);
+  return out.empty() ? "none" : out;
+}
+
+std::string comparison_rows(const std::vector<study::Comparison>& rows) {
+  std::string out =
+      "| coefficient | printed | computed | deviation | within rounding |\n|---|---:|---:|---:|:---:|\n";
+  for (const auto& c : rows) {
+    out += fmt::format("| {} | {} | {} | {} | {} |\n", c.quantity, c.printed.text, num(c.computed, 6),
+                       c.deviation == 0 ? std::string("0") : fmt::format("{:+.3g}", c.deviation),
+                       c.within_rounding ? "yes" : (c.truncated ? "truncated" : "**no**"));
+  }
+  return out + "\n";
+}
+
+Matrix points(const CVector& v) {
+  Matrix m(v.size(), 2);
+  for (Eigen::Index i = 0; i < v.size(); ++i) m.row(i) << v(i).real(), v(i).imag();
+  return m;
+}
+
+Matrix trace(const Vector& t, const Vector& y) {
+  Matrix m(t.size(), 2);
+  m.col(0) = t;
+  m.col(1) = y;
+  return m;
+}
+
+}  // namespace
+
+json sampled_json(const study::SampledResult& s) {
+  return json{{"Ts", s.Ts},
+              {"spectral_radius", s.spectral_radius},
+              {"stability", analysis::to_string(s.stability)},
+              {"Ts_max", number_or_null(s.Ts_max)},
+              {"method", s.method},
+              {"poles", to_json(s.poles)}};
+}
+
+json digital_json(const study::DigitalResult& g) {
+  json j;
+  j["discrete"] = sampled_json(g.discrete);
+  j["discrete_delay1"] = sampled_json(g.discrete_delay1);
+  j["fastest_pole"] = g.fastest_pole;
+  if (g.redesign) {
+    const study::RedesignResult& d = *g.redesign;
+    json r{{"method", d.discrete.method},
+           {"K", to_json(d.K)},
+           {"controller_poles", to_json(d.controller_poles)},
+           {"closed_loop_poles", to_json(d.discrete.poles)},
+           {"stability", analysis::to_string(d.discrete.stability)},
+           {"design_error", d.design_error},
+           {"responses", responses_json(d.responses)},
+           {"discrete", sampled_json(d.discrete)},
+           {"discrete_delay1", sampled_json(d.discrete_delay1)}};
+    if (d.delay_aware) {
+      r["delay_aware"] = sampled_json(*d.delay_aware);
+      r["delay_aware"]["K"] = to_json(d.K_delay_aware);
+    }
+    if (d.L.size() > 0) {
+      r["L"] = to_json(d.L);
+      r["observer_poles"] = to_json(d.observer_poles);
+    }
+    j["redesign"] = r;
+  } else {
+    j["redesign"] = nullptr;
+    j["redesign_note"] = g.redesign_note;
+  }
+  if (g.thesis_c2d) {
+    const study::ThesisC2dResult& t = *g.thesis_c2d;
+    json cmp = json::array();
+    for (const auto& c : t.comparisons) cmp.push_back(comparison_json(c));
+    j["thesis_c2d"] = json{{"equation", t.spec.equation},
+                           {"Ts", t.spec.Ts},
+                           {"num", to_json(Matrix(t.H.num().transpose()))[0]},
+                           {"den", to_json(Matrix(t.H.den().transpose()))[0]},
+                           {"poles", to_json(t.poles)},
+                           {"zeros", to_json(t.zeros)},
+                           {"pole_magnitudes", to_json(Matrix(t.pole_magnitudes.transpose()))[0]},
+                           {"continuous_poles", to_json(t.continuous_poles)},
+                           {"comparisons", cmp}};
+  }
+  return j;
+}
+
+std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
+  if (r.digital.empty()) return "";
+  std::string md = fmt::format("## Digital implementation at Ts = {} s\n\n", num(r.ts, 6));
+  md += fmt::format(
+      "The robot's microcontroller samples the sensors every Ts and holds the motor voltage until the next "
+      "sample. Each continuous design is run here as it would be on the robot, against the exact "
+      "zero-order-hold model of the plant: state feedback u[k] = -K x[k] applied through the hold "
+      "(`state_feedback_zoh`); PIDs with backward-Euler integral and derivative (`pid_backward_euler`); "
+      "observer-based compensators and LQG regulators as discrete filters, their continuous compensator "
+      "converted by Tustin (`compensator_tustin`). *With delay*: the command computed from the sample at k "
+      "reaches the motor at k + 1. *ρ* is the spectral radius of the whole sampled-data loop (plant, "
+      "controller and delay states); stable means ρ < 1 - 1e-9. *Ts_max* is the largest sampling period in "
+      "[{}, {}] s below which the loop stays stable (a logarithmic scan of {} points, then bisection). "
+      "The *redesign* is the same design done in discrete time on the ZOH model at Ts: dlqr with the same Q "
+      "and R, placement of the mapped poles z = e^(s Ts), observers from the mapped observer poles and the "
+      "Kalman filter from the same noise intensities (kalmd); for LQR designs also dlqr on the model with "
+      "the "
+      "one-sample delay (*delay-aware*, u[k] = -K_x x[k] - K_u u[k-1]); its θ metrics are beside the "
+      "continuous ones "
+      "(|θ| max in rad, 2 % settling time in s; — where there is none).\n\n",
+      num(r.ts_max_options.ts_lo, 3), num(r.ts_max_options.ts_hi, 3), r.ts_max_options.grid_points);
+
+  // §3.2 as printed.
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    const auto& g = r.digital[i];
+    if (!g.thesis_c2d) continue;
+    const auto& t = *g.thesis_c2d;
+    md += fmt::format("### §3.2, eq. {}: c2d(feedback(G, C), {} s, 'zoh') for {}\n\n", t.spec.equation,
+                      num(t.spec.Ts, 4), r.designs[i].spec.id);
+    md += fmt::format("```\nH(z) = {}\n```\n\n", transfer_function(t.H, 5));
+    md += comparison_rows(t.comparisons);
+    md +=
+        "| pole of H(z) | abs(z) | abs(z) - 1 | continuous closed-loop pole s | e^(s Ts) |\n"
+        "|---:|---:|---:|---:|---:|\n";
+    for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
+      Eigen::Index best = 0;
+      for (Eigen::Index j = 1; j < t.continuous_poles.size(); ++j) {
+        if (std::abs(std::exp(t.continuous_poles(j) * t.spec.Ts) - t.poles(k)) <
+            std::abs(std::exp(t.continuous_poles(best) * t.spec.Ts) - t.poles(k)))
+          best = j;
+      }
+      md += fmt::format("| {} | {:.9f} | {:+.3g} | {} | {} |\n", complex(t.poles(k), 6), t.pole_magnitudes(k),
+                        t.pole_magnitudes(k) - 1.0, complex(t.continuous_poles(best), 5),
+                        complex(std::exp(t.continuous_poles(best) * t.spec.Ts), 6));
+    }
+    md += fmt::format(
+        "\nThe loop as the robot runs it (`{}`): ρ = {} without delay, ρ = {} with one sample of delay; "
+        "Ts_max (s): {} (with delay {}; none: not stable at any Ts searched).\n\n",
+        g.discrete.method, verdict(g.discrete), verdict(g.discrete_delay1), ts_max(g.discrete),
+        ts_max(g.discrete_delay1));
+  }
+
+  md += "### Every design as a digital controller\n\n";
+  md +=
+      "| design | continuous | fastest pole (rad/s) | ρ at Ts | ρ with delay | Ts_max (s) | Ts_max with "
+      "delay "
+      "(s) | redesign: ρ | redesign with delay | abs(θ) max: continuous / redesign | settling (s): "
+      "continuous / redesign |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    const auto& d = r.designs[i];
+    const auto& g = r.digital[i];
+    const study::ResponseResult* c = headline(d.responses);
+    const study::ResponseResult* x = g.redesign ? headline(g.redesign->responses) : nullptr;
+    const std::string cont = analysis::to_string(d.stability);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} / {} |\n", d.spec.id,
+                      d.stability == analysis::Stability::kStable ? cont : "**" + cont + "**",
+                      num(g.fastest_pole, 4), verdict(g.discrete), verdict(g.discrete_delay1),
+                      ts_max(g.discrete), ts_max(g.discrete_delay1),
+                      g.redesign ? verdict(g.redesign->discrete) : "—",
+                      g.redesign ? with_aware(*g.redesign) : "—", peak_abs(c), peak_abs(x),
+                      c ? settle(c->metrics.settling_time) : "—", x ? settle(x->metrics.settling_time) : "—");
+  }
+  md += "\n";
+  bool notes = false;
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    const auto& g = r.digital[i];
+    if (g.redesign || r.designs[i].spec.kind == study::DesignKind::kPid) continue;
+    if (!notes) md += "Not redesigned:\n\n";
+    notes = true;
+    md += fmt::format("- {}: {}\n", g.id, g.redesign_note);
+  }
+  if (notes) md += "\n";
+  md += "Redesigned gains (discrete, for the ZOH model at Ts):\n\n";
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    const auto& g = r.digital[i];
+    if (!g.redesign) continue;
+    md += fmt::format("- {}: K = {}", g.id, matrix(g.redesign->K, 6));
+    if (g.redesign->L.size() > 0) md += fmt::format(", L = {}", matrix(g.redesign->L.transpose(), 6));
+    md += fmt::format("; loop poles {}\n", roots(g.redesign->discrete.poles, 4));
+  }
+  md += "\n";
+  if (with_figures) {
+    md += "### Figures\n\n";
+    for (const auto& f : digital_figures(r)) {
+      md += fmt::format("![Figure {}](figures/{}.png)\n\n*{} ([SVG](figures/{}.svg)).*\n\n", f.number,
+                        f.plot.stem, f.caption, f.plot.stem);
+    }
+  }
+  md += fmt::format("### Findings (digital implementation)\n\n");
+  for (const auto& f : r.digital_findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
+  return md + "\n";
+}
+
+std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
+  std::vector<DesignFigure> out;
+  const char* numbers[][2] = {{"3.8", "3.9"}, {"3.10", "3.11"}};
+  int which = 0;
+  for (size_t i = 0; i < r.designs.size() && which < 2; ++i) {
+    const auto& g = r.digital[i];
+    if (!g.thesis_c2d) continue;
+    const auto& d = r.designs[i];
+    const auto& t = *g.thesis_c2d;
+    const std::string gains =
+        fmt::format("K_p={}, K_i={}, K_d={}", num(d.spec.pid.Kp), num(d.spec.pid.Ki), num(d.spec.pid.Kd));
+    // Pole-zero map of H(z) with the unit circle.
+    Plot pz;
+    const std::string pz_number = numbers[which][0];
+    pz.stem = fmt::format("fig{}", std::string(pz_number).replace(1, 1, "_"));
+    pz.title =
+        fmt::format("Figure {}: pole-zero map of H(z), eq. {} ({})", pz_number, t.spec.equation, gains);
+    pz.xlabel = "Real axis";
+    pz.ylabel = "Imaginary axis";
+    pz.equal_axes = true;
+    pz.unit_circle = true;
+    double reach = 1.2;
+    for (auto z : t.zeros) reach = std::max(reach, 1.1 * std::abs(z));
+    pz.xmin = -reach;
+    pz.xmax = reach;
+    pz.ymin = -reach;
+    pz.ymax = reach;
+    pz.series.push_back(Series{"poles", points(t.poles), "points pt 2 ps 2.5 lw 2 lc rgb '#c00000'", {}});
+    if (t.zeros.size() > 0)
+      pz.series.push_back(Series{"zeros", points(t.zeros), "points pt 6 ps 2.5 lw 2 lc rgb '#0050c0'", {}});
+    // A zoom on z = 1, where the poles that decide stability sit.
+    double w = 1e-4;
+    for (auto z : t.poles)
+      if (std::abs(z - 1.0) < 0.01) w = std::max(w, 2.5 * std::abs(z - 1.0));
+    Plot zoom;
+    zoom.title = fmt::format("zoom on z = 1 (±{:.2g})", w);
+    zoom.xlabel = "Real axis";
+    zoom.ylabel = "Imaginary axis";
+    zoom.equal_axes = true;
+    zoom.xmin = 1.0 - w;
+    zoom.xmax = 1.0 + w;
+    zoom.ymin = -w;
+    zoom.ymax = w;
+    zoom.series = pz.series;
+    for (auto& x : zoom.series) x.title.clear();  // the legend is the top panel's
+    // The unit circle as data: gnuplot's circle object is a coarse polygon at this scale.
+    const int arc_points = 201;
+    const double half = 1.5 * std::asin(std::min(1.0, w));
+    Matrix arc(arc_points, 2);
+    for (int k = 0; k < arc_points; ++k) {
+      const double a = -half + 2.0 * half * k / (arc_points - 1);
+      arc.row(k) << std::cos(a), std::sin(a);
+    }
+    zoom.series.insert(zoom.series.begin(), Series{"", arc, "lines lw 1 dt 2 lc rgb '#808080'", {}});
+    zoom.xtic_step = w / 2;
+    Matrix lab(t.poles.size(), 2);
+    std::vector<std::string> text;
+    for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
+      lab.row(k) << t.poles(k).real(), t.poles(k).imag() + 0.12 * w;
+      text.push_back(fmt::format("|z| = {:.6f}", t.pole_magnitudes(k)));
+    }
+    zoom.series.push_back(Series{"", lab, "labels font ',10' tc rgb '#c00000'", text});
+    pz.below.push_back(zoom);
+    pz.panel_height = 480;
+    out.push_back(DesignFigure{pz_number, pz.title, pz});
+    // Impulse responses: continuous, the thesis's c2d, and the loop the robot would run.
+    Plot im;
+    const std::string im_number = numbers[which][1];
+    im.stem = fmt::format("fig{}", std::string(im_number).replace(1, 1, "_"));
+    im.title = fmt::format("Figure {}: impulse response of θ ({})", im_number, gains);
+    im.xlabel = "Time (s)";
+    im.ylabel = "θ (rad)";
+    im.key = "inside right bottom";
+    if (const auto* c = find(d.responses, "impulse.theta"))
+      im.series.push_back(Series{"continuous", trace(c->t, c->y), "lines lw 2 lc rgb '#0050c0'", {}});
+    im.series.push_back(Series{fmt::format("thesis: c2d(feedback(G, C)), Ts = {} s", num(t.spec.Ts)),
+                               trace(t.impulse.t, t.impulse.y),
+                               "steps lw 1.5 lc rgb '#c00000'",
+                               {}});
+    if (const auto* s = find(g.responses, "impulse.theta")) {
+      im.series.push_back(Series{fmt::format("sampled-data loop, Ts = {} s", num(r.ts)),
+                                 trace(s->t, s->y),
+                                 "points pt 7 ps 0.5 lc rgb '#00a050'",
+                                 {}});
+    }
+    out.push_back(DesignFigure{im_number, im.title, im});
+    ++which;
+  }
+  // Spectral radius of every design's sampled-data loop against the sampling period.
+  const Vector grid = sim::log_grid(std::max(1e-4, r.ts_max_options.ts_lo), r.ts_max_options.ts_hi, 61);
+  struct Panel {
+    const char* title;
+    std::vector<study::DesignKind> kinds;
+    const char* controller_prefix;  // compensators: only those whose controller starts so
+  };
+  const std::vector<Panel> panels{
+      {"PID, PD (backward Euler)", {study::DesignKind::kPid}, ""},
+      {"state feedback (ZOH)", {study::DesignKind::kPlace, study::DesignKind::kLqr}, ""},
+      {"place + observer (Tustin)", {study::DesignKind::kCompensator}, "place."},
+      {"LQR + observer, LQG (Tustin)", {study::DesignKind::kCompensator, study::DesignKind::kLqg}, "lqr."}};
+  const char* colours[] = {"#0050c0", "#c00000", "#00a050", "#a000a0", "#c08000",
+                           "#404040", "#00a0c0", "#8080ff", "#c06080", "#60a000"};
+  Plot first;
+  int count = 0;
+  for (size_t k = 0; k < panels.size(); ++k) {
+    Plot p;
+    p.title = k == 0 ? fmt::format(
+                           "Spectral radius ρ of the sampled-data loop against Ts (dotted: ρ = 1; "
+                           "dashed: the study's Ts = {} s; clipped at 2)",
+                           num(r.ts))
+                     : "";
+    p.xlabel = k + 1 == panels.size() ? "sampling period Ts (s)" : "";
+    p.ylabel = fmt::format("ρ, {}", panels[k].title);
+    p.logx = true;
+    p.zero_axes = false;
+    p.xmin = grid(0);
+    p.xmax = grid(grid.size() - 1);
+    p.ymin = 0.6;
+    p.ymax = 2.0;
+    int c = 0;
+    for (const auto& d : r.designs) {
+      bool in = false;
+      for (auto kind : panels[k].kinds) in = in || d.spec.kind == kind;
+      if (d.spec.kind == study::DesignKind::kCompensator)
+        in = in && d.spec.controller.starts_with(panels[k].controller_prefix);
+      if (!in) continue;
+      const sim::SpectralRadiusCurve curve = study::spectral_radius_curve(d, r.model, grid);
+      Matrix m(grid.size(), 2);
+      m.col(0) = curve.Ts;
+      m.col(1) = curve.spectral_radius.cwiseMin(1.99);
+      const std::string dash = c >= 10 ? " dt 2" : "";
+      const std::string label = d.spec.id.starts_with("compensator.")
+                                    ? d.spec.id.substr(std::string("compensator.").size())
+                                    : d.spec.id;
+      p.series.push_back(
+          Series{label, m, fmt::format("lines lw 1.5 lc rgb '{}'{}", colours[c % 10], dash), {}});
+      ++c;
+    }
+    if (c == 0) continue;
+    Matrix one(2, 2);
+    one << grid(0), 1.0, grid(grid.size() - 1), 1.0;
+    p.series.push_back(Series{"", one, "lines lw 1 dt 3 lc rgb 'black'", {}});
+    Matrix at(2, 2);
+    at << r.ts, p.ymin, r.ts, p.ymax;
+    p.series.push_back(Series{"", at, "lines lw 1 dt 2 lc rgb '#808080'", {}});
+    if (count == 0) {
+      first = p;
+    } else {
+      first.below.push_back(p);
+    }
+    ++count;
+  }
+  if (count > 0) {
+    first.stem = "fig_digital_spectral_radius";
+    out.push_back(DesignFigure{"D.1",
+                               "Figure D.1: spectral radius of every design's sampled-data loop against "
+                               "the sampling period (clipped at 2)",
+                               first});
+  }
+  return out;
+}
+
+}  // namespace motobalance::report

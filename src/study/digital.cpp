@@ -1,0 +1,286 @@
+// The digital implementation of every design at Ts: sampled-data loops, Ts_max, redesigns, §3.2.
+#include "motobalance/study/digital.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/check.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/design/redesign.hpp"
+#include "motobalance/lti/c2d.hpp"
+#include "motobalance/lti/conversions.hpp"
+#include "motobalance/sim/metrics.hpp"
+#include "motobalance/sim/response.hpp"
+
+namespace motobalance::study {
+
+namespace {
+
+constexpr const char* kStateNames[] = {"theta", "theta_dot", "omega"};
+
+// The run-time forms of the continuous designs: PID integral and derivative by backward Euler
+// (proper for the thesis's unfiltered derivative), state feedback sampled and held.
+const design::DiscretePidOptions kPidForm{design::DiscretizationMethod::kBackwardEuler,
+                                          design::DiscretizationMethod::kBackwardEuler};
+
+SampledResult to_result(const sim::SampledLoop& loop, double Ts, std::string method) {
+  SampledResult r;
+  r.Ts = Ts;
+  r.method = std::move(method);
+  r.poles = loop.poles;
+  r.spectral_radius = loop.spectral_radius;
+  r.stability = loop.stability;
+  return r;
+}
+
+// A sampling period at which the controller cannot be realized (NoSolution, e.g. the Tustin image
+// of a compensator pole at s = 2 / Ts) counts as not stable.
+void search_ts_max(SampledResult& r, const std::function<sim::SampledLoop(double)>& loop,
+                   const sim::TsMaxOptions& o) {
+  const std::function<analysis::Stability(double)> verdict = [&](double T) {
+    try {
+      return loop(T).stability;
+    } catch (const NoSolution&) {
+      return analysis::Stability::kUnstable;
+    }
+  };
+  r.Ts_max = sim::ts_max(verdict, o).ts_max;
+  r.Ts_max_searched = true;
+}
+
+// An unstable loop's response can overflow within the window (rho = 20 over 1500 samples): it is
+// kept up to its last finite sample, so its metrics describe what was computed.
+void add_response(std::vector<ResponseResult>& out, const std::string& name, const Vector& t,
+                  const Vector& y) {
+  Eigen::Index n = 0;
+  while (n < y.size() && std::isfinite(y(n)) && std::abs(y(n)) < 1e150) ++n;
+  n = std::max<Eigen::Index>(n, 1);
+  const Vector tn = t.head(n), yn = y.head(n);
+  out.push_back(ResponseResult{name, tn, yn, sim::response_metrics(tn, yn, 0.0)});
+}
+
+// The discrete loop's response to the thesis's impulse at the plant input: the continuous impulse
+// puts the plant at x(0+) = B with the controller at rest, and the sampled loop starts there.
+// Every plant state, named as the continuous responses.
+std::vector<ResponseResult> impulse_responses(const sim::SampledLoop& loop, const ModelAnalysis& model,
+                                              double window, double Ts, Eigen::Index states) {
+  const Eigen::Index n = model.sys.A().rows();
+  Vector z0 = Vector::Zero(loop.closed_loop.A().rows());
+  z0.head(n) = model.sys.B().col(0);
+  const sim::Response resp = sim::initial(loop.closed_loop, z0, window, Ts);
+  std::vector<ResponseResult> out;
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(states, 3); ++i)
+    add_response(out, fmt::format("impulse.{}", kStateNames[i]), resp.t, resp.state(i));
+  return out;
+}
+
+// LQG, eq. (5.19) in discrete time: x(0) = x0, the predictor's estimate x̂(0) = x0 - e0; the
+// responses of x and of e = x - x̂.
+std::vector<ResponseResult> lqg_responses(const sim::SampledLoop& loop, const DesignSpec& spec, double Ts) {
+  const Eigen::Index n = spec.x0.size();
+  Vector z0 = Vector::Zero(loop.closed_loop.A().rows());
+  z0.head(n) = spec.x0;
+  z0.segment(n, n) = spec.x0 - spec.e0;
+  const sim::Response resp = sim::initial(loop.closed_loop, z0, spec.window, Ts);
+  std::vector<ResponseResult> out;
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i)
+    add_response(out, fmt::format("initial.{}", kStateNames[i]), resp.t, resp.state(i));
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i) {
+    add_response(out, fmt::format("initial.e_{}", kStateNames[i]), resp.t, resp.state(i) - resp.state(n + i));
+  }
+  return out;
+}
+
+double fastest(const DesignResult& d) {
+  double m = 0;
+  for (Eigen::Index i = 0; i < d.closed_loop_poles.size(); ++i)
+    m = std::max(m, std::abs(d.closed_loop_poles(i)));
+  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) m = std::max(m, std::abs(d.observer_poles(i)));
+  return m;
+}
+
+// §3.2: H(z) = c2d(feedback(G, C), Ts, 'zoh'), the closed loop sampled after it was closed.
+ThesisC2dResult thesis_c2d(const DesignResult& d, const ModelAnalysis& model) {
+  const ThesisC2dSpec& spec = *d.spec.thesis_c2d;
+  ThesisC2dResult r;
+  r.spec = spec;
+  const design::ClosedLoop cl = design::pid_closed_loop(model.tf, d.spec.pid);
+  r.continuous_poles = cl.poles;
+  const lti::StateSpace Hd = lti::c2d(lti::ss(cl.closed_loop), spec.Ts, lti::C2dMethod::kZoh);
+  r.H = lti::tf(Hd);
+  r.poles = analysis::sort_desc_real(analysis::pole(Hd));
+  r.zeros = analysis::zero(r.H);
+  r.pole_magnitudes = r.poles.cwiseAbs();
+  const Vector& num = r.H.num();
+  const Vector& den = r.H.den();
+  if (static_cast<Eigen::Index>(spec.num.size()) == num.size()) {
+    const auto rows = compare("num", spec.num, Matrix(num));
+    r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
+  }
+  if (static_cast<Eigen::Index>(spec.den.size()) == den.size()) {
+    const auto rows = compare("den", spec.den, Matrix(den));
+    r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
+  }
+  const sim::Response resp = sim::impulse(Hd, d.spec.window, spec.Ts);
+  r.impulse = ResponseResult{"impulse.theta", resp.t, resp.output(0),
+                             sim::response_metrics(resp.t, resp.output(0), 0.0)};
+  return r;
+}
+
+RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
+                           const std::map<std::string, DigitalResult>& earlier, double Ts) {
+  const lti::StateSpace& sys = model.sys;
+  const lti::StateSpace Pd = sim::zoh_model(sys, Ts);
+  const Eigen::Index n = sys.A().rows();
+  RedesignResult r;
+  const auto finish_state_feedback = [&](const std::string& method) {
+    r.controller_poles = analysis::sort_desc_real(analysis::pole(lti::StateSpace(
+        Pd.A() - Pd.B() * r.K, Pd.B(), Matrix::Identity(n, n), Matrix::Zero(n, 1), Pd.timebase())));
+    const sim::SampledLoop loop = sim::sampled_state_feedback(sys, r.K, Ts);
+    r.discrete = to_result(loop, Ts, method);
+    r.discrete_delay1 =
+        to_result(sim::sampled_state_feedback(sys, r.K, Ts, sim::ComputationDelay::kOneSample), Ts, method);
+    r.responses = impulse_responses(loop, model, d.spec.window, Ts, n);
+  };
+  const auto controller_K = [&]() -> const Matrix& {
+    const DigitalResult& c = earlier.at(d.spec.controller);
+    if (!c.redesign) {
+      throw NoSolution(
+          fmt::format("the controller {} has no discrete redesign ({})", d.spec.controller, c.redesign_note));
+    }
+    return c.redesign->K;
+  };
+  const auto finish_compensator = [&](const std::string& method) {
+    r.controller_poles = earlier.at(d.spec.controller).redesign->controller_poles;
+    r.observer_poles = analysis::sort_desc_real(analysis::pole(lti::StateSpace(
+        Pd.A() - r.L * Pd.C(), Pd.B(), Matrix::Identity(n, n), Matrix::Zero(n, 1), Pd.timebase())));
+    const sim::SampledLoop loop = sim::sampled_compensator(sys, r.K, r.L, Ts);
+    r.discrete = to_result(loop, Ts, method);
+    r.discrete_delay1 =
+        to_result(sim::sampled_compensator(sys, r.K, r.L, Ts, design::EstimatorForm::kPredictor,
+                                           sim::ComputationDelay::kOneSample),
+                  Ts, method);
+    return loop;
+  };
+  switch (d.spec.kind) {
+    case DesignKind::kPid:
+      throw NoSolution(
+          "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital form is "
+          "the backward-Euler PID of the sampled-data loop");
+    case DesignKind::kPlace: {
+      const design::PlaceResult p = design::redesign_place(sys, d.spec.poles, Ts);  // z = e^{s Ts}
+      r.K = p.K;
+      r.design_error = p.max_relative_error;
+      finish_state_feedback("place_mapped_poles");
+      break;
+    }
+    case DesignKind::kLqr: {
+      const design::LqrResult l = design::redesign_lqr(sys, d.Q, d.R, Ts);  // dlqr, same Q and R
+      r.K = l.K;
+      r.design_error = l.residual;
+      finish_state_feedback("dlqr");
+      const design::LqrResult la = design::redesign_lqr_delayed(sys, d.Q, d.R, Ts);  // knows its delay
+      r.K_delay_aware = la.K;
+      r.delay_aware =
+          to_result(sim::sampled_delay_aware_state_feedback(sys, la.K, Ts), Ts, "dlqr_delay_aware");
+      break;
+    }
+    case DesignKind::kCompensator: {
+      r.K = controller_K();
+      const design::ObserverResult o = design::redesign_observer(sys, d.observer_poles, Ts);
+      r.L = o.L;
+      r.design_error = o.max_relative_error;
+      const sim::SampledLoop loop = finish_compensator("compensator_mapped_poles");
+      r.responses = impulse_responses(loop, model, d.spec.window, Ts, n);
+      break;
+    }
+    case DesignKind::kLqg: {
+      r.K = controller_K();
+      const design::KalmdResult k = design::kalmd(sys, d.spec.Qn, d.spec.Rn, Ts);  // same intensities
+      r.L = k.filter.L;
+      r.design_error = k.filter.residual;
+      const sim::SampledLoop loop = finish_compensator("lqg_kalmd");
+      r.responses = lqg_responses(loop, d.spec, Ts);
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+std::string sampled_method(DesignKind kind) {
+  switch (kind) {
+    case DesignKind::kPid:
+      return "pid_backward_euler";
+    case DesignKind::kPlace:
+    case DesignKind::kLqr:
+      return "state_feedback_zoh";
+    case DesignKind::kCompensator:
+    case DesignKind::kLqg:
+      return "compensator_tustin";
+  }
+  return "";
+}
+
+sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
+                                     sim::ComputationDelay delay) {
+  switch (d.spec.kind) {
+    case DesignKind::kPid:
+      return sim::sampled_pid(model.sys, d.spec.pid, Ts, kPidForm, delay);
+    case DesignKind::kPlace:
+    case DesignKind::kLqr:
+      return sim::sampled_state_feedback(model.sys, d.K, Ts, delay);
+    case DesignKind::kCompensator:
+    case DesignKind::kLqg:
+      return sim::emulated_compensator(model.sys, d.K, d.L, Ts, lti::C2dMethod::kTustin, delay);
+  }
+  throw InvalidArgument("sampled_design_loop: unknown design kind");
+}
+
+sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const ModelAnalysis& model,
+                                               const VectorRef& Ts_grid, sim::ComputationDelay delay) {
+  sim::SpectralRadiusCurve out{Ts_grid, Vector(Ts_grid.size())};
+  for (Eigen::Index i = 0; i < Ts_grid.size(); ++i) {
+    check::positive("Ts_grid entry", Ts_grid(i));
+    try {
+      out.spectral_radius(i) = sampled_design_loop(d, model, Ts_grid(i), delay).spectral_radius;
+    } catch (const NoSolution&) {
+      out.spectral_radius(i) = std::nan("");  // not realizable at this Ts (e.g. a Tustin pole at z = inf)
+    }
+  }
+  return out;
+}
+
+DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
+                                     const std::map<std::string, DigitalResult>& earlier, double Ts,
+                                     const sim::TsMaxOptions& ts_max_options) {
+  check::positive("sampling time Ts", Ts);
+  DigitalResult r;
+  r.id = d.spec.id;
+  r.Ts = Ts;
+  r.fastest_pole = fastest(d);
+  const std::string method = sampled_method(d.spec.kind);
+  for (const auto delay : {sim::ComputationDelay::kNone, sim::ComputationDelay::kOneSample}) {
+    const sim::SampledLoop loop = sampled_design_loop(d, model, Ts, delay);
+    SampledResult& out = delay == sim::ComputationDelay::kNone ? r.discrete : r.discrete_delay1;
+    out = to_result(loop, Ts, method);
+    search_ts_max(
+        out, [&](double T) { return sampled_design_loop(d, model, T, delay); }, ts_max_options);
+    if (delay == sim::ComputationDelay::kNone && d.spec.kind != DesignKind::kLqg) {
+      const Eigen::Index states = d.spec.kind == DesignKind::kPid ? 1 : model.sys.A().rows();
+      r.responses = impulse_responses(loop, model, d.spec.window, Ts, states);
+    }
+  }
+  try {
+    r.redesign = redesign_of(d, model, earlier, Ts);
+  } catch (const Error& e) {
+    r.redesign_note = e.what();
+  }
+  if (d.spec.thesis_c2d) r.thesis_c2d = thesis_c2d(d, model);
+  return r;
+}
+
+}  // namespace motobalance::study

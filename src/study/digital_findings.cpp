@@ -1,0 +1,165 @@
+// Findings of §3.2 and of the digital implementation: computed from the digital results.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/analysis/stability.hpp"
+#include "motobalance/study/reproduction.hpp"
+
+namespace motobalance::study {
+
+namespace {
+
+std::string c(Complex z) {
+  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
+  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
+}
+
+std::string ts_max_text(const SampledResult& s) {
+  if (!s.Ts_max_searched) return "not searched";
+  if (!s.Ts_max) return "none (not stable at any period searched)";
+  return fmt::format("{:.4g} s", *s.Ts_max);
+}
+
+std::string verdict(const SampledResult& s) {
+  return fmt::format("spectral radius {:.6f}, {}", s.spectral_radius, analysis::to_string(s.stability));
+}
+
+// Where a pole of the sampled continuous loop lies, relative to the unit circle, beyond rounding.
+std::string circle_position(double magnitude) {
+  const double d = magnitude - 1.0;
+  if (std::abs(d) <= analysis::kStabilityTolerance) return "on the unit circle";
+  return fmt::format("{} the unit circle (|z| - 1 = {:+.3g})", d > 0 ? "outside" : "inside", d);
+}
+
+Finding thesis_c2d_finding(const DesignResult& d, const DigitalResult& g) {
+  const ThesisC2dResult& t = *g.thesis_c2d;
+  std::string near_one;
+  for (Eigen::Index i = 0; i < t.poles.size(); ++i) {
+    if (std::abs(t.pole_magnitudes(i) - 1.0) > 1e-3) continue;
+    // The continuous pole this z-plane pole is the image of: z = e^{s Ts}.
+    Eigen::Index k = 0;
+    double best = INFINITY;
+    for (Eigen::Index j = 0; j < t.continuous_poles.size(); ++j) {
+      const double e = std::abs(std::exp(t.continuous_poles(j) * t.spec.Ts) - t.poles(i));
+      if (e < best) best = e, k = j;
+    }
+    near_one += fmt::format("{}z = {} (|z| = {:.9f}, {}; the image of the continuous pole s = {})",
+                            near_one.empty() ? "" : "; ", c(t.poles(i)), t.pole_magnitudes(i),
+                            circle_position(t.pole_magnitudes(i)), c(t.continuous_poles(k)));
+  }
+  std::string text = fmt::format(
+      "Eq. {} is c2d(feedback(G, C), {} s, 'zoh'): it samples the continuous closed loop after it was "
+      "closed, so every pole is z = e^(s Ts) of a continuous closed-loop pole and |z| < 1 exactly when "
+      "Re s < 0. It cannot show a loss of stability by discretization, only the continuous loop's own "
+      "stability. Poles with |z| within 1e-3 of 1: {}. ",
+      t.spec.equation, t.spec.Ts, near_one.empty() ? "none" : near_one);
+  text += fmt::format(
+      "The loop the robot would run (ZOH plant, backward-Euler PID at Ts = {} s): {}; with one sample of "
+      "delay: {}; Ts_max = {}; with delay, Ts_max = {}.",
+      g.Ts, verdict(g.discrete), verdict(g.discrete_delay1), ts_max_text(g.discrete),
+      ts_max_text(g.discrete_delay1));
+  if (d.spec.pid.Ki != 0) {
+    const bool continuous_stable = d.stability == analysis::Stability::kStable;
+    const bool sampled_stable = g.discrete.stability == analysis::Stability::kStable;
+    text += fmt::format(
+        " The thesis concludes that this PID, stable in continuous time, loses stability in discrete "
+        "time. Here the continuous loop is {} and the sampled-data loop is {}: {}.",
+        analysis::to_string(d.stability), analysis::to_string(g.discrete.stability),
+        continuous_stable == sampled_stable
+            ? "discretization does not change the verdict, so the claim does not survive"
+            : (continuous_stable ? "the digital PID does lose stability, but for the sampled-data loop, not "
+                                   "because of poles of (3.7) on the unit circle"
+                                 : "the sampled-data loop is stable where the continuous one is not"));
+  }
+  return Finding{fmt::format("§3.2, eq. {}", t.spec.equation), text};
+}
+
+}  // namespace
+
+std::vector<Finding> digital_findings(const Reproduction& r) {
+  std::vector<Finding> out;
+  const std::string where = fmt::format("Digital implementation at Ts = {} s", r.ts);
+  for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
+    if (r.digital[i].thesis_c2d) out.push_back(thesis_c2d_finding(r.designs[i], r.digital[i]));
+  }
+  std::string lost, delay_lost, too_fast, redesign_fails;
+  const double nyquist = M_PI / r.ts;
+  int continuous_stable = 0, sampled_stable = 0, delay_stable = 0, redesigned = 0, redesign_stable = 0,
+      pids = 0;
+  for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
+    const DesignResult& d = r.designs[i];
+    const DigitalResult& g = r.digital[i];
+    const bool cs = d.stability == analysis::Stability::kStable;
+    continuous_stable += cs;
+    sampled_stable += g.discrete.stability == analysis::Stability::kStable;
+    delay_stable += g.discrete_delay1.stability == analysis::Stability::kStable;
+    if (cs && g.discrete.stability != analysis::Stability::kStable) {
+      lost += fmt::format("{}{} (rho = {:.4g}, Ts_max = {})", lost.empty() ? "" : "; ", d.spec.id,
+                          g.discrete.spectral_radius, ts_max_text(g.discrete));
+    } else if (cs && g.discrete_delay1.stability != analysis::Stability::kStable) {
+      delay_lost += fmt::format("{}{} (rho = {:.4g}, Ts_max = {})", delay_lost.empty() ? "" : "; ", d.spec.id,
+                                g.discrete_delay1.spectral_radius, ts_max_text(g.discrete_delay1));
+    }
+    if (g.fastest_pole > nyquist) {
+      too_fast += fmt::format("{}{} ({:.4g} rad/s, |s| Ts = {:.3g})", too_fast.empty() ? "" : "; ", d.spec.id,
+                              g.fastest_pole, g.fastest_pole * r.ts);
+    }
+    pids += d.spec.kind == DesignKind::kPid;
+    if (g.redesign) {
+      ++redesigned;
+      redesign_stable += g.redesign->discrete.stability == analysis::Stability::kStable;
+    } else if (d.spec.kind != DesignKind::kPid) {
+      redesign_fails +=
+          fmt::format("{}{}: {}", redesign_fails.empty() ? "" : "; ", d.spec.id, g.redesign_note);
+    }
+  }
+  std::string aware;
+  for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
+    const auto& x = r.digital[i].redesign;
+    if (!x || !x->delay_aware) continue;
+    aware += fmt::format("{}{}: rho {:.4g} ({}) ignoring the delay, {:.4g} ({}) knowing it",
+                         aware.empty() ? "" : "; ", r.designs[i].spec.id, x->discrete_delay1.spectral_radius,
+                         analysis::to_string(x->discrete_delay1.stability), x->delay_aware->spectral_radius,
+                         analysis::to_string(x->delay_aware->stability));
+  }
+  const size_t n = r.designs.size();
+  out.push_back(Finding{
+      where,
+      fmt::format("Of {} designs, {} are stable in continuous time, {} as sampled-data loops at Ts = {} s "
+                  "(continuous gains, no delay) and {} with one sample of computation delay.",
+                  n, continuous_stable, sampled_stable, r.ts, delay_stable)});
+  if (!lost.empty()) {
+    out.push_back(Finding{where, fmt::format("Stable in continuous time but not as digital controllers at "
+                                             "Ts = {} s: {}.",
+                                             r.ts, lost)});
+  }
+  if (!delay_lost.empty()) {
+    out.push_back(Finding{where, fmt::format("Stable at Ts = {} s without delay but not with one sample of "
+                                             "computation delay: {}.",
+                                             r.ts, delay_lost)});
+  }
+  if (!too_fast.empty()) {
+    out.push_back(Finding{
+        where,
+        fmt::format("Closed-loop or observer poles beyond the Nyquist frequency pi / Ts = {:.4g} rad/s, "
+                    "which a loop at {:.4g} Hz cannot follow as designed: {}.",
+                    nyquist, 1.0 / r.ts, too_fast)});
+  }
+  out.push_back(Finding{
+      where,
+      fmt::format("Discrete redesigns at Ts (dlqr with the same Q and R, placement of z = e^(s Ts), "
+                  "observers and Kalman filters on the ZOH model): {} of {} designed ({} PID/PD designs "
+                  "have no redesign rule), {} of them stable without delay.{}",
+                  redesigned, n, pids, redesign_stable,
+                  redesign_fails.empty() ? "" : fmt::format(" Not redesigned: {}.", redesign_fails))});
+  if (!aware.empty()) {
+    out.push_back(
+        Finding{where, fmt::format("One sample of computation delay, LQR redesigns at Ts = {} s "
+                                   "(dlqr, and dlqr on the ZOH model with the delay as a state): {}.",
+                                   r.ts, aware)});
+  }
+  return out;
+}
+
+}  // namespace motobalance::study

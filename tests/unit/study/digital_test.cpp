@@ -1,0 +1,229 @@
+// The digital implementation of the study (every design at Ts): against GNU Octave's sampled-data
+// loops (tests/oracle/sampled_reference.m), the thesis's printed (3.6)/(3.7), and analytic facts.
+#include "motobalance/study/digital.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "motobalance/core/error.hpp"
+#include "motobalance/study/reproduction.hpp"
+#include "support/oracle.hpp"
+
+namespace motobalance::study {
+namespace {
+
+using testing::complex_of;
+using testing::matrix_of;
+using testing::multiset_rel_diff;
+using testing::rel_diff;
+
+Reproduction run(const std::string& robot, const ReproduceOptions& o = {}) {
+  return reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/" + robot + ".toml"),
+                   builtin_thesis_study(), "built-in", o);
+}
+
+struct Entry {
+  const DesignResult* design;
+  const DigitalResult* digital;
+};
+
+std::map<std::string, Entry> by_id(const Reproduction& r) {
+  std::map<std::string, Entry> out;
+  for (size_t i = 0; i < r.designs.size(); ++i)
+    out[r.designs[i].spec.id] = Entry{&r.designs[i], &r.digital[i]};
+  return out;
+}
+
+void expect_ts_max(const SampledResult& s, const nlohmann::json& ref, const std::string& what) {
+  ASSERT_TRUE(s.Ts_max_searched) << what;
+  if (ref.is_null()) {
+    EXPECT_FALSE(s.Ts_max.has_value()) << what << ": " << s.Ts_max.value_or(-1);
+  } else {
+    ASSERT_TRUE(s.Ts_max.has_value()) << what;
+    EXPECT_NEAR(*s.Ts_max / ref.get<double>(), 1.0, 2e-4) << what;  // the bisection's resolution is 1e-4
+  }
+}
+
+void expect_loop(const SampledResult& s, const nlohmann::json& e, const std::string& tag, double tol,
+                 const std::string& what) {
+  const double rho = e["spectral_radius"][tag].get<double>();
+  EXPECT_NEAR(s.spectral_radius, rho, tol * rho) << what << " " << tag;
+  EXPECT_LT(multiset_rel_diff(s.poles, complex_of(e["loop_poles"][tag])), 10 * tol) << what << " " << tag;
+}
+
+class DigitalOracle : public ::testing::TestWithParam<std::string> {};
+
+// The study's own designs, run digitally, against Octave's loops built from Octave's gains.
+TEST_P(DigitalOracle, SampledLoopsRedesignsAndTsMaxMatchOctave) {
+  const Reproduction r = run(GetParam());
+  const nlohmann::json s = testing::load_oracle("sampled_" + GetParam() + ".json");
+  ASSERT_EQ(r.ts, s["Ts"].get<double>());
+  const auto ids = by_id(r);
+  const nlohmann::json& ds = s["designs"];
+  int checked = 0;
+  for (const std::string id : {"lqr.case1", "lqr.case3", "place.case1", "place.case4"}) {
+    const DigitalResult& g = *ids.at(id).digital;
+    const nlohmann::json& e = ds["state_feedback." + id];
+    EXPECT_EQ(g.discrete.method, "state_feedback_zoh");
+    expect_loop(g.discrete, e, "none", 1e-8, id);
+    expect_loop(g.discrete_delay1, e, "one_sample", 1e-8, id);
+    expect_ts_max(g.discrete, e["ts_max"]["none"], id);
+    expect_ts_max(g.discrete_delay1, e["ts_max"]["one_sample"], id + " delay");
+    // The redesign: dlqr / placement of e^{s Ts} on the ZOH model.
+    const nlohmann::json& x = ds["redesign." + id];
+    ASSERT_TRUE(g.redesign.has_value()) << id << ": " << g.redesign_note;
+    EXPECT_LT(rel_diff(g.redesign->K, matrix_of(x["K"])), 1e-8) << id;
+    expect_loop(g.redesign->discrete, x, "none", 1e-7, "redesign " + id);
+    expect_loop(g.redesign->discrete_delay1, x, "one_sample", 1e-7, "redesign " + id);
+    if (id.rfind("lqr", 0) == 0) {
+      const nlohmann::json& a = ds["redesign_delayed." + id];
+      ASSERT_TRUE(g.redesign->delay_aware.has_value()) << id;
+      EXPECT_LT(rel_diff(g.redesign->K_delay_aware, matrix_of(a["K"])), 1e-8) << id;
+      expect_loop(*g.redesign->delay_aware, a, "one_sample", 1e-7, "delay-aware " + id);
+    } else {
+      EXPECT_FALSE(g.redesign->delay_aware.has_value()) << id;
+    }
+    ++checked;
+  }
+  for (const auto& [id, key] : std::map<std::string, std::string>{
+           {"pd.tuned", "pid.pd.tuned.backward_euler"}, {"pid.trial", "pid.pid.trial.backward_euler"}}) {
+    const DigitalResult& g = *ids.at(id).digital;
+    EXPECT_EQ(g.discrete.method, "pid_backward_euler");
+    expect_loop(g.discrete, ds[key], "none", 1e-9, id);
+    expect_loop(g.discrete_delay1, ds[key], "one_sample", 1e-9, id);
+    expect_ts_max(g.discrete, ds[key]["ts_max"]["none"], id);
+    EXPECT_FALSE(g.redesign.has_value());
+    ++checked;
+  }
+  {
+    const std::string id = "compensator.place.case1.x10";
+    const DigitalResult& g = *ids.at(id).digital;
+    EXPECT_EQ(g.discrete.method, "compensator_tustin");
+    const nlohmann::json& e = ds["emulated.compensator.place.case1.x10.tustin"];
+    expect_loop(g.discrete, e, "none", 1e-8, id);
+    expect_loop(g.discrete_delay1, e, "one_sample", 1e-8, id);
+    expect_ts_max(g.discrete, e["ts_max"]["none"], id);
+    // The 10x observer's mapped poles sit near z = 0 and its gain is large: 1e-6 (oracle README).
+    const nlohmann::json& x = ds["redesign.compensator.place.case1.x10.predictor"];
+    ASSERT_TRUE(g.redesign.has_value()) << g.redesign_note;
+    EXPECT_LT(rel_diff(g.redesign->L, matrix_of(x["L"])), 1e-6);
+    expect_loop(g.redesign->discrete, x, "none", 1e-6, "redesign " + id);
+    ++checked;
+  }
+  {
+    // kalmd with the same intensities: the predictor gain L of the discrete Kalman filter.
+    const DigitalResult& g = *ids.at("lqg.case1").digital;
+    ASSERT_TRUE(g.redesign.has_value()) << g.redesign_note;
+    EXPECT_LT(rel_diff(g.redesign->L, matrix_of(s["kalmd"]["lqg.case1"]["L"])), 1e-8);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, DigitalOracle,
+                         ::testing::Values("arduino-kit-rev2", "thesis-printed", "appendix-geometry",
+                                           "heavy-wheel"));
+
+// §3.2 on the printed matrices: (3.6) and (3.7) to the printed digits; every pole of H(z) is
+// e^{s Ts} of a continuous closed-loop pole; (3.7) has no pole on the unit circle and the PID run
+// digitally is stable, so "the PID loses stability in discrete time" does not hold.
+TEST(DigitalThesis, EquationsThreeSixAndSevenAndWhatTheyShow) {
+  const Reproduction r = run("thesis-printed");
+  const auto ids = by_id(r);
+  for (const std::string id : {"pd.tuned", "pid.trial"}) {
+    const DigitalResult& g = *ids.at(id).digital;
+    ASSERT_TRUE(g.thesis_c2d.has_value()) << id;
+    const ThesisC2dResult& t = *g.thesis_c2d;
+    EXPECT_EQ(t.comparisons.size(), static_cast<size_t>(t.H.num().size() + t.H.den().size())) << id;
+    for (const Comparison& c : t.comparisons) EXPECT_TRUE(c.within_rounding) << id << " " << c.quantity;
+    CVector mapped(t.continuous_poles.size());
+    for (Eigen::Index i = 0; i < mapped.size(); ++i) mapped(i) = std::exp(t.continuous_poles(i) * t.spec.Ts);
+    EXPECT_LT(multiset_rel_diff(t.poles, mapped), 1e-10) << id;
+    for (Eigen::Index i = 0; i < t.poles.size(); ++i)
+      EXPECT_DOUBLE_EQ(t.pole_magnitudes(i), std::abs(t.poles(i)));
+  }
+  const ThesisC2dResult& pd = *ids.at("pd.tuned").digital->thesis_c2d;
+  EXPECT_GT(pd.pole_magnitudes.maxCoeff(), 1.0 + 1e-4);  // the PD loop is unstable already (+0.0206)
+  const ThesisC2dResult& pid = *ids.at("pid.trial").digital->thesis_c2d;
+  EXPECT_LT(pid.pole_magnitudes.maxCoeff(), 1.0 - 1e-5);  // -0.0029 +- 0.05i: |z| = 0.99997
+  const DigitalResult& g = *ids.at("pid.trial").digital;
+  EXPECT_EQ(g.discrete.stability, analysis::Stability::kStable);
+  ASSERT_TRUE(g.discrete.Ts_max.has_value());
+  EXPECT_GT(*g.discrete.Ts_max, 0.01);
+  bool stated = false;
+  for (const Finding& f : r.digital_findings)
+    stated = stated || (f.where == "§3.2, eq. (3.7)" && f.text.find("does not survive") != std::string::npos);
+  EXPECT_TRUE(stated);
+}
+
+// Redesigned placement puts the ZOH loop's poles exactly at z = e^{s Ts}; the redesigned loops'
+// responses start where the continuous impulse puts the plant (x(0+) = B).
+TEST(DigitalThesis, RedesignsHitTheMappedPolesAndStartAtB) {
+  const Reproduction r = run("arduino-kit-rev2");
+  const auto ids = by_id(r);
+  for (const std::string id : {"place.case1", "place.case2", "place.case3", "place.case4", "place.case5"}) {
+    const Entry& e = ids.at(id);
+    ASSERT_TRUE(e.digital->redesign.has_value()) << id;
+    CVector mapped(e.design->spec.poles.size());
+    for (Eigen::Index i = 0; i < mapped.size(); ++i) mapped(i) = std::exp(e.design->spec.poles(i) * r.ts);
+    EXPECT_LT(multiset_rel_diff(e.digital->redesign->discrete.poles, mapped), 1e-9) << id;
+    const ResponseResult& theta = e.digital->redesign->responses.at(0);
+    EXPECT_EQ(theta.name, "impulse.theta");
+    EXPECT_NEAR(theta.y(0), r.model.sys.B()(0, 0), 1e-15);
+    EXPECT_NEAR(theta.t(1) - theta.t(0), r.ts, 1e-15);
+  }
+  // A continuous loop with poles beyond the Nyquist frequency is named with its numbers.
+  bool named = false;
+  for (const Finding& f : r.digital_findings)
+    named = named ||
+            (f.text.find("Nyquist") != std::string::npos && f.text.find("lqr.case1") != std::string::npos);
+  EXPECT_TRUE(named);
+}
+
+// The sampling period is a parameter: --ts changes every loop; a bad value is refused.
+TEST(DigitalThesis, SamplingPeriodIsAParameter) {
+  ReproduceOptions o;
+  o.ts = 0.002;
+  const Reproduction fast = run("arduino-kit-rev2", o);
+  EXPECT_EQ(fast.ts, 0.002);
+  ASSERT_EQ(fast.digital.size(), fast.designs.size());
+  for (const DigitalResult& g : fast.digital) {
+    EXPECT_EQ(g.discrete.Ts, 0.002);
+    EXPECT_EQ(g.discrete_delay1.Ts, 0.002);
+  }
+  // lqr.case1 (poles to -348 rad/s) fails at 100 Hz but works at 500 Hz (Ts_max = 5.5 ms).
+  const auto ids = by_id(fast);
+  EXPECT_EQ(ids.at("lqr.case1").digital->discrete.stability, analysis::Stability::kStable);
+  EXPECT_EQ(by_id(run("arduino-kit-rev2")).at("lqr.case1").digital->discrete.stability,
+            analysis::Stability::kUnstable);
+  for (double bad : {0.0, -0.01, std::nan("")}) {
+    o.ts = bad;
+    EXPECT_THROW(run("arduino-kit-rev2", o), InvalidArgument) << bad;
+  }
+  std::string text(builtin_thesis_study());
+  const auto at = text.find("ts = 0.01");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "ts = 0.0");
+  EXPECT_THROW(reproduce(plant::builtin_robot(), text, "s.toml"), ParseError);
+}
+
+TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
+  const auto msg = [](const std::string& c2d) {
+    try {
+      parse_designs("[[design]]\nid = \"a\"\nkind = \"pid\"\nKp = -1\nthesis_c2d = " + c2d + "\n", "s.toml");
+    } catch (const ParseError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\"], tz = 1 }").find("tz"), std::string::npos);
+  EXPECT_NE(msg("{ Ts = 0, num = [\"1\"], den = [\"1\"] }").find("Ts"), std::string::npos);
+  EXPECT_NE(msg("{ Ts = 0.01, den = [\"1\"] }").find("num"), std::string::npos);
+  EXPECT_NE(msg("3").find("thesis_c2d"), std::string::npos);
+  EXPECT_EQ(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\", \"2\"] }"), "");
+}
+
+}  // namespace
+}  // namespace motobalance::study
