@@ -73,3 +73,60 @@ void BM_Impulse5s(benchmark::State& state) {
 BENCHMARK(BM_Impulse5s)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+#include "motobalance/design/redesign.hpp"
+#include "motobalance/lti/c2d.hpp"
+#include "motobalance/sim/sampled_data.hpp"
+
+namespace {
+
+const lti::StateSpace& kit_plant() {
+  static const lti::StateSpace P = plant::plant_model(plant::Motorcycle(plant::kit_rev2()).linearize());
+  return P;
+}
+
+Matrix kit_lqr_gain() {
+  const auto m = plant::Motorcycle(plant::kit_rev2()).linearize();
+  return design::lqr(m.A, m.B, Matrix::Identity(3, 3), Matrix::Constant(1, 1, 0.01)).K;
+}
+
+void BM_C2dZoh(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(lti::c2d(kit_plant(), 0.01, lti::C2dMethod::kZoh));
+}
+BENCHMARK(BM_C2dZoh)->Unit(benchmark::kMicrosecond);
+
+void BM_Dlqr(benchmark::State& state) {
+  const Matrix Q = Matrix::Identity(3, 3), R = Matrix::Constant(1, 1, 0.01);
+  for (auto _ : state) benchmark::DoNotOptimize(design::redesign_lqr(kit_plant(), Q, R, 0.01));
+}
+BENCHMARK(BM_Dlqr)->Unit(benchmark::kMicrosecond);
+
+void BM_SampledStateFeedback(benchmark::State& state) {
+  const Matrix K = kit_lqr_gain();
+  for (auto _ : state) benchmark::DoNotOptimize(sim::sampled_state_feedback(kit_plant(), K, 0.01));
+}
+BENCHMARK(BM_SampledStateFeedback)->Unit(benchmark::kMicrosecond);
+
+void BM_TsMaxStateFeedback(benchmark::State& state) {
+  const Matrix K = kit_lqr_gain();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sim::ts_max(
+        [&](double Ts) { return sim::sampled_state_feedback(kit_plant(), K, Ts).spectral_radius; }));
+  }
+}
+BENCHMARK(BM_TsMaxStateFeedback)->Unit(benchmark::kMicrosecond);
+
+// The digital chapter alone: every design's sampled loops, Ts_max (with and without delay) and redesign.
+void BM_DigitalAllDesigns(benchmark::State& state) {
+  const study::Reproduction r =
+      study::reproduce(plant::builtin_robot(), study::builtin_thesis_study(), "built-in");
+  for (auto _ : state) {
+    std::map<std::string, study::DigitalResult> done;
+    for (const auto& d : r.designs)
+      done.emplace(d.spec.id, study::digital_implementation(d, r.model, done, r.ts, r.ts_max_options));
+    benchmark::DoNotOptimize(done);
+  }
+}
+BENCHMARK(BM_DigitalAllDesigns)->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -332,7 +332,8 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
     ++which;
   }
   // Spectral radius of every design's sampled-data loop against the sampling period.
-  const Vector grid = sim::log_grid(std::max(1e-4, r.ts_max_options.ts_lo), r.ts_max_options.ts_hi, 61);
+  const study::SpectralRadiusCurves curves = study::spectral_radius_curves(r);
+  const Vector& grid = curves.Ts;
   struct Panel {
     const char* title;
     std::vector<study::DesignKind> kinds;
@@ -349,11 +350,10 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
   int count = 0;
   for (size_t k = 0; k < panels.size(); ++k) {
     Plot p;
-    p.title = k == 0 ? fmt::format(
-                           "Spectral radius ρ of the sampled-data loop against Ts (dotted: ρ = 1; "
-                           "dashed: the study's Ts = {} s; clipped at 2)",
-                           num(r.ts))
-                     : "";
+    p.title = k == 0
+                  ? fmt::format("Figure D.1: ρ of the sampled-data loops (dotted: ρ = 1, dashed: Ts = {} s)",
+                                num(r.ts))
+                  : "";
     p.xlabel = k + 1 == panels.size() ? "sampling period Ts (s)" : "";
     p.ylabel = fmt::format("ρ, {}", panels[k].title);
     p.logx = true;
@@ -363,16 +363,16 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
     p.ymin = 0.6;
     p.ymax = 2.0;
     int c = 0;
-    for (const auto& d : r.designs) {
+    for (size_t i = 0; i < r.designs.size(); ++i) {
+      const study::DesignResult& d = r.designs[i];
       bool in = false;
       for (auto kind : panels[k].kinds) in = in || d.spec.kind == kind;
       if (d.spec.kind == study::DesignKind::kCompensator)
         in = in && d.spec.controller.starts_with(panels[k].controller_prefix);
       if (!in) continue;
-      const sim::SpectralRadiusCurve curve = study::spectral_radius_curve(d, r.model, grid);
       Matrix m(grid.size(), 2);
-      m.col(0) = curve.Ts;
-      m.col(1) = curve.spectral_radius.cwiseMin(1.99);
+      m.col(0) = grid;
+      m.col(1) = curves.rho.row(static_cast<Eigen::Index>(i)).transpose().cwiseMin(1.99);
       const std::string dash = c >= 10 ? " dt 2" : "";
       const std::string label = d.spec.id.starts_with("compensator.")
                                     ? d.spec.id.substr(std::string("compensator.").size())

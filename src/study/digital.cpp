@@ -13,6 +13,7 @@
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/sim/metrics.hpp"
 #include "motobalance/sim/response.hpp"
+#include "motobalance/study/reproduction.hpp"
 
 namespace motobalance::study {
 
@@ -251,6 +252,18 @@ sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const Mode
       out.spectral_radius(i) = std::nan("");  // not realizable at this Ts (e.g. a Tustin pole at z = inf)
     }
   }
+  return out;
+}
+
+SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points) {
+  if (points < 2)
+    throw InvalidArgument(fmt::format("spectral_radius_curves: points = {} must be >= 2", points));
+  SpectralRadiusCurves out;
+  out.Ts = sim::log_grid(std::max(1e-4, r.ts_max_options.ts_lo), r.ts_max_options.ts_hi, points);
+  out.rho.resize(static_cast<Eigen::Index>(r.designs.size()), points);
+  for (size_t i = 0; i < r.designs.size(); ++i)
+    out.rho.row(static_cast<Eigen::Index>(i)) =
+        spectral_radius_curve(r.designs[i], r.model, out.Ts).spectral_radius;
   return out;
 }
 

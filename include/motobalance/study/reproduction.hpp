@@ -33,6 +33,17 @@ struct Reproduction {
   std::vector<Finding> digital_findings{};  ///< §3.2 and the digital implementation
 };
 
+/// The spectral radius of every design's sampled-data loop (continuous gains, no delay) against
+/// the sampling period (Figure D.1): `Ts` holds `points` logarithmically spaced periods from
+/// max(1e-4, ts_lo) to ts_hi, `rho` one row per design of r.designs (NaN where the controller
+/// cannot be realized at that period).
+struct SpectralRadiusCurves {
+  Vector Ts;
+  Matrix rho;
+};
+/// Throws InvalidArgument for points < 2.
+SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points = 61);
+
 /// Options of reproduce().
 struct ReproduceOptions {
   /// The sampling period of the digital implementation, s (overrides the study's `ts`).
