@@ -171,6 +171,9 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
           "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital form is "
           "the backward-Euler PID of the sampled-data loop");
     case DesignKind::kPlace: {
+      if (d.spec.poles.size() == 0)
+        throw NoSolution(
+            "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)");
       const design::PlaceResult p = design::redesign_place(sys, d.spec.poles, Ts);  // z = e^{s Ts}
       r.K = p.K;
       r.design_error = p.max_relative_error;

@@ -428,3 +428,40 @@ TEST(CliDesign, EveryCommandHasHelpWithAnExample) {
 }
 
 }  // namespace
+
+namespace {
+
+// --ts: the design run as a digital controller, against Octave's sampled-data loops
+// (tests/oracle/data/sampled_thesis-printed.json, same Q, R and Ts).
+TEST(CliDigital, DesignAndSimulateAtASamplingPeriod) {
+  const json s = load_oracle("sampled_thesis-printed.json");
+  const json j = run_json("design lqr --Q 1,1,1 --R 0.01 --ts 0.01" + kRobot);
+  const json& ref = s["designs"]["state_feedback.lqr.case1"];
+  const double rho = ref["spectral_radius"]["none"].get<double>();
+  EXPECT_NEAR(j["discrete"]["spectral_radius"].get<double>(), rho, 1e-8 * rho);
+  EXPECT_EQ(j["discrete"]["stability"], "unstable");  // poles to -348 rad/s, beyond pi / Ts
+  EXPECT_NEAR(j["discrete"]["Ts_max"].get<double>() / ref["ts_max"]["none"].get<double>(), 1.0, 2e-4);
+  EXPECT_LT(rel_diff(matrix_of(j["redesign"]["K"]), matrix_of(s["designs"]["redesign.lqr.case1"]["K"])),
+            1e-8);
+  EXPECT_LT(rel_diff(matrix_of(j["redesign"]["delay_aware"]["K"]),
+                     matrix_of(s["designs"]["redesign_delayed.lqr.case1"]["K"])),
+            1e-8);
+  // The PID as it would run: backward Euler, stable at 100 Hz on the printed model.
+  const json& pr = s["designs"]["pid.pid.trial.backward_euler"];
+  const json p = run_json("simulate --Kp -280 --Ki -60 --Kd -23 --window 3 --ts 0.01" + kRobot);
+  EXPECT_EQ(p["discrete"]["method"], "pid_backward_euler");
+  EXPECT_NEAR(p["discrete"]["spectral_radius"].get<double>(), pr["spectral_radius"]["none"].get<double>(),
+              1e-12);
+  EXPECT_TRUE(p["redesign"].is_null());
+  const CliRun text = run("design place --poles -20,-30,-60 --ts 0.01" + kRobot);
+  ASSERT_EQ(text.status, 0) << text.out;
+  EXPECT_NE(text.out.find("As a digital controller at Ts = 0.01 s"), std::string::npos);
+  EXPECT_NE(text.out.find("place_mapped_poles"), std::string::npos);
+  for (const char* bad : {"0", "-0.01", "x"}) {
+    const CliRun r = run(std::string("design lqr --Q 1,1,1 --R 0.01 --ts ") + bad);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.out.find("--ts"), std::string::npos) << r.out;
+  }
+}
+
+}  // namespace

@@ -5,10 +5,12 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "design_options.hpp"
 #include "motobalance/design/kalman.hpp"
+#include "motobalance/report/digital_report.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 #include "options.hpp"
@@ -194,9 +196,11 @@ void run(Kind kind, const Options& o) {
       kind == Kind::kPlace ? "design place --poles" : fmt::format("design {}", spec.id);
   const study::DesignResult d =
       in_context(context, [&] { return study::run_design(spec, model, earlier, grid.dt); });
+  const std::optional<study::DigitalResult> digital = digital_of(o.common, d, controller, model, context);
   std::string out;
   if (o.common.json) {
     nlohmann::json j = report::design_json(d);
+    if (digital) j.update(report::digital_json(*digital));
     j["schema"] = kDesignSchema;
     j["robot"] = report::robot_json(model.source);
     j["dt"] = grid.dt;
@@ -204,6 +208,7 @@ void run(Kind kind, const Options& o) {
     out = report::dump(j);
   } else {
     out = design_text(kind, d, controller, model.source, grid.dt);
+    if (digital) out += digital_text(*digital);
   }
   // Nothing is written before everything has been computed; the CSV is written whole.
   if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
@@ -285,6 +290,7 @@ void add_design_command(CLI::App& app) {
            "  motobalance design lqr --Q 1,1,1 --R 0.01 " + robot +
                "   # eq. (4.23)\n"
                "  motobalance design lqr --bryson-x-max 0.1,2,300 --bryson-u-max 12\n"
+               "  motobalance design lqr --Q 1,1,1 --R 0.01 --ts 0.01   # as a 100 Hz digital controller\n"
                "  motobalance design lqr --bryson-x-max 0.1,2,300 --R 0.000069 --csv lqr.csv\n");
   add_kind(cmd, Kind::kObserver, "observer",
            "Luenberger observer N times faster than a state feedback, and the compensator's closed loop",

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/report/format.hpp"
@@ -21,6 +23,10 @@ void add_common(CLI::App* cmd, Common& c, bool responses) {
   cmd->add_option("--dt", c.dt, "grid step of the responses, s")->type_name("SECONDS")->capture_default_str();
   cmd->add_option("--csv", c.csv, "also write the response traces to this CSV file (t and one column each)")
       ->type_name("FILE");
+  cmd->add_option("--ts", c.ts,
+                  "also run the design as a digital controller at this sampling period, s (> 0): "
+                  "sampled-data loop with and without one sample of delay, Ts_max, discrete redesign")
+      ->type_name("SECONDS");
 }
 
 Grid parse_grid(const Common& c) {
@@ -191,6 +197,21 @@ void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn) {
   cmd->add_option("--Rn", Rn, "measurement noise intensity Rn = diag(LIST), p values > 0")
       ->type_name("LIST")
       ->required();
+}
+
+std::optional<study::DigitalResult> digital_of(const Common& c, const study::DesignResult& d,
+                                               const study::DesignResult* controller,
+                                               const study::ModelAnalysis& model,
+                                               const std::string& context) {
+  if (c.ts.empty()) return std::nullopt;
+  const double Ts = parse_number("--ts", c.ts);
+  require_positive("--ts", Ts);
+  return in_context(context + " --ts", [&] {
+    std::map<std::string, study::DigitalResult> before;
+    if (controller != nullptr)
+      before.emplace(controller->spec.id, study::digital_implementation(*controller, model, {}, Ts));
+    return study::digital_implementation(d, model, before, Ts);
+  });
 }
 
 }  // namespace motobalance::cli

@@ -5,10 +5,12 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/study/designs.hpp"
+#include "motobalance/study/digital.hpp"
 #include "output.hpp"
 
 namespace motobalance::cli {
@@ -21,6 +23,7 @@ inline constexpr const char* kSimulationSchema = "motobalance.simulation/1";
 /// parsed strictly by parse_grid).
 struct Common {
   std::string robot, csv, window = "5", dt = "0.01";
+  std::string ts;  ///< --ts: also run the design digitally at this sampling period (s)
   bool json = false;
 };
 void add_common(CLI::App* cmd, Common& c, bool responses);
@@ -83,5 +86,13 @@ auto in_context(const std::string& context, F&& f) -> decltype(f()) {
     throw InvalidArgument(context + ": " + e.what());
   }
 }
+
+/// --ts: the design `d` run as a digital controller (study::digital_implementation), its
+/// `controller` (observer / LQG) first so that the compensator's redesign can use its redesigned K;
+/// nullopt without --ts. Throws InvalidArgument naming --ts for a value that is not > 0, and the
+/// design's errors prefixed with `context`.
+std::optional<study::DigitalResult> digital_of(const Common& c, const study::DesignResult& d,
+                                               const study::DesignResult* controller,
+                                               const study::ModelAnalysis& model, const std::string& context);
 
 }  // namespace motobalance::cli

@@ -120,4 +120,38 @@ void write_file_whole(const std::string& option, const std::string& path, const 
   }
 }
 
+std::string digital_text(const study::DigitalResult& g) {
+  const auto loop = [](const study::SampledResult& s) {
+    std::string t = fmt::format("spectral radius {}, {}", report::num(s.spectral_radius, 6),
+                                analysis::to_string(s.stability));
+    if (s.Ts_max_searched)
+      t += s.Ts_max ? fmt::format("; Ts_max = {} s", report::num(*s.Ts_max, 4))
+                    : "; Ts_max: none (unstable at 1e-6 s)";
+    return t;
+  };
+  Lines lines{
+      {"method", g.discrete.method},
+      {"sampled-data loop", loop(g.discrete)},
+      {"with one sample delay", loop(g.discrete_delay1)},
+      {"fastest continuous pole",
+       fmt::format("{} rad/s (|s| Ts = {}; Nyquist pi / Ts = {} rad/s)", report::num(g.fastest_pole, 4),
+                   report::num(g.fastest_pole * g.Ts, 3), report::num(M_PI / g.Ts, 4))}};
+  if (g.redesign) {
+    const study::RedesignResult& x = *g.redesign;
+    lines.push_back({"redesign", x.discrete.method});
+    lines.push_back({"redesign K", report::matrix(x.K, 5)});
+    if (x.L.size() > 0) lines.push_back({"redesign L", report::matrix(x.L, 5)});
+    lines.push_back({"redesign loop", loop(x.discrete)});
+    lines.push_back({"redesign with delay", loop(x.discrete_delay1)});
+    if (x.delay_aware) {
+      lines.push_back({"delay-aware dlqr K", report::matrix(x.K_delay_aware, 5)});
+      lines.push_back({"delay-aware loop", loop(*x.delay_aware)});
+    }
+  } else {
+    lines.push_back({"redesign", g.redesign_note});
+  }
+  return fmt::format("\nAs a digital controller at Ts = {} s (plant behind a zero-order hold):\n{}",
+                     report::num(g.Ts, 6), aligned(lines));
+}
+
 }  // namespace motobalance::cli

@@ -8,6 +8,7 @@
 
 #include "motobalance/plant/robot.hpp"
 #include "motobalance/study/designs.hpp"
+#include "motobalance/study/digital.hpp"
 
 namespace motobalance::cli {
 
@@ -29,6 +30,11 @@ std::string robot_line(const plant::RobotSource& source);
 /// the window") under "`title` (window W s, grid step dt s):".
 std::string metrics_text(const std::string& title, const std::vector<study::ResponseResult>& responses,
                          double window, double dt);
+
+/// The "As a digital controller at Ts" block of --ts: method, sampled-data loop with and without
+/// one sample of delay (spectral radius, verdict, Ts_max), the fastest continuous pole against the
+/// Nyquist frequency, and the discrete redesign (or why there is none).
+std::string digital_text(const study::DigitalResult& g);
 
 /// The traces as CSV: a header "t,<name>,<name>,..." and one line per grid point, every value
 /// printed with 10 significant digits ("{:.10g}"). The responses must share the same grid (all

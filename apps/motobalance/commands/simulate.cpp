@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "design_options.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/report/digital_report.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/sim/metrics.hpp"
@@ -91,9 +92,12 @@ void run(const Options& o) {
     if (initial) x0 = parse_numbers("--x0", o.x0, n);
     d = in_context("simulate", [&] { return simulate_state_feedback(model, K, x0, grid); });
   }
+  const std::optional<study::DigitalResult> digital =
+      digital_of(o.common, d, nullptr, model, pid ? "simulate pid" : "simulate");
   std::string out;
   if (o.common.json) {
     nlohmann::json j = report::design_json(d);
+    if (digital) j.update(report::digital_json(*digital));
     j.erase("design_error");
     j.erase("comparisons");
     j.erase("thesis");
@@ -124,6 +128,7 @@ void run(const Options& o) {
                                  : "Response of every state to an impulse at the plant input u";
     out = robot_line(model.source) + "Simulation: " + title + "\n" + aligned(lines) + "\n" +
           metrics_text(what, d.responses, grid.window, grid.dt);
+    if (digital) out += digital_text(*digital);
   }
   if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
   std::cout << out;
