@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
@@ -25,6 +27,7 @@ const study::ResponseResult* find(const std::vector<study::ResponseResult>& v, c
 std::string settle(const std::optional<double>& v) { return v ? num(*v, 3) : std::string("—"); }
 
 std::string verdict(const study::SampledResult& s) {
+  if (!s.realizable) return "**not realizable**";
   const std::string v = analysis::to_string(s.stability);
   return fmt::format("{} {}", num(s.spectral_radius, 6),
                      s.stability == analysis::Stability::kStable ? v : "**" + v + "**");
@@ -39,7 +42,8 @@ std::string with_aware(const study::RedesignResult& d) {
 
 std::string ts_max(const study::SampledResult& s) {
   if (!s.Ts_max_searched) return "—";
-  return s.Ts_max ? num(*s.Ts_max, 3) : std::string("none");
+  if (!s.Ts_max) return "none";
+  return *s.Ts_max >= s.ts_hi ? fmt::format("≥ {}", num(s.ts_hi, 3)) : num(*s.Ts_max, 3);
 }
 
 // The headline response of a design: θ after the impulse, or θ from the LQG initial state.
@@ -86,12 +90,23 @@ Matrix trace(const Vector& t, const Vector& y) {
 }  // namespace
 
 json sampled_json(const study::SampledResult& s) {
-  return json{{"Ts", s.Ts},
-              {"spectral_radius", s.spectral_radius},
-              {"stability", analysis::to_string(s.stability)},
-              {"Ts_max", number_or_null(s.Ts_max)},
-              {"method", s.method},
-              {"poles", to_json(s.poles)}};
+  json j{{"Ts", s.Ts},
+         {"spectral_radius", s.realizable ? json(s.spectral_radius) : json(nullptr)},
+         {"stability", analysis::to_string(s.stability)},
+         {"Ts_max", number_or_null(s.Ts_max)},
+         {"method", s.method},
+         {"realizable", s.realizable},
+         {"poles", to_json(s.poles)}};
+  if (!s.realizable) j["note"] = s.note;
+  if (!s.Ts_max_searched) {
+    j["Ts_max_note"] = "not searched";
+  } else if (!s.Ts_max) {
+    j["Ts_max_note"] = fmt::format("not stable at the smallest period searched, {} s", s.ts_lo);
+  } else if (*s.Ts_max >= s.ts_hi) {
+    j["Ts_max_note"] = fmt::format("stable over the whole range searched, [{}, {}] s", s.ts_lo, s.ts_hi);
+  }
+  if (!s.responses.empty()) j["responses"] = responses_json(s.responses);
+  return j;
 }
 
 json digital_json(const study::DigitalResult& g) {
@@ -107,12 +122,14 @@ json digital_json(const study::DigitalResult& g) {
            {"closed_loop_poles", to_json(d.discrete.poles)},
            {"stability", analysis::to_string(d.discrete.stability)},
            {"design_error", d.design_error},
-           {"responses", responses_json(d.responses)},
+           {"responses", responses_json(d.discrete.responses)},
            {"discrete", sampled_json(d.discrete)},
            {"discrete_delay1", sampled_json(d.discrete_delay1)}};
     if (d.delay_aware) {
       r["delay_aware"] = sampled_json(*d.delay_aware);
       r["delay_aware"]["K"] = to_json(d.K_delay_aware);
+    } else if (!d.delay_aware_note.empty()) {
+      r["delay_aware_note"] = d.delay_aware_note;
     }
     if (d.L.size() > 0) {
       r["L"] = to_json(d.L);
@@ -135,13 +152,17 @@ json digital_json(const study::DigitalResult& g) {
                            {"zeros", to_json(t.zeros)},
                            {"pole_magnitudes", to_json(Matrix(t.pole_magnitudes.transpose()))[0]},
                            {"continuous_poles", to_json(t.continuous_poles)},
+                           {"thesis_verdict", t.spec.thesis_verdict},
+                           {"sampled", sampled_json(t.sampled)},
                            {"comparisons", cmp}};
+    if (!t.note.empty()) j["thesis_c2d"]["note"] = t.note;
   }
   return j;
 }
 
 std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   if (r.digital.empty()) return "";
+  const size_t count = std::min(r.designs.size(), r.digital.size());
   std::string md = fmt::format("## Digital implementation at Ts = {} s\n\n", num(r.ts, 6));
   md += fmt::format(
       "The robot's microcontroller samples the sensors every Ts and holds the motor voltage until the next "
@@ -163,14 +184,15 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
       num(r.ts_max_options.ts_lo, 3), num(r.ts_max_options.ts_hi, 3), r.ts_max_options.grid_points);
 
   // §3.2 as printed.
-  for (size_t i = 0; i < r.designs.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
     if (!g.thesis_c2d) continue;
     const auto& t = *g.thesis_c2d;
     md += fmt::format("### §3.2, eq. {}: c2d(feedback(G, C), {} s, 'zoh') for {}\n\n", t.spec.equation,
                       num(t.spec.Ts, 4), r.designs[i].spec.id);
     md += fmt::format("```\nH(z) = {}\n```\n\n", transfer_function(t.H, 5));
-    md += comparison_rows(t.comparisons);
+    if (!t.comparisons.empty()) md += comparison_rows(t.comparisons);
+    if (!t.note.empty()) md += fmt::format("*{}*\n\n", t.note);
     md +=
         "| pole of H(z) | abs(z) | abs(z) - 1 | continuous closed-loop pole s | e^(s Ts) |\n"
         "|---:|---:|---:|---:|---:|\n";
@@ -186,10 +208,13 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
                         complex(std::exp(t.continuous_poles(best) * t.spec.Ts), 6));
     }
     md += fmt::format(
-        "\nThe loop as the robot runs it (`{}`): ρ = {} without delay, ρ = {} with one sample of delay; "
-        "Ts_max (s): {} (with delay {}; none: not stable at any Ts searched).\n\n",
-        g.discrete.method, verdict(g.discrete), verdict(g.discrete_delay1), ts_max(g.discrete),
-        ts_max(g.discrete_delay1));
+        "\nThe thesis calls this loop *{}*. The loop as the robot runs it (`{}`) at the thesis's Ts = {} s: "
+        "ρ = {}. At the study's Ts = {} s: ρ = {} without delay, ρ = {} with one sample of delay; Ts_max "
+        "(s): "
+        "{} (with delay {}; none: not stable at the smallest period searched, {} s).\n\n",
+        t.spec.thesis_verdict, t.sampled.method, num(t.spec.Ts, 4), verdict(t.sampled), num(g.Ts, 6),
+        verdict(g.discrete), verdict(g.discrete_delay1), ts_max(g.discrete), ts_max(g.discrete_delay1),
+        num(g.discrete.ts_lo, 3));
   }
 
   md += "### Every design as a digital controller\n\n";
@@ -198,11 +223,11 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
       "delay "
       "(s) | redesign: ρ | redesign with delay | abs(θ) max: continuous / redesign | settling (s): "
       "continuous / redesign |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (size_t i = 0; i < r.designs.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     const auto& d = r.designs[i];
     const auto& g = r.digital[i];
     const study::ResponseResult* c = headline(d.responses);
-    const study::ResponseResult* x = g.redesign ? headline(g.redesign->responses) : nullptr;
+    const study::ResponseResult* x = g.redesign ? headline(g.redesign->discrete.responses) : nullptr;
     const std::string cont = analysis::to_string(d.stability);
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} / {} |\n", d.spec.id,
                       d.stability == analysis::Stability::kStable ? cont : "**" + cont + "**",
@@ -214,7 +239,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   }
   md += "\n";
   bool notes = false;
-  for (size_t i = 0; i < r.designs.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
     if (g.redesign || r.designs[i].spec.kind == study::DesignKind::kPid) continue;
     if (!notes) md += "Not redesigned:\n\n";
@@ -223,7 +248,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   }
   if (notes) md += "\n";
   md += "Redesigned gains (discrete, for the ZOH model at Ts):\n\n";
-  for (size_t i = 0; i < r.designs.size(); ++i) {
+  for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
     if (!g.redesign) continue;
     md += fmt::format("- {}: K = {}", g.id, matrix(g.redesign->K, 6));
@@ -233,7 +258,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   md += "\n";
   if (with_figures) {
     md += "### Figures\n\n";
-    for (const auto& f : digital_figures(r)) {
+    for (const auto& f : digital_figures(r, false)) {
       md += fmt::format("![Figure {}](figures/{}.png)\n\n*{} ([SVG](figures/{}.svg)).*\n\n", f.number,
                         f.plot.stem, f.caption, f.plot.stem);
     }
@@ -243,21 +268,33 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   return md + "\n";
 }
 
-std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
+std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool with_data) {
   std::vector<DesignFigure> out;
-  const char* numbers[][2] = {{"3.8", "3.9"}, {"3.10", "3.11"}};
-  int which = 0;
-  for (size_t i = 0; i < r.designs.size() && which < 2; ++i) {
+  const size_t count = std::min(r.designs.size(), r.digital.size());
+  int extra = 0;  // figures of thesis_c2d entries other than the thesis's (3.6) and (3.7)
+  for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
     if (!g.thesis_c2d) continue;
     const auto& d = r.designs[i];
     const auto& t = *g.thesis_c2d;
     const std::string gains =
         fmt::format("K_p={}, K_i={}, K_d={}", num(d.spec.pid.Kp), num(d.spec.pid.Ki), num(d.spec.pid.Kd));
-    // Pole-zero map of H(z) with the unit circle.
+    // Pole-zero map of H(z) with the unit circle: Figures 3.8 / 3.10 for (3.6) / (3.7).
+    std::string pz_number, im_number;
+    if (t.spec.equation == "(3.6)") {
+      pz_number = "3.8", im_number = "3.9";
+    } else if (t.spec.equation == "(3.7)") {
+      pz_number = "3.10", im_number = "3.11";
+    } else {
+      ++extra;
+      pz_number = fmt::format("C.{}", 2 * extra - 1), im_number = fmt::format("C.{}", 2 * extra);
+    }
+    const auto stem = [](std::string number) {
+      std::replace(number.begin(), number.end(), '.', '_');
+      return "fig" + number;
+    };
     Plot pz;
-    const std::string pz_number = numbers[which][0];
-    pz.stem = fmt::format("fig{}", std::string(pz_number).replace(1, 1, "_"));
+    pz.stem = stem(pz_number);
     pz.title =
         fmt::format("Figure {}: pole-zero map of H(z), eq. {} ({})", pz_number, t.spec.equation, gains);
     pz.xlabel = "Real axis";
@@ -266,6 +303,7 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
     pz.unit_circle = true;
     double reach = 1.2;
     for (auto z : t.zeros) reach = std::max(reach, 1.1 * std::abs(z));
+    for (auto z : t.poles) reach = std::max(reach, 1.1 * std::abs(z));
     pz.xmin = -reach;
     pz.xmax = reach;
     pz.ymin = -reach;
@@ -310,8 +348,7 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
     out.push_back(DesignFigure{pz_number, pz.title, pz});
     // Impulse responses: continuous, the thesis's c2d, and the loop the robot would run.
     Plot im;
-    const std::string im_number = numbers[which][1];
-    im.stem = fmt::format("fig{}", std::string(im_number).replace(1, 1, "_"));
+    im.stem = stem(im_number);
     im.title = fmt::format("Figure {}: impulse response of θ ({})", im_number, gains);
     im.xlabel = "Time (s)";
     im.ylabel = "θ (rad)";
@@ -322,32 +359,45 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
                                trace(t.impulse.t, t.impulse.y),
                                "steps lw 1.5 lc rgb '#c00000'",
                                {}});
-    if (const auto* s = find(g.responses, "impulse.theta")) {
+    if (const auto* s = find(g.discrete.responses, "impulse.theta")) {
       im.series.push_back(Series{fmt::format("sampled-data loop, Ts = {} s", num(r.ts)),
                                  trace(s->t, s->y),
                                  "points pt 7 ps 0.5 lc rgb '#00a050'",
                                  {}});
     }
     out.push_back(DesignFigure{im_number, im.title, im});
-    ++which;
   }
   // Spectral radius of every design's sampled-data loop against the sampling period.
-  const study::SpectralRadiusCurves curves = study::spectral_radius_curves(r);
+  // The curves are computed only when the figure is drawn (`with_data`).
+  study::SpectralRadiusCurves curves;
+  if (with_data) {
+    curves = study::spectral_radius_curves(r);
+  } else {
+    curves.Ts = Vector::LinSpaced(2, r.ts_max_options.ts_lo, r.ts_max_options.ts_hi);
+    curves.rho = Matrix::Ones(static_cast<Eigen::Index>(r.designs.size()), 2);
+  }
   const Vector& grid = curves.Ts;
   struct Panel {
     const char* title;
     std::vector<study::DesignKind> kinds;
-    const char* controller_prefix;  // compensators: only those whose controller starts so
+    std::optional<study::DesignKind> controller;  // compensators: only those with a controller of this kind
   };
   const std::vector<Panel> panels{
-      {"PID, PD (backward Euler)", {study::DesignKind::kPid}, ""},
-      {"state feedback (ZOH)", {study::DesignKind::kPlace, study::DesignKind::kLqr}, ""},
-      {"place + observer (Tustin)", {study::DesignKind::kCompensator}, "place."},
-      {"LQR + observer, LQG (Tustin)", {study::DesignKind::kCompensator, study::DesignKind::kLqg}, "lqr."}};
+      {"PID, PD (backward Euler)", {study::DesignKind::kPid}, std::nullopt},
+      {"state feedback (ZOH)", {study::DesignKind::kPlace, study::DesignKind::kLqr}, std::nullopt},
+      {"place + observer (Tustin)", {study::DesignKind::kCompensator}, study::DesignKind::kPlace},
+      {"LQR + observer, LQG (Tustin)",
+       {study::DesignKind::kCompensator, study::DesignKind::kLqg},
+       study::DesignKind::kLqr}};
+  const auto controller_kind = [&](const study::DesignResult& d) {
+    for (const auto& c : r.designs)
+      if (c.spec.id == d.spec.controller) return c.spec.kind;
+    return study::DesignKind::kPlace;
+  };
   const char* colours[] = {"#0050c0", "#c00000", "#00a050", "#a000a0", "#c08000",
                            "#404040", "#00a0c0", "#8080ff", "#c06080", "#60a000"};
   Plot first;
-  int count = 0;
+  int panels_drawn = 0;
   for (size_t k = 0; k < panels.size(); ++k) {
     Plot p;
     p.title = k == 0
@@ -368,7 +418,7 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
       bool in = false;
       for (auto kind : panels[k].kinds) in = in || d.spec.kind == kind;
       if (d.spec.kind == study::DesignKind::kCompensator)
-        in = in && d.spec.controller.starts_with(panels[k].controller_prefix);
+        in = in && controller_kind(d) == panels[k].controller;
       if (!in) continue;
       Matrix m(grid.size(), 2);
       m.col(0) = grid;
@@ -388,14 +438,14 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r) {
     Matrix at(2, 2);
     at << r.ts, p.ymin, r.ts, p.ymax;
     p.series.push_back(Series{"", at, "lines lw 1 dt 2 lc rgb '#808080'", {}});
-    if (count == 0) {
+    if (panels_drawn == 0) {
       first = p;
     } else {
       first.below.push_back(p);
     }
-    ++count;
+    ++panels_drawn;
   }
-  if (count > 0) {
+  if (panels_drawn > 0) {
     first.stem = "fig_digital_spectral_radius";
     out.push_back(DesignFigure{"D.1",
                                "Figure D.1: spectral radius of every design's sampled-data loop against "

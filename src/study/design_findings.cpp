@@ -5,15 +5,13 @@
 
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/study/reproduction.hpp"
+#include "text.hpp"
 
 namespace motobalance::study {
 
 namespace {
 
-std::string c(Complex z) {
-  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
-  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
-}
+std::string c(Complex z) { return detail::complex_text(z); }
 
 std::string list(const CVector& v) {
   std::string out;

@@ -128,11 +128,21 @@ std::vector<DesignSpec> parse_designs(const std::string& text, const std::string
           if (ct == nullptr) throw ParseError(w + " must be a table (equation, Ts, num, den)");
           for (const auto& [k, v] : *ct) {
             const std::string key(k.str());
-            if (key != "equation" && key != "Ts" && key != "num" && key != "den")
-              throw ParseError(fmt::format("{}: unknown key {} (equation, Ts, num, den)", w, key));
+            if (key != "equation" && key != "Ts" && key != "num" && key != "den" && key != "thesis_verdict")
+              throw ParseError(
+                  fmt::format("{}: unknown key {} (equation, Ts, num, den, thesis_verdict)", w, key));
           }
           ThesisC2dSpec c;
-          c.equation = (*ct)["equation"].value<std::string>().value_or("");
+          const auto text = [&](const char* key) {
+            const auto v = (*ct)[key].value<std::string>();
+            if (!v || v->empty()) throw ParseError(fmt::format("{}: {} must be a non-empty string", w, key));
+            return *v;
+          };
+          c.equation = text("equation");
+          c.thesis_verdict = text("thesis_verdict");
+          if (c.thesis_verdict != "stable" && c.thesis_verdict != "marginal" &&
+              c.thesis_verdict != "unstable")
+            throw ParseError(fmt::format("{}.thesis_verdict must be stable, marginal or unstable", w));
           c.Ts = detail::number(required(*ct, "Ts", w), w + ".Ts");
           if (!(c.Ts > 0) || !std::isfinite(c.Ts))
             throw ParseError(w + ".Ts must be a positive sampling time");

@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <optional>
 
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
@@ -36,8 +39,27 @@ SampledResult to_result(const sim::SampledLoop& loop, double Ts, std::string met
   return r;
 }
 
-// A sampling period at which the controller cannot be realized (NoSolution, e.g. the Tustin image
-// of a compensator pole at s = 2 / Ts) counts as not stable.
+// A loop that cannot be built at this Ts (NoSolution: e.g. the Tustin image of a compensator pole
+// at s = 2 / Ts is z = infinity) is recorded as not realizable, not as a failure of the study.
+SampledResult evaluate(const std::function<sim::SampledLoop()>& build, double Ts, const std::string& method,
+                       std::optional<sim::SampledLoop>* keep = nullptr) {
+  try {
+    sim::SampledLoop loop = build();
+    SampledResult r = to_result(loop, Ts, method);
+    if (keep != nullptr) *keep = std::move(loop);
+    return r;
+  } catch (const NoSolution& e) {
+    SampledResult r;
+    r.Ts = Ts;
+    r.method = method;
+    r.realizable = false;
+    r.note = e.what();
+    r.spectral_radius = std::nan("");
+    return r;
+  }
+}
+
+// Unrealizable sampling periods count as not stable.
 void search_ts_max(SampledResult& r, const std::function<sim::SampledLoop(double)>& loop,
                    const sim::TsMaxOptions& o) {
   const std::function<analysis::Stability(double)> verdict = [&](double T) {
@@ -49,6 +71,8 @@ void search_ts_max(SampledResult& r, const std::function<sim::SampledLoop(double
   };
   r.Ts_max = sim::ts_max(verdict, o).ts_max;
   r.Ts_max_searched = true;
+  r.ts_lo = o.ts_lo;
+  r.ts_hi = o.ts_hi;
 }
 
 // An unstable loop's response can overflow within the window (rho = 20 over 1500 samples): it is
@@ -65,14 +89,19 @@ void add_response(std::vector<ResponseResult>& out, const std::string& name, con
 // The discrete loop's response to the thesis's impulse at the plant input: the continuous impulse
 // puts the plant at x(0+) = B with the controller at rest, and the sampled loop starts there.
 // Every plant state, named as the continuous responses.
+// `output_only`: the PID loops, whose continuous response is the measured output y = C x.
 std::vector<ResponseResult> impulse_responses(const sim::SampledLoop& loop, const ModelAnalysis& model,
-                                              double window, double Ts, Eigen::Index states) {
+                                              double window, double Ts, bool output_only) {
   const Eigen::Index n = model.sys.A().rows();
   Vector z0 = Vector::Zero(loop.closed_loop.A().rows());
   z0.head(n) = model.sys.B().col(0);
   const sim::Response resp = sim::initial(loop.closed_loop, z0, window, Ts);
   std::vector<ResponseResult> out;
-  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(states, 3); ++i)
+  if (output_only) {
+    add_response(out, "impulse.theta", resp.t, resp.output(0));
+    return out;
+  }
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i)
     add_response(out, fmt::format("impulse.{}", kStateNames[i]), resp.t, resp.state(i));
   return out;
 }
@@ -116,14 +145,23 @@ ThesisC2dResult thesis_c2d(const DesignResult& d, const ModelAnalysis& model) {
   r.pole_magnitudes = r.poles.cwiseAbs();
   const Vector& num = r.H.num();
   const Vector& den = r.H.den();
-  if (static_cast<Eigen::Index>(spec.num.size()) == num.size()) {
-    const auto rows = compare("num", spec.num, Matrix(num));
+  const auto compare_coefficients = [&](const char* name, const PrintedMatrix& printed,
+                                        const Vector& computed) {
+    const bool column =
+        std::all_of(printed.begin(), printed.end(), [](const auto& row) { return row.size() == 1; });
+    if (!column || static_cast<Eigen::Index>(printed.size()) != computed.size()) {
+      r.note += fmt::format("{}printed {} has {} coefficients, the computed one {}: not compared.",
+                            r.note.empty() ? "" : " ", name, printed.size(), computed.size());
+      return;
+    }
+    const auto rows = compare(name, printed, Matrix(computed));
     r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
-  }
-  if (static_cast<Eigen::Index>(spec.den.size()) == den.size()) {
-    const auto rows = compare("den", spec.den, Matrix(den));
-    r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
-  }
+  };
+  compare_coefficients("num", spec.num, num);
+  compare_coefficients("den", spec.den, den);
+  // The claim the thesis draws from H(z), checked on the loop the robot would run at its Ts.
+  r.sampled = evaluate([&] { return sampled_design_loop(d, model, spec.Ts, sim::ComputationDelay::kNone); },
+                       spec.Ts, sampled_method(d.spec.kind));
   const sim::Response resp = sim::impulse(Hd, d.spec.window, spec.Ts);
   r.impulse = ResponseResult{"impulse.theta", resp.t, resp.output(0),
                              sim::response_metrics(resp.t, resp.output(0), 0.0)};
@@ -143,7 +181,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
     r.discrete = to_result(loop, Ts, method);
     r.discrete_delay1 =
         to_result(sim::sampled_state_feedback(sys, r.K, Ts, sim::ComputationDelay::kOneSample), Ts, method);
-    r.responses = impulse_responses(loop, model, d.spec.window, Ts, n);
+    r.discrete.responses = impulse_responses(loop, model, d.spec.window, Ts, false);
   };
   const auto controller_K = [&]() -> const Matrix& {
     const DigitalResult& c = earlier.at(d.spec.controller);
@@ -185,10 +223,14 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
       r.K = l.K;
       r.design_error = l.residual;
       finish_state_feedback("dlqr");
-      const design::LqrResult la = design::redesign_lqr_delayed(sys, d.Q, d.R, Ts);  // knows its delay
-      r.K_delay_aware = la.K;
-      r.delay_aware =
-          to_result(sim::sampled_delay_aware_state_feedback(sys, la.K, Ts), Ts, "dlqr_delay_aware");
+      try {
+        const design::LqrResult la = design::redesign_lqr_delayed(sys, d.Q, d.R, Ts);  // knows its delay
+        r.K_delay_aware = la.K;
+        r.delay_aware =
+            to_result(sim::sampled_delay_aware_state_feedback(sys, la.K, Ts), Ts, "dlqr_delay_aware");
+      } catch (const Error& e) {
+        r.delay_aware_note = e.what();
+      }
       break;
     }
     case DesignKind::kCompensator: {
@@ -197,7 +239,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
       r.L = o.L;
       r.design_error = o.max_relative_error;
       const sim::SampledLoop loop = finish_compensator("compensator_mapped_poles");
-      r.responses = impulse_responses(loop, model, d.spec.window, Ts, n);
+      r.discrete.responses = impulse_responses(loop, model, d.spec.window, Ts, false);
       break;
     }
     case DesignKind::kLqg: {
@@ -206,7 +248,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
       r.L = k.filter.L;
       r.design_error = k.filter.residual;
       const sim::SampledLoop loop = finish_compensator("lqg_kalmd");
-      r.responses = lqg_responses(loop, d.spec, Ts);
+      r.discrete.responses = lqg_responses(loop, d.spec, Ts);
       break;
     }
   }
@@ -227,6 +269,13 @@ std::string sampled_method(DesignKind kind) {
       return "compensator_tustin";
   }
   return "";
+}
+
+void check_sampling_period(const std::string& what, double Ts) {
+  if (!(Ts >= kMinSamplingPeriod && Ts <= kMaxSamplingPeriod)) {
+    throw InvalidArgument(
+        fmt::format("{} = {} s: must lie in [{}, {}] s", what, Ts, kMinSamplingPeriod, kMaxSamplingPeriod));
+  }
 }
 
 sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
@@ -273,22 +322,22 @@ SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points) {
 DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
                                      const std::map<std::string, DigitalResult>& earlier, double Ts,
                                      const sim::TsMaxOptions& ts_max_options) {
-  check::positive("sampling time Ts", Ts);
+  check_sampling_period("sampling time Ts", Ts);
   DigitalResult r;
   r.id = d.spec.id;
   r.Ts = Ts;
   r.fastest_pole = fastest(d);
   const std::string method = sampled_method(d.spec.kind);
   for (const auto delay : {sim::ComputationDelay::kNone, sim::ComputationDelay::kOneSample}) {
-    const sim::SampledLoop loop = sampled_design_loop(d, model, Ts, delay);
+    std::optional<sim::SampledLoop> loop;
     SampledResult& out = delay == sim::ComputationDelay::kNone ? r.discrete : r.discrete_delay1;
-    out = to_result(loop, Ts, method);
+    out = evaluate([&] { return sampled_design_loop(d, model, Ts, delay); }, Ts, method, &loop);
     search_ts_max(
         out, [&](double T) { return sampled_design_loop(d, model, T, delay); }, ts_max_options);
-    if (delay == sim::ComputationDelay::kNone && d.spec.kind != DesignKind::kLqg) {
-      const Eigen::Index states = d.spec.kind == DesignKind::kPid ? 1 : model.sys.A().rows();
-      r.responses = impulse_responses(loop, model, d.spec.window, Ts, states);
-    }
+    // Responses of the loop without delay (LQG: its Tustin state is not x̂, so no initial-state
+    // response; its redesign has one).
+    if (loop && delay == sim::ComputationDelay::kNone && d.spec.kind != DesignKind::kLqg)
+      out.responses = impulse_responses(*loop, model, d.spec.window, Ts, d.spec.kind == DesignKind::kPid);
   }
   try {
     r.redesign = redesign_of(d, model, earlier, Ts);

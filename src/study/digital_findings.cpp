@@ -5,23 +5,23 @@
 
 #include "motobalance/analysis/stability.hpp"
 #include "motobalance/study/reproduction.hpp"
+#include "text.hpp"
 
 namespace motobalance::study {
 
 namespace {
 
-std::string c(Complex z) {
-  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
-  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
-}
+std::string c(Complex z) { return detail::complex_text(z); }
 
 std::string ts_max_text(const SampledResult& s) {
   if (!s.Ts_max_searched) return "not searched";
-  if (!s.Ts_max) return "none (not stable at any period searched)";
+  if (!s.Ts_max) return fmt::format("none (not stable at the smallest period searched, {:g} s)", s.ts_lo);
+  if (*s.Ts_max >= s.ts_hi) return fmt::format(">= {:g} s (stable over the whole range searched)", s.ts_hi);
   return fmt::format("{:.4g} s", *s.Ts_max);
 }
 
 std::string verdict(const SampledResult& s) {
+  if (!s.realizable) return fmt::format("not realizable ({})", s.note);
   return fmt::format("spectral radius {:.6f}, {}", s.spectral_radius, analysis::to_string(s.stability));
 }
 
@@ -32,7 +32,7 @@ std::string circle_position(double magnitude) {
   return fmt::format("{} the unit circle (|z| - 1 = {:+.3g})", d > 0 ? "outside" : "inside", d);
 }
 
-Finding thesis_c2d_finding(const DesignResult& d, const DigitalResult& g) {
+Finding thesis_c2d_finding(const DigitalResult& g) {
   const ThesisC2dResult& t = *g.thesis_c2d;
   std::string near_one;
   for (Eigen::Index i = 0; i < t.poles.size(); ++i) {
@@ -54,24 +54,23 @@ Finding thesis_c2d_finding(const DesignResult& d, const DigitalResult& g) {
       "Re s < 0. It cannot show a loss of stability by discretization, only the continuous loop's own "
       "stability. Poles with |z| within 1e-3 of 1: {}. ",
       t.spec.equation, t.spec.Ts, near_one.empty() ? "none" : near_one);
+  // The verdict H(z)'s own poles give (what the thesis read off its pole-zero map), and the loop
+  // the robot would run at the thesis's Ts.
+  const analysis::Stability c2d_verdict = analysis::classify(t.poles, t.H.timebase());
+  const std::string sampled = analysis::to_string(t.sampled.stability);
   text += fmt::format(
-      "The loop the robot would run (ZOH plant, backward-Euler PID at Ts = {} s): {}; with one sample of "
-      "delay: {}; Ts_max = {}; with delay, Ts_max = {}.",
-      g.Ts, verdict(g.discrete), verdict(g.discrete_delay1), ts_max_text(g.discrete),
-      ts_max_text(g.discrete_delay1));
-  if (d.spec.pid.Ki != 0) {
-    const bool continuous_stable = d.stability == analysis::Stability::kStable;
-    const bool sampled_stable = g.discrete.stability == analysis::Stability::kStable;
-    text += fmt::format(
-        " The thesis concludes that this PID, stable in continuous time, loses stability in discrete "
-        "time. Here the continuous loop is {} and the sampled-data loop is {}: {}.",
-        analysis::to_string(d.stability), analysis::to_string(g.discrete.stability),
-        continuous_stable == sampled_stable
-            ? "discretization does not change the verdict, so the claim does not survive"
-            : (continuous_stable ? "the digital PID does lose stability, but for the sampled-data loop, not "
-                                   "because of poles of (3.7) on the unit circle"
-                                 : "the sampled-data loop is stable where the continuous one is not"));
-  }
+      "The thesis calls this discrete loop {}; its poles make it {}. The loop the robot would run at the "
+      "thesis's Ts = {} s (ZOH plant, backward-Euler PID, no delay): {}. ",
+      t.spec.thesis_verdict, analysis::to_string(c2d_verdict), t.spec.Ts, verdict(t.sampled));
+  text += t.spec.thesis_verdict == sampled
+              ? fmt::format("The thesis's conclusion ({}) holds for the sampled-data loop.",
+                            t.spec.thesis_verdict)
+              : fmt::format("The thesis's conclusion ({}) does not survive the correct analysis ({}).",
+                            t.spec.thesis_verdict, sampled);
+  text +=
+      fmt::format(" At the study's Ts = {} s: {}; with one sample of delay: {}; Ts_max = {}; with delay, {}.",
+                  g.Ts, verdict(g.discrete), verdict(g.discrete_delay1), ts_max_text(g.discrete),
+                  ts_max_text(g.discrete_delay1));
   return Finding{fmt::format("§3.2, eq. {}", t.spec.equation), text};
 }
 
@@ -81,7 +80,7 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
   std::vector<Finding> out;
   const std::string where = fmt::format("Digital implementation at Ts = {} s", r.ts);
   for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
-    if (r.digital[i].thesis_c2d) out.push_back(thesis_c2d_finding(r.designs[i], r.digital[i]));
+    if (r.digital[i].thesis_c2d) out.push_back(thesis_c2d_finding(r.digital[i]));
   }
   std::string lost, delay_lost, too_fast, redesign_fails;
   const double nyquist = M_PI / r.ts;
@@ -142,8 +141,9 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
   if (!too_fast.empty()) {
     out.push_back(Finding{
         where,
-        fmt::format("Closed-loop or observer poles beyond the Nyquist frequency pi / Ts = {:.4g} rad/s, "
-                    "which a loop at {:.4g} Hz cannot follow as designed: {}.",
+        fmt::format("Closed-loop or observer poles beyond the Nyquist frequency pi / Ts = {:.4g} rad/s: at "
+                    "{:.4g} Hz the continuous gains are no valid approximation of these designs (only a "
+                    "redesign for the sampled plant can place such poles): {}.",
                     nyquist, 1.0 / r.ts, too_fast)});
   }
   out.push_back(Finding{

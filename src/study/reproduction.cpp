@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
@@ -29,14 +30,14 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   double ts = 0.01;
   if (const toml::node* t = root["study"]["ts"].node()) {
     ts = detail::number(*t, origin + ": study.ts");
-    if (!(ts > 0) || !std::isfinite(ts))
-      throw ParseError(origin + ": study.ts must be a positive sampling time");
+    try {
+      check_sampling_period("study.ts", ts);
+    } catch (const InvalidArgument& e) {
+      throw ParseError(fmt::format("{}: {}", origin, e.what()));
+    }
   }
   if (options.ts) {
-    if (!(*options.ts > 0) || !std::isfinite(*options.ts)) {
-      throw InvalidArgument(
-          fmt::format("--ts: the sampling time must be finite and > 0, not {}", *options.ts));
-    }
+    check_sampling_period("--ts", *options.ts);
     ts = *options.ts;
   }
   const PrintedValues printed = PrintedValues::parse(text, origin);
@@ -73,6 +74,8 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   }
   r.findings = design_findings(r);
   r.ts = ts;
+  // Ts_max is searched over [1e-6, 0.1] s, and beyond the study's Ts when that is larger.
+  r.ts_max_options.ts_hi = std::max(r.ts_max_options.ts_hi, 2.0 * ts);
   std::map<std::string, DigitalResult> digital;
   for (const DesignResult& d : r.designs) {
     DigitalResult g = digital_implementation(d, r.model, digital, ts, r.ts_max_options);

@@ -27,6 +27,8 @@ struct ThesisC2dSpec {
   std::string equation;    ///< e.g. "(3.6)"
   double Ts = 0.01;        ///< the thesis's sampling period, s
   PrintedMatrix num, den;  ///< descending powers of z (den monic)
+  /// What the thesis concluded from H(z)'s poles: "stable", "marginal" or "unstable".
+  std::string thesis_verdict;
 };
 
 /// One `[[design]]` of a study file: the inputs that define it.

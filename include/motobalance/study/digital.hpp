@@ -22,15 +22,23 @@ struct SampledResult {
   double Ts = 0;
   /// The discrete form used: "pid_backward_euler", "state_feedback_zoh", "compensator_tustin"
   /// (continuous designs run digitally); "dlqr", "place_mapped_poles",
-  /// "compensator_mapped_poles", "lqg_kalmd" (redesigns).
+  /// "compensator_mapped_poles", "lqg_kalmd", "dlqr_delay_aware" (redesigns).
   std::string method;
+  /// False when the controller cannot be built at this Ts (e.g. the Tustin image of a compensator
+  /// pole at s = 2 / Ts is z = infinity): `note` says why, the loop counts as unstable and
+  /// `spectral_radius` is NaN.
+  bool realizable = true;
+  std::string note;
   CVector poles;  ///< every pole of the loop (plant, controller and delay states), z-plane
   double spectral_radius = 0;
   analysis::Stability stability = analysis::Stability::kUnstable;
   /// The largest Ts in [ts_lo, ts_hi] (sim::TsMaxOptions) below which the loop stays stable
-  /// (sim::ts_max); nullopt when not stable at ts_lo, or not searched (redesigns).
+  /// (sim::ts_max): ts_hi when stable over the whole range; nullopt when not stable at ts_lo
+  /// already, or not searched (redesigns).
   std::optional<double> Ts_max;
   bool Ts_max_searched = false;
+  double ts_lo = 0, ts_hi = 0;            ///< the range searched (when Ts_max_searched)
+  std::vector<ResponseResult> responses;  ///< the loop's responses (no delay only), at t = k Ts
 };
 
 /// The discrete redesign of a design on the ZOH model at Ts (same Q and R, mapped poles
@@ -41,14 +49,14 @@ struct RedesignResult {
   CVector controller_poles;       ///< eig(Ad - Bd K)
   CVector observer_poles;         ///< eig(Ad - L C)
   double design_error = 0;        ///< placement error or Riccati residual
-  SampledResult discrete;         ///< the redesign's loop at Ts (no delay)
+  SampledResult discrete;         ///< the redesign's loop at Ts (no delay), with its responses
   SampledResult discrete_delay1;  ///< the same gains run with one sample of delay they ignore
   /// LQR designs: dlqr on the ZOH model augmented with the one-sample delay
   /// (design::redesign_lqr_delayed), K_ξ = [K_x, K_u] (1 x (n + 1)), and its loop with the delay
   /// (sim::sampled_delay_aware_state_feedback, method "dlqr_delay_aware").
   Matrix K_delay_aware;
   std::optional<SampledResult> delay_aware;
-  std::vector<ResponseResult> responses;  ///< at t = k Ts, the continuous design's response names
+  std::string delay_aware_note;  ///< why there is no delay-aware redesign of an LQR design
 };
 
 /// Thesis §3.2: H(z) = c2d(feedback(G, C), Ts, 'zoh') of a PID design, as printed.
@@ -60,6 +68,10 @@ struct ThesisC2dResult {
   CVector continuous_poles;             ///< of feedback(G, C): poles = e^{continuous_poles Ts}
   std::vector<Comparison> comparisons;  ///< num and den beside the printed coefficients
   ResponseResult impulse;               ///< impulse(H) (MATLAB: unit-area pulse 1/Ts), for Figures 3.9 / 3.11
+  std::string note;                     ///< why printed coefficients were not compared ("" if they were)
+  /// The same PID run as the robot would run it at the thesis's Ts (backward Euler, ZOH plant, no
+  /// delay), the correct analysis of the thesis's claim.
+  SampledResult sampled;
 };
 
 /// Everything the digital chapter says about one design.
@@ -70,14 +82,20 @@ struct DigitalResult {
   /// Ts it tells whether a loop at 1/Ts can follow the design at all (|s| Ts > pi: beyond the
   /// Nyquist frequency).
   double fastest_pole = 0;
-  SampledResult discrete;         ///< the continuous gains run digitally, no delay
+  SampledResult discrete;         ///< the continuous gains run digitally, no delay (with responses)
   SampledResult discrete_delay1;  ///< the same with one sample of computation delay
-  /// The sampled-data loop's response (no delay) at t = k Ts, same names as the continuous one.
-  std::vector<ResponseResult> responses;
   std::optional<RedesignResult> redesign;
   std::string redesign_note;  ///< why there is no redesign (redesign empty), or ""
   std::optional<ThesisC2dResult> thesis_c2d;
 };
+
+/// The sampling periods the digital implementation accepts, s: from the smallest period of the
+/// Ts_max search to 1 s (a loop slower than 1 Hz cannot balance the robot, and e^{A Ts} of a fast
+/// closed loop overflows beyond).
+inline constexpr double kMinSamplingPeriod = 1e-6;
+inline constexpr double kMaxSamplingPeriod = 1.0;
+/// Throws InvalidArgument naming `what` unless kMinSamplingPeriod <= Ts <= kMaxSamplingPeriod.
+void check_sampling_period(const std::string& what, double Ts);
 
 /// The spectral radius of the sampled-data loop of a continuous design at Ts: PIDs in backward
 /// Euler form (sim::sampled_pid), state feedback through a ZOH (sim::sampled_state_feedback),
@@ -99,8 +117,9 @@ std::string sampled_method(DesignKind kind);
 /// with `ts_max_options`), its redesign (`earlier` holds the digital results of the designs
 /// before it, whose redesigned K a compensator or LQG uses) and, when the spec asks for it, the
 /// thesis's c2d computation. A redesign that fails (e.g. a placement the ZOH model cannot take)
-/// is left empty with the error in redesign_note. Throws InvalidArgument unless Ts is finite and
-/// > 0.
+/// is left empty with the error in redesign_note; a loop that cannot be built at Ts is marked
+/// not realizable. Throws InvalidArgument for a Ts outside [kMinSamplingPeriod,
+/// kMaxSamplingPeriod].
 DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
                                      const std::map<std::string, DigitalResult>& earlier, double Ts,
                                      const sim::TsMaxOptions& ts_max_options = {});

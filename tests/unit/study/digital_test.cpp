@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/study/reproduction.hpp"
@@ -141,8 +143,15 @@ TEST(DigitalThesis, EquationsThreeSixAndSevenAndWhatTheyShow) {
     CVector mapped(t.continuous_poles.size());
     for (Eigen::Index i = 0; i < mapped.size(); ++i) mapped(i) = std::exp(t.continuous_poles(i) * t.spec.Ts);
     EXPECT_LT(multiset_rel_diff(t.poles, mapped), 1e-10) << id;
-    for (Eigen::Index i = 0; i < t.poles.size(); ++i)
-      EXPECT_DOUBLE_EQ(t.pole_magnitudes(i), std::abs(t.poles(i)));
+    // |z| = e^{Re(s) Ts}, the magnitudes sorted both ways.
+    std::vector<double> a(t.pole_magnitudes.begin(), t.pole_magnitudes.end()), b;
+    for (auto p : t.continuous_poles) b.push_back(std::exp(p.real() * t.spec.Ts));
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-12) << id;
+    // The claim is judged at the thesis's Ts (0.01 s), whatever the study's Ts.
+    EXPECT_EQ(t.sampled.Ts, t.spec.Ts);
   }
   const ThesisC2dResult& pd = *ids.at("pd.tuned").digital->thesis_c2d;
   EXPECT_GT(pd.pole_magnitudes.maxCoeff(), 1.0 + 1e-4);  // the PD loop is unstable already (+0.0206)
@@ -152,10 +161,19 @@ TEST(DigitalThesis, EquationsThreeSixAndSevenAndWhatTheyShow) {
   EXPECT_EQ(g.discrete.stability, analysis::Stability::kStable);
   ASSERT_TRUE(g.discrete.Ts_max.has_value());
   EXPECT_GT(*g.discrete.Ts_max, 0.01);
+  EXPECT_EQ(pid.sampled.stability, analysis::Stability::kStable);
+  EXPECT_EQ(pid.spec.thesis_verdict, "unstable");
   bool stated = false;
   for (const Finding& f : r.digital_findings)
     stated = stated || (f.where == "§3.2, eq. (3.7)" && f.text.find("does not survive") != std::string::npos);
   EXPECT_TRUE(stated);
+  // With another study Ts the verdict on the thesis's claim is still the one at 0.01 s.
+  ReproduceOptions o;
+  o.ts = 0.09;
+  const Reproduction slow = run("thesis-printed", o);
+  const ThesisC2dResult& pid_slow = *by_id(slow).at("pid.trial").digital->thesis_c2d;
+  EXPECT_EQ(pid_slow.sampled.Ts, 0.01);
+  EXPECT_EQ(pid_slow.sampled.stability, analysis::Stability::kStable);
 }
 
 // Redesigned placement puts the ZOH loop's poles exactly at z = e^{s Ts}; the redesigned loops'
@@ -169,10 +187,28 @@ TEST(DigitalThesis, RedesignsHitTheMappedPolesAndStartAtB) {
     CVector mapped(e.design->spec.poles.size());
     for (Eigen::Index i = 0; i < mapped.size(); ++i) mapped(i) = std::exp(e.design->spec.poles(i) * r.ts);
     EXPECT_LT(multiset_rel_diff(e.digital->redesign->discrete.poles, mapped), 1e-9) << id;
-    const ResponseResult& theta = e.digital->redesign->responses.at(0);
-    EXPECT_EQ(theta.name, "impulse.theta");
-    EXPECT_NEAR(theta.y(0), r.model.sys.B()(0, 0), 1e-15);
-    EXPECT_NEAR(theta.t(1) - theta.t(0), r.ts, 1e-15);
+    const auto& resp = e.digital->redesign->discrete.responses;
+    ASSERT_EQ(resp.size(), 3u) << id;
+    const char* names[] = {"impulse.theta", "impulse.theta_dot", "impulse.omega"};
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      EXPECT_EQ(resp[k].name, names[k]);
+      EXPECT_EQ(resp[k].y(0), r.model.sys.B()(k, 0)) << id << " " << names[k];  // x(0+) = B
+      EXPECT_NEAR(resp[k].t(1) - resp[k].t(0), r.ts, 1e-15);
+    }
+    ASSERT_NE(r.model.sys.B()(1, 0), 0.0);
+  }
+  // LQG, eq. (5.19) in discrete time: x(0) = x0 and e(0) = e0 (x̂(0) = x0 - e0).
+  for (const std::string id : {"lqg.case1", "lqg.case2"}) {
+    const Entry& e = ids.at(id);
+    ASSERT_TRUE(e.digital->redesign.has_value()) << id << ": " << e.digital->redesign_note;
+    const auto& resp = e.digital->redesign->discrete.responses;
+    ASSERT_EQ(resp.size(), 6u);
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      EXPECT_EQ(resp[k].y(0), e.design->spec.x0(k)) << id << " " << resp[k].name;
+      EXPECT_NEAR(resp[3 + k].y(0), e.design->spec.e0(k), 1e-15) << id << " " << resp[3 + k].name;
+    }
+    // e = x - x̂ decays with the Kalman filter's poles: after the window it is far below e0.
+    EXPECT_LT(std::abs(resp[3].y(resp[3].y.size() - 1)), 1e-3 * e.design->spec.e0(0)) << id;
   }
   // A continuous loop with poles beyond the Nyquist frequency is named with its numbers.
   bool named = false;
@@ -198,7 +234,7 @@ TEST(DigitalThesis, SamplingPeriodIsAParameter) {
   EXPECT_EQ(ids.at("lqr.case1").digital->discrete.stability, analysis::Stability::kStable);
   EXPECT_EQ(by_id(run("arduino-kit-rev2")).at("lqr.case1").digital->discrete.stability,
             analysis::Stability::kUnstable);
-  for (double bad : {0.0, -0.01, std::nan("")}) {
+  for (double bad : {0.0, -0.01, std::nan(""), 1e-300, 20.0}) {
     o.ts = bad;
     EXPECT_THROW(run("arduino-kit-rev2", o), InvalidArgument) << bad;
   }
@@ -207,6 +243,10 @@ TEST(DigitalThesis, SamplingPeriodIsAParameter) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 9, "ts = 0.0");
   EXPECT_THROW(reproduce(plant::builtin_robot(), text, "s.toml"), ParseError);
+  // A Ts above the default search range extends it: Ts_max is searched beyond the study's Ts.
+  o.ts = 0.3;
+  const Reproduction slow = run("arduino-kit-rev2", o);
+  EXPECT_EQ(slow.ts_max_options.ts_hi, 0.6);
 }
 
 TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
@@ -218,11 +258,17 @@ TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
     }
     return std::string();
   };
-  EXPECT_NE(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\"], tz = 1 }").find("tz"), std::string::npos);
-  EXPECT_NE(msg("{ Ts = 0, num = [\"1\"], den = [\"1\"] }").find("Ts"), std::string::npos);
-  EXPECT_NE(msg("{ Ts = 0.01, den = [\"1\"] }").find("num"), std::string::npos);
+  const std::string ok = "equation = \"(x)\", thesis_verdict = \"stable\", ";
+  EXPECT_NE(msg("{ " + ok + "Ts = 0.01, num = [\"1\"], den = [\"1\"], tz = 1 }").find("tz"),
+            std::string::npos);
+  EXPECT_NE(msg("{ " + ok + "Ts = 0, num = [\"1\"], den = [\"1\"] }").find("Ts"), std::string::npos);
+  EXPECT_NE(msg("{ " + ok + "Ts = 0.01, den = [\"1\"] }").find("num"), std::string::npos);
+  EXPECT_NE(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\"] }").find("equation"), std::string::npos);
+  EXPECT_NE(msg("{ equation = \"(x)\", thesis_verdict = \"fine\", Ts = 0.01, num = [\"1\"], den = [\"1\"] }")
+                .find("thesis_verdict"),
+            std::string::npos);
   EXPECT_NE(msg("3").find("thesis_c2d"), std::string::npos);
-  EXPECT_EQ(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\", \"2\"] }"), "");
+  EXPECT_EQ(msg("{ " + ok + "Ts = 0.01, num = [\"1\"], den = [\"1\", \"2\"] }"), "");
 }
 
 }  // namespace
