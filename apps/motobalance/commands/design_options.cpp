@@ -24,7 +24,7 @@ void add_common(CLI::App* cmd, Common& c, bool responses) {
   cmd->add_option("--csv", c.csv, "also write the response traces to this CSV file (t and one column each)")
       ->type_name("FILE");
   cmd->add_option("--ts", c.ts,
-                  "also run the design as a digital controller at this sampling period, s (> 0): "
+                  "also run the design as a digital controller at this sampling period, s, in [1e-6, 1]: "
                   "sampled-data loop with and without one sample of delay, Ts_max, discrete redesign")
       ->type_name("SECONDS");
 }

@@ -34,9 +34,10 @@ void add_reproduce_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "report folder (replaced when complete)")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.reproduction/1) to this file");
-  cmd->add_option("--ts", o->ts,
-                  "sampling period of the digital implementation chapter, s (> 0); default: the study's ts "
-                  "(0.01 s, the robot's loop)");
+  cmd->add_option(
+      "--ts", o->ts,
+      "sampling period of the digital implementation chapter, s, in [1e-6, 1]; default: the study's ts "
+      "(0.01 s, the robot's loop)");
   cmd->add_flag("--no-figures", o->no_figures, "skip the gnuplot figures");
   cmd->callback([o] {
     std::string text(study::builtin_thesis_study()), origin = "built-in thesis study";
