@@ -32,7 +32,13 @@ if(CLANG_FORMAT)
 endif()
 
 # Packaging: install into a temporary prefix and build a consumer with find_package(motobalance).
+# A sanitized build installs sanitized static libraries: the consumer links the runtimes too.
+set(consumer_flags "")
+if(MOTOBALANCE_SANITIZE)
+  set(consumer_flags "-fsanitize=address,undefined")
+endif()
 add_test(NAME InstallAndFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test -DCONSUMER_FLAGS=${consumer_flags}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
