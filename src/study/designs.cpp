@@ -17,6 +17,7 @@
 #include "motobalance/design/pidtune.hpp"
 #include "motobalance/design/place.hpp"
 #include "motobalance/sim/response.hpp"
+#include "motobalance/study/digital.hpp"
 #include "toml_util.hpp"
 
 namespace motobalance::study {
@@ -144,8 +145,10 @@ std::vector<DesignSpec> parse_designs(const std::string& text, const std::string
               c.thesis_verdict != "unstable")
             throw ParseError(fmt::format("{}.thesis_verdict must be stable, marginal or unstable", w));
           c.Ts = detail::number(required(*ct, "Ts", w), w + ".Ts");
-          if (!(c.Ts > 0) || !std::isfinite(c.Ts))
-            throw ParseError(w + ".Ts must be a positive sampling time");
+          if (!(c.Ts >= kMinSamplingPeriod && c.Ts <= kMaxSamplingPeriod)) {
+            throw ParseError(fmt::format("{}.Ts = {} s must lie in [{}, {}] s", w, c.Ts, kMinSamplingPeriod,
+                                         kMaxSamplingPeriod));
+          }
           c.num = detail::printed(required(*ct, "num", w), w + ".num");
           c.den = detail::printed(required(*ct, "den", w), w + ".den");
           d.thesis_c2d = std::move(c);

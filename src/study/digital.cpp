@@ -184,7 +184,11 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
     r.discrete.responses = impulse_responses(loop, model, d.spec.window, Ts, false);
   };
   const auto controller_K = [&]() -> const Matrix& {
-    const DigitalResult& c = earlier.at(d.spec.controller);
+    const auto it = earlier.find(d.spec.controller);
+    if (it == earlier.end())
+      throw NoSolution(
+          fmt::format("the controller {} has no digital result to take K from", d.spec.controller));
+    const DigitalResult& c = it->second;
     if (!c.redesign) {
       throw NoSolution(
           fmt::format("the controller {} has no discrete redesign ({})", d.spec.controller, c.redesign_note));
@@ -192,7 +196,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
     return c.redesign->K;
   };
   const auto finish_compensator = [&](const std::string& method) {
-    r.controller_poles = earlier.at(d.spec.controller).redesign->controller_poles;
+    r.controller_poles = earlier.find(d.spec.controller)->second.redesign->controller_poles;  // checked above
     r.observer_poles = analysis::sort_desc_real(analysis::pole(lti::StateSpace(
         Pd.A() - r.L * Pd.C(), Pd.B(), Matrix::Identity(n, n), Matrix::Zero(n, 1), Pd.timebase())));
     const sim::SampledLoop loop = sim::sampled_compensator(sys, r.K, r.L, Ts);

@@ -262,6 +262,7 @@ TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
   EXPECT_NE(msg("{ " + ok + "Ts = 0.01, num = [\"1\"], den = [\"1\"], tz = 1 }").find("tz"),
             std::string::npos);
   EXPECT_NE(msg("{ " + ok + "Ts = 0, num = [\"1\"], den = [\"1\"] }").find("Ts"), std::string::npos);
+  EXPECT_NE(msg("{ " + ok + "Ts = 5, num = [\"1\"], den = [\"1\"] }").find("[1e-06, 1]"), std::string::npos);
   EXPECT_NE(msg("{ " + ok + "Ts = 0.01, den = [\"1\"] }").find("num"), std::string::npos);
   EXPECT_NE(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\"] }").find("equation"), std::string::npos);
   EXPECT_NE(msg("{ equation = \"(x)\", thesis_verdict = \"fine\", Ts = 0.01, num = [\"1\"], den = [\"1\"] }")
