@@ -12,6 +12,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
 
 namespace {
@@ -30,21 +31,11 @@ using nlohmann::json;
 
 const std::string kRobot = " --robot " + kSourceDir + "/robots/thesis-printed.toml";
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using motobalance::testing::CliRun;
 
 // Runs the CLI; stderr joins stdout unless `stdout_only` (for output that must parse as JSON).
 CliRun run(const std::string& args, bool stdout_only = false) {
-  const std::string cmd =
-      std::string(MOTOBALANCE_CLI) + " " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+  return motobalance::testing::run_cli(args, stdout_only);
 }
 
 json run_json(const std::string& args) {
@@ -54,11 +45,7 @@ json run_json(const std::string& args) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  fs::path d =
-      fs::temp_directory_path() / ("motobalance_cli_design_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return motobalance::testing::fresh_temp_dir("motobalance_cli_design", name);
 }
 
 std::vector<std::string> lines_of(const fs::path& file) {

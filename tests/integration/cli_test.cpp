@@ -7,32 +7,19 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string out;
-};
+using motobalance::testing::CliRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(MOTOBALANCE_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+CliRun run(const std::string& args) { return motobalance::testing::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("motobalance_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return motobalance::testing::fresh_temp_dir("motobalance_cli", name);
 }
 
 TEST(Cli, ModelJsonHasTheContractShape) {
