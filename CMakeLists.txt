@@ -39,6 +39,7 @@ add_library(motobalance::embedded ALIAS motobalance_embedded)
 # (docs/architecture.md), checked by the `layering` test.
 motobalance_layer(core)
 target_link_libraries(motobalance_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE motobalance_lapack)
+motobalance_layer(io core)
 motobalance_layer(lti core)
 motobalance_layer(analysis lti core)
 target_link_libraries(motobalance_analysis PRIVATE motobalance_lapack)
@@ -50,14 +51,14 @@ motobalance_layer(sim plant design analysis lti core)
 target_link_libraries(motobalance_sim PUBLIC motobalance_embedded)
 motobalance_layer(study sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)
-motobalance_layer(report study plant analysis lti core)
+motobalance_layer(report study plant analysis lti io core)
 target_link_libraries(motobalance_report PUBLIC nlohmann_json::nlohmann_json)
 
 # Built-in data (default study) compiled into the study layer.
 motobalance_embed_text(motobalance_study thesis_study_toml ${CMAKE_CURRENT_SOURCE_DIR}/studies/thesis.toml)
 
 add_library(motobalance INTERFACE)
-target_link_libraries(motobalance INTERFACE motobalance_core motobalance_lti motobalance_analysis
+target_link_libraries(motobalance INTERFACE motobalance_core motobalance_io motobalance_lti motobalance_analysis
                                             motobalance_design motobalance_plant motobalance_sim
                                             motobalance_study motobalance_report motobalance_embedded)
 add_library(motobalance::motobalance ALIAS motobalance)

@@ -1,9 +1,11 @@
 // motobalance command line: parse, dispatch, map errors to exit codes (2 for every bad input).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "commands/commands.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/io/output.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"motobalance: model, design and verify the controllers of a self-balancing motorcycle"};
@@ -16,10 +18,18 @@ int main(int argc, char** argv) {
   motobalance::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
+    motobalance::io::flush_stdout();
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const motobalance::io::Interrupted& e) {
+    // Everything begun was removed while the exception unwound; die as the signal would have.
+    std::cerr << "motobalance: " << e.what() << "\n";
+    motobalance::io::die_of(e.signal());
   } catch (const motobalance::Error& e) {
+    std::cerr << "motobalance: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "motobalance: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -3,10 +3,8 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
-#include <fstream>
 #include <map>
-#include <random>
+#include <optional>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/report/digital_report.hpp"
@@ -238,69 +236,32 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
   return md;
 }
 
-namespace {
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  if (!out) throw Error(fmt::format("cannot write {}", p.string()));
-}
-
-fs::path temp_sibling(const fs::path& out_dir) {
-  std::random_device rd;
-  const fs::path parent = fs::absolute(out_dir).parent_path();
-  for (int i = 0; i < 100; ++i) {
-    fs::path p = parent / fmt::format(".{}.tmp-{:08x}", out_dir.filename().string(), rd());
-    std::error_code ec;
-    if (fs::create_directories(p, ec) && !ec) return p;
-  }
-  throw Error(fmt::format("cannot create a temporary folder next to {}", out_dir.string()));
-}
-
-}  // namespace
-
-std::vector<std::string> write_reproduction(const study::Reproduction& r, const fs::path& out_dir,
+std::vector<std::string> write_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
                                             const WriteOptions& options) {
-  std::error_code ec;
-  fs::create_directories(fs::absolute(out_dir).parent_path(), ec);
-  const fs::path tmp = temp_sibling(out_dir);
+  if (options.json) io::check_apart(out, *options.json);
+  io::OutputFolder::Staging staging = out.stage();
   std::vector<std::string> files;
-  try {
-    write_text(tmp / "report.md", reproduction_markdown(r, options.figures));
-    files.push_back("report.md");
-    const std::string js = dump(reproduction_json(r));
-    write_text(tmp / "reproduction.json", js);
-    files.push_back("reproduction.json");
-    if (options.figures) {
-      fs::create_directories(tmp / "figures");
-      std::vector<Plot> plots{pole_zero_figure(r.model, "fig2_4_pole_zero"),
-                              root_locus_figure(r.model, "fig2_5_root_locus")};
-      for (const auto& f : design_figures(r)) plots.push_back(f.plot);
-      for (const auto& f : digital_figures(r)) plots.push_back(f.plot);
-      for (const Plot& p : plots) {
-        render(p, tmp / "figures");
-        files.push_back("figures/" + p.stem + ".png");
-        files.push_back("figures/" + p.stem + ".svg");
-      }
+  staging.write("report.md", reproduction_markdown(r, options.figures));
+  files.push_back("report.md");
+  const std::string js = dump(reproduction_json(r));
+  staging.write("reproduction.json", js);
+  files.push_back("reproduction.json");
+  if (options.figures) {
+    std::vector<Plot> plots{pole_zero_figure(r.model, "fig2_4_pole_zero"),
+                            root_locus_figure(r.model, "fig2_5_root_locus")};
+    for (const auto& f : design_figures(r)) plots.push_back(f.plot);
+    for (const auto& f : digital_figures(r)) plots.push_back(f.plot);
+    for (const Plot& p : plots) {
+      render(p, staging, "figures");
+      files.push_back("figures/" + p.stem + ".png");
+      files.push_back("figures/" + p.stem + ".svg");
     }
-    if (options.json) {
-      const fs::path j = *options.json;
-      const fs::path jtmp = j.string() + ".tmp";
-      write_text(jtmp, js);
-      fs::rename(jtmp, j);
-    }
-    // Swap into place: the old folder (if any) is moved aside first and removed last.
-    fs::path old;
-    if (fs::exists(out_dir)) {
-      old = tmp.string() + ".old";
-      fs::rename(out_dir, old);
-    }
-    fs::rename(tmp, out_dir);
-    if (!old.empty()) fs::remove_all(old, ec);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
   }
+  // Both outputs are complete before either is put in place (two renames).
+  std::optional<io::PendingFile> json;
+  if (options.json) json.emplace(options.json->stage(js));
+  staging.commit();
+  if (json) json->commit();
   return files;
 }
 

@@ -142,6 +142,7 @@ void run_kalman(const Options& o) {
 void run(Kind kind, const Options& o) {
   if (kind == Kind::kKalman) return run_kalman(o);
   const Grid grid = parse_grid(o.common);
+  const std::optional<io::OutputFile> csv = csv_output(o.common);
   const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
   const Eigen::Index n = model.sys.nx(), m = model.sys.nu(), p = model.sys.ny();
   study::DesignSpec spec;
@@ -211,7 +212,7 @@ void run(Kind kind, const Options& o) {
     if (digital) out += digital_text(*digital);
   }
   // Nothing is written before everything has been computed; the CSV is written whole.
-  if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
+  if (csv) csv->write(responses_csv(d.responses));
   std::cout << out;
 }
 

@@ -21,12 +21,20 @@ void add_common(CLI::App* cmd, Common& c, bool responses) {
   if (!responses) return;
   cmd->add_option("--window", c.window, "response window, s")->type_name("SECONDS")->capture_default_str();
   cmd->add_option("--dt", c.dt, "grid step of the responses, s")->type_name("SECONDS")->capture_default_str();
-  cmd->add_option("--csv", c.csv, "also write the response traces to this CSV file (t and one column each)")
-      ->type_name("FILE");
+  c.csv_option =
+      cmd->add_option("--csv", c.csv,
+                      "also write the response traces to this CSV file (t and one column each): a file is "
+                      "replaced whole, a device or pipe written in place, a folder refused")
+          ->type_name("FILE");
   cmd->add_option("--ts", c.ts,
                   "also run the design as a digital controller at this sampling period, s, in [1e-6, 1]: "
                   "sampled-data loop with and without one sample of delay, Ts_max, discrete redesign")
       ->type_name("SECONDS");
+}
+
+std::optional<io::OutputFile> csv_output(const Common& c) {
+  if (c.csv_option == nullptr || c.csv_option->count() == 0) return std::nullopt;
+  return io::OutputFile("--csv", c.csv);
 }
 
 Grid parse_grid(const Common& c) {

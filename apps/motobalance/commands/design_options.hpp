@@ -9,6 +9,7 @@
 #include <string>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/io/output.hpp"
 #include "motobalance/study/designs.hpp"
 #include "motobalance/study/digital.hpp"
 #include "output.hpp"
@@ -25,8 +26,12 @@ struct Common {
   std::string robot, csv, window = "5", dt = "0.01";
   std::string ts;  ///< --ts: also run the design digitally at this sampling period (s)
   bool json = false;
+  const CLI::Option* csv_option = nullptr;  ///< set by add_common when the command has --csv
 };
 void add_common(CLI::App* cmd, Common& c, bool responses);
+/// The --csv output when it was given (an empty path is refused), checked before any work.
+/// Throws io::OutputError.
+std::optional<io::OutputFile> csv_output(const Common& c);
 
 /// The response grid: window (s) and step (s).
 struct Grid {

@@ -2,12 +2,9 @@
 #include "output.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/report/format.hpp"
@@ -94,30 +91,6 @@ std::string responses_csv(const std::vector<study::ResponseResult>& responses) {
     out += "\n";
   }
   return out;
-}
-
-void write_file_whole(const std::string& option, const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  fs::path temp = target;
-  temp += fmt::format(".tmp{}", ::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw InvalidArgument(fmt::format("{}: cannot write {}", option, path));
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    fs::remove(temp, ec);
-    throw InvalidArgument(fmt::format("{}: cannot write {} ({})", option, path, reason));
-  }
 }
 
 std::string digital_text(const study::DigitalResult& g) {

@@ -1,5 +1,5 @@
 // What `motobalance design` and `motobalance simulate` print and write: readable summaries of a
-// design, the metrics table of its responses, the CSV of the traces, and files written whole.
+// design, the metrics table of its responses and the CSV of the traces (written by io::OutputFile).
 #pragma once
 
 #include <string>
@@ -40,10 +40,5 @@ std::string digital_text(const study::DigitalResult& g);
 /// printed with 10 significant digits ("{:.10g}"). The responses must share the same grid (all
 /// responses of one design do); throws InvalidArgument otherwise or when there are none.
 std::string responses_csv(const std::vector<study::ResponseResult>& responses);
-
-/// Writes `text` to `path` completely or not at all: into a temporary file beside it, renamed
-/// over `path` when written. Throws InvalidArgument naming `option` and the path when it
-/// cannot be written.
-void write_file_whole(const std::string& option, const std::string& path, const std::string& text);
 
 }  // namespace motobalance::cli

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/io/output.hpp"
 #include "motobalance/report/reproduction_report.hpp"
 #include "motobalance/study/reproduction.hpp"
 
@@ -32,14 +33,25 @@ void add_reproduce_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", o->out, "report folder (replaced when complete)")->capture_default_str();
-  cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.reproduction/1) to this file");
+  cmd->add_option(
+         "--out", o->out,
+         "report folder: a new or empty folder, or an earlier report (replaced whole when the new one "
+         "is complete); any other folder is refused")
+      ->capture_default_str();
+  auto* json_option =
+      cmd->add_option("--json", o->json,
+                      "also write the JSON (schema motobalance.reproduction/1) to this file (outside --out)");
   cmd->add_option(
       "--ts", o->ts,
       "sampling period of the digital implementation chapter, s, in [1e-6, 1]; default: the study's ts "
       "(0.01 s, the robot's loop)");
   cmd->add_flag("--no-figures", o->no_figures, "skip the gnuplot figures");
-  cmd->callback([o] {
+  cmd->callback([o, json_option] {
+    // The output paths are checked before any work is done.
+    const io::OutputFolder out("--out", o->out);
+    std::optional<io::OutputFile> json;
+    if (json_option->count() > 0) json.emplace("--json", o->json);
+    if (json) io::check_apart(out, *json);
     std::string text(study::builtin_thesis_study()), origin = "built-in thesis study";
     if (!o->study.empty()) {
       std::ifstream in(o->study);
@@ -54,8 +66,8 @@ void add_reproduce_command(CLI::App& app) {
     const study::Reproduction r = study::reproduce(load_robot(o->robot), text, origin, ro);
     report::WriteOptions w;
     w.figures = !o->no_figures;
-    if (!o->json.empty()) w.json = o->json;
-    const auto files = report::write_reproduction(r, o->out, w);
+    if (json) w.json = &*json;
+    const auto files = report::write_reproduction(r, out, w);
     std::cout << fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", files.size(), o->out,
                              o->out);
   });

@@ -73,6 +73,7 @@ void run(const Options& o) {
         "--x0: initial responses are for a state feedback --K (the PID loop is G/(1 + G C))");
   }
   const Grid grid = parse_grid(o.common);
+  const std::optional<io::OutputFile> csv = csv_output(o.common);
   const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
   const Eigen::Index n = model.sys.nx();
   study::DesignResult d;
@@ -130,7 +131,7 @@ void run(const Options& o) {
           metrics_text(what, d.responses, grid.window, grid.dt);
     if (digital) out += digital_text(*digital);
   }
-  if (!o.common.csv.empty()) write_file_whole("--csv", o.common.csv, responses_csv(d.responses));
+  if (csv) csv->write(responses_csv(d.responses));
   std::cout << out;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "motobalance/core/types.hpp"
+#include "motobalance/io/output.hpp"
 
 namespace motobalance::report {
 
@@ -36,11 +37,10 @@ struct Plot {
   std::vector<Plot> below;
 };
 
-/// Writes `<dir>/<stem>.dat`, `.gp`, and runs gnuplot to produce `.svg` and `.png` (1000x700).
-/// Throws Error when gnuplot is not installed or fails.
-void render(const Plot& plot, const std::filesystem::path& dir);
-
-/// True when a gnuplot executable can be run.
-bool gnuplot_available();
+/// Writes `<subdir>/<stem>.dat` and `.gp` into the staging folder `out`, and runs gnuplot on them to
+/// produce `.svg` and `.png` (1000 px wide) beside them; gnuplot's messages go to `.log`, removed
+/// when empty. Throws io::OutputError when gnuplot cannot be run or fails (with the first lines of
+/// its messages), io::Interrupted on SIGINT/SIGTERM.
+void render(const Plot& plot, const io::OutputFolder::Staging& out, const std::filesystem::path& subdir);
 
 }  // namespace motobalance::report

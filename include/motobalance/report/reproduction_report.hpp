@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "motobalance/io/output.hpp"
 #include "motobalance/study/reproduction.hpp"
 
 namespace motobalance::report {
@@ -17,14 +18,14 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
 
 struct WriteOptions {
   bool figures = true;
-  std::optional<std::filesystem::path> json;  ///< extra copy of the JSON at this path
+  const io::OutputFile* json = nullptr;  ///< an extra copy of the JSON (must lie outside the folder)
 };
 
-/// Writes `report.md`, `reproduction.json` and `figures/` into a temporary folder next to
-/// `out_dir` and moves it into place only when everything succeeded (an existing `out_dir` is
-/// replaced). Returns the list of files written (relative to out_dir).
-std::vector<std::string> write_reproduction(const study::Reproduction& r,
-                                            const std::filesystem::path& out_dir,
+/// Writes `report.md`, `reproduction.json` and `figures/` into the staging folder of `out` and
+/// puts the folder (and the extra JSON) in place only when everything succeeded, by the rules of
+/// io::OutputFolder and io::OutputFile. Returns the files written (relative to the folder).
+/// Throws io::OutputError (nothing is left behind) or io::Interrupted.
+std::vector<std::string> write_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
                                             const WriteOptions& options);
 
 }  // namespace motobalance::report
