@@ -3,7 +3,7 @@
 # Usage: scripts/deps.sh [build|test]   (test adds what the test suite needs)
 set -euo pipefail
 need=(cmake g++ make pkg-config libeigen3-dev liblapacke-dev liblapack-dev libcli11-dev
-      libtomlplusplus-dev nlohmann-json3-dev libfmt-dev gnuplot-nox)
+      libtomlplusplus-dev nlohmann-json3-dev libfmt-dev gnuplot-nox ccache)
 if [[ "${1:-build}" == test ]]; then
   need+=(libgtest-dev libbenchmark-dev clang-format)
 fi

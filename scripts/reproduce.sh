@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh build
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMOTOBALANCE_BUILD_TESTS=OFF -DMOTOBALANCE_BUILD_BENCH=OFF > /dev/null
+# ccache keeps compiled objects between builds; paths inside the checkout are hashed relative to it,
+# so another clone of the same sources reuses them.
+export CCACHE_BASEDIR="$PWD"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DMOTOBALANCE_BUILD_TESTS=OFF -DMOTOBALANCE_BUILD_BENCH=OFF > /dev/null
 cmake --build build -j"$(nproc)" --target motobalance_cli
 ./build/apps/motobalance/motobalance reproduce --out report "$@"

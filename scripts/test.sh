@@ -3,6 +3,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh test
-cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DMOTOBALANCE_BUILD_TESTS=ON > /dev/null
+# ccache keeps compiled objects between builds; paths inside the checkout are hashed relative to it,
+# so another clone of the same sources reuses them.
+export CCACHE_BASEDIR="$PWD"
+cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DMOTOBALANCE_BUILD_TESTS=ON > /dev/null
 cmake --build build-test -j"$(nproc)"
 ctest --test-dir build-test --output-on-failure -j"$(nproc)"
