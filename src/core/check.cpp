@@ -24,7 +24,7 @@ void finite(std::string_view name, const MatrixRef& m) {
     for (Eigen::Index i = 0; i < m.rows(); ++i) {
       if (!std::isfinite(m(i, j))) {
         throw InvalidArgument(
-            fmt::format("{}({}, {}) is {}: every entry must be finite", name, i, j, m(i, j)));
+            fmt::format("{}({}, {}) is {}: every entry must be finite", name, i + 1, j + 1, m(i, j)));
       }
     }
   }
@@ -46,17 +46,23 @@ void positive(std::string_view name, double value) {
 void symmetric_definite(std::string_view name, const MatrixRef& m, bool strict) {
   square(name, m);
   finite(name, m);
-  const double scale = std::max(1.0, m.cwiseAbs().maxCoeff());
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-10 * scale) {
-    throw InvalidArgument(fmt::format("{} must be symmetric", name));
-  }
   if (m.size() == 0) return;
+  // Relative tests: a weight of 1e-20 is as definite as one of 1, only its scale differs.
+  const double scale = m.cwiseAbs().maxCoeff();
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > kSymmetryTolerance * scale) {
+    throw InvalidArgument(
+        fmt::format("{} is not symmetric (relative test, tolerance {:g} x its largest |entry|)", name,
+                    kSymmetryTolerance));
+  }
   const Eigen::SelfAdjointEigenSolver<Matrix> eig(0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly);
   const double lo = eig.eigenvalues().minCoeff();
-  const double tol = static_cast<double>(m.rows()) * 1e-14 * scale;
-  if (strict ? !(lo > tol) : lo < -tol) {
-    throw InvalidArgument(fmt::format("{} must be positive {}definite (smallest eigenvalue {:.6g})", name,
-                                      strict ? "" : "semi", lo));
+  const double big = eig.eigenvalues().cwiseAbs().maxCoeff();
+  const double rel = static_cast<double>(m.rows()) * kDefinitenessTolerance;
+  if (strict ? !(lo > rel * big) : lo < -rel * big) {
+    throw InvalidArgument(fmt::format(
+        "{} is not positive {}definite: its smallest eigenvalue {:.6g} is {} {:g} x its largest |eigenvalue| "
+        "{:.6g} (relative test)",
+        name, strict ? "" : "semi", lo, strict ? "not above" : "below", strict ? rel : -rel, big));
   }
 }
 

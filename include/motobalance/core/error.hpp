@@ -46,4 +46,25 @@ class ParseError : public InvalidArgument {
   using InvalidArgument::InvalidArgument;
 };
 
+/// Runs `f` and returns its result; an Error it throws is thrown again as the same type with
+/// "`context`: " before its message, so that a message says where (file, design, option) and what.
+template <class F>
+auto in_context(const std::string& context, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const ParseError& e) {
+    throw ParseError(context + ": " + e.what());
+  } catch (const DimensionError& e) {
+    throw DimensionError(context + ": " + e.what());
+  } catch (const TimebaseError& e) {
+    throw TimebaseError(context + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(context + ": " + e.what());
+  } catch (const NoSolution& e) {
+    throw NoSolution(context + ": " + e.what());
+  } catch (const Error& e) {
+    throw Error(context + ": " + e.what());
+  }
+}
+
 }  // namespace motobalance
