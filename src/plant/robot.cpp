@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/keys.hpp"
 
 namespace motobalance::plant {
 
@@ -34,8 +35,8 @@ void RobotParameters::validate() const {
   for (const auto& info : parameter_table()) {
     const double v = this->*info.member;
     if (!std::isfinite(v) || !(v > 0.0)) {
-      throw InvalidArgument(fmt::format("robot parameter {} is {}: it must be finite and positive ({})",
-                                        info.key, v, info.description));
+      throw InvalidArgument(fmt::format("robot parameter {} is {}: it must be finite and positive ({}, {})",
+                                        info.key, v, info.description, info.unit));
     }
   }
 }
@@ -107,7 +108,7 @@ Matrix matrix(const toml::node& node, const std::string& origin, const std::stri
     for (size_t j = 0; j < row->size(); ++j) {
       const double v = number((*row)[j], origin, fmt::format("{}[{}][{}]", key, i + 1, j + 1));
       if (!std::isfinite(v))
-        fail(origin, fmt::format("{}[{}][{}] is {}: entries must be finite", key, i + 1, j + 1, v));
+        fail(origin, fmt::format("{}[{}][{}] is {}: it must be finite", key, i + 1, j + 1, v));
       M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
     }
   }
@@ -124,23 +125,20 @@ void require_size(const std::string& origin, const char* key, const Matrix& M, E
 
 RobotParameters parse_robot_table(const toml::table& t, const std::string& origin) {
   RobotParameters p{};
-  std::set<std::string> known{"name"};
+  std::vector<std::string> known{"name"};
+  for (const auto& info : parameter_table()) known.emplace_back(info.key);
+  keys::require_known(origin + ": [robot]", t, known);
   for (const auto& info : parameter_table()) {
-    known.insert(info.key);
     const toml::node* node = t.get(info.key);
     if (node == nullptr)
       fail(origin, fmt::format("[robot] is missing the required key {} ({}, {})", info.key, info.description,
                                info.unit));
     const double v = number(*node, origin, std::string("[robot] ") + info.key);
     if (!std::isfinite(v) || !(v > 0.0)) {
-      fail(origin, fmt::format("[robot] {} = {}: it must be finite and positive ({}, {})", info.key, v,
+      fail(origin, fmt::format("[robot] {} is {}: it must be finite and positive ({}, {})", info.key, v,
                                info.description, info.unit));
     }
     p.*info.member = v;
-  }
-  for (const auto& [k, v] : t) {
-    if (!known.count(std::string(k.str())))
-      fail(origin, fmt::format("[robot] has an unknown key {}", k.str()));
   }
   if (const toml::node* n = t.get("name")) {
     if (!n->is_string()) fail(origin, "[robot] name must be a string");
@@ -152,11 +150,7 @@ RobotParameters parse_robot_table(const toml::table& t, const std::string& origi
 }
 
 LinearMatrices parse_model_table(const toml::table& t, const std::string& origin, RobotSource& out) {
-  static const std::set<std::string> known{"name", "A", "B", "C", "D", "F", "V_max"};
-  for (const auto& [k, v] : t) {
-    if (!known.count(std::string(k.str())))
-      fail(origin, fmt::format("[model] has an unknown key {}", k.str()));
-  }
+  keys::require_known(origin + ": [model]", t, {"name", "A", "B", "C", "D", "F", "V_max"});
   LinearMatrices m;
   for (const char* key : {"A", "B", "C", "D"}) {
     if (t.get(key) == nullptr) fail(origin, fmt::format("[model] is missing the required key {}", key));
@@ -184,7 +178,7 @@ LinearMatrices parse_model_table(const toml::table& t, const std::string& origin
   if (const toml::node* v = t.get("V_max")) {
     out.V_max = number(*v, origin, "[model] V_max");
     if (!std::isfinite(out.V_max) || !(out.V_max > 0)) {
-      fail(origin, fmt::format("[model] V_max = {}: it must be finite and positive", out.V_max));
+      fail(origin, fmt::format("[model] V_max is {}: it must be finite and positive", out.V_max));
     }
   }
   return m;
@@ -202,13 +196,9 @@ RobotSource parse_robot_file(std::string_view text, const std::string& origin) {
   }
   RobotSource out;
   out.origin = origin;
+  keys::require_known(origin, root, {"robot", "model"});
   for (const auto& [k, v] : root) {
-    const std::string key(k.str());
-    if (key != "robot" && key != "model") {
-      fail(origin,
-           fmt::format("unknown table or key '{}' (a robot file has one [robot] or [model] table)", key));
-    }
-    if (!v.is_table()) fail(origin, fmt::format("'{}' must be a table", key));
+    if (!v.is_table()) fail(origin, fmt::format("{} must be a table ([{}])", k.str(), k.str()));
   }
   const toml::table* robot = root["robot"].as_table();
   const toml::table* model = root["model"].as_table();

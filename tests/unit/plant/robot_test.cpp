@@ -83,7 +83,7 @@ TEST(RobotFile, NegativeNanAndUnknownKeysAreErrors) {
   std::string zero = kGood;
   zero.replace(zero.find("9.81"), 4, "0.0");
   EXPECT_NE(message_of(zero).find("positive"), std::string::npos);
-  EXPECT_NE(message_of(std::string(kGood) + "mass = 3\n").find("unknown key mass"), std::string::npos);
+  EXPECT_NE(message_of(std::string(kGood) + "mass = 3\n").find("unknown key 'mass'"), std::string::npos);
   EXPECT_NE(message_of(std::string(kGood) + "[extra]\nx = 1\n").find("extra"), std::string::npos);
   std::string str = kGood;
   str.replace(str.find("0.065"), 5, "\"a\"");
