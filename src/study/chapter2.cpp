@@ -15,14 +15,20 @@ namespace {
 
 Matrix column(const Vector& v) { return v; }
 
-ComparisonGroup group(const std::string& id, const std::string& title, auto&& make) {
+// Adds a group of comparisons to `out` when the study gives its printed values, every one in
+// `needed` (a hand-written study may give none: then there is nothing to compare and no group).
+void add_group(std::vector<ComparisonGroup>& out, const PrintedValues& printed, const std::string& id,
+               const std::string& title, std::initializer_list<const char*> needed, auto&& make) {
+  for (const char* key : needed) {
+    if (!printed.contains(id + "." + key)) return;
+  }
   ComparisonGroup g{id, title, {}, ""};
   try {
     g.rows = make();
   } catch (const DimensionError& e) {
     g.note = fmt::format("not comparable with the printed values: {}", e.what());
   }
-  return g;
+  if (!g.rows.empty() || !g.note.empty()) out.push_back(std::move(g));
 }
 
 void append(std::vector<Comparison>& a, const std::vector<Comparison>& b) {
@@ -136,8 +142,11 @@ Finding zero_at_origin(const PrintedValues& printed, const ModelAnalysis& model)
 Chapter2 reproduce_chapter2(const ModelAnalysis& model, const PrintedValues& printed) {
   Chapter2 out{model, {}, {}};
   const auto& m = model.matrices;
+  bool table_2_1 = false;
+  for (const auto& info : plant::parameter_table())
+    table_2_1 = table_2_1 || printed.contains(std::string("table_2_1.") + info.key);
   if (model.source.robot) {
-    out.groups.push_back(group("table_2_1", "Parameters, Table 2.1", [&] {
+    add_group(out.groups, printed, "table_2_1", "Parameters, Table 2.1", {}, [&] {
       std::vector<Comparison> rows;
       for (const auto& info : plant::parameter_table()) {
         const std::string key = std::string("table_2_1.") + info.key;
@@ -145,38 +154,46 @@ Chapter2 reproduce_chapter2(const ModelAnalysis& model, const PrintedValues& pri
           rows.push_back(compare(info.key, printed.at(key)[0][0], (*model.source.robot).*info.member));
       }
       return rows;
-    }));
-  } else {
+    });
+  } else if (table_2_1) {
     out.groups.push_back(ComparisonGroup{
         "table_2_1", "Parameters, Table 2.1", {}, "this robot file gives matrices, not parameters"});
   }
-  out.groups.push_back(
-      group("eq_2_14", "State matrices, eq. (2.14)", [&] { return compare_ab(printed, "eq_2_14", m); }));
-  out.groups.push_back(group("appendix_2", "State matrices as typed in appendix .2",
-                             [&] { return compare_ab(printed, "appendix_2", m); }));
-  out.groups.push_back(group("eq_2_16", "Transfer function, eq. (2.16)", [&] {
+  add_group(out.groups, printed, "eq_2_14", "State matrices, eq. (2.14)", {"A", "B"},
+            [&] { return compare_ab(printed, "eq_2_14", m); });
+  add_group(out.groups, printed, "appendix_2", "State matrices as typed in appendix .2", {"A", "B"},
+            [&] { return compare_ab(printed, "appendix_2", m); });
+  add_group(out.groups, printed, "eq_2_16", "Transfer function, eq. (2.16)", {"num", "den"}, [&] {
     std::vector<Comparison> rows = compare("num", printed.at("eq_2_16.num"), column(model.tf.num()));
     append(rows, compare("den", printed.at("eq_2_16.den"), column(model.tf.den())));
     return rows;
-  }));
-  out.groups.push_back(group("eq_2_17", "Zero-pole-gain form, eq. (2.17)", [&] {
-    std::vector<Comparison> rows{compare("gain", printed.at("eq_2_17.gain")[0][0], model.zpk.gain())};
-    append(rows, compare_roots("zero", printed.at("eq_2_17.zeros"), model.zeros));
-    append(rows, compare_roots("pole", printed.at("eq_2_17.poles"), model.poles));
-    return rows;
-  }));
-  out.groups.push_back(group("eq_2_20", "Disturbance matrix F, eqs. (2.19)-(2.20)", [&] {
+  });
+  add_group(
+      out.groups, printed, "eq_2_17", "Zero-pole-gain form, eq. (2.17)", {"gain", "zeros", "poles"}, [&] {
+        std::vector<Comparison> rows{compare("gain", printed.at("eq_2_17.gain")[0][0], model.zpk.gain())};
+        append(rows, compare_roots("zero", printed.at("eq_2_17.zeros"), model.zeros));
+        append(rows, compare_roots("pole", printed.at("eq_2_17.poles"), model.poles));
+        return rows;
+      });
+  add_group(out.groups, printed, "eq_2_20", "Disturbance matrix F, eqs. (2.19)-(2.20)", {"F"}, [&] {
     if (m.F.cols() == 0) throw DimensionError("the robot file has no F");
     return compare("F", printed.at("eq_2_20.F"), m.F);
-  }));
-  out.groups.push_back(group("eq_4_2", "Controllability matrix, eq. (4.2)",
-                             [&] { return compare("ctrb", printed.at("eq_4_2.ctrb"), model.ctrb); }));
-  out.groups.push_back(group("eq_4_4", "Observability matrix, eq. (4.4)",
-                             [&] { return compare("obsv", printed.at("eq_4_4.obsv"), model.obsv); }));
+  });
+  add_group(out.groups, printed, "eq_4_2", "Controllability matrix, eq. (4.2)", {"ctrb"},
+            [&] { return compare("ctrb", printed.at("eq_4_2.ctrb"), model.ctrb); });
+  add_group(out.groups, printed, "eq_4_4", "Observability matrix, eq. (4.4)", {"obsv"},
+            [&] { return compare("obsv", printed.at("eq_4_4.obsv"), model.obsv); });
 
-  out.findings.push_back(provenance(printed));
-  out.findings.push_back(a33_consistency(printed));
-  out.findings.push_back(zero_at_origin(printed, model));
+  // The findings on the printed appendix .2 matrices need them, as the thesis's 3x3 and 3x1.
+  if (printed.contains("appendix_2.A") && printed.contains("appendix_2.B")) {
+    const auto& A = printed.at("appendix_2.A");
+    const auto& B = printed.at("appendix_2.B");
+    if (A.size() == 3 && A[0].size() == 3 && B.size() == 3 && B[0].size() == 1) {
+      out.findings.push_back(provenance(printed));
+      out.findings.push_back(a33_consistency(printed));
+      out.findings.push_back(zero_at_origin(printed, model));
+    }
+  }
   for (const auto& g : out.groups) {
     const size_t off = count_off(g.rows);
     if (off == 0) continue;

@@ -36,10 +36,19 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
   for (const auto& g : zn.stabilizing) {
     stabilizing += fmt::format("{}({:.6g}, {:.6g})", stabilizing.empty() ? "" : ", ", g.lower, g.upper);
   }
+  // What the study printed (zn.Ku, zn.Pu), when it gives them.
+  std::string reported;
+  for (const char* key : {"Ku", "Pu"}) {
+    const std::string k = std::string("zn.") + key;
+    if (r.printed.contains(k)) {
+      reported += fmt::format("{}{} = {}{}", reported.empty() ? "" : " and ", key, r.printed.at(k)[0][0].text,
+                              std::string(key) == "Pu" ? " s" : "");
+    }
+  }
   std::string text = fmt::format(
-      "The thesis reports Ku = -7760 and Pu = 0.07 s. Computed exactly on this model (u = -K y): the roots "
-      "of the proportional loop cross the imaginary axis at {}; proportional gains that stabilize the loop: "
-      "{}. {}",
+      "{}Computed exactly on this model (u = -K y): the roots of the proportional loop cross the imaginary "
+      "axis at {}; proportional gains that stabilize the loop: {}. {}",
+      reported.empty() ? "" : fmt::format("The thesis reports {}. ", reported),
       crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing,
       capitalized(zn.reason));
   if (zn.boundary_poles.size() > 0) {

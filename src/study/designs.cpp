@@ -7,7 +7,9 @@
 #include <set>
 
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/keys.hpp"
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/design/compensator.hpp"
 #include "motobalance/design/kalman.hpp"
@@ -40,37 +42,212 @@ std::string to_string(DesignKind kind) {
 
 namespace {
 
-DesignKind kind_of(const std::string& s, const std::string& where) {
-  for (auto k :
-       {DesignKind::kPid, DesignKind::kPlace, DesignKind::kLqr, DesignKind::kCompensator, DesignKind::kLqg}) {
+constexpr DesignKind kKinds[] = {DesignKind::kPid, DesignKind::kPlace, DesignKind::kLqr,
+                                 DesignKind::kCompensator, DesignKind::kLqg};
+
+DesignKind kind_of(const std::string& s) {
+  for (auto k : kKinds) {
     if (to_string(k) == s) return k;
   }
-  throw ParseError(fmt::format("{}: kind '{}' is not one of pid, place, lqr, compensator, lqg", where, s));
+  throw ParseError(fmt::format("kind '{}' is not one of pid, place, lqr, compensator, lqg", s));
 }
 
-const std::set<std::string>& keys_for(DesignKind k) {
-  static const std::set<std::string> pid{"Kp", "Ki", "Kd", "Tf", "pidtune", "thesis_c2d"}, place{"poles"},
-      lqr{"Q", "R", "bryson"}, comp{"controller", "observer_factor"},
-      lqg{"controller", "Qn", "Rn", "x0", "e0"};
+// The keys a [[design]] of each kind may hold (besides id, kind, thesis, window, printed).
+std::vector<std::string> keys_for(DesignKind k) {
+  std::vector<std::string> keys{"id", "kind", "thesis", "window", "printed"};
+  const auto add = [&](std::initializer_list<const char*> more) {
+    keys.insert(keys.end(), more.begin(), more.end());
+  };
   switch (k) {
     case DesignKind::kPid:
-      return pid;
+      add({"Kp", "Ki", "Kd", "Tf", "pidtune", "thesis_c2d"});
+      break;
     case DesignKind::kPlace:
-      return place;
+      add({"poles"});
+      break;
     case DesignKind::kLqr:
-      return lqr;
+      add({"Q", "R", "bryson"});
+      break;
     case DesignKind::kCompensator:
-      return comp;
+      add({"controller", "observer_factor"});
+      break;
     case DesignKind::kLqg:
-      return lqg;
+      add({"controller", "Qn", "Rn", "x0", "e0"});
+      break;
   }
-  return pid;
+  return keys;
 }
 
-const toml::node& required(const toml::table& t, const char* key, const std::string& where) {
+// The responses run_design computes for each kind (CONTRACT.md names).
+std::vector<std::string> responses_of(DesignKind k) {
+  switch (k) {
+    case DesignKind::kPid:
+      return {"impulse.theta"};
+    case DesignKind::kPlace:
+    case DesignKind::kLqr:
+    case DesignKind::kCompensator:
+      return {"impulse.theta", "impulse.theta_dot", "impulse.omega"};
+    case DesignKind::kLqg:
+      return {"initial.theta",   "initial.theta_dot",   "initial.omega",
+              "initial.e_theta", "initial.e_theta_dot", "initial.e_omega"};
+  }
+  return {};
+}
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> m{"min", "max", "peak", "peak_abs", "peak_time", "settling_time"};
+  return m;
+}
+
+// The keys of [design.printed]: the values compare_printed sets beside computed ones.
+std::vector<std::string> printed_keys_for(DesignKind k) {
+  std::vector<std::string> keys{"closed_loop_poles"};
+  switch (k) {
+    case DesignKind::kPid:
+      keys.insert(keys.end(), {"crossover", "phase_margin_deg"});
+      break;
+    case DesignKind::kPlace:
+    case DesignKind::kLqr:
+      keys.push_back("K");
+      break;
+    case DesignKind::kCompensator:
+    case DesignKind::kLqg:
+      keys.insert(keys.end(), {"K", "L", "observer_poles"});
+      break;
+  }
+  for (const auto& r : responses_of(k)) {
+    for (const auto& m : metric_names()) {
+      keys.push_back(r + "." + m);
+      keys.push_back(r + "." + m + "_deg");
+    }
+  }
+  return keys;
+}
+
+std::string text(const toml::table& t, const char* key) {
   const toml::node* n = t.get(key);
-  if (n == nullptr) throw ParseError(fmt::format("{}: missing the required key {}", where, key));
-  return *n;
+  return n == nullptr ? std::string() : detail::string(*n, key);
+}
+
+void parse_pid(const toml::table& t, DesignSpec& d) {
+  const auto gain = [&](const char* key) { return t.get(key) ? detail::number(*t.get(key), key) : 0.0; };
+  d.pid.Kp = gain("Kp");
+  d.pid.Ki = gain("Ki");
+  d.pid.Kd = gain("Kd");
+  d.pid.Tf = gain("Tf");
+  if (d.pid.Tf < 0) throw ParseError(fmt::format("Tf is {}: it must be >= 0", d.pid.Tf));
+  if (t.get("pidtune")) {
+    const toml::table& pt = detail::table(t, "pidtune", "wc, pm_deg");
+    keys::require_known("pidtune", pt, {"wc", "pm_deg"});
+    const double wc = detail::number(detail::required(pt, "wc", "crossover, rad/s"), "pidtune.wc");
+    const double pm = detail::number(detail::required(pt, "pm_deg", "phase margin, deg"), "pidtune.pm_deg");
+    check::positive("pidtune.wc", wc);
+    check::positive("pidtune.pm_deg", pm);
+    d.pidtune = std::make_pair(wc, pm);
+  }
+  if (t.get("thesis_c2d")) {
+    const toml::table& ct = detail::table(t, "thesis_c2d", "equation, Ts, num, den, thesis_verdict");
+    keys::require_known("thesis_c2d", ct, {"equation", "Ts", "num", "den", "thesis_verdict"});
+    ThesisC2dSpec c;
+    const auto nonempty = [&](const char* key) {
+      const std::string v =
+          detail::string(detail::required(ct, key, "thesis_c2d"), fmt::format("thesis_c2d.{}", key));
+      if (v.empty()) throw ParseError(fmt::format("thesis_c2d.{} must be a non-empty string", key));
+      return v;
+    };
+    c.equation = nonempty("equation");
+    c.thesis_verdict = nonempty("thesis_verdict");
+    if (c.thesis_verdict != "stable" && c.thesis_verdict != "marginal" && c.thesis_verdict != "unstable")
+      throw ParseError(fmt::format(
+          "thesis_c2d.thesis_verdict is '{}': it must be stable, marginal or unstable", c.thesis_verdict));
+    c.Ts = detail::number(detail::required(ct, "Ts", "thesis_c2d"), "thesis_c2d.Ts");
+    check_sampling_period("thesis_c2d.Ts", c.Ts);
+    c.num = detail::printed(detail::required(ct, "num", "thesis_c2d"), "thesis_c2d.num");
+    c.den = detail::printed(detail::required(ct, "den", "thesis_c2d"), "thesis_c2d.den");
+    d.thesis_c2d = std::move(c);
+  }
+}
+
+void parse_lqr(const toml::table& t, DesignSpec& d) {
+  if (t.get("bryson")) {
+    const toml::table& b = detail::table(t, "bryson", "x_max, u_max");
+    keys::require_known("bryson", b, {"x_max", "u_max"});
+    const auto limits = [&](const char* key, const char* what) {
+      const std::string k = fmt::format("bryson.{}", key);
+      const Vector v = detail::vector(detail::required(b, key, what), k);
+      for (Eigen::Index i = 0; i < v.size(); ++i) check::positive(fmt::format("{}[{}]", k, i + 1), v(i));
+      return v;
+    };
+    d.bryson_x_max = limits("x_max", "the largest acceptable |x_i|");
+    d.bryson_u_max = limits("u_max", "the largest acceptable |u_j|");
+  }
+  if (const toml::node* q = t.get("Q")) {
+    d.Q = detail::matrix(*q, "Q");
+    check::symmetric_definite("Q", d.Q, false);
+  } else if (d.bryson_x_max.size() == 0) {
+    throw ParseError("missing the required key Q (or bryson)");
+  }
+  if (const toml::node* r = t.get("R")) {
+    d.R = detail::matrix(*r, "R");
+    check::symmetric_definite("R", d.R, true);
+  } else if (d.bryson_u_max.size() == 0) {
+    throw ParseError("missing the required key R (or bryson)");
+  }
+}
+
+// One [[design]] (its id already read), keys as written in the file.
+void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& state_feedback) {
+  d.kind =
+      kind_of(detail::string(detail::required(t, "kind", "pid, place, lqr, compensator or lqg"), "kind"));
+  keys::require_known("", t, keys_for(d.kind));
+  d.thesis = text(t, "thesis");
+  if (const toml::node* w = t.get("window")) {
+    d.window = detail::number(*w, "window");
+    check::positive("window", d.window);
+  }
+  switch (d.kind) {
+    case DesignKind::kPid:
+      parse_pid(t, d);
+      break;
+    case DesignKind::kPlace:
+      d.poles = detail::complex_vector(detail::required(t, "poles", "the closed-loop poles"), "poles");
+      state_feedback.insert(d.id);
+      break;
+    case DesignKind::kLqr:
+      parse_lqr(t, d);
+      state_feedback.insert(d.id);
+      break;
+    case DesignKind::kCompensator:
+    case DesignKind::kLqg: {
+      d.controller =
+          detail::string(detail::required(t, "controller", "the id of a place or lqr design"), "controller");
+      if (!state_feedback.count(d.controller)) {
+        throw ParseError(fmt::format("controller '{}' is not an earlier place or lqr design", d.controller));
+      }
+      if (d.kind == DesignKind::kCompensator) {
+        d.observer_factor = detail::number(
+            detail::required(t, "observer_factor", "observer poles / controller poles"), "observer_factor");
+        check::positive("observer_factor", d.observer_factor);
+      } else {
+        d.Qn = detail::matrix(detail::required(t, "Qn", "process noise intensity"), "Qn");
+        check::symmetric_definite("Qn", d.Qn, false);
+        d.Rn = detail::matrix(detail::required(t, "Rn", "measurement noise intensity"), "Rn");
+        check::symmetric_definite("Rn", d.Rn, true);
+        d.x0 = detail::vector(detail::required(t, "x0", "initial state"), "x0");
+        d.e0 = detail::vector(detail::required(t, "e0", "initial estimation error"), "e0");
+      }
+      break;
+    }
+  }
+  if (t.get("printed")) {
+    const toml::table& pr =
+        detail::table(t, "printed", "[design.printed]: values as the thesis printed them");
+    keys::require_known("printed", pr, printed_keys_for(d.kind));
+    for (const auto& [k, v] : pr) {
+      const std::string key(k.str());
+      d.printed[key] = detail::printed(v, "printed." + key);
+    }
+  }
 }
 
 }  // namespace
@@ -81,128 +258,20 @@ std::vector<DesignSpec> parse_designs(const std::string& text, const std::string
   const toml::node* node = root.get("design");
   if (node == nullptr) return out;
   const toml::array* arr = node->as_array();
-  if (arr == nullptr)
-    throw ParseError(fmt::format("{}: 'design' must be an array of tables ([[design]])", origin));
+  if (arr == nullptr || !arr->is_array_of_tables())
+    throw ParseError(fmt::format("{}: design must be an array of tables ([[design]])", origin));
   std::set<std::string> ids, state_feedback;
   for (size_t i = 0; i < arr->size(); ++i) {
-    const toml::table* t = (*arr)[i].as_table();
-    std::string where = fmt::format("{}: design {}", origin, i + 1);
-    if (t == nullptr) throw ParseError(where + " must be a table");
+    const toml::table& t = *(*arr)[i].as_table();
     DesignSpec d;
-    if (const auto id = (*t)["id"].value<std::string>()) {
-      d.id = *id;
-    } else {
-      throw ParseError(where + ": missing the required key id (a string)");
-    }
-    where = fmt::format("{}: design '{}'", origin, d.id);
-    if (!ids.insert(d.id).second) throw ParseError(where + ": duplicate id");
-    const auto kind = (*t)["kind"].value<std::string>();
-    if (!kind) throw ParseError(where + ": missing the required key kind");
-    d.kind = kind_of(*kind, where);
-    d.thesis = (*t)["thesis"].value<std::string>().value_or("");
-    if (const toml::node* w = t->get("window")) {
-      d.window = detail::number(*w, where + " window");
-      if (!(d.window > 0) || !std::isfinite(d.window))
-        throw ParseError(where + ": window must be a positive number of seconds");
-    }
-    const auto& allowed = keys_for(d.kind);
-    for (const auto& [k, v] : *t) {
-      const std::string key(k.str());
-      if (key == "id" || key == "kind" || key == "thesis" || key == "window" || key == "printed") continue;
-      if (!allowed.count(key))
-        throw ParseError(fmt::format("{}: unknown key {} for a {} design", where, key, *kind));
-    }
-    switch (d.kind) {
-      case DesignKind::kPid:
-        d.pid.Kp = t->get("Kp") ? detail::number(*t->get("Kp"), where + " Kp") : 0.0;
-        d.pid.Ki = t->get("Ki") ? detail::number(*t->get("Ki"), where + " Ki") : 0.0;
-        d.pid.Kd = t->get("Kd") ? detail::number(*t->get("Kd"), where + " Kd") : 0.0;
-        d.pid.Tf = t->get("Tf") ? detail::number(*t->get("Tf"), where + " Tf") : 0.0;
-        if (const toml::table* pt = (*t)["pidtune"].as_table()) {
-          d.pidtune = std::make_pair(
-              detail::number(required(*pt, "wc", where + " pidtune"), where + " pidtune.wc"),
-              detail::number(required(*pt, "pm_deg", where + " pidtune"), where + " pidtune.pm_deg"));
-        }
-        if (const toml::node* c2d = t->get("thesis_c2d")) {
-          const toml::table* ct = c2d->as_table();
-          const std::string w = where + " thesis_c2d";
-          if (ct == nullptr) throw ParseError(w + " must be a table (equation, Ts, num, den)");
-          for (const auto& [k, v] : *ct) {
-            const std::string key(k.str());
-            if (key != "equation" && key != "Ts" && key != "num" && key != "den" && key != "thesis_verdict")
-              throw ParseError(
-                  fmt::format("{}: unknown key {} (equation, Ts, num, den, thesis_verdict)", w, key));
-          }
-          ThesisC2dSpec c;
-          const auto text = [&](const char* key) {
-            const auto v = (*ct)[key].value<std::string>();
-            if (!v || v->empty()) throw ParseError(fmt::format("{}: {} must be a non-empty string", w, key));
-            return *v;
-          };
-          c.equation = text("equation");
-          c.thesis_verdict = text("thesis_verdict");
-          if (c.thesis_verdict != "stable" && c.thesis_verdict != "marginal" &&
-              c.thesis_verdict != "unstable")
-            throw ParseError(fmt::format("{}.thesis_verdict must be stable, marginal or unstable", w));
-          c.Ts = detail::number(required(*ct, "Ts", w), w + ".Ts");
-          if (!(c.Ts >= kMinSamplingPeriod && c.Ts <= kMaxSamplingPeriod)) {
-            throw ParseError(fmt::format("{}.Ts = {} s must lie in [{}, {}] s", w, c.Ts, kMinSamplingPeriod,
-                                         kMaxSamplingPeriod));
-          }
-          c.num = detail::printed(required(*ct, "num", w), w + ".num");
-          c.den = detail::printed(required(*ct, "den", w), w + ".den");
-          d.thesis_c2d = std::move(c);
-        }
-        break;
-      case DesignKind::kPlace:
-        d.poles = detail::complex_vector(required(*t, "poles", where), where + " poles");
-        state_feedback.insert(d.id);
-        break;
-      case DesignKind::kLqr:
-        if (const toml::table* b = (*t)["bryson"].as_table()) {
-          d.bryson_x_max = detail::vector(required(*b, "x_max", where + " bryson"), where + " bryson.x_max");
-          d.bryson_u_max = detail::vector(required(*b, "u_max", where + " bryson"), where + " bryson.u_max");
-        }
-        if (const toml::node* q = t->get("Q")) {
-          d.Q = detail::matrix(*q, where + " Q");
-        } else if (d.bryson_x_max.size() == 0) {
-          throw ParseError(where + ": missing the required key Q (or bryson)");
-        }
-        if (const toml::node* r = t->get("R")) {
-          d.R = detail::matrix(*r, where + " R");
-        } else if (d.bryson_u_max.size() == 0) {
-          throw ParseError(where + ": missing the required key R");
-        }
-        state_feedback.insert(d.id);
-        break;
-      case DesignKind::kCompensator:
-      case DesignKind::kLqg: {
-        const auto c = (*t)["controller"].value<std::string>();
-        if (!c)
-          throw ParseError(where + ": missing the required key controller (the id of a place or lqr design)");
-        if (!state_feedback.count(*c)) {
-          throw ParseError(
-              fmt::format("{}: controller '{}' is not an earlier place or lqr design", where, *c));
-        }
-        d.controller = *c;
-        if (d.kind == DesignKind::kCompensator) {
-          d.observer_factor =
-              detail::number(required(*t, "observer_factor", where), where + " observer_factor");
-          if (!(d.observer_factor > 0)) throw ParseError(where + ": observer_factor must be positive");
-        } else {
-          d.Qn = detail::matrix(required(*t, "Qn", where), where + " Qn");
-          d.Rn = detail::matrix(required(*t, "Rn", where), where + " Rn");
-          d.x0 = detail::vector(required(*t, "x0", where), where + " x0");
-          d.e0 = detail::vector(required(*t, "e0", where), where + " e0");
-        }
-        break;
-      }
-    }
-    if (const toml::table* pr = (*t)["printed"].as_table()) {
-      for (const auto& [k, v] : *pr) {
-        d.printed[std::string(k.str())] = detail::printed(v, fmt::format("{} printed.{}", where, k.str()));
-      }
-    }
+    detail::in_file(fmt::format("{}: design {}", origin, i + 1), [&] {
+      d.id = detail::string(detail::required(t, "id", "a string naming the design"), "id");
+      if (d.id.empty()) throw ParseError("id must be a non-empty string");
+    });
+    detail::in_file(fmt::format("{}: design '{}'", origin, d.id), [&] {
+      if (!ids.insert(d.id).second) throw ParseError("duplicate id (an earlier design has it)");
+      parse_design(t, d, state_feedback);
+    });
     out.push_back(std::move(d));
   }
   return out;
@@ -211,7 +280,20 @@ std::vector<DesignSpec> parse_designs(const std::string& text, const std::string
 namespace {
 
 void add_response(DesignResult& r, const std::string& name, const Vector& t, const Vector& y) {
-  r.responses.push_back(ResponseResult{name, t, y, sim::response_metrics(t, y, 0.0)});
+  r.responses.push_back(response_result(name, t, y));
+}
+
+// "Q is 2x2: one row and column per state, so it must be 3x3" (`what` says why that size).
+void require_size(const char* key, const Matrix& M, Eigen::Index rows, Eigen::Index cols, const char* what) {
+  if (M.rows() != rows || M.cols() != cols) {
+    throw DimensionError(
+        fmt::format("{} is {}x{}: {}, so it must be {}x{}", key, M.rows(), M.cols(), what, rows, cols));
+  }
+}
+
+void require_length(const char* key, Eigen::Index size, Eigen::Index n, const char* what) {
+  if (size != n)
+    throw DimensionError(fmt::format("{} has {} entries: {}, so it needs {}", key, size, what, n));
 }
 
 // Impulse responses of every state of x' = (A - BK) x + B u, y = x.
@@ -266,15 +348,14 @@ void compare_printed(DesignResult& r) {
     } else {
       const auto dot = key.rfind('.');
       if (dot == std::string::npos)
-        throw InvalidArgument(fmt::format("design {}: unknown printed key {}", r.spec.id, key));
+        throw InvalidArgument(fmt::format("printed.{}: unknown printed value", key));
       const std::string response = key.substr(0, dot);
       std::string metric = key.substr(dot + 1);
       const bool degrees = metric.size() > 4 && metric.ends_with("_deg");
       if (degrees) metric.resize(metric.size() - 4);
       const ResponseResult* resp = find_response(r, response);
       if (resp == nullptr) {
-        throw InvalidArgument(
-            fmt::format("design {}: printed {} refers to no computed response", r.spec.id, key));
+        throw InvalidArgument(fmt::format("printed.{}: refers to no computed response", key));
       }
       const double v = metric_value(*resp, metric) * (degrees ? 180.0 / M_PI : 1.0);
       rows.push_back(
@@ -285,6 +366,17 @@ void compare_printed(DesignResult& r) {
 }
 
 }  // namespace
+
+ResponseResult response_result(const std::string& name, const Vector& t, const Vector& y) {
+  for (Eigen::Index k = 0; k < y.size(); ++k) {
+    if (!std::isfinite(y(k))) {
+      throw InvalidArgument(fmt::format(
+          "the response {} diverges: it overflows at t = {:.6g} s (sample {} of {}{})", name, t(k), k + 1,
+          y.size(), k > 0 ? fmt::format("; the last finite value is {:.3g}", y(k - 1)) : std::string()));
+    }
+  }
+  return ResponseResult{name, t, y, sim::response_metrics(t, y, 0.0)};
+}
 
 design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model) {
   return design::ziegler_nichols(model.tf);
@@ -315,6 +407,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       break;
     }
     case DesignKind::kPlace: {
+      require_length("poles", spec.poles.size(), n, "one per state of the model");
       const design::PlaceResult p = design::place(A, B, spec.poles);  // §4.4
       r.K = p.K;
       r.design_error = p.max_relative_error;
@@ -325,6 +418,12 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       // Explicit Q and R win over Bryson's rule (§4.5), which fills in what is not given.
       r.Q = spec.Q;
       r.R = spec.R;
+      if (spec.bryson_x_max.size() > 0)
+        require_length("bryson.x_max", spec.bryson_x_max.size(), n, "one per state");
+      if (spec.bryson_u_max.size() > 0)
+        require_length("bryson.u_max", spec.bryson_u_max.size(), B.cols(), "one per input");
+      if (r.Q.size() > 0) require_size("Q", r.Q, n, n, "one row and column per state");
+      if (r.R.size() > 0) require_size("R", r.R, B.cols(), B.cols(), "one row and column per input");
       if (spec.bryson_x_max.size() > 0) {
         const design::BrysonWeights w = design::bryson(spec.bryson_x_max, spec.bryson_u_max);
         if (r.Q.size() == 0) r.Q = w.Q;
@@ -359,9 +458,10 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       const DesignResult& ctrl = earlier.at(spec.controller);
       r.K = ctrl.K;
       r.controller_poles = ctrl.controller_poles;
-      if (spec.x0.size() != n || spec.e0.size() != n) {
-        throw DimensionError(fmt::format("design {}: x0 and e0 need {} entries", spec.id, n));
-      }
+      require_length("x0", spec.x0.size(), n, "one per state");
+      require_length("e0", spec.e0.size(), n, "one per state");
+      require_size("Qn", spec.Qn, n, n, "noise on every state");
+      require_size("Rn", spec.Rn, C.rows(), C.rows(), "one row and column per output");
       const design::LqeResult k = design::lqe(A, Matrix::Identity(n, n), C, spec.Qn, spec.Rn);  // Table 5.1
       r.L = k.L;
       r.observer_poles = k.estimator_poles;

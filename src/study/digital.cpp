@@ -277,8 +277,8 @@ std::string sampled_method(DesignKind kind) {
 
 void check_sampling_period(const std::string& what, double Ts) {
   if (!(Ts >= kMinSamplingPeriod && Ts <= kMaxSamplingPeriod)) {
-    throw InvalidArgument(
-        fmt::format("{} = {} s: must lie in [{}, {}] s", what, Ts, kMinSamplingPeriod, kMaxSamplingPeriod));
+    throw InvalidArgument(fmt::format("{} is {} s: it must lie in [{}, {}] s", what, Ts, kMinSamplingPeriod,
+                                      kMaxSamplingPeriod));
   }
 }
 

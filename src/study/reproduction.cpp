@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/keys.hpp"
 #include "toml_util.hpp"
 
 namespace motobalance::data {
@@ -17,24 +19,72 @@ namespace motobalance::study {
 
 std::string_view builtin_thesis_study() { return data::thesis_study_toml(); }
 
+namespace {
+
+// The [printed."<id>"] tables a study may give and their keys: what reproduce_chapter2 (Table 2.1,
+// eqs. (2.14)-(2.20), appendix .2, (4.2), (4.4)) and the Ziegler-Nichols comparison (zn) use.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& printed_tables() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> t = [] {
+    std::vector<std::string> params;
+    for (const auto& info : plant::parameter_table()) params.emplace_back(info.key);
+    return std::vector<std::pair<std::string, std::vector<std::string>>>{
+        {"table_2_1", params},
+        {"eq_2_14", {"A", "B"}},
+        {"appendix_2", {"A", "B"}},
+        {"eq_2_16", {"num", "den"}},
+        {"eq_2_17", {"gain", "zeros", "poles"}},
+        {"eq_2_20", {"F"}},
+        {"eq_4_2", {"ctrb"}},
+        {"eq_4_4", {"obsv"}},
+        {"zn", {"Ku", "Pu", "pid_Kp", "pid_Ki", "pid_Kd", "pd_Kp", "pd_Kd"}}};
+  }();
+  return t;
+}
+
+// A study holds [study], [printed."<id>"] tables and [[design]] entries, with known keys only.
+void check_study_keys(const toml::table& root, const std::string& origin) {
+  keys::require_known(origin, root, {"study", "printed", "design"});
+  if (const toml::node* s = root.get("study")) {
+    if (!s->is_table()) throw ParseError(origin + ": study must be a table ([study])");
+    keys::require_known(origin + ": [study]", *s->as_table(), {"name", "grid", "ts"});
+  }
+  if (const toml::node* p = root.get("printed")) {
+    if (!p->is_table()) throw ParseError(origin + ": printed must be a table ([printed.\"<id>\"])");
+    std::vector<std::string> ids;
+    for (const auto& [id, keys] : printed_tables()) ids.push_back(id);
+    keys::require_known(origin + ": [printed]", *p->as_table(), ids);
+    for (const auto& [id, keys] : printed_tables()) {
+      if (const toml::table* t = (*p->as_table())[id].as_table())
+        keys::require_known(fmt::format("{}: [printed.{}]", origin, id), *t, keys);
+    }
+  }
+}
+
+}  // namespace
+
 Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
                        const std::string& origin, const ReproduceOptions& options) {
   const std::string text(study_text);
   const toml::table root = detail::parse_toml(text, origin);
+  check_study_keys(root, origin);
+  const std::string where = origin + ": [study]";
   double grid = 0.01;
-  if (const toml::node* g = root["study"]["grid"].node()) {
-    grid = detail::number(*g, origin + ": study.grid");
-    if (!(grid > 0) || !std::isfinite(grid))
-      throw ParseError(origin + ": study.grid must be a positive time step");
+  std::string name = origin;
+  if (const toml::table* study = root["study"].as_table()) {
+    detail::in_file(where, [&] {
+      if (const toml::node* n = study->get("name")) name = detail::string(*n, "name");
+      if (const toml::node* g = study->get("grid")) {
+        grid = detail::number(*g, "grid");
+        check::positive("grid", grid);
+      }
+    });
   }
   double ts = 0.01;
   if (const toml::node* t = root["study"]["ts"].node()) {
-    ts = detail::number(*t, origin + ": study.ts");
-    try {
-      check_sampling_period("study.ts", ts);
-    } catch (const InvalidArgument& e) {
-      throw ParseError(fmt::format("{}: {}", origin, e.what()));
-    }
+    detail::in_file(where, [&] {
+      ts = detail::number(*t, "ts");
+      check_sampling_period("ts", ts);
+    });
   }
   if (options.ts) {
     check_sampling_period("--ts", *options.ts);
@@ -42,33 +92,48 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   }
   const PrintedValues printed = PrintedValues::parse(text, origin);
   const std::vector<DesignSpec> specs = parse_designs(text, origin);
+  for (const DesignSpec& spec : specs) {
+    if (spec.window < grid) {
+      throw ParseError(
+          fmt::format("{}: design '{}': window is {} s: it must be at least the grid step, [study] "
+                      "grid = {} s",
+                      origin, spec.id, spec.window, grid));
+    }
+  }
   ModelAnalysis model = analyze_model(robot);
   Chapter2 ch2 = reproduce_chapter2(model, printed);
-  Reproduction r{.study_name = root["study"]["name"].value<std::string>().value_or(origin),
+  Reproduction r{.study_name = name,
                  .study_origin = origin,
                  .grid = grid,
+                 .printed = printed,
                  .model = model,
                  .chapter2 = std::move(ch2),
                  .ziegler_nichols = ziegler_nichols_on(model)};
   // §3.1.2 and Table 3.2: the thesis's Ku is the gain at the s = 0 crossing and its Pu the period
   // of the lightly damped pair there, so those are what the printed values are set beside.
   const auto& zn = r.ziegler_nichols;
-  if (zn.Ku && zn.boundary_oscillation_period && printed.contains("zn.Ku")) {
+  if (zn.Ku && zn.boundary_oscillation_period) {
     const double Ku = *zn.Ku, Pu = *zn.boundary_oscillation_period;
-    auto& z = r.zn_comparisons;
-    z.push_back(compare("Ku", printed.at("zn.Ku")[0][0], Ku));
-    z.push_back(compare("Pu (s)", printed.at("zn.Pu")[0][0], Pu));
     const auto pid = design::ziegler_nichols_gains(design::ZieglerNicholsRule::kPID, Ku, Pu);
     const auto pd = design::ziegler_nichols_gains(design::ZieglerNicholsRule::kPD, Ku, Pu);
-    z.push_back(compare("PID Kp = 0.6 Ku", printed.at("zn.pid_Kp")[0][0], pid.Kp));
-    z.push_back(compare("PID Ki = 2 Kp / Pu", printed.at("zn.pid_Ki")[0][0], pid.Ki));
-    z.push_back(compare("PID Kd = Kp Pu / 8", printed.at("zn.pid_Kd")[0][0], pid.Kd));
-    z.push_back(compare("PD Kp = 0.8 Ku", printed.at("zn.pd_Kp")[0][0], pd.Kp));
-    z.push_back(compare("PD Kd = Kp Pu / 8", printed.at("zn.pd_Kd")[0][0], pd.Kd));
+    // Each printed value that the study gives (none: no comparison rows).
+    const std::pair<const char*, std::pair<const char*, double>> rows[] = {
+        {"zn.Ku", {"Ku", Ku}},
+        {"zn.Pu", {"Pu (s)", Pu}},
+        {"zn.pid_Kp", {"PID Kp = 0.6 Ku", pid.Kp}},
+        {"zn.pid_Ki", {"PID Ki = 2 Kp / Pu", pid.Ki}},
+        {"zn.pid_Kd", {"PID Kd = Kp Pu / 8", pid.Kd}},
+        {"zn.pd_Kp", {"PD Kp = 0.8 Ku", pd.Kp}},
+        {"zn.pd_Kd", {"PD Kd = Kp Pu / 8", pd.Kd}}};
+    for (const auto& [key, row] : rows) {
+      if (printed.contains(key))
+        r.zn_comparisons.push_back(compare(row.first, printed.at(key)[0][0], row.second));
+    }
   }
   std::map<std::string, DesignResult> done;
   for (const DesignSpec& spec : specs) {
-    DesignResult d = run_design(spec, r.model, done, r.grid);
+    DesignResult d = in_context(fmt::format("{}: design '{}'", origin, spec.id),
+                                [&] { return run_design(spec, r.model, done, r.grid); });
     done.emplace(spec.id, d);
     r.designs.push_back(std::move(d));
   }
@@ -78,7 +143,9 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   r.ts_max_options.ts_hi = std::max(r.ts_max_options.ts_hi, 2.0 * ts);
   std::map<std::string, DigitalResult> digital;
   for (const DesignResult& d : r.designs) {
-    DigitalResult g = digital_implementation(d, r.model, digital, ts, r.ts_max_options);
+    DigitalResult g = in_context(fmt::format("{}: design '{}': at Ts = {} s", origin, d.spec.id, ts), [&] {
+      return digital_implementation(d, r.model, digital, ts, r.ts_max_options);
+    });
     digital.emplace(d.spec.id, g);
     r.digital.push_back(std::move(g));
   }

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::study::detail {
@@ -16,47 +18,56 @@ toml::table parse_toml(const std::string& text, const std::string& origin) {
   }
 }
 
-double number(const toml::node& node, const std::string& where) {
-  if (node.is_integer() || node.is_floating_point()) return node.value<double>().value();
-  throw ParseError(fmt::format("{} must be a number", where));
-}
-
-Vector vector(const toml::node& node, const std::string& where) {
-  const toml::array* a = node.as_array();
-  if (a == nullptr) throw ParseError(fmt::format("{} must be an array of numbers", where));
-  Vector v(static_cast<Eigen::Index>(a->size()));
-  for (size_t i = 0; i < a->size(); ++i)
-    v(static_cast<Eigen::Index>(i)) = number((*a)[i], fmt::format("{}[{}]", where, i + 1));
+double number(const toml::node& node, const std::string& key) {
+  if (!node.is_integer() && !node.is_floating_point())
+    throw ParseError(fmt::format("{} must be a number", key));
+  const double v = node.value<double>().value();
+  if (!std::isfinite(v)) throw ParseError(fmt::format("{} is {}: it must be finite", key, v));
   return v;
 }
 
-Matrix matrix(const toml::node& node, const std::string& where) {
+std::string string(const toml::node& node, const std::string& key) {
+  if (!node.is_string()) throw ParseError(fmt::format("{} must be a string", key));
+  return node.value<std::string>().value();
+}
+
+Vector vector(const toml::node& node, const std::string& key) {
+  const toml::array* a = node.as_array();
+  if (a == nullptr || a->empty())
+    throw ParseError(fmt::format("{} must be a non-empty array of numbers", key));
+  Vector v(static_cast<Eigen::Index>(a->size()));
+  for (size_t i = 0; i < a->size(); ++i)
+    v(static_cast<Eigen::Index>(i)) = number((*a)[i], fmt::format("{}[{}]", key, i + 1));
+  return v;
+}
+
+Matrix matrix(const toml::node& node, const std::string& key) {
   const toml::array* rows = node.as_array();
   if (rows == nullptr || rows->empty())
-    throw ParseError(fmt::format("{} must be a non-empty array of rows", where));
+    throw ParseError(fmt::format("{} must be a non-empty array of rows", key));
   Matrix m;
   for (size_t i = 0; i < rows->size(); ++i) {
-    const Vector r = vector((*rows)[i], fmt::format("{} row {}", where, i + 1));
+    const Vector r = vector((*rows)[i], fmt::format("{}[{}]", key, i + 1));
     if (i == 0) m.resize(static_cast<Eigen::Index>(rows->size()), r.size());
-    if (r.size() != m.cols() || r.size() == 0) {
+    if (r.size() != m.cols()) {
       throw ParseError(
-          fmt::format("{} row {} has {} entries, row 1 has {}", where, i + 1, r.size(), m.cols()));
+          fmt::format("{}[{}] has {} entries, {}[1] has {}", key, i + 1, r.size(), key, m.cols()));
     }
     m.row(static_cast<Eigen::Index>(i)) = r.transpose();
   }
   return m;
 }
 
-CVector complex_vector(const toml::node& node, const std::string& where) {
+CVector complex_vector(const toml::node& node, const std::string& key) {
   const toml::array* a = node.as_array();
   if (a == nullptr || a->empty())
-    throw ParseError(fmt::format("{} must be a non-empty array of [re, im] pairs", where));
+    throw ParseError(fmt::format("{} must be a non-empty array of numbers or [re, im] pairs", key));
   CVector v(static_cast<Eigen::Index>(a->size()));
   for (size_t i = 0; i < a->size(); ++i) {
-    const std::string w = fmt::format("{}[{}]", where, i + 1);
+    const std::string w = fmt::format("{}[{}]", key, i + 1);
     if (const toml::array* pair = (*a)[i].as_array()) {
-      if (pair->size() != 2) throw ParseError(w + " must be [re, im]");
-      v(static_cast<Eigen::Index>(i)) = Complex(number((*pair)[0], w), number((*pair)[1], w));
+      if (pair->size() != 2) throw ParseError(w + " must be a number or a pair [re, im]");
+      v(static_cast<Eigen::Index>(i)) = Complex(number((*pair)[0], w + "[1]"), number((*pair)[1], w + "[2]"));
     } else {
       v(static_cast<Eigen::Index>(i)) = number((*a)[i], w);
     }
@@ -66,33 +77,49 @@ CVector complex_vector(const toml::node& node, const std::string& where) {
 
 namespace {
 
-std::vector<PrintedValue> printed_row(const toml::array& a, const std::string& where) {
+std::vector<PrintedValue> printed_row(const toml::array& a, const std::string& key) {
   std::vector<PrintedValue> r;
-  for (const auto& v : a) {
-    if (!v.is_string()) throw ParseError(fmt::format("{}: printed values must be strings", where));
-    r.push_back(parse_printed(v.value<std::string>().value()));
+  for (size_t j = 0; j < a.size(); ++j) {
+    const std::string w = fmt::format("{}[{}]", key, j + 1);
+    if (!a[j].is_string()) throw ParseError(w + " must be a string (printed values are written as printed)");
+    r.push_back(in_context(w, [&] { return parse_printed(a[j].value<std::string>().value()); }));
   }
   return r;
 }
 
 }  // namespace
 
-PrintedMatrix printed(const toml::node& v, const std::string& where) {
+PrintedMatrix printed(const toml::node& v, const std::string& key) {
   PrintedMatrix m;
   if (v.is_string()) {
-    m.push_back({parse_printed(v.value<std::string>().value())});
+    m.push_back({in_context(key, [&] { return parse_printed(v.value<std::string>().value()); })});
   } else if (const toml::array* a = v.as_array(); a != nullptr && !a->empty() && (*a)[0].is_array()) {
-    for (const auto& row : *a) {
-      if (!row.is_array()) throw ParseError(where + ": mixed rows");
-      m.push_back(printed_row(*row.as_array(), where));
-      if (m.back().size() != m.front().size()) throw ParseError(where + ": rows of different lengths");
+    for (size_t i = 0; i < a->size(); ++i) {
+      const std::string w = fmt::format("{}[{}]", key, i + 1);
+      if (!(*a)[i].is_array()) throw ParseError(w + " must be an array of strings, as row 1 is");
+      m.push_back(printed_row(*(*a)[i].as_array(), w));
+      if (m.back().size() != m.front().size())
+        throw ParseError(
+            fmt::format("{} has {} entries, {}[1] has {}", w, m.back().size(), key, m.front().size()));
     }
   } else if (a != nullptr && !a->empty()) {
-    for (const auto& pv : printed_row(*a, where)) m.push_back({pv});
+    for (const auto& pv : printed_row(*a, key)) m.push_back({pv});
   } else {
-    throw ParseError(where + ": expected a string or an array of strings");
+    throw ParseError(key + " must be a string or a non-empty array of strings");
   }
   return m;
+}
+
+const toml::table& table(const toml::table& parent, const std::string& key, const std::string& what) {
+  const toml::node* n = parent.get(key);
+  if (n == nullptr || !n->is_table()) throw ParseError(fmt::format("{} must be a table ({})", key, what));
+  return *n->as_table();
+}
+
+const toml::node& required(const toml::table& t, const std::string& key, const std::string& what) {
+  const toml::node* n = t.get(key);
+  if (n == nullptr) throw ParseError(fmt::format("missing the required key {} ({})", key, what));
+  return *n;
 }
 
 }  // namespace motobalance::study::detail

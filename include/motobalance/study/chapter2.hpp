@@ -31,7 +31,9 @@ struct Chapter2 {
 
 /// Compares the model analysis with the printed values of Table 2.1, eqs. (2.14)-(2.17), (2.20),
 /// appendix .2, (4.2) and (4.4), and derives the findings (which parameters the printed matrices
-/// were really computed with, internal inconsistencies, deviations beyond rounding).
+/// were really computed with, internal inconsistencies, deviations beyond rounding). Printed values
+/// are optional: a group whose values the study does not give is left out, and the findings on
+/// appendix .2 need its 3x3 A and 3x1 B.
 Chapter2 reproduce_chapter2(const ModelAnalysis& model, const PrintedValues& printed);
 
 }  // namespace motobalance::study

@@ -81,16 +81,26 @@ struct DesignResult {
   std::vector<Comparison> comparisons;
 };
 
-/// Parses the `[[design]]` array of a study. Throws ParseError naming the file, design and key
-/// for unknown kinds, missing or unknown keys, bad shapes, duplicate ids and references to a
-/// controller that is not an earlier state-feedback design.
+/// Parses the `[[design]]` array of a study. Throws ParseError "FILE: design 'ID': KEY ..." (the
+/// key as written in the file, indices 1-based) for unknown kinds, missing or unknown keys
+/// (printed ones included), bad shapes, values out of range (non-finite numbers, weights that
+/// are not symmetric and definite, Bryson limits or factors that are not positive), duplicate
+/// ids and references to a controller that is not an earlier state-feedback design.
 std::vector<DesignSpec> parse_designs(const std::string& toml_text, const std::string& origin);
 
 /// Runs one design on the model. `earlier` holds the results of the designs before it (the
 /// controllers that compensators and LQG refer to). Grid step `dt` (s).
-/// Throws NoSolution / InvalidArgument from the design functions (uncontrollable, bad weights).
+/// Throws DimensionError naming the spec's key (as in a study file) when its size does not fit
+/// the model, InvalidArgument when a response diverges (response_result), NoSolution /
+/// InvalidArgument from the design functions (uncontrollable, no stabilizing solution). The
+/// messages do not name the design: the caller prefixes it (in_context).
 DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
                         const std::map<std::string, DesignResult>& earlier, double dt);
+
+/// A response and its metrics (sim::response_metrics, final value 0). Throws InvalidArgument
+/// "the response NAME diverges: it overflows at t = ... s (sample k of N; ...)" when an entry
+/// of `y` is not finite.
+ResponseResult response_result(const std::string& name, const Vector& t, const Vector& y);
 
 /// Ziegler-Nichols on the model (thesis §3.1.2): exact crossings; Ku/Pu or the reason why not.
 design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model);

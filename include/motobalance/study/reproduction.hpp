@@ -19,7 +19,8 @@ std::string_view builtin_thesis_study();
 struct Reproduction {
   std::string study_name;
   std::string study_origin;
-  double grid = 0.01;  ///< s, time grid of every response
+  double grid = 0.01;       ///< s, time grid of every response
+  PrintedValues printed{};  ///< the study's [printed."<id>"] values (none for a study without them)
   ModelAnalysis model;
   Chapter2 chapter2;
   design::ZieglerNicholsResult ziegler_nichols;  ///< on this model (§3.1.2)
