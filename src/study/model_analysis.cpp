@@ -1,14 +1,24 @@
 // Analysis of the open-loop model: transfer function, zpk, poles, zeros, ranks, root locus.
 #include "motobalance/study/model_analysis.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "motobalance/analysis/controllability.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/error.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 
 namespace motobalance::study {
 
-ModelAnalysis analyze_model(const plant::RobotSource& source) {
+namespace {
+
+ModelAnalysis compute(const plant::RobotSource& source) {
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
@@ -27,6 +37,98 @@ ModelAnalysis analyze_model(const plant::RobotSource& source) {
                        analysis::rank(co),
                        analysis::rank(ob),
                        analysis::rlocus(neg)};
+}
+
+// "name(i, j) is not finite" for the first such entry of M (1-based), "" when all are finite.
+template <class M>
+std::string first_nonfinite(const char* name, const M& m) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      const auto v = m(i, j);
+      if (!std::isfinite(std::abs(v)))
+        return m.cols() == 1 ? fmt::format("{}({}) is not finite", name, i + 1)
+                             : fmt::format("{}({}, {}) is not finite", name, i + 1, j + 1);
+    }
+  }
+  return "";
+}
+
+// What of the analysis is not finite ("" when everything is).
+std::string nonfinite(const ModelAnalysis& a) {
+  for (const std::string& s :
+       {first_nonfinite("A", a.matrices.A), first_nonfinite("B", a.matrices.B),
+        first_nonfinite("F", a.matrices.F), first_nonfinite("G(s) numerator", a.tf.num()),
+        first_nonfinite("G(s) denominator", a.tf.den()), first_nonfinite("pole", a.poles),
+        first_nonfinite("zero", a.zeros), first_nonfinite("ctrb", a.ctrb), first_nonfinite("obsv", a.obsv),
+        first_nonfinite("root locus", a.root_locus.poles)}) {
+    if (!s.empty()) return s;
+  }
+  return "";
+}
+
+// The same for the model of `source`, stage by stage (matrices, controllability and
+// observability matrices, the rest of the analysis), or the error computing it.
+std::string nonfinite(const plant::RobotSource& source) {
+  try {
+    const plant::LinearMatrices m = plant::linear_matrices(source);
+    for (const std::string& s :
+         {first_nonfinite("A", m.A), first_nonfinite("B", m.B), first_nonfinite("F", m.F)})
+      if (!s.empty()) return s;
+    for (const std::string& s : {first_nonfinite("ctrb", analysis::ctrb(m.A, m.B)),
+                                 first_nonfinite("obsv", analysis::obsv(m.A, m.C))})
+      if (!s.empty()) return s;
+    return nonfinite(compute(source));
+  } catch (const Error& e) {
+    return fmt::format("its analysis (G(s), poles, zeros, root locus) is not finite: {}", e.what());
+  }
+}
+
+// Which parameters of a [robot] make its model non-finite: those that do so alone (the others at
+// the kit's values), else those whose kit value makes it finite.
+std::string culprits(const plant::RobotParameters& p) {
+  const plant::RobotParameters kit = plant::kit_rev2();
+  std::vector<std::string> alone, together;
+  for (const auto& info : plant::parameter_table()) {
+    plant::RobotParameters q = kit;
+    q.*info.member = p.*info.member;
+    plant::RobotSource s;
+    s.robot = q;
+    if (!nonfinite(s).empty()) alone.push_back(fmt::format("{} = {}", info.key, p.*info.member));
+  }
+  if (!alone.empty()) {
+    return fmt::format("{}{} makes it non-finite (even with the kit's values for all other parameters)",
+                       alone.size() == 1 ? "" : "each of ", fmt::join(alone, ", "));
+  }
+  for (const auto& info : plant::parameter_table()) {
+    plant::RobotParameters q = p;
+    q.*info.member = kit.*info.member;
+    plant::RobotSource s;
+    s.robot = q;
+    if (nonfinite(s).empty()) together.push_back(fmt::format("{} = {}", info.key, p.*info.member));
+  }
+  if (!together.empty()) {
+    return fmt::format(
+        "{} together make it non-finite (it is finite when any one of them has the kit's value)",
+        fmt::join(together, ", "));
+  }
+  return "no single parameter is the cause: the values together make it non-finite";
+}
+
+}  // namespace
+
+ModelAnalysis analyze_model(const plant::RobotSource& source) {
+  if (source.robot) source.robot->validate();
+  try {
+    ModelAnalysis a = compute(source);
+    if (nonfinite(a).empty()) return a;
+  } catch (const Error&) {  // told below, stage by stage
+  }
+  const std::string what = nonfinite(source);
+  if (source.robot) {
+    throw InvalidArgument(fmt::format("{}: [robot]: the model is not finite ({}): {}", source.origin, what,
+                                      culprits(*source.robot)));
+  }
+  throw InvalidArgument(fmt::format("{}: [model]: the model is not finite ({})", source.origin, what));
 }
 
 }  // namespace motobalance::study
