@@ -19,7 +19,7 @@ namespace {
 void check_omega(const VectorRef& omega) {
   for (Eigen::Index k = 0; k < omega.size(); ++k) {
     if (!std::isfinite(omega(k))) {
-      throw InvalidArgument(fmt::format("omega({}) is {}: every frequency must be finite", k, omega(k)));
+      throw InvalidArgument(fmt::format("omega({}) is {}: every frequency must be finite", k + 1, omega(k)));
     }
   }
 }

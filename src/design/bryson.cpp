@@ -10,7 +10,7 @@ namespace {
 
 Matrix inverse_square_diagonal(const Vector& v, const char* name) {
   if (v.size() == 0) throw DimensionError(fmt::format("{} must have at least one entry", name));
-  for (Eigen::Index i = 0; i < v.size(); ++i) check::positive(fmt::format("{}({})", name, i), v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) check::positive(fmt::format("{}({})", name, i + 1), v(i));
   return v.cwiseAbs2().cwiseInverse().asDiagonal();
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "detail.hpp"
+#include "motobalance/analysis/controllability.hpp"
 #include "motobalance/core/check.hpp"
 #include "motobalance/design/riccati.hpp"
 
@@ -26,6 +27,23 @@ void check_noise(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, con
                              "Qn", "Rn", "Nn");
 }
 
+// The filter's Riccati equation is the regulator's on (A', C'); its failure is told in the
+// filter's terms, since "(A, B)" in the regulator's message would mean (A', C').
+template <class Solve>
+RiccatiResult dual_riccati(const MatrixRef& A, const MatrixRef& C, Solve&& solve) {
+  try {
+    return solve();
+  } catch (const NoSolution& e) {
+    if (!analysis::is_controllable(A.transpose(), C.transpose())) {
+      throw NoSolution(
+          "kalman: no stabilizing filter gain: (A, C) is not observable, and a filter exists only when every "
+          "unobservable mode is stable ((A, C) detectable)");
+    }
+    throw NoSolution(fmt::format(
+        "kalman: no stabilizing filter gain (the regulator's equation on (A', C')): {}", e.what()));
+  }
+}
+
 }  // namespace
 
 LqeResult lqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
@@ -37,7 +55,8 @@ LqeResult lqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const 
               const MatrixRef& Rn, const MatrixRef& Nn) {
   check_noise(A, G, C, Qn, Rn, Nn);
   const Matrix GQG = detail::symmetrize(G * Qn * G.transpose());
-  const RiccatiResult r = care(A.transpose(), C.transpose(), GQG, Rn, G * Nn);
+  const RiccatiResult r =
+      dual_riccati(A, C, [&] { return care(A.transpose(), C.transpose(), GQG, Rn, G * Nn); });
   LqeResult out;
   out.L = r.K.transpose();
   out.P = r.S;
@@ -55,7 +74,8 @@ DlqeResult dlqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, cons
                 const MatrixRef& Rn, const MatrixRef& Nn) {
   check_noise(A, G, C, Qn, Rn, Nn);
   const Matrix GQG = detail::symmetrize(G * Qn * G.transpose());
-  const RiccatiResult r = dare(A.transpose(), C.transpose(), GQG, Rn, G * Nn);
+  const RiccatiResult r =
+      dual_riccati(A, C, [&] { return dare(A.transpose(), C.transpose(), GQG, Rn, G * Nn); });
   DlqeResult out;
   out.P = r.S;
   out.L = r.K.transpose();

@@ -5,15 +5,26 @@
 
 #include <cmath>
 
+#include "motobalance/analysis/controllability.hpp"
 #include "motobalance/core/check.hpp"
 #include "motobalance/design/place.hpp"
 
 namespace motobalance::design {
 namespace {
 
-ObserverResult dual(const MatrixRef& At, const MatrixRef& Ct, const CVector& poles) {
-  PlaceResult r = place(At, Ct, poles);
-  return ObserverResult{r.K.transpose(), std::move(r.achieved_poles), r.max_relative_error};
+// `pair` names the observer's question, e.g. "(A, C)": place's own message would speak of the
+// controllability of the dual pair (A', C') as "(A, B)".
+ObserverResult dual(const MatrixRef& At, const MatrixRef& Ct, const CVector& poles, const char* pair) {
+  try {
+    PlaceResult r = place(At, Ct, poles);
+    return ObserverResult{r.K.transpose(), std::move(r.achieved_poles), r.max_relative_error};
+  } catch (const NoSolution&) {
+    if (!analysis::is_controllable(At, Ct)) {
+      throw NoSolution(
+          fmt::format("observer: {} is not observable, so the observer poles cannot all be placed", pair));
+    }
+    throw;
+  }
 }
 
 void check_output_matrix(const MatrixRef& A, const MatrixRef& C) {
@@ -27,7 +38,7 @@ void check_output_matrix(const MatrixRef& A, const MatrixRef& C) {
 
 ObserverResult observer_gain(const MatrixRef& A, const MatrixRef& C, const CVector& poles) {
   check_output_matrix(A, C);
-  return dual(A.transpose(), C.transpose(), poles);
+  return dual(A.transpose(), C.transpose(), poles, "(A, C)");
 }
 ObserverResult observer_gain(const MatrixRef& A, const MatrixRef& C, const Vector& poles) {
   return observer_gain(A, C, CVector(poles.cast<Complex>()));
@@ -39,7 +50,7 @@ ObserverResult observer_gain(const lti::StateSpace& sys, const CVector& poles) {
 ObserverResult current_observer_gain(const MatrixRef& A, const MatrixRef& C, const CVector& poles) {
   check_output_matrix(A, C);
   const Matrix CA = C * A;
-  return dual(A.transpose(), CA.transpose(), poles);
+  return dual(A.transpose(), CA.transpose(), poles, "(A, C A)");
 }
 ObserverResult current_observer_gain(const lti::StateSpace& sys, const CVector& poles) {
   lti::require_discrete(sys.timebase(), "current_observer_gain");

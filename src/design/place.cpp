@@ -222,7 +222,7 @@ PlaceResult place(const MatrixRef& A, const MatrixRef& B, const CVector& poles) 
   check::finite("B", B);
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!std::isfinite(poles(i).real()) || !std::isfinite(poles(i).imag())) {
-      throw InvalidArgument(fmt::format("poles({}) is not finite", i));
+      throw InvalidArgument(fmt::format("poles({}) is not finite", i + 1));
     }
   }
   (void)make_slots(poles);  // conjugate closure, reported before the solvability questions

@@ -25,8 +25,8 @@ void check_signal(const VectorRef& t, const VectorRef& y, double y_final, double
   for (Eigen::Index k = 0; k + 1 < t.size(); ++k) {
     if (!(t(k + 1) > t(k))) {
       throw InvalidArgument(
-          fmt::format("response metrics: t must be strictly increasing (t[{}] = {}, t[{}] = {})", k, t(k),
-                      k + 1, t(k + 1)));
+          fmt::format("response metrics: t must be strictly increasing (t({}) = {}, t({}) = {})", k + 1, t(k),
+                      k + 2, t(k + 1)));
     }
   }
   if (!(band > 0.0 && band < 1.0)) {
