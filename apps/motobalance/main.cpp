@@ -1,9 +1,53 @@
 // motobalance command line: parse, dispatch, map errors to exit codes (2 for every bad input).
+// Every error is one line "motobalance: error: <where>: <what>" on stderr.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "commands/commands.hpp"
 #include "motobalance/core/error.hpp"
+
+namespace {
+
+// The words before the first option name commands: a word that is no subcommand of the command
+// before it is named, with the ones it could have been, and so is a missing one (CLI11 would
+// only say "A subcommand is required" or "The following argument was not expected").
+// Returns the command path ("design place") for the hint of other errors.
+std::string check_command_words(CLI::App& app, int argc, char** argv) {
+  CLI::App* cmd = &app;
+  std::string path;
+  for (int i = 1;; ++i) {
+    const std::vector<CLI::App*> subs = cmd->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) return path;
+    std::vector<std::string> names;
+    CLI::App* next = nullptr;
+    for (CLI::App* s : subs) {
+      names.push_back(s->get_name());
+      if (i < argc && s->get_name() == argv[i]) next = s;
+    }
+    const char* what = cmd == &app ? "command" : "kind";
+    const std::string where = path.empty() ? "" : path + ": ";
+    const std::string help = path.empty() ? "motobalance --help" : "motobalance " + path + " --help";
+    if (i == argc) {
+      throw motobalance::InvalidArgument(fmt::format("{}a {} is required (one of: {}; see '{}')", where, what,
+                                                     fmt::join(names, ", "), help));
+    }
+    const std::string word = argv[i];
+    if (word.empty() || word.front() == '-') return path;
+    if (next == nullptr) {
+      throw motobalance::InvalidArgument(fmt::format("{}unknown {} '{}' (one of: {}; see '{}')", where, what,
+                                                     word, fmt::join(names, ", "), help));
+    }
+    cmd = next;
+    path += (path.empty() ? "" : " ") + word;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"motobalance: model, design and verify the controllers of a self-balancing motorcycle"};
@@ -14,11 +58,22 @@ int main(int argc, char** argv) {
   motobalance::cli::add_reproduce_command(app);
   motobalance::cli::add_design_command(app);
   motobalance::cli::add_simulate_command(app);
+  std::string path;
   try {
+    path = check_command_words(app, argc, argv);
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // Option errors of CLI11 (a missing or unknown option, a file that does not exist), in the
+    // program's one style.
+    std::cerr << "motobalance: error: " << (path.empty() ? "" : path + ": ") << e.what()
+              << " (see 'motobalance " << (path.empty() ? "" : path + " ") << "--help')\n";
+    return 2;
   } catch (const motobalance::Error& e) {
     std::cerr << "motobalance: error: " << e.what() << "\n";
     return 2;

@@ -22,7 +22,12 @@ void add_common(CLI::App* cmd, Common& c, bool responses) {
   cmd->add_option("--window", c.window, "response window, s")->type_name("SECONDS")->capture_default_str();
   cmd->add_option("--dt", c.dt, "grid step of the responses, s")->type_name("SECONDS")->capture_default_str();
   cmd->add_option("--csv", c.csv, "also write the response traces to this CSV file (t and one column each)")
-      ->type_name("FILE");
+      ->type_name("FILE")
+      ->check(CLI::Validator(
+          [](const std::string& path) {
+            return path.empty() ? std::string("the file name is empty") : std::string();
+          },
+          "", "non-empty"));
   cmd->add_option("--ts", c.ts,
                   "also run the design as a digital controller at this sampling period, s, in [1e-6, 1]: "
                   "sampled-data loop with and without one sample of delay, Ts_max, discrete redesign")
@@ -53,7 +58,7 @@ design::Pid parse_pid(const PidOptions& o) {
   if (!o.Ki.empty()) c.Ki = parse_number("--Ki", o.Ki);
   if (!o.Kd.empty()) c.Kd = parse_number("--Kd", o.Kd);
   if (!o.Tf.empty()) c.Tf = parse_number("--Tf", o.Tf);
-  if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf: must be >= 0, got {}", c.Tf));
+  if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf is {}: it must be >= 0", c.Tf));
   return c;
 }
 

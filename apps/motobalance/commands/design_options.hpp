@@ -74,19 +74,6 @@ nlohmann::json controller_json(const study::DesignResult& c);
 /// --Qn and --Rn, the diagonal noise intensities (required).
 void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn);
 
-/// Runs `f`, prefixing the message of an InvalidArgument or NoSolution it throws with
-/// "`context`: " (the type is kept at that level), so that the user sees which step failed.
-template <class F>
-auto in_context(const std::string& context, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const NoSolution& e) {
-    throw NoSolution(context + ": " + e.what());
-  } catch (const InvalidArgument& e) {
-    throw InvalidArgument(context + ": " + e.what());
-  }
-}
-
 /// --ts: the design `d` run as a digital controller (study::digital_implementation), its
 /// `controller` (observer / LQG) first so that the compensator's redesign can use its redesigned K;
 /// nullopt without --ts. Throws InvalidArgument naming --ts for a value that is not > 0, and the

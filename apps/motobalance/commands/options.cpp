@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::cli {
@@ -145,18 +146,14 @@ CVector parse_complex_numbers(std::string_view option, std::string_view text, Ei
   return v;
 }
 
-void require_positive(std::string_view option, double value) {
-  if (!(value > 0) || !std::isfinite(value)) {
-    throw InvalidArgument(fmt::format("{}: must be a positive number, got {}", option, value));
-  }
-}
+void require_positive(std::string_view option, double value) { check::positive(option, value); }
 
 void require_positive(std::string_view option, const Vector& values, bool strict) {
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     const double x = values(i);
     if (!std::isfinite(x) || (strict ? !(x > 0) : !(x >= 0))) {
-      throw InvalidArgument(fmt::format("{}: entry {} is {}, must be {}", option, i + 1, x,
-                                        strict ? "positive" : "non-negative"));
+      throw InvalidArgument(
+          fmt::format("{}: entry {} is {}: it must be {}", option, i + 1, x, strict ? "positive" : ">= 0"));
     }
   }
 }
@@ -164,6 +161,10 @@ void require_positive(std::string_view option, const Vector& values, bool strict
 void check_grid(double window, double dt) {
   require_positive("--window", window);
   require_positive("--dt", dt);
+  if (dt > window) {
+    throw InvalidArgument(fmt::format(
+        "--dt is {} s: it must not exceed --window = {} s (the response needs two samples)", dt, window));
+  }
   if (window / dt + 1 > kMaxSamples) {
     throw InvalidArgument(fmt::format("--dt: {} s over a --window of {} s gives more than {} samples", dt,
                                       window, kMaxSamples));

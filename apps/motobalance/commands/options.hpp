@@ -35,14 +35,16 @@ Complex parse_complex(std::string_view option, std::string_view text);
 CVector parse_complex_numbers(std::string_view option, std::string_view text, Eigen::Index count = -1,
                               bool conjugate_pairs = true);
 
-/// Throws InvalidArgument naming `option` unless `value` is finite and > 0.
+/// Throws InvalidArgument "OPTION is V: it must be positive" (check::positive) unless `value` is
+/// finite and > 0.
 void require_positive(std::string_view option, double value);
 
 /// Throws InvalidArgument naming `option` unless every entry is finite and > 0 (`strict`) or
 /// >= 0 (not `strict`).
 void require_positive(std::string_view option, const Vector& values, bool strict);
 
-/// The response grid of --window and --dt: both finite and > 0, and at most kMaxSamples points.
+/// The response grid of --window and --dt: both finite and > 0, --dt at most --window (two samples
+/// at least), and at most kMaxSamples points.
 /// Throws InvalidArgument naming the option at fault.
 void check_grid(double window, double dt);
 

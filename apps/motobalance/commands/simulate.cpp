@@ -54,7 +54,7 @@ study::DesignResult simulate_state_feedback(const study::ModelAnalysis& model, c
   const std::string prefix = x0 ? "initial." : "impulse.";
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vector y = r.output(i);
-    d.responses.push_back({prefix + state_name(i), r.t, y, sim::response_metrics(r.t, y, 0.0)});
+    d.responses.push_back(study::response_result(prefix + state_name(i), r.t, y));
   }
   return d;
 }
@@ -67,7 +67,11 @@ void run(const Options& o) {
   if (o.impulse && o.initial) throw InvalidArgument("--impulse, --initial: give one of them");
   if (o.impulse && !o.x0.empty()) throw InvalidArgument("--x0: an impulse response starts from x = 0");
   if (o.initial && o.x0.empty()) throw InvalidArgument("--initial: needs --x0");
-  const bool initial = !o.x0.empty();
+  if (!o.initial && !o.x0.empty()) {
+    throw InvalidArgument(
+        "--x0: given without --initial (the response is an impulse unless --initial is given)");
+  }
+  const bool initial = o.initial;
   if (initial && pid) {
     throw InvalidArgument(
         "--x0: initial responses are for a state feedback --K (the PID loop is G/(1 + G C))");
@@ -142,7 +146,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->footer(
       "Examples:\n"
       "  motobalance simulate --K -6758.2,-698,-10                      # impulse at u\n"
-      "  motobalance simulate --K -6758.2,-698,-10 --x0 0.05,0,0 --csv free.csv\n"
+      "  motobalance simulate --K -6758.2,-698,-10 --initial --x0 0.05,0,0 --csv free.csv\n"
       "  motobalance simulate --Kp -256 --Ki -733 --Kd -22.4 --window 3 --json");
   auto o = std::make_shared<Options>();
   add_common(cmd, o->common, true);
