@@ -316,8 +316,8 @@ TEST(CliDesign, SimulateAGainReproducesTheDesignAndTheMatrixExponential) {
     expect_metrics(j["responses"][r], metrics[r], r);
   // Free response from x0: the row at t = 1 s is e^{(A - BK) 1} x0.
   const fs::path d = temp_dir("sim");
-  const CliRun r =
-      run("simulate --K " + gain_list(K) + " --x0 0.05,0.1,0 --csv " + (d / "x.csv").string() + kRobot);
+  const CliRun r = run("simulate --K " + gain_list(K) + " --initial --x0 0.05,0.1,0 --csv " +
+                       (d / "x.csv").string() + kRobot);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto lines = lines_of(d / "x.csv");
   ASSERT_EQ(lines.size(), 502u);
@@ -387,7 +387,7 @@ TEST(CliDesignErrors, BadInputsExitTwoNamingTheOptionAndWriteNothing) {
       {"simulate --K 1,2,3 --initial", "--initial"},
       {"simulate --K 1,2,3 --impulse --x0 0,0,0", "--x0"},
       {"simulate --Kp -256 --x0 0,0,0", "--x0"},
-      {"simulate --K 1,2,3 --x0 0,0,0,0", "--x0"},
+      {"simulate --K 1,2,3 --initial --x0 0,0,0,0", "--x0"},
   };
   for (const auto& [args, option] : cases) {
     const bool kalman = args.rfind("design kalman", 0) == 0;  // no responses, so no --csv
