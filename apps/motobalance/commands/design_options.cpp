@@ -61,7 +61,7 @@ design::Pid parse_pid(const PidOptions& o) {
   if (!o.Ki.empty()) c.Ki = parse_number("--Ki", o.Ki);
   if (!o.Kd.empty()) c.Kd = parse_number("--Kd", o.Kd);
   if (!o.Tf.empty()) c.Tf = parse_number("--Tf", o.Tf);
-  if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf: must be >= 0, got {}", c.Tf));
+  if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf is {}: it must be >= 0", c.Tf));
   return c;
 }
 
