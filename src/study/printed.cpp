@@ -99,10 +99,11 @@ PrintedValues PrintedValues::parse(const std::string& toml_text, const std::stri
   if (printed == nullptr) return out;
   for (const auto& [id, node] : *printed) {
     const toml::table* t = node.as_table();
-    if (t == nullptr) throw ParseError(fmt::format("{}: printed.{} must be a table", origin, id.str()));
+    if (t == nullptr) throw ParseError(fmt::format("{}: [printed]: {} must be a table", origin, id.str()));
     for (const auto& [key, v] : *t) {
-      const std::string where = fmt::format("{}: printed.{}.{}", origin, id.str(), key.str());
-      out.values_[fmt::format("{}.{}", id.str(), key.str())] = detail::printed(v, where);
+      out.values_[fmt::format("{}.{}", id.str(), key.str())] =
+          detail::in_file(fmt::format("{}: [printed.{}]", origin, id.str()),
+                          [&] { return detail::printed(v, std::string(key.str())); });
     }
   }
   return out;

@@ -53,6 +53,7 @@ TEST(CliErrors, NonsenseOptionsAreRefused) {
   expect_error("simulate --K -6758.2,-698,-10 --x0 0.05,0,0 --csv " + csv, "--x0: given without --initial");
   expect_error("simulate --K -6758.2,-698,-10 --csv ''", "--csv");
   expect_error("design lqr --Q 1,1,1 --R 0.01 --csv ''", "--csv");
+  expect_error("design lqr --Q 1,1,1 --R 0.01 --ts 2", "--ts is 2 s: it must lie in [1e-06, 1] s");
   EXPECT_FALSE(fs::exists(csv));
   // With --initial, --x0 is what it is for.
   const CliRun ok = run("simulate --K -6758.2,-698,-10 --initial --x0 0.05,0,0 --window 1");

@@ -210,7 +210,7 @@ std::optional<study::DigitalResult> digital_of(const Common& c, const study::Des
                                                const std::string& context) {
   if (c.ts.empty()) return std::nullopt;
   const double Ts = parse_number("--ts", c.ts);
-  require_positive("--ts", Ts);
+  study::check_sampling_period("--ts", Ts);
   return in_context(context + " --ts", [&] {
     std::map<std::string, study::DigitalResult> before;
     if (controller != nullptr)

@@ -76,7 +76,7 @@ void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn);
 
 /// --ts: the design `d` run as a digital controller (study::digital_implementation), its
 /// `controller` (observer / LQG) first so that the compensator's redesign can use its redesigned K;
-/// nullopt without --ts. Throws InvalidArgument naming --ts for a value that is not > 0, and the
+/// nullopt without --ts. Throws InvalidArgument naming --ts for a value outside [1e-6, 1] s, and the
 /// design's errors prefixed with `context`.
 std::optional<study::DigitalResult> digital_of(const Common& c, const study::DesignResult& d,
                                                const study::DesignResult* controller,

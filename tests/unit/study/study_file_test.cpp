@@ -76,6 +76,8 @@ TEST(StudyFile, ValueErrorsNameTheFileTheDesignAndTheKey) {
       {"[[design]]\nid = \"p\"\nkind = \"pid\"\nKp = -1\n[design.printed]\n\"impulse.theta.min\" = \"1,5\"\n",
        "s.toml: design 'p': printed.impulse.theta.min: printed value '1,5' is not a number"},
       {"[study]\ngrid = -0.01\n", "s.toml: [study]: grid is -0.01: it must be positive"},
+      {"[printed.\"eq_2_14\"]\nA = [[\"1\", \"2\"], [\"3\"]]\n",
+       "s.toml: [printed.eq_2_14]: A[2] has 1 entries, A[1] has 2"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string m = error_of(text);
