@@ -92,6 +92,13 @@ Vector Response::state(Eigen::Index state, Eigen::Index input) const {
 }
 
 Vector time_grid(double t_final, double dt) {
+  const Eigen::Index N = time_grid_size(t_final, dt);
+  Vector t(N);
+  for (Eigen::Index k = 0; k < N; ++k) t(k) = static_cast<double>(k) * dt;
+  return t;
+}
+
+Eigen::Index time_grid_size(double t_final, double dt) {
   check::finite("t_final", t_final);
   if (t_final < 0.0) throw InvalidArgument(fmt::format("t_final is {}: it must be >= 0 s", t_final));
   check::positive("dt", dt);
@@ -102,10 +109,7 @@ Vector time_grid(double t_final, double dt) {
   if (!(steps < 1e8)) {
     throw InvalidArgument(fmt::format("t_final / dt = {}: too many grid points", ratio));
   }
-  const auto N = static_cast<Eigen::Index>(steps) + 1;
-  Vector t(N);
-  for (Eigen::Index k = 0; k < N; ++k) t(k) = static_cast<double>(k) * dt;
-  return t;
+  return static_cast<Eigen::Index>(steps) + 1;
 }
 
 Response impulse(const lti::StateSpace& sys, double t_final, std::optional<double> dt) {

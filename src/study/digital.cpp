@@ -15,7 +15,7 @@
 #include "motobalance/lti/c2d.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/sim/metrics.hpp"
-#include "motobalance/sim/response.hpp"
+#include "motobalance/sim/response_summary.hpp"
 #include "motobalance/study/reproduction.hpp"
 
 namespace motobalance::study {
@@ -75,15 +75,21 @@ void search_ts_max(SampledResult& r, const std::function<sim::SampledLoop(double
   r.ts_hi = o.ts_hi;
 }
 
-// An unstable loop's response can overflow within the window (rho = 20 over 1500 samples): it is
-// kept up to its last finite sample, so its metrics describe what was computed.
-void add_response(std::vector<ResponseResult>& out, const std::string& name, const Vector& t,
-                  const Vector& y) {
-  Eigen::Index n = 0;
-  while (n < y.size() && std::isfinite(y(n)) && std::abs(y(n)) < 1e150) ++n;
-  n = std::max<Eigen::Index>(n, 1);
-  const Vector tn = t.head(n), yn = y.head(n);
-  out.push_back(ResponseResult{name, tn, yn, sim::response_metrics(tn, yn, 0.0)});
+// Responses of the sampled loops are summarized as they are computed (sim::initial_summary): at
+// Ts = 1e-6 a 5 s window has 5e6 samples per signal. The metrics cover every sample; the trace
+// kept for figures has at most this many points.
+constexpr Eigen::Index kMaxTracePoints = 2001;
+
+// An unstable loop's response can overflow within the window (rho = 20 over 1500 samples): each
+// signal is kept up to its last finite sample below sim::kOverflowLimit, so its metrics describe
+// what was computed.
+std::vector<ResponseResult> summarize(const Matrix& F, const Matrix& Cy, const Vector& z0, double window,
+                                      double Ts, const std::vector<std::string>& names) {
+  const std::vector<sim::ResponseSummary> s = sim::initial_summary(F, Cy, z0, window, Ts, kMaxTracePoints);
+  std::vector<ResponseResult> out;
+  for (size_t i = 0; i < names.size(); ++i)
+    out.push_back(ResponseResult{names[i], s[i].t, s[i].y, s[i].metrics});
+  return out;
 }
 
 // The discrete loop's response to the thesis's impulse at the plant input: the continuous impulse
@@ -92,35 +98,38 @@ void add_response(std::vector<ResponseResult>& out, const std::string& name, con
 // `output_only`: the PID loops, whose continuous response is the measured output y = C x.
 std::vector<ResponseResult> impulse_responses(const sim::SampledLoop& loop, const ModelAnalysis& model,
                                               double window, double Ts, bool output_only) {
-  const Eigen::Index n = model.sys.A().rows();
-  Vector z0 = Vector::Zero(loop.closed_loop.A().rows());
+  const Eigen::Index n = model.sys.A().rows(), N = loop.closed_loop.A().rows();
+  Vector z0 = Vector::Zero(N);
   z0.head(n) = model.sys.B().col(0);
-  const sim::Response resp = sim::initial(loop.closed_loop, z0, window, Ts);
-  std::vector<ResponseResult> out;
-  if (output_only) {
-    add_response(out, "impulse.theta", resp.t, resp.output(0));
-    return out;
-  }
-  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i)
-    add_response(out, fmt::format("impulse.{}", kStateNames[i]), resp.t, resp.state(i));
-  return out;
+  if (output_only)
+    return summarize(loop.closed_loop.A(), loop.closed_loop.C().topRows(1), z0, window, Ts,
+                     {"impulse.theta"});
+  const Eigen::Index k = std::min<Eigen::Index>(n, 3);
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < k; ++i) names.push_back(fmt::format("impulse.{}", kStateNames[i]));
+  return summarize(loop.closed_loop.A(), Matrix::Identity(k, N), z0, window, Ts, names);
 }
 
 // LQG, eq. (5.19) in discrete time: x(0) = x0, the predictor's estimate x̂(0) = x0 - e0; the
 // responses of x and of e = x - x̂.
 std::vector<ResponseResult> lqg_responses(const sim::SampledLoop& loop, const DesignSpec& spec, double Ts) {
-  const Eigen::Index n = spec.x0.size();
-  Vector z0 = Vector::Zero(loop.closed_loop.A().rows());
+  const Eigen::Index n = spec.x0.size(), N = loop.closed_loop.A().rows();
+  Vector z0 = Vector::Zero(N);
   z0.head(n) = spec.x0;
   z0.segment(n, n) = spec.x0 - spec.e0;
-  const sim::Response resp = sim::initial(loop.closed_loop, z0, spec.window, Ts);
-  std::vector<ResponseResult> out;
-  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i)
-    add_response(out, fmt::format("initial.{}", kStateNames[i]), resp.t, resp.state(i));
-  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 3); ++i) {
-    add_response(out, fmt::format("initial.e_{}", kStateNames[i]), resp.t, resp.state(i) - resp.state(n + i));
+  const Eigen::Index k = std::min<Eigen::Index>(n, 3);
+  Matrix Cy = Matrix::Zero(2 * k, N);
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    Cy(i, i) = 1.0;
+    names.push_back(fmt::format("initial.{}", kStateNames[i]));
   }
-  return out;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    Cy(k + i, i) = 1.0;
+    Cy(k + i, n + i) = -1.0;
+    names.push_back(fmt::format("initial.e_{}", kStateNames[i]));
+  }
+  return summarize(loop.closed_loop.A(), Cy, z0, spec.window, Ts, names);
 }
 
 double fastest(const DesignResult& d) {
@@ -162,9 +171,16 @@ ThesisC2dResult thesis_c2d(const DesignResult& d, const ModelAnalysis& model) {
   // The claim the thesis draws from H(z), checked on the loop the robot would run at its Ts.
   r.sampled = evaluate([&] { return sampled_design_loop(d, model, spec.Ts, sim::ComputationDelay::kNone); },
                        spec.Ts, sampled_method(d.spec.kind));
-  const sim::Response resp = sim::impulse(Hd, d.spec.window, spec.Ts);
-  r.impulse = ResponseResult{"impulse.theta", resp.t, resp.output(0),
-                             sim::response_metrics(resp.t, resp.output(0), 0.0)};
+  // impulse(Hd) (unit-area pulse u[0] = 1 / Ts) as the free response of [x; u]: from [0; 1 / Ts],
+  // x[k+1] = A x[k] + B u[k], u[k+1] = 0, y[k] = C x[k] + D u[k].
+  const Eigen::Index nh = Hd.nx();
+  Matrix F = Matrix::Zero(nh + 1, nh + 1), Cy(1, nh + 1);
+  F.topLeftCorner(nh, nh) = Hd.A();
+  F.topRightCorner(nh, 1) = Hd.B();
+  Cy << Hd.C(), Hd.D();
+  Vector z0 = Vector::Zero(nh + 1);
+  z0(nh) = 1.0 / spec.Ts;
+  r.impulse = summarize(F, Cy, z0, d.spec.window, spec.Ts, {"impulse.theta"}).front();
   return r;
 }
 

@@ -42,8 +42,11 @@ enum class InputHold {
 /// The grid 0 : dt : t_final (inclusive): t_k = k dt for k = 0..N-1, N = floor(t_final/dt) + 1,
 /// where a ratio t_final/dt within 1e-9 (relative) of an integer counts as that integer, so
 /// that 0:0.01:5 has 501 points. Throws InvalidArgument unless t_final is finite and >= 0 and
-/// dt is finite and > 0.
+/// dt is finite and > 0, or when the grid would have 1e8 points or more.
 Vector time_grid(double t_final, double dt);
+/// N, the number of points of time_grid(t_final, dt), without building the grid. Throws as
+/// time_grid.
+Eigen::Index time_grid_size(double t_final, double dt);
 
 /// Impulse response, one channel per input j (u_j an impulse, the other inputs zero, x(0-) = 0).
 ///

@@ -37,8 +37,11 @@ struct SampledResult {
   /// already, or not searched (redesigns).
   std::optional<double> Ts_max;
   bool Ts_max_searched = false;
-  double ts_lo = 0, ts_hi = 0;            ///< the range searched (when Ts_max_searched)
-  std::vector<ResponseResult> responses;  ///< the loop's responses (no delay only), at t = k Ts
+  double ts_lo = 0, ts_hi = 0;  ///< the range searched (when Ts_max_searched)
+  /// The loop's responses (no delay only) at t = k Ts: metrics over every sample of the window,
+  /// `t`/`y` thinned to at most 2001 samples (every sample when window / Ts <= 2000); see
+  /// sim::initial_summary.
+  std::vector<ResponseResult> responses;
 };
 
 /// The discrete redesign of a design on the ZOH model at Ts (same Q and R, mapped poles
@@ -67,8 +70,10 @@ struct ThesisC2dResult {
   Vector pole_magnitudes;                                     ///< |poles|, in the order of `poles`
   CVector continuous_poles;             ///< of feedback(G, C): poles = e^{continuous_poles Ts}
   std::vector<Comparison> comparisons;  ///< num and den beside the printed coefficients
-  ResponseResult impulse;               ///< impulse(H) (MATLAB: unit-area pulse 1/Ts), for Figures 3.9 / 3.11
-  std::string note;                     ///< why printed coefficients were not compared ("" if they were)
+  /// impulse(H) (MATLAB: unit-area pulse 1/Ts), for Figures 3.9 / 3.11; metrics and trace as
+  /// SampledResult::responses.
+  ResponseResult impulse;
+  std::string note;  ///< why printed coefficients were not compared ("" if they were)
   /// The same PID run as the robot would run it at the thesis's Ts (backward Euler, ZOH plant, no
   /// delay), the correct analysis of the thesis's claim.
   SampledResult sampled;

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/sim/metrics.hpp"
+#include "motobalance/sim/response.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "support/oracle.hpp"
 
@@ -247,6 +249,38 @@ TEST(DigitalThesis, SamplingPeriodIsAParameter) {
   o.ts = 0.3;
   const Reproduction slow = run("arduino-kit-rev2", o);
   EXPECT_EQ(slow.ts_max_options.ts_hi, 0.6);
+}
+
+// At the bottom of the Ts range (1e-6 s) a 5 s window has 5e6 samples per signal: the responses
+// are measured over all of them and kept as thin traces, and they follow the continuous loop
+// (the ZOH at 1 us is the continuous feedback to O(|s| Ts)).
+TEST(DigitalThesis, MicrosecondSamplingMeasuresEverySampleAndKeepsThinTraces) {
+  const Reproduction r = run("arduino-kit-rev2");
+  const Entry& e = by_id(r).at("lqr.case3");
+  const DigitalResult g = digital_implementation(*e.design, r.model, {}, 1e-6, r.ts_max_options);
+  const Matrix& A = r.model.sys.A();
+  const Matrix& B = r.model.sys.B();
+  const lti::StateSpace cl(A - B * e.design->K, B, Matrix::Identity(3, 3), Matrix::Zero(3, 1));
+  const sim::Response fine = sim::impulse(cl, e.design->spec.window, 1e-4);
+  for (const std::vector<ResponseResult>* responses :
+       {&g.discrete.responses, &g.redesign->discrete.responses}) {
+    ASSERT_EQ(responses->size(), 3u);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const ResponseResult& x = (*responses)[static_cast<size_t>(i)];
+      EXPECT_EQ(x.t.size(), 2001) << x.name;
+      EXPECT_NEAR(x.t(x.t.size() - 1), 5.0, 1e-12) << x.name;
+      // Every sample counts: the extremes bound the trace's.
+      EXPECT_LE(x.metrics.min, x.y.minCoeff()) << x.name;
+      EXPECT_GE(x.metrics.max, x.y.maxCoeff()) << x.name;
+      const sim::ResponseMetrics c = sim::response_metrics(fine.t, fine.output(i));
+      const double scale = std::max(std::abs(c.min), std::abs(c.max));
+      EXPECT_NEAR(x.metrics.min, c.min, 1e-3 * scale) << x.name;
+      EXPECT_NEAR(x.metrics.max, c.max, 1e-3 * scale) << x.name;
+      EXPECT_NEAR(x.metrics.peak_time, c.peak_time, 2e-4) << x.name;
+      ASSERT_TRUE(x.metrics.settling_time && c.settling_time) << x.name;
+      EXPECT_NEAR(*x.metrics.settling_time, *c.settling_time, 1e-3) << x.name;
+    }
+  }
 }
 
 TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
