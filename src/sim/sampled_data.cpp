@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "motobalance/analysis/poles_zeros.hpp"
@@ -190,6 +191,10 @@ void check_options(const TsMaxOptions& o) {
   if (o.grid_points < 2) {
     throw InvalidArgument(fmt::format("ts_max: TsMaxOptions::grid_points = {} must be >= 2", o.grid_points));
   }
+  if (o.coarse_stride < 1) {
+    throw InvalidArgument(
+        fmt::format("ts_max: TsMaxOptions::coarse_stride = {} must be >= 1", o.coarse_stride));
+  }
   if (!(o.rel_tol > 0.0 && o.rel_tol < 1.0)) {
     throw InvalidArgument(fmt::format("ts_max: TsMaxOptions::rel_tol = {} must lie in (0, 1)", o.rel_tol));
   }
@@ -208,29 +213,41 @@ double checked_radius(const std::function<double(double)>& f, double Ts) {
   return rho;
 }
 
+// The first grid point that is not stable, coarse points first (TsMaxOptions::coarse_stride),
+// then bisection of the interval before it.
 TsMaxResult search(const std::function<bool(double)>& stable, const TsMaxOptions& o) {
   check_options(o);
   TsMaxResult r;
   const Vector grid = log_grid(o.ts_lo, o.ts_hi, o.grid_points);
-  double lo = 0.0;
-  for (Eigen::Index k = 0; k < grid.size(); ++k) {
+  const Eigen::Index last = grid.size() - 1, stride = o.coarse_stride;
+  const auto stable_at = [&](Eigen::Index k) {
     ++r.evaluations;
-    if (stable(grid(k))) {
-      lo = grid(k);
-      continue;
+    return stable(grid(k));
+  };
+  if (!stable_at(0)) return r;  // not stable at ts_lo: no stable range
+  Eigen::Index good = 0, bad = -1;
+  for (Eigen::Index k = std::min(stride, last);; k = std::min(k + stride, last)) {
+    if (!stable_at(k)) {
+      bad = k;
+      break;
     }
-    if (k == 0) return r;  // not stable at ts_lo: no stable range
-    double hi = grid(k);
-    while (hi - lo > o.rel_tol * lo) {
-      const double mid = std::sqrt(lo * hi);
-      ++r.evaluations;
-      (stable(mid) ? lo : hi) = mid;
-    }
-    r.ts_max = lo;
-    r.first_unstable = hi;
+    good = k;
+    if (k == last) break;
+  }
+  if (bad < 0) {
+    r.ts_max = o.ts_hi;
     return r;
   }
-  r.ts_max = o.ts_hi;
+  Eigen::Index k = good + 1;
+  while (k < bad && stable_at(k)) ++k;  // the first failure after `good` (at `bad` at the latest)
+  double lo = grid(k - 1), hi = grid(k);
+  while (hi - lo > o.rel_tol * lo) {
+    const double mid = std::sqrt(lo * hi);
+    ++r.evaluations;
+    (stable(mid) ? lo : hi) = mid;
+  }
+  r.ts_max = lo;
+  r.first_unstable = hi;
   return r;
 }
 

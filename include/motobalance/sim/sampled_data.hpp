@@ -159,6 +159,9 @@ struct TsMaxOptions {
   double ts_lo = 1e-6;    ///< smallest sampling period considered (s), > 0
   double ts_hi = 0.1;     ///< largest sampling period considered (s), > ts_lo
   int grid_points = 200;  ///< points of the logarithmic scan, >= 2
+  /// The scan tests every coarse_stride-th grid point first and then the points before the first
+  /// failure one by one (see ts_max); 1 tests every point in order. >= 1.
+  int coarse_stride = 8;
   double rel_tol = 1e-4;  ///< bisection stops when hi - lo <= rel_tol * lo, in (0, 1)
   double stability_tol = analysis::kStabilityTolerance;  ///< stable iff rho < 1 - stability_tol
 };
@@ -174,7 +177,9 @@ struct TsMaxOptions {
 /// - `evaluations`: the number of calls of the criterion.
 ///
 /// The scan has a finite resolution: a stability loss and recovery entirely between two
-/// neighbouring grid points (a ratio of (ts_hi / ts_lo)^(1 / (grid_points - 1)) apart) is not seen.
+/// neighbouring grid points (a ratio of (ts_hi / ts_lo)^(1 / (grid_points - 1)) apart) is not
+/// seen, nor, with coarse_stride s > 1, one entirely between two coarse points (s grid steps
+/// apart) that are both stable.
 ///
 /// Numerical reach: at small Ts a pole s of the loop sits at |z| = e^{Re(s) Ts}, so
 /// 1 - |z| ~ |Re s| Ts must exceed both the stability tolerance and the eigenvalue error of the
@@ -194,9 +199,13 @@ struct TsMaxResult {
 /// redesigns the controller at every Ts). Stable means rho(Ts) < 1 - options.stability_tol, the
 /// rule of analysis::classify.
 ///
-/// Algorithm: rho is evaluated on `grid_points` logarithmically spaced periods from ts_lo to
-/// ts_hi (log_grid); at the first one that is not stable, the interval from the previous grid
-/// point (stable) is bisected (geometric midpoints) until hi - lo <= rel_tol * lo.
+/// Algorithm: the first grid point that is not stable among `grid_points` logarithmically
+/// spaced periods from ts_lo to ts_hi (log_grid) is found by testing ts_lo, every
+/// coarse_stride-th point and ts_hi in order, then one by one the points after the last stable
+/// coarse point; the interval from the grid point before it (stable) is bisected (geometric
+/// midpoints) until hi - lo <= rel_tol * lo. Without a loss and recovery between two stable
+/// coarse points this is the point-by-point scan's answer, with about 1/coarse_stride of its
+/// evaluations.
 /// Throws InvalidArgument for invalid options or a non-finite or negative spectral radius
 /// (naming the Ts); exceptions of `spectral_radius` propagate.
 TsMaxResult ts_max(const std::function<double(double)>& spectral_radius, const TsMaxOptions& options = {});

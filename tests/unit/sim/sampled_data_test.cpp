@@ -423,7 +423,10 @@ TEST(TsMax, EdgesOfTheRange) {
   ASSERT_TRUE(all.ts_max.has_value());
   EXPECT_EQ(*all.ts_max, 0.1);
   EXPECT_FALSE(all.first_unstable.has_value());
-  EXPECT_EQ(all.evaluations, 200);
+  EXPECT_EQ(all.evaluations, 26);  // ts_lo, every 8th grid point, ts_hi
+  TsMaxOptions each;
+  each.coarse_stride = 1;
+  EXPECT_EQ(ts_max([](double) { return 0.5; }, each).evaluations, 200);
   const TsMaxResult none = ts_max([](double) { return 1.5; });
   EXPECT_FALSE(none.ts_max.has_value());
   EXPECT_EQ(none.evaluations, 1);
@@ -450,6 +453,34 @@ TEST(TsMax, EdgesOfTheRange) {
   EXPECT_NEAR(*c.ts_max, T, 2e-8 * T);
 }
 
+// The coarse-then-fine scan finds the point-by-point scan's first failure, wherever it lies on
+// the grid (between, on, and at either end of the coarse points), with fewer evaluations past
+// the first coarse points.
+TEST(TsMax, CoarseScanGivesThePointByPointAnswer) {
+  TsMaxOptions each;
+  each.coarse_stride = 1;
+  const Vector grid = log_grid(1e-6, 0.1, 200);
+  for (Eigen::Index k = 1; k < grid.size(); ++k) {
+    for (const double T : {grid(k), std::sqrt(grid(k - 1) * grid(k))}) {
+      const auto f = [&](double Ts) { return Ts < T ? 0.9 : 1.1; };
+      const TsMaxResult fast = ts_max(f), slow = ts_max(f, each);
+      ASSERT_TRUE(fast.ts_max && slow.ts_max) << k;
+      EXPECT_EQ(*fast.ts_max, *slow.ts_max) << k;
+      EXPECT_EQ(*fast.first_unstable, *slow.first_unstable) << k;
+      EXPECT_LE(fast.evaluations, slow.evaluations + 1) << k;  // + 1: a coarse point past the failure
+      if (k >= 16) {
+        EXPECT_LT(fast.evaluations, slow.evaluations) << k;
+      }
+    }
+  }
+  // An instability window narrower than the coarse spacing, between two stable coarse points,
+  // is what the coarse scan gives up (sampled_data.hpp): the point-by-point scan sees it.
+  const double a = grid(10), b = grid(12);
+  const auto island = [&](double Ts) { return Ts > a && Ts < b ? 1.1 : 0.9; };
+  EXPECT_EQ(*ts_max(island).ts_max, 0.1);
+  EXPECT_LT(*ts_max(island, each).ts_max, b);
+}
+
 TEST(TsMax, BadInput) {
   const auto f = [](double) { return 0.5; };
   TsMaxOptions o;
@@ -460,6 +491,9 @@ TEST(TsMax, BadInput) {
   EXPECT_THROW(ts_max(f, o), InvalidArgument);
   o = {};
   o.grid_points = 1;
+  EXPECT_THROW(ts_max(f, o), InvalidArgument);
+  o = {};
+  o.coarse_stride = 0;
   EXPECT_THROW(ts_max(f, o), InvalidArgument);
   o = {};
   o.rel_tol = 0.0;

@@ -283,6 +283,27 @@ TEST(DigitalThesis, MicrosecondSamplingMeasuresEverySampleAndKeepsThinTraces) {
   }
 }
 
+// The study's Ts_max (coarse points first) is the point-by-point scan's, for every design of
+// every robot, with and without the delay.
+TEST(DigitalThesis, TsMaxOfTheCoarseScanIsThePointByPointOne) {
+  for (const std::string robot : {"arduino-kit-rev2", "thesis-printed", "appendix-geometry", "heavy-wheel"}) {
+    const Reproduction r = run(robot);
+    sim::TsMaxOptions each = r.ts_max_options;
+    each.coarse_stride = 1;
+    std::map<std::string, DigitalResult> done;
+    for (size_t i = 0; i < r.designs.size(); ++i) {
+      const DesignResult& d = r.designs[i];
+      const DigitalResult slow = digital_implementation(d, r.model, done, r.ts, each);
+      const DigitalResult& fast = r.digital[i];
+      EXPECT_EQ(fast.discrete.Ts_max.value_or(-1), slow.discrete.Ts_max.value_or(-1))
+          << robot << " " << d.spec.id;
+      EXPECT_EQ(fast.discrete_delay1.Ts_max.value_or(-1), slow.discrete_delay1.Ts_max.value_or(-1))
+          << robot << " " << d.spec.id;
+      done.emplace(d.spec.id, slow);
+    }
+  }
+}
+
 TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
   const auto msg = [](const std::string& c2d) {
     try {
