@@ -1,4 +1,4 @@
-// Poles (eigenvalues), zeros (Rosenbrock pencil) and DC gain.
+// Poles (eigenvalues), invariant zeros (the reduced system pencil, lti::invariant_zeros), DC gain.
 #include "motobalance/analysis/poles_zeros.hpp"
 
 #include <algorithm>
@@ -30,7 +30,7 @@ CVector pole(const lti::TransferFunction& g) { return sort_desc_real(lti::poly_r
 CVector pole(const lti::Zpk& g) { return sort_desc_real(g.poles()); }
 
 CVector zero(const lti::StateSpace& sys) {
-  return sort_desc_real(lti::rosenbrock_zeros(sys.A(), sys.B(), sys.C(), sys.D()));
+  return sort_desc_real(lti::invariant_zeros(sys.A(), sys.B(), sys.C(), sys.D()));
 }
 
 CVector zero(const lti::TransferFunction& g) {

@@ -75,6 +75,7 @@ RootLocus rlocus(const lti::StateSpace& sys, const Vector& gains) {
 RootLocus rlocus(const lti::StateSpace& sys) {
   lti::require_siso(sys, "rlocus");
   const lti::MarkovLead lead = lti::markov_lead(sys.A(), sys.B(), sys.C(), sys.D());
+  if (lead.relative_degree < 0) return rlocus(sys, Vector::LinSpaced(2, 0.0, 1.0));  // G = 0
   // Scale of the plot: the largest pole or zero magnitude.
   double radius = 1.0;
   for (auto p : pole(sys)) radius = std::max(radius, std::abs(p));

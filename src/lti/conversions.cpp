@@ -1,5 +1,6 @@
-// Conversions between ss, tf and zpk. ss -> tf goes through poles and zeros (eig and QZ), never
-// through the characteristic polynomial of A computed by Faddeev-like recursions.
+// Conversions between ss, tf and zpk. ss -> tf goes through poles and zeros (eig and the reduced
+// system pencil), never through the characteristic polynomial of A computed by Faddeev-like
+// recursions.
 #include "motobalance/lti/conversions.hpp"
 
 #include <fmt/format.h>
@@ -29,7 +30,8 @@ Zpk ss2zpk(const StateSpace& sys, Eigen::Index output, Eigen::Index input) {
   const StateSpace s = channel(sys, output, input);
   const MarkovLead lead = markov_lead(s.A(), s.B(), s.C(), s.D());
   CVector poles = s.nx() > 0 ? eigenvalues(s.A()) : CVector(0);
-  CVector zeros = rosenbrock_zeros(s.A(), s.B(), s.C(), s.D());
+  // G = 0 has no zeros to speak of; otherwise exactly n - r finite ones (same reduction).
+  CVector zeros = lead.relative_degree < 0 ? CVector(0) : invariant_zeros(s.A(), s.B(), s.C(), s.D());
   return Zpk(zeros, poles, lead.gain, s.timebase());
 }
 

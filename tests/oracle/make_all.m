@@ -12,4 +12,5 @@ model_reference ();
 design_reference ();
 response_reference ();
 generic_reference ();
+zeros_reference ();
 printf ("make_all: done\n");
