@@ -1,8 +1,10 @@
-// Controllability / observability matrices (eqs. (4.1), (4.3)) and numerical rank.
+// Controllability / observability matrices (eqs. (4.1), (4.3)) and numerical rank (SVD).
 #include "motobalance/analysis/controllability.hpp"
 
 #include <fmt/format.h>
+#include <lapacke.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "motobalance/core/check.hpp"
@@ -35,8 +37,15 @@ Matrix obsv(const lti::StateSpace& sys) { return obsv(sys.A(), sys.C()); }
 
 Eigen::Index rank(const MatrixRef& M, double tol) {
   if (M.size() == 0) return 0;
-  const Eigen::JacobiSVD<Matrix> svd(M);
-  const Vector& s = svd.singularValues();
+  check::finite("M", M);
+  // Singular values only, LAPACK dgesdd (bidiagonalization and dqds): O(r c min(r, c)).
+  Matrix W = M;
+  Vector s(std::min(M.rows(), M.cols()));
+  double dummy = 0.0;
+  const auto r = static_cast<lapack_int>(M.rows()), c = static_cast<lapack_int>(M.cols());
+  const lapack_int info =
+      LAPACKE_dgesdd(LAPACK_COL_MAJOR, 'N', r, c, W.data(), r, s.data(), &dummy, 1, &dummy, 1);
+  if (info != 0) throw NoSolution(fmt::format("rank: the SVD did not converge (dgesdd info {})", info));
   if (tol < 0) {
     tol = static_cast<double>(std::max(M.rows(), M.cols())) * std::numeric_limits<double>::epsilon() * s(0);
   }

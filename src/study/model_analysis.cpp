@@ -8,25 +8,29 @@
 
 namespace motobalance::study {
 
-ModelAnalysis analyze_model(const plant::RobotSource& source) {
+ModelAnalysis analyze_model(const plant::RobotSource& source, RootLocusPolicy root_locus) {
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
   const Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
-  return ModelAnalysis{source,
-                       m,
-                       sys,
-                       plant::full_state_model(m),
-                       lti::tf(sys),
-                       lti::zpk(sys),
-                       analysis::pole(sys),
-                       analysis::zero(sys),
-                       analysis::dcgain(sys),
-                       co,
-                       ob,
-                       analysis::rank(co),
-                       analysis::rank(ob),
-                       analysis::rlocus(neg)};
+  // One eigenvalue problem and one zeros computation, shared: tf is zpk2tf of the same zpk (as
+  // lti::tf(sys) computes it), and the poles and zeros are its own, sorted.
+  const lti::Zpk zpk = lti::zpk(sys);
+  return ModelAnalysis{
+      source,
+      m,
+      sys,
+      plant::full_state_model(m),
+      lti::tf(zpk),
+      zpk,
+      analysis::pole(zpk),
+      analysis::zero(zpk),
+      analysis::dcgain(sys),
+      co,
+      ob,
+      analysis::rank(co),
+      analysis::rank(ob),
+      root_locus == RootLocusPolicy::kCompute ? analysis::rlocus(neg) : analysis::RootLocus{}};
 }
 
 }  // namespace motobalance::study

@@ -22,7 +22,7 @@ void add_model_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", *json, "print JSON (schema motobalance.model/1) instead of text");
   cmd->callback([robot, json] {
-    const study::ModelAnalysis m = study::analyze_model(load_robot(*robot));
+    const study::ModelAnalysis m = study::analyze_model(load_robot(*robot), study::RootLocusPolicy::kSkip);
     std::cout << (*json ? report::dump(report::model_json(m)) : report::model_text(m));
   });
 }

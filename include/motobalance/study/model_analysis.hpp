@@ -21,10 +21,16 @@ struct ModelAnalysis {
   Matrix dcgain;
   Matrix ctrb, obsv;  ///< (4.2), (4.4)
   Eigen::Index ctrb_rank, obsv_rank;
-  analysis::RootLocus root_locus;  ///< of -G (the thesis's rlocus(-tfu)), gains k >= 0
+  /// Of -G (the thesis's rlocus(-tfu)), gains k >= 0; empty (no gains) when not computed.
+  analysis::RootLocus root_locus;
 };
 
+/// Whether analyze_model computes the root locus: one eigenvalue problem per gain (hundreds to
+/// thousands of them), by far its costliest part for a large model; only figures draw it.
+enum class RootLocusPolicy { kCompute, kSkip };
+
 /// Linearizes (for a [robot] source) or takes the given matrices, and analyses the model.
-ModelAnalysis analyze_model(const plant::RobotSource& source);
+ModelAnalysis analyze_model(const plant::RobotSource& source,
+                            RootLocusPolicy root_locus = RootLocusPolicy::kCompute);
 
 }  // namespace motobalance::study
