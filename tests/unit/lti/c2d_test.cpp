@@ -5,17 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/lti/interconnect.hpp"
+#include "support/oracle.hpp"
 
 namespace motobalance::lti {
 namespace {
+
+using testing::load_oracle;
+using testing::matrix_of;
 
 Polynomial poly(std::initializer_list<double> c) {
   Polynomial p(static_cast<Eigen::Index>(c.size()));
@@ -343,21 +345,6 @@ TEST(C2d, StaticGain) {
   }
 }
 
-Matrix json_matrix(const nlohmann::json& rows) {
-  Matrix M(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.at(0).size()));
-  for (Eigen::Index i = 0; i < M.rows(); ++i)
-    for (Eigen::Index k = 0; k < M.cols(); ++k) M(i, k) = rows.at(i).at(k).get<double>();
-  return M;
-}
-
-nlohmann::json read_oracle(const std::string& file) {
-  const std::filesystem::path path =
-      std::filesystem::path(MOTOBALANCE_SOURCE_DIR) / "tests/oracle/data" / file;
-  if (!std::filesystem::exists(path)) return nullptr;
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
-
 // Compares c2d(plant, Ts, zoh / tustin) with the matrices under `disc` ({"Ts", "zoh": {A, B, C,
 // D}, "tustin": {...}}), entrywise relative to the largest entry of each matrix.
 void expect_discrete_matches(const StateSpace& plant, const nlohmann::json& disc, const std::string& label) {
@@ -367,7 +354,7 @@ void expect_discrete_matches(const StateSpace& plant, const nlohmann::json& disc
     const StateSpace d = c2d(plant, Ts, method);
     for (auto [name, ours] :
          {std::pair{"A", &d.A()}, std::pair{"B", &d.B()}, std::pair{"C", &d.C()}, std::pair{"D", &d.D()}}) {
-      const Matrix theirs = json_matrix(ref.at(name));
+      const Matrix theirs = matrix_of(ref.at(name));
       ASSERT_EQ(ours->rows(), theirs.rows()) << label << " " << key << " " << name;
       ASSERT_EQ(ours->cols(), theirs.cols()) << label << " " << key << " " << name;
       EXPECT_LE((*ours - theirs).cwiseAbs().maxCoeff(), 1e-13 * std::max(1.0, theirs.cwiseAbs().maxCoeff()))
@@ -381,26 +368,24 @@ void expect_discrete_matches(const StateSpace& plant, const nlohmann::json& disc
 TEST(C2d, MatchesOctaveOnMotorcycleModels) {
   int checked = 0;
   for (const char* robot : {"thesis-printed", "arduino-kit-rev2", "appendix-geometry", "heavy-wheel"}) {
-    const nlohmann::json j = read_oracle(std::string("design_") + robot + ".json");
-    if (j.is_null()) continue;
+    const nlohmann::json j = load_oracle(std::string("design_") + robot + ".json");  // throws if missing
     const auto& p = j.at("plant");
     const StateSpace plant =
-        ss(json_matrix(p.at("A")), json_matrix(p.at("B")), json_matrix(p.at("C")), json_matrix(p.at("D")));
+        ss(matrix_of(p.at("A")), matrix_of(p.at("B")), matrix_of(p.at("C")), matrix_of(p.at("D")));
     expect_discrete_matches(plant, j.at("discrete"), robot);
     ++checked;
   }
-  if (checked == 0) GTEST_SKIP() << "no Octave reference data in tests/oracle/data";
+  EXPECT_EQ(checked, 4);
 }
 
 // Octave reference (tests/oracle/generic_reference.m): three plants that are not the motorcycle,
 // among them a MIMO one.
 TEST(C2d, MatchesOctaveOnGenericPlants) {
-  const nlohmann::json j = read_oracle("generic.json");
-  if (j.is_null()) GTEST_SKIP() << "no Octave reference data in tests/oracle/data";
+  const nlohmann::json j = load_oracle("generic.json");  // throws if missing
   for (const char* name : {"mimo4", "double_integrator", "oscillator"}) {
     const auto& p = j.at(name);
     const StateSpace plant =
-        ss(json_matrix(p.at("A")), json_matrix(p.at("B")), json_matrix(p.at("C")), json_matrix(p.at("D")));
+        ss(matrix_of(p.at("A")), matrix_of(p.at("B")), matrix_of(p.at("C")), matrix_of(p.at("D")));
     expect_discrete_matches(plant, p.at("discrete"), name);
   }
 }

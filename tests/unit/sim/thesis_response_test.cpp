@@ -100,49 +100,49 @@ Matrix json_matrix(const nlohmann::json& rows) {
 TEST(OracleImpulse, SamplesAndMetricsMatchOctave) {
   const std::filesystem::path dir = std::filesystem::path(MOTOBALANCE_SOURCE_DIR) / "tests/oracle/data";
   int checked = 0;
-  if (std::filesystem::exists(dir)) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("response_", 0) != 0 || entry.path().extension() != ".json") continue;
-      std::ifstream in(entry.path());
-      const nlohmann::json j = nlohmann::json::parse(in);
-      const double step = j.at("grid").at("step").get<double>();
-      const auto count = j.at("grid").at("count").get<Eigen::Index>();
-      for (const auto& [id, c] : j.at("impulse").items()) {
-        const auto& cl = c.at("closed_loop");
-        Matrix Cy = Matrix::Zero(2, 3);
-        Cy(0, 0) = Cy(1, 1) = 1.0;
-        const lti::StateSpace s =
-            lti::ss(json_matrix(cl.at("A")), json_matrix(cl.at("B")), Cy, Matrix::Zero(2, 1));
-        const Response r = impulse(s, step * static_cast<double>(count - 1), step);
-        ASSERT_EQ(r.t.size(), count) << name << " " << id;
-        for (auto [key, out] : {std::pair{"impulse.theta", 0}, std::pair{"impulse.theta_dot", 1}}) {
-          const auto& samples = c.at("samples").at(key);
-          double worst = 0.0;
-          for (Eigen::Index k = 0; k < count; ++k) {
-            worst = std::max(
-                worst, std::abs(r.y[0](k, out) - samples.at(static_cast<std::size_t>(k)).get<double>()));
-          }
-          EXPECT_LE(worst, 1e-9) << name << " " << id << " " << key;
-          const auto& m = c.at("metrics").at(key);
-          const ResponseMetrics ours = response_metrics(r, out);
-          EXPECT_NEAR(ours.min, m.at("min").get<double>(), 1e-9) << name << " " << id << " " << key;
-          EXPECT_NEAR(ours.max, m.at("max").get<double>(), 1e-9) << name << " " << id << " " << key;
-          EXPECT_NEAR(ours.peak_time, m.at("peak_time").get<double>(), 1e-12)
-              << name << " " << id << " " << key;
-          if (m.at("settling_time").is_null()) {
-            EXPECT_FALSE(ours.settling_time.has_value()) << name << " " << id << " " << key;
-          } else {
-            ASSERT_TRUE(ours.settling_time.has_value()) << name << " " << id << " " << key;
-            EXPECT_NEAR(*ours.settling_time, m.at("settling_time").get<double>(), 1e-9)
-                << name << " " << id << " " << key;
-          }
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << "no Octave reference data in " << dir;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("response_", 0) != 0 || entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const double step = j.at("grid").at("step").get<double>();
+    const auto count = j.at("grid").at("count").get<Eigen::Index>();
+    for (const auto& [id, c] : j.at("impulse").items()) {
+      const auto& cl = c.at("closed_loop");
+      Matrix Cy = Matrix::Zero(2, 3);
+      Cy(0, 0) = Cy(1, 1) = 1.0;
+      const lti::StateSpace s =
+          lti::ss(json_matrix(cl.at("A")), json_matrix(cl.at("B")), Cy, Matrix::Zero(2, 1));
+      const Response r = impulse(s, step * static_cast<double>(count - 1), step);
+      ASSERT_EQ(r.t.size(), count) << name << " " << id;
+      for (auto [key, out] : {std::pair{"impulse.theta", 0}, std::pair{"impulse.theta_dot", 1}}) {
+        const auto& samples = c.at("samples").at(key);
+        double worst = 0.0;
+        for (Eigen::Index k = 0; k < count; ++k) {
+          worst = std::max(worst,
+                           std::abs(r.y[0](k, out) - samples.at(static_cast<std::size_t>(k)).get<double>()));
         }
-        ++checked;
+        EXPECT_LE(worst, 1e-9) << name << " " << id << " " << key;
+        const auto& m = c.at("metrics").at(key);
+        const ResponseMetrics ours = response_metrics(r, out);
+        EXPECT_NEAR(ours.min, m.at("min").get<double>(), 1e-9) << name << " " << id << " " << key;
+        EXPECT_NEAR(ours.max, m.at("max").get<double>(), 1e-9) << name << " " << id << " " << key;
+        EXPECT_NEAR(ours.peak_time, m.at("peak_time").get<double>(), 1e-12)
+            << name << " " << id << " " << key;
+        if (m.at("settling_time").is_null()) {
+          EXPECT_FALSE(ours.settling_time.has_value()) << name << " " << id << " " << key;
+        } else {
+          ASSERT_TRUE(ours.settling_time.has_value()) << name << " " << id << " " << key;
+          EXPECT_NEAR(*ours.settling_time, m.at("settling_time").get<double>(), 1e-9)
+              << name << " " << id << " " << key;
+        }
       }
+      ++checked;
     }
   }
-  if (checked == 0) GTEST_SKIP() << "no Octave response reference data in " << dir;
+  // One file per robot of robots/, two closed loops each: a missing file fails, never skips.
+  EXPECT_EQ(checked, 8) << "Octave response reference data missing in " << dir;
 }
 
 }  // namespace
