@@ -13,12 +13,19 @@ Matrix obsv(const MatrixRef& A, const MatrixRef& C);
 Matrix ctrb(const lti::StateSpace& sys);
 Matrix obsv(const lti::StateSpace& sys);
 
-/// Numerical rank: the number of singular values above `tol`. The default tolerance (tol < 0)
-/// is MATLAB's: max(rows, cols) * eps * sigma_max.
+/// Numerical rank: the number of singular values (LAPACK dgesdd) above `tol`. The default
+/// tolerance (tol < 0) is MATLAB's: max(rows, cols) * eps * sigma_max. For a Krylov matrix such as
+/// ctrb or obsv of a large model this is the rank of that matrix in floating point, not the
+/// dimension of the controllable subspace: its columns A^k B align with the dominant
+/// eigenvectors, its singular values decay geometrically, and a generic (controllable) model of
+/// 50 or more states typically gets a rank well below n. Throws InvalidArgument for non-finite
+/// entries (the Krylov matrix of a large unstable model can overflow), NoSolution when the SVD
+/// does not converge.
 Eigen::Index rank(const MatrixRef& M, double tol = -1.0);
 
-/// rank(ctrb(A, B)) == n, by the default rank tolerance applied to a column-scaled ctrb matrix
-/// (each block column normalized), which makes the test independent of the units of the states.
+/// rank(ctrb(A, B)) == n, by the default rank tolerance applied to ctrb with each column scaled to
+/// unit norm, which removes the growth ||A^k B|| of the Krylov columns (it does not make the
+/// numerical rank independent of the units of the states; the Krylov caveat of rank applies).
 bool is_controllable(const MatrixRef& A, const MatrixRef& B);
 /// Dual of is_controllable.
 bool is_observable(const MatrixRef& A, const MatrixRef& C);

@@ -43,10 +43,11 @@ struct Bode {
 };
 /// Bode data of `g` on the grid `omega` (ascending for the unwrapping to make sense).
 Bode bode(const lti::TransferFunction& g, const VectorRef& omega);
-/// Bode data on an automatic logarithmic grid (50 points per decade): from a decade below the
-/// smallest to a decade above the largest non-zero pole or zero magnitude (continuous), or up to
-/// the Nyquist frequency pi/Ts (discrete, the magnitudes of log(z)/Ts). A model without such
-/// features gets the grid 0.1 ... 10 rad/s (clipped at pi/Ts).
+/// Bode data on an automatic logarithmic grid (50 points per decade, rounded up): from the power of
+/// ten at or below a tenth of the smallest to the power of ten at or above ten times the largest
+/// non-zero pole or zero magnitude (continuous); discrete: the magnitudes are those of log(z)/Ts,
+/// the grid ends at the Nyquist frequency pi/Ts and starts at most at pi/(100 Ts). A model
+/// without such features is treated as one with a feature at 1 rad/s (0.1 ... 10 rad/s).
 Bode bode(const lti::TransferFunction& g);
 /// Bode data of channel `output` <- `input` of a state-space model (evaluated by freqresp).
 Bode bode(const lti::StateSpace& sys, const VectorRef& omega, Eigen::Index output = 0,
@@ -72,8 +73,9 @@ ComplexPolynomial on_unit_circle(const lti::Polynomial& p, Eigen::Index m);
 /// The distinct real roots x >= 0 of the real polynomial `p`, ascending. Roots from the
 /// eigenvalues of the companion matrix of p rescaled to unit root magnitude (x = sigma y with
 /// sigma the geometric mean of the root magnitudes), kept when their imaginary part is below
-/// 1e-6 of their magnitude (more for a double root, which a companion matrix splits by about
-/// sqrt(eps)), then polished by Newton's method on p in real arithmetic; roots closer than
+/// 1e-6 of their magnitude (enough for a double root, which a companion matrix splits by about
+/// sqrt(eps)), then polished by Newton's method on p in real arithmetic (the polished value is
+/// kept when it stays within 1e-3 of the estimate); roots closer than
 /// 1e-7 relative are merged (a multiple root is reported once). Roots exactly at zero
 /// (trailing zero coefficients) are reported as exactly 0. The zero polynomial has no roots by
 /// convention here (the callers treat "identically zero" themselves).

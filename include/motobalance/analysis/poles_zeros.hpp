@@ -14,18 +14,20 @@ CVector pole(const lti::StateSpace& sys);
 CVector pole(const lti::TransferFunction& g);
 CVector pole(const lti::Zpk& g);
 
-/// Transmission (invariant) zeros of a square system (p == m): the finite generalized eigenvalues
-/// of the Rosenbrock pencil ([A B; C D], [I 0; 0 0]), computed with LAPACK's QZ (dggev). For a
-/// SISO model the number of finite zeros is n - r (r = relative degree, from the Markov
-/// parameters), so infinite eigenvalues are told apart by count, not by a threshold. Sorted as
-/// pole(). Throws DimensionError for a non-square system.
+/// Invariant zeros of a system of any size p x m (lti::invariant_zeros): the finite s at which the
+/// system pencil [A - sI, B; C, D] drops below its normal rank, from the pencil reduced by
+/// orthogonal transformations to a regular one (Emami-Naeini & Van Dooren 1982) and LAPACK's QZ
+/// (dggev) on that. The reduction removes the zeros at infinity structurally, so no threshold on
+/// the size of an eigenvalue is involved; a SISO model has exactly n - r zeros (r = relative
+/// degree, lti::markov_lead). Sorted as pole().
 CVector zero(const lti::StateSpace& sys);
 /// Roots of the numerator.
 CVector zero(const lti::TransferFunction& g);
 CVector zero(const lti::Zpk& g);
 
-/// Steady-state gain: G(0) (continuous) or G(1) (discrete), p x m. Infinite entries where the
-/// model has a pole at s = 0 (z = 1).
+/// Steady-state gain: G(0) (continuous) or G(1) (discrete), p x m, as D - C A^{-1} B or
+/// D + C (I - A)^{-1} B. When A (or I - A) is singular by FullPivLU's rank test (a pole at s = 0,
+/// z = 1, or an uncontrollable/unobservable one there) every entry is +infinity.
 Matrix dcgain(const lti::StateSpace& sys);
 
 /// Sorts complex values by descending real part, then descending imaginary part.

@@ -42,14 +42,15 @@ enum class C2dMethod {
 /// - kMatched: SISO only; computed through the zero-pole-gain form (see the Zpk overload) and
 ///   realized in controllable canonical form.
 ///
-/// The matrix exponential is Eigen's (unsupported MatrixFunctions, scaling and squaring with
-/// Padé approximants, Higham 2005).
+/// The matrix exponential is motobalance::expm: LAPACK's diagonal balancing (dgebal) of M, then
+/// Eigen's scaling-and-squaring Padé exponential (unsupported MatrixFunctions, Higham 2005).
 /// Returns a model with the same n, m, p (kMatched: the canonical realization of the mapped
 /// zpk) on the timebase `Ts`.
 /// Throws TimebaseError when `sys` is already discrete, InvalidArgument when `Ts` is not finite
 /// and > 0 or `prewarp_rad_s` is negative, non-finite, at or above pi / Ts or given with a
 /// method other than kTustin; DimensionError for kMatched on a non-SISO model; NoSolution for
-/// kTustin when I - alpha A is singular (A has an eigenvalue at s = beta).
+/// kTustin when I - alpha A is numerically singular (reciprocal condition number <= eps: A has an
+/// eigenvalue at or near s = beta).
 StateSpace c2d(const StateSpace& sys, double Ts, C2dMethod method = C2dMethod::kZoh,
                double prewarp_rad_s = 0.0);
 
@@ -86,7 +87,8 @@ Zpk c2d(const Zpk& g, double Ts, C2dMethod method = C2dMethod::kZoh, double prew
 ///
 /// Throws TimebaseError when `sys` is continuous; NoSolution for kZoh when Ad has an eigenvalue
 /// at zero or on the negative real axis (no real logarithm; tolerance: |Im z| <= 1e-12 |z| and
-/// Re z <= 0, or |z| <= 1e-14 max(1, ||Ad||_1)), for kTustin when Ad has an eigenvalue at -1;
+/// Re z <= 0, or |z| <= 1e-14 max(1, ||Ad||_1)), for kTustin when Ad + I is numerically singular
+/// (reciprocal condition number <= eps: an eigenvalue at or near z = -1);
 /// InvalidArgument for kFoh and kMatched (not supported) and for a bad `prewarp_rad_s`.
 StateSpace d2c(const StateSpace& sys, C2dMethod method = C2dMethod::kZoh, double prewarp_rad_s = 0.0);
 

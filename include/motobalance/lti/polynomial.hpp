@@ -19,8 +19,10 @@ Polynomial poly_mul(const Polynomial& p, const Polynomial& q);
 Polynomial poly_add(const Polynomial& p, const Polynomial& q);
 /// p(x) for complex x (Horner).
 Complex poly_eval(const Polynomial& p, Complex x);
-/// Roots as eigenvalues of the balanced companion matrix. Leading zeros are trimmed first;
-/// trailing zero coefficients give exact zero roots.
+/// Roots as eigenvalues of the companion matrix of p / p(0) (Eigen's EigenSolver, without
+/// balancing: callers with badly scaled coefficients rescale the variable first, as
+/// analysis::nonnegative_real_roots does). Leading zeros are trimmed first; trailing zero
+/// coefficients give exact zero roots.
 CVector poly_roots(const Polynomial& p);
 /// Degree after trimming leading zeros (the zero polynomial has degree 0).
 Eigen::Index poly_degree(const Polynomial& p);
