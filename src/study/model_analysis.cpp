@@ -18,25 +18,29 @@ namespace motobalance::study {
 
 namespace {
 
-ModelAnalysis compute(const plant::RobotSource& source) {
+ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_locus) {
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
   const Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
-  return ModelAnalysis{source,
-                       m,
-                       sys,
-                       plant::full_state_model(m),
-                       lti::tf(sys),
-                       lti::zpk(sys),
-                       analysis::pole(sys),
-                       analysis::zero(sys),
-                       analysis::dcgain(sys),
-                       co,
-                       ob,
-                       analysis::rank(co),
-                       analysis::rank(ob),
-                       analysis::rlocus(neg)};
+  // One eigenvalue problem and one zeros computation, shared: tf is zpk2tf of the same zpk (as
+  // lti::tf(sys) computes it), and the poles and zeros are its own, sorted.
+  const lti::Zpk zpk = lti::zpk(sys);
+  return ModelAnalysis{
+      source,
+      m,
+      sys,
+      plant::full_state_model(m),
+      lti::tf(zpk),
+      zpk,
+      analysis::pole(zpk),
+      analysis::zero(zpk),
+      analysis::dcgain(sys),
+      co,
+      ob,
+      analysis::rank(co),
+      analysis::rank(ob),
+      root_locus == RootLocusPolicy::kCompute ? analysis::rlocus(neg) : analysis::RootLocus{}};
 }
 
 // "name(i, j) is not finite" for the first such entry of M (1-based), "" when all are finite.
@@ -68,7 +72,7 @@ std::string nonfinite(const ModelAnalysis& a) {
 
 // The same for the model of `source`, stage by stage (matrices, controllability and
 // observability matrices, the rest of the analysis), or the error computing it.
-std::string nonfinite(const plant::RobotSource& source) {
+std::string nonfinite(const plant::RobotSource& source, RootLocusPolicy root_locus) {
   try {
     const plant::LinearMatrices m = plant::linear_matrices(source);
     for (const std::string& s :
@@ -77,7 +81,7 @@ std::string nonfinite(const plant::RobotSource& source) {
     for (const std::string& s : {first_nonfinite("ctrb", analysis::ctrb(m.A, m.B)),
                                  first_nonfinite("obsv", analysis::obsv(m.A, m.C))})
       if (!s.empty()) return s;
-    return nonfinite(compute(source));
+    return nonfinite(compute(source, root_locus));
   } catch (const Error& e) {
     return fmt::format("its analysis (G(s), poles, zeros, root locus) is not finite: {}", e.what());
   }
@@ -85,7 +89,7 @@ std::string nonfinite(const plant::RobotSource& source) {
 
 // Which parameters of a [robot] make its model non-finite: those that do so alone (the others at
 // the kit's values), else those whose kit value makes it finite.
-std::string culprits(const plant::RobotParameters& p) {
+std::string culprits(const plant::RobotParameters& p, RootLocusPolicy root_locus) {
   const plant::RobotParameters kit = plant::kit_rev2();
   std::vector<std::string> alone, together;
   for (const auto& info : plant::parameter_table()) {
@@ -93,7 +97,7 @@ std::string culprits(const plant::RobotParameters& p) {
     q.*info.member = p.*info.member;
     plant::RobotSource s;
     s.robot = q;
-    if (!nonfinite(s).empty()) alone.push_back(fmt::format("{} = {}", info.key, p.*info.member));
+    if (!nonfinite(s, root_locus).empty()) alone.push_back(fmt::format("{} = {}", info.key, p.*info.member));
   }
   if (!alone.empty()) {
     return fmt::format("{}{} makes it non-finite (even with the kit's values for all other parameters)",
@@ -104,7 +108,8 @@ std::string culprits(const plant::RobotParameters& p) {
     q.*info.member = kit.*info.member;
     plant::RobotSource s;
     s.robot = q;
-    if (nonfinite(s).empty()) together.push_back(fmt::format("{} = {}", info.key, p.*info.member));
+    if (nonfinite(s, root_locus).empty())
+      together.push_back(fmt::format("{} = {}", info.key, p.*info.member));
   }
   if (!together.empty()) {
     return fmt::format(
@@ -116,17 +121,17 @@ std::string culprits(const plant::RobotParameters& p) {
 
 }  // namespace
 
-ModelAnalysis analyze_model(const plant::RobotSource& source) {
+ModelAnalysis analyze_model(const plant::RobotSource& source, RootLocusPolicy root_locus) {
   if (source.robot) source.robot->validate();
   try {
-    ModelAnalysis a = compute(source);
+    ModelAnalysis a = compute(source, root_locus);
     if (nonfinite(a).empty()) return a;
   } catch (const Error&) {  // told below, stage by stage
   }
-  const std::string what = nonfinite(source);
+  const std::string what = nonfinite(source, root_locus);
   if (source.robot) {
     throw InvalidArgument(fmt::format("{}: [robot]: the model is not finite ({}): {}", source.origin, what,
-                                      culprits(*source.robot)));
+                                      culprits(*source.robot, root_locus)));
   }
   throw InvalidArgument(fmt::format("{}: [model]: the model is not finite ({})", source.origin, what));
 }
