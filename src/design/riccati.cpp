@@ -1,12 +1,16 @@
-// Continuous and discrete algebraic Riccati equations: ordered Schur / QZ on the Hamiltonian
-// matrix and the compressed symplectic pencil, then Newton polishing.
+// Continuous and discrete algebraic Riccati equations: scaling, ordered Schur / QZ on the
+// Hamiltonian matrix and the compressed symplectic pencil, Newton refinement, and acceptance by
+// the count of stable eigenvalues, the conditioning of the subspace basis and the residual.
 #include "motobalance/design/riccati.hpp"
 
 #include <fmt/format.h>
 #include <lapacke.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "detail.hpp"
 #include "motobalance/core/error.hpp"
@@ -15,13 +19,12 @@ namespace motobalance::design {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-// An eigenvalue within this relative distance of the stability boundary (imaginary axis, unit
-// circle) counts as on it: no stabilizing solution. Eigenvalues of a Hamiltonian on the axis
-// come in Jordan blocks, which rounding splits by O(sqrt(eps)), hence a loose threshold.
-constexpr double kBoundaryTol = 1e-8;
-constexpr int kMaxNewtonSteps = 4;
-
-lapack_logical select_left_half(const double* wr, const double* /*wi*/) { return *wr < 0.0 ? 1 : 0; }
+// A candidate whose relative residual is still above this after refinement solves no nearby
+// equation: the stable subspace was not separated from the unstable one.
+constexpr double kResidualTol = 1e-8;
+constexpr int kMaxNewtonSteps = 8;
+// Relative to ||S||_F, the negative eigenvalue that rounding can give a semidefinite S.
+constexpr double kSemidefiniteTol = 1e-10;
 
 lapack_logical select_inside_unit_circle(const double* ar, const double* ai, const double* beta) {
   return std::hypot(*ar, *ai) < std::abs(*beta) ? 1 : 0;
@@ -68,33 +71,225 @@ Residual residual_d(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, 
   return r;
 }
 
-// S = V2 V1^{-1} from a basis [V1; V2] (2n x n) of the stable subspace, after re-orthonormalizing
-// the basis so that the singularity test of V1 is scale-free.
-Matrix solution_from_basis(const Matrix& V, std::string_view what) {
-  const Eigen::Index n = V.cols();
-  const Matrix Qv = Eigen::HouseholderQR<Matrix>(V).householderQ() * Matrix::Identity(V.rows(), n);
-  const Matrix V1 = Qv.topRows(n), V2 = Qv.bottomRows(n);
-  const Eigen::JacobiSVD<Matrix> svd(V1);
-  const double smin = svd.singularValues()(n - 1);
-  if (!(smin > 1e3 * static_cast<double>(n) * kEps)) {
-    throw NoSolution(
-        fmt::format("{}: no stabilizing solution: the stable subspace has a singular first block (smallest "
-                    "singular value {:.3g}); (A, B) is not stabilizable",
-                    what, smin));
-  }
-  // S = V2 V1^{-1}  <=>  V1' S' = V2'.
-  return detail::symmetrize(V1.transpose().fullPivLu().solve(V2.transpose()).transpose());
+// The data in scaled coordinates x = E x~, u = T u~ (E = diag(e), T = diag(t), powers of two,
+// so that scaling and unscaling are exact): A~ = E^-1 A E, B~ = E^-1 B T, Q~ = E Q E,
+// R~ = T R T, N~ = E N T. The solutions are related by S~ = E S E and K~ = T^-1 K E.
+struct Scaled {
+  Matrix A, B, Q, R, N;
+  Vector e, t;
+};
+
+Scaled scale_problem(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                     const MatrixRef& N, const Vector& e, const Vector& t) {
+  Scaled s;
+  s.e = e;
+  s.t = t;
+  const auto E = e.asDiagonal();
+  const auto Ei = e.cwiseInverse().asDiagonal();
+  const auto T = t.asDiagonal();
+  s.A = Ei * A * E;
+  s.B = Ei * B * T;
+  s.Q = E * Q * E;
+  s.R = T * R * T;
+  s.N = E * N * T;
+  return s;
 }
 
-void require_stable(const CVector& poles, bool discrete, std::string_view what) {
-  for (Eigen::Index i = 0; i < poles.size(); ++i) {
-    const bool ok = discrete ? std::abs(poles(i)) < 1.0 : poles(i).real() < 0.0;
-    if (!ok) {
-      throw NoSolution(
-          fmt::format("{}: no stabilizing solution: the computed closed loop has the pole {:.6g}{:+.6g}i {}",
-                      what, poles(i).real(), poles(i).imag(),
-                      discrete ? "on or outside the unit circle" : "in the closed right half-plane"));
+Matrix unscale_solution(const Scaled& s, const Matrix& S) {
+  const auto Ei = s.e.cwiseInverse().asDiagonal();
+  return Ei * S * Ei;
+}
+Matrix unscale_gain(const Scaled& s, const Matrix& K) {
+  return s.t.asDiagonal() * K * s.e.cwiseInverse().asDiagonal();
+}
+
+double nearest_power_of_two(double log2_value) {
+  return std::ldexp(1.0, static_cast<int>(std::lround(log2_value)));
+}
+
+// Input scaling that brings the diagonal of R~ = T R T into [1/2, 2).
+Vector input_scale(const MatrixRef& R) {
+  Vector t(R.rows());
+  for (Eigen::Index j = 0; j < R.rows(); ++j) t(j) = nearest_power_of_two(-0.5 * std::log2(R(j, j)));
+  return t;
+}
+
+// Symplectic state scaling from a diagonal balance d (2n) of the Hamiltonian matrix or the
+// symplectic pencil: diag(E, E^-1) closest to diag(d) in the logarithm, e_i = sqrt(d_i / d_n+i)
+// (the scalings that keep the Hamiltonian structure, Benner, "Symplectic balancing of
+// Hamiltonian matrices", SIAM J. Sci. Comput. 22(5), 2001).
+Vector symplectic_scale(const Vector& d) {
+  const Eigen::Index n = d.size() / 2;
+  Vector e(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    e(i) = nearest_power_of_two(0.5 * (std::log2(d(i)) - std::log2(d(n + i))));
+  return e;
+}
+
+// The Hamiltonian H = [A - B R^-1 N', -B R^-1 B'; -(Q - N R^-1 N'), -(A - B R^-1 N')'].
+Matrix hamiltonian(const Scaled& s) {
+  const Eigen::Index n = s.A.rows();
+  const Eigen::LLT<Matrix> llt(s.R);
+  const Matrix RiNt = llt.solve(s.N.transpose());
+  const Matrix At = s.A - s.B * RiNt;
+  const Matrix G = detail::symmetrize(s.B * llt.solve(s.B.transpose()));
+  const Matrix Qt = detail::symmetrize(s.Q - s.N * RiNt);
+  Matrix H(2 * n, 2 * n);
+  H << At, -G, -Qt, -At.transpose();
+  return H;
+}
+
+// The extended pencil F - z E on [x; lambda; u], compressed to 2n x 2n by an orthogonal W with
+// W' [B; -N; R] = [*; 0] (Van Dooren 1981).
+void symplectic_pencil(const Scaled& s, Matrix& F2, Matrix& E2) {
+  const Eigen::Index n = s.A.rows(), m = s.B.cols(), nt = 2 * n + m;
+  Matrix F = Matrix::Zero(nt, nt), E = Matrix::Zero(nt, nt);
+  F.block(0, 0, n, n) = s.A;
+  F.block(0, 2 * n, n, m) = s.B;
+  F.block(n, 0, n, n) = -s.Q;
+  F.block(n, n, n, n).setIdentity();
+  F.block(n, 2 * n, n, m) = -s.N;
+  F.block(2 * n, 0, m, n) = s.N.transpose();
+  F.block(2 * n, 2 * n, m, m) = s.R;
+  E.block(0, 0, n, n).setIdentity();
+  E.block(n, n, n, n) = s.A.transpose();
+  E.block(2 * n, n, m, n) = -s.B.transpose();
+  const Eigen::HouseholderQR<Matrix> qr(F.rightCols(m));
+  const auto Wt = qr.householderQ().transpose();
+  F2 = (Wt * F).bottomLeftCorner(2 * n, 2 * n);
+  E2 = (Wt * E).bottomLeftCorner(2 * n, 2 * n);
+}
+
+// Selection of the n leftmost eigenvalues of a real Schur form (a complex pair counts twice and
+// is taken whole); empty when the n-th and (n+1)-th are the two halves of one pair.
+std::vector<lapack_logical> leftmost(const Vector& wr, const Vector& wi, Eigen::Index n) {
+  const Eigen::Index n2 = wr.size();
+  std::vector<Eigen::Index> first;  // first index of each 1x1 or 2x2 block
+  for (Eigen::Index i = 0; i < n2; i += (wi(i) != 0.0 ? 2 : 1)) first.push_back(i);
+  std::stable_sort(first.begin(), first.end(), [&](Eigen::Index a, Eigen::Index b) { return wr(a) < wr(b); });
+  std::vector<lapack_logical> select(static_cast<size_t>(n2), 0);
+  Eigen::Index count = 0;
+  for (const Eigen::Index i : first) {
+    if (count == n) break;
+    const Eigen::Index size = wi(i) != 0.0 ? 2 : 1;
+    if (count + size > n) return {};
+    for (Eigen::Index k = 0; k < size; ++k) select[static_cast<size_t>(i + k)] = 1;
+    count += size;
+  }
+  return select;
+}
+
+// The eigenvalue closest to the stability boundary, relative to its modulus: for the imaginary
+// axis |Re l| / |l|, for the unit circle ||l| - 1|. Values (ar + i ai) / be; be = 1 for a matrix.
+struct Nearest {
+  Complex value;
+  double distance = std::numeric_limits<double>::infinity();  // |Re l| or ||l| - 1|
+  double relative = std::numeric_limits<double>::infinity();  // |Re l| / |l| or ||l| - 1|
+};
+
+Nearest nearest_to_boundary(const Vector& ar, const Vector& ai, const Vector& be, bool discrete) {
+  Nearest best;
+  for (Eigen::Index i = 0; i < ar.size(); ++i) {
+    if (be(i) == 0.0) continue;  // infinite eigenvalue of the pencil
+    const Complex l(ar(i) / be(i), ai(i) / be(i));
+    const double dist = discrete ? std::abs(std::abs(l) - 1.0) : std::abs(l.real());
+    const double rel = discrete ? dist : (std::abs(l) > 0.0 ? dist / std::abs(l) : 0.0);
+    if (rel < best.relative || (rel == best.relative && dist < best.distance)) best = Nearest{l, dist, rel};
+  }
+  return best;
+}
+
+std::string describe(const Nearest& p, bool discrete) {
+  if (!std::isfinite(p.distance)) return "no finite eigenvalue";
+  if (discrete) {
+    return fmt::format("the eigenvalue closest to the unit circle is {:.6g}{:+.6g}i (||z| - 1| = {:.3g})",
+                       p.value.real(), p.value.imag(), p.distance);
+  }
+  return fmt::format(
+      "the eigenvalue closest to the imaginary axis is {:.6g}{:+.6g}i (|Re| = {:.3g}, |Re| / |s| = {:.3g})",
+      p.value.real(), p.value.imag(), p.distance, p.relative);
+}
+
+// S~ = V2 V1^-1 from an orthonormal basis [V1; V2] (2n x n) of the stable subspace. V1 is
+// singular to working precision (reciprocal condition number below eps, the test of SLICOT
+// SB02OD and SciPy) when (A, B) is not stabilizable; a large but well-determined S (a weakly
+// controllable unstable mode) has an ill-conditioned V1 and is accepted, the residual and the
+// closed loop are checked after refinement.
+Matrix solution_from_basis(const Matrix& V, std::string_view what, const std::string& boundary) {
+  const Eigen::Index n = V.cols();
+  const Eigen::PartialPivLU<Matrix> lu(V.topRows(n).transpose());
+  const double rcond = lu.rcond();
+  if (!(rcond > kEps)) {
+    throw NoSolution(fmt::format(
+        "{}: no stabilizing solution: the basis of the stable subspace has a singular first block "
+        "(reciprocal condition number {:.3g}), so (A, B) is not stabilizable; {}",
+        what, rcond, boundary));
+  }
+  // S = V2 V1^{-1}  <=>  V1' S' = V2'.
+  Matrix S = detail::symmetrize(lu.solve(V.bottomRows(n).transpose()).transpose());
+  if (!S.allFinite()) {
+    throw NoSolution(
+        fmt::format("{}: no stabilizing solution: the basis of the stable subspace has a singular first "
+                    "block, so (A, B) is "
+                    "not stabilizable; {}",
+                    what, boundary));
+  }
+  return S;
+}
+
+// Newton refinement: each step solves the Lyapunov (continuous, Kleinman 1968) or Stein
+// (discrete, Hewer 1971) equation of the current closed loop for the correction, as long as the
+// residual halves.
+template <typename ResidualFn, typename StepFn>
+Matrix refine(Matrix S, ResidualFn residual, StepFn step) {
+  Residual res = residual(S);
+  for (int k = 0; k < kMaxNewtonSteps && res.relative() > 4.0 * kEps; ++k) {
+    Matrix dS;
+    try {
+      dS = step(S, res.res);
+    } catch (const NoSolution&) {
+      break;
     }
+    const Matrix S1 = detail::symmetrize(S + dS);
+    const Residual r1 = residual(S1);
+    if (!(r1.relative() < 0.5 * res.relative())) break;
+    S = S1;
+    res = r1;
+  }
+  return S;
+}
+
+void require_solution(const RiccatiResult& r, bool discrete, std::string_view what,
+                      const std::string& boundary) {
+  for (Eigen::Index i = 0; i < r.closed_loop_poles.size(); ++i) {
+    const Complex p = r.closed_loop_poles(i);
+    const bool ok = discrete ? std::abs(p) < 1.0 : p.real() < 0.0;
+    if (!ok) {
+      throw NoSolution(fmt::format(
+          "{}: no stabilizing solution: the computed closed loop has the pole {:.6g}{:+.6g}i {}; {}", what,
+          p.real(), p.imag(), discrete ? "on or outside the unit circle" : "in the closed right half-plane",
+          boundary));
+    }
+  }
+  // With [Q N; N' R] >= 0 the stabilizing solution is positive semidefinite; an indefinite
+  // candidate with a stable closed loop comes from eigenvalues that rounding put on the wrong side.
+  const double snorm = r.S.norm();
+  if (snorm > 0.0) {
+    const double lo = Eigen::SelfAdjointEigenSolver<Matrix>(r.S, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    if (lo < -kSemidefiniteTol * snorm) {
+      throw NoSolution(
+          fmt::format("{}: no stabilizing solution: the candidate is not positive semidefinite (eigenvalue "
+                      "{:.3g}, ||S|| = "
+                      "{:.3g}): eigenvalues lie within rounding of the {}; {}",
+                      what, lo, snorm, discrete ? "unit circle" : "imaginary axis", boundary));
+    }
+  }
+  if (!(r.residual <= kResidualTol)) {
+    throw NoSolution(
+        fmt::format("{}: no stabilizing solution: the stable subspace does not define one (relative residual "
+                    "{:.3g} after "
+                    "refinement): eigenvalues lie within rounding of the {}; {}",
+                    what, r.residual, discrete ? "unit circle" : "imaginary axis", boundary));
   }
 }
 
@@ -117,74 +312,82 @@ RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
 RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                    const MatrixRef& N) {
   detail::check_riccati_data(A, B, Q, R, N);
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = A.rows(), m = B.cols();
+  if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(m, 0), CVector(0), 0.0};
   const lapack_int n2 = static_cast<lapack_int>(2 * n);
 
-  // Hamiltonian of the equation with the cross term folded into A and Q.
-  const Eigen::LLT<Matrix> llt(R);
-  const Matrix RiNt = llt.solve(N.transpose());
-  const Matrix At = A - B * RiNt;
-  const Matrix G = detail::symmetrize(B * llt.solve(B.transpose()));
-  const Matrix Qt = detail::symmetrize(Q - N * RiNt);
-  Matrix H(2 * n, 2 * n);
-  H << At, -G, -Qt, -At.transpose();
-
+  // Scaling: inputs to a unit-diagonal R, then the symplectic part of LAPACK's balance of H.
+  const Vector t = input_scale(R);
+  Matrix H = hamiltonian(scale_problem(A, B, Q, R, N, Vector::Ones(n), t));
+  Vector d = Vector::Ones(2 * n);
   lapack_int ilo = 0, ihi = 0;
-  Vector bal(2 * n);
-  if (LAPACKE_dgebal(LAPACK_COL_MAJOR, 'B', n2, H.data(), n2, &ilo, &ihi, bal.data()) != 0) {
-    throw NoSolution("care: balancing the Hamiltonian failed");
+  if (LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', n2, H.data(), n2, &ilo, &ihi, d.data()) != 0) d.setOnes();
+  Vector e = symplectic_scale(d);
+  {
+    // A scalar factor on top, c^4 = ||G~|| / ||Q~||, gives the quadratic and the constant term
+    // the same norm (S~ = c^2 E S E); dgebal leaves them apart when A dominates both.
+    const Matrix He = hamiltonian(scale_problem(A, B, Q, R, N, e, t));
+    const double g = He.topRightCorner(n, n).norm(), q = He.bottomLeftCorner(n, n).norm();
+    if (g > 0.0 && q > 0.0) e *= nearest_power_of_two(0.25 * (std::log2(g) - std::log2(q)));
   }
-  const double hnorm = H.norm();
+  const Scaled s = scale_problem(A, B, Q, R, N, e, t);
+  H = hamiltonian(s);
 
+  // Real Schur form, then the n leftmost eigenvalues moved to the top (dtrsen). Rounding can put
+  // eigenvalues very close to the axis on its wrong side; the n leftmost are still the stable
+  // half of a Hamiltonian spectrum, and the closed loop and the residual decide below.
   Matrix U(2 * n, 2 * n);
   Vector wr(2 * n), wi(2 * n);
   lapack_int sdim = 0;
-  const lapack_int info = LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'S', select_left_half, n2, H.data(), n2, &sdim,
-                                        wr.data(), wi.data(), U.data(), n2);
+  lapack_int info = LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'N', nullptr, n2, H.data(), n2, &sdim, wr.data(),
+                                  wi.data(), U.data(), n2);
+  if (info != 0) {
+    throw NoSolution(fmt::format("care: the Schur form of the Hamiltonian failed (dgees info {})", info));
+  }
+  std::string boundary = describe(nearest_to_boundary(wr, wi, Vector::Ones(2 * n), false), false);
+  const Eigen::Index stable = (wr.array() < 0.0).count();
+  if (stable != n) {
+    boundary += fmt::format("; {} of the 2n = {} Hamiltonian eigenvalues are in the open left half-plane",
+                            stable, 2 * n);
+  }
+  std::vector<lapack_logical> select = leftmost(wr, wi, n);
+  if (select.empty()) {
+    throw NoSolution(fmt::format(
+        "care: no stabilizing solution: the n = {} leftmost Hamiltonian eigenvalues split a complex pair "
+        "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the imaginary axis); {}",
+        n, boundary));
+  }
+  lapack_int msel = 0;
+  double s_unused = 0.0, sep_unused = 0.0;
+  // The _work interface with explicit workspace: LAPACKE_dtrsen's own workspace query writes to
+  // an integer workspace it does not allocate for job 'N'.
+  std::vector<double> work(static_cast<size_t>(2 * n));
+  lapack_int iwork = 0;
+  info = LAPACKE_dtrsen_work(LAPACK_COL_MAJOR, 'N', 'V', select.data(), n2, H.data(), n2, U.data(), n2,
+                             wr.data(), wi.data(), &msel, &s_unused, &sep_unused, work.data(),
+                             static_cast<lapack_int>(work.size()), &iwork, 1);
   if (info != 0) {
     throw NoSolution(
-        fmt::format("care: the ordered Schur form of the Hamiltonian failed (dgees info {})", info));
+        fmt::format("care: no stabilizing solution: reordering the Schur form failed (dtrsen info {}: "
+                    "eigenvalues too close "
+                    "to separate); {}",
+                    info, boundary));
   }
-  for (Eigen::Index i = 0; i < 2 * n; ++i) {
-    if (std::abs(wr(i)) <= kBoundaryTol * hnorm) {
-      throw NoSolution(fmt::format(
-          "care: no stabilizing solution: the Hamiltonian has the eigenvalue {:.3g}{:+.3g}i on the "
-          "imaginary axis ((A, B) has an uncontrollable or (A, Q) an unobservable mode on the axis)",
-          wr(i), wi(i)));
-    }
-  }
-  if (sdim != static_cast<lapack_int>(n)) {
-    throw NoSolution(fmt::format(
-        "care: no stabilizing solution: the Hamiltonian has {} stable eigenvalues, not {}", sdim, n));
-  }
-  Matrix V = U.leftCols(n);
-  LAPACKE_dgebak(LAPACK_COL_MAJOR, 'B', 'R', n2, ilo, ihi, bal.data(), static_cast<lapack_int>(n), V.data(),
-                 n2);
-  Matrix S = solution_from_basis(V, "care");
+  Matrix S = solution_from_basis(U.leftCols(n), "care", boundary);
 
-  // Newton (Kleinman) polishing: (A - BK)' dS + dS (A - BK) = -Res(S).
-  Residual res = residual_c(A, B, Q, R, N, S);
-  for (int step = 0; step < kMaxNewtonSteps && res.relative() > 4.0 * kEps; ++step) {
-    const Matrix Ac = A - B * gain_c(B, R, N, S);
-    Matrix dS;
-    try {
-      dS = detail::lyapunov_continuous(Ac, -res.res);
-    } catch (const NoSolution&) {
-      break;
-    }
-    const Matrix S1 = detail::symmetrize(S + dS);
-    const Residual r1 = residual_c(A, B, Q, R, N, S1);
-    if (!(r1.relative() < 0.5 * res.relative())) break;
-    S = S1;
-    res = r1;
-  }
+  // Newton (Kleinman) refinement in the scaled coordinates: (A - BK)' dS + dS (A - BK) = -Res(S).
+  S = refine(
+      S, [&](const Matrix& X) { return residual_c(s.A, s.B, s.Q, s.R, s.N, X); },
+      [&](const Matrix& X, const Matrix& res) {
+        return detail::lyapunov_continuous(s.A - s.B * gain_c(s.B, s.R, s.N, X), -res);
+      });
 
   RiccatiResult out;
-  out.S = S;
-  out.K = gain_c(B, R, N, S);
+  out.K = unscale_gain(s, gain_c(s.B, s.R, s.N, S));
+  out.S = unscale_solution(s, S);
   out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
-  out.residual = res.relative();
-  require_stable(out.closed_loop_poles, false, "care");
+  out.residual = residual_c(A, B, Q, R, N, out.S).relative();
+  require_solution(out, false, "care", boundary);
   return out;
 }
 
@@ -196,34 +399,22 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
                    const MatrixRef& N) {
   detail::check_riccati_data(A, B, Q, R, N);
   const Eigen::Index n = A.rows(), m = B.cols();
-  const Eigen::Index nt = 2 * n + m;
+  if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(m, 0), CVector(0), 0.0};
   const lapack_int n2 = static_cast<lapack_int>(2 * n);
 
-  // Extended pencil F - z E acting on [x; lambda; u].
-  Matrix F = Matrix::Zero(nt, nt), E = Matrix::Zero(nt, nt);
-  F.block(0, 0, n, n) = A;
-  F.block(0, 2 * n, n, m) = B;
-  F.block(n, 0, n, n) = -Q;
-  F.block(n, n, n, n).setIdentity();
-  F.block(n, 2 * n, n, m) = -N;
-  F.block(2 * n, 0, m, n) = N.transpose();
-  F.block(2 * n, 2 * n, m, m) = R;
-  E.block(0, 0, n, n).setIdentity();
-  E.block(n, n, n, n) = A.transpose();
-  E.block(2 * n, n, m, n) = -B.transpose();
-
-  // Compress away the u columns: an orthogonal W with W' [B; -N; R] = [*; 0].
-  const Matrix Wm = F.rightCols(m);
-  const Matrix W = Eigen::HouseholderQR<Matrix>(Wm).householderQ();
-  Matrix F2 = (W.transpose() * F).bottomLeftCorner(2 * n, 2 * n);
-  Matrix E2 = (W.transpose() * E).bottomLeftCorner(2 * n, 2 * n);
-
+  // Scaling: inputs to a unit-diagonal R, then the symplectic part of LAPACK's balance of the
+  // compressed pencil (its right scaling, which acts on [x; lambda]).
+  const Vector t = input_scale(R);
+  Matrix F2, E2;
+  symplectic_pencil(scale_problem(A, B, Q, R, N, Vector::Ones(n), t), F2, E2);
+  Vector lscale = Vector::Ones(2 * n), rscale = Vector::Ones(2 * n);
   lapack_int ilo = 0, ihi = 0;
-  Vector lscale(2 * n), rscale(2 * n);
-  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'P', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
+  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
                      rscale.data()) != 0) {
-    throw NoSolution("dare: balancing the symplectic pencil failed");
+    rscale.setOnes();
   }
+  const Scaled s = scale_problem(A, B, Q, R, N, symplectic_scale(rscale), t);
+  symplectic_pencil(s, F2, E2);
 
   Matrix Z(2 * n, 2 * n);
   Vector ar(2 * n), ai(2 * n), be(2 * n);
@@ -236,54 +427,34 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
     throw NoSolution(
         fmt::format("dare: the ordered QZ form of the symplectic pencil failed (dgges info {})", info));
   }
-  for (Eigen::Index i = 0; i < 2 * n; ++i) {
-    const double a = std::hypot(ar(i), ai(i)), b = std::abs(be(i));
-    if (std::abs(a - b) <= kBoundaryTol * std::max(a, b)) {
-      throw NoSolution(fmt::format(
-          "dare: no stabilizing solution: the symplectic pencil has the eigenvalue {:.6g}{:+.6g}i on the "
-          "unit circle ((A, B) has an uncontrollable or (A, Q) an unobservable mode on the circle)",
-          ar(i) / be(i), ai(i) / be(i)));
-    }
-  }
+  const std::string boundary = describe(nearest_to_boundary(ar, ai, be, true), true);
   if (sdim != static_cast<lapack_int>(n)) {
     throw NoSolution(
         fmt::format("dare: no stabilizing solution: the symplectic pencil has {} eigenvalues inside the unit "
-                    "circle, not {}",
-                    sdim, n));
+                    "circle, not {} "
+                    "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the circle); {}",
+                    sdim, n, boundary));
   }
-  Matrix V = Z.leftCols(n);
-  LAPACKE_dggbak(LAPACK_COL_MAJOR, 'P', 'R', n2, ilo, ihi, lscale.data(), rscale.data(),
-                 static_cast<lapack_int>(n), V.data(), n2);
-  Matrix S = solution_from_basis(V, "dare");
+  Matrix S = solution_from_basis(Z.leftCols(n), "dare", boundary);
 
-  // Newton (Hewer) polishing: Ac' dS Ac - dS = -Res(S), mapped by the Cayley transform
+  // Newton (Hewer) refinement: Ac' dS Ac - dS = -Res(S), mapped by the Cayley transform
   // F = (Ac - I)(Ac + I)^{-1} to the Lyapunov equation F' dS + dS F = -2 (Ac + I)^{-T} Res (Ac + I)^{-1}.
-  Residual res = residual_d(A, B, Q, R, N, S);
   const Matrix I = Matrix::Identity(n, n);
-  for (int step = 0; step < kMaxNewtonSteps && res.relative() > 4.0 * kEps; ++step) {
-    const Matrix Ac = A - B * gain_d(A, B, R, N, S);
-    const Eigen::PartialPivLU<Matrix> lu(Ac + I);
-    const Matrix Fc = (Ac - I) * lu.inverse();
-    const Matrix Minv = lu.inverse();
-    Matrix dS;
-    try {
-      dS = detail::lyapunov_continuous(Fc, -2.0 * Minv.transpose() * res.res * Minv);
-    } catch (const NoSolution&) {
-      break;
-    }
-    const Matrix S1 = detail::symmetrize(S + dS);
-    const Residual r1 = residual_d(A, B, Q, R, N, S1);
-    if (!(r1.relative() < 0.5 * res.relative())) break;
-    S = S1;
-    res = r1;
-  }
+  S = refine(
+      S, [&](const Matrix& X) { return residual_d(s.A, s.B, s.Q, s.R, s.N, X); },
+      [&](const Matrix& X, const Matrix& res) {
+        const Matrix Ac = s.A - s.B * gain_d(s.A, s.B, s.R, s.N, X);
+        const Eigen::PartialPivLU<Matrix> lu(Ac + I);
+        const Matrix Minv = lu.inverse();
+        return detail::lyapunov_continuous((Ac - I) * Minv, -2.0 * Minv.transpose() * res * Minv);
+      });
 
   RiccatiResult out;
-  out.S = S;
-  out.K = gain_d(A, B, R, N, S);
+  out.K = unscale_gain(s, gain_d(s.A, s.B, s.R, s.N, S));
+  out.S = unscale_solution(s, S);
   out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
-  out.residual = res.relative();
-  require_stable(out.closed_loop_poles, true, "dare");
+  out.residual = residual_d(A, B, Q, R, N, out.S).relative();
+  require_solution(out, true, "dare", boundary);
   return out;
 }
 

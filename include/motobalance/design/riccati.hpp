@@ -30,19 +30,26 @@ struct RiccatiResult {
 /// takes N = 0). Requirements: R symmetric positive definite, [Q N; N' R] symmetric positive
 /// semidefinite, every entry finite.
 ///
-/// Algorithm: the Hamiltonian H = [A - B R^{-1} N', -B R^{-1} B'; -(Q - N R^{-1} N'),
-/// -(A - B R^{-1} N')'] is balanced (LAPACK dgebal), reduced to real Schur form with the
-/// eigenvalues of negative real part ordered first (dgees with a selection function), and
-/// S = U21 U11^{-1} from the first n Schur vectors (Laub, "A Schur method for solving algebraic
-/// Riccati equations", IEEE TAC 24(6), 1979). The solution is then polished by Newton steps
-/// (Kleinman 1968; each step a Lyapunov equation solved by Bartels-Stewart with dtrsyl) as long
-/// as they reduce the residual.
+/// Algorithm: the data are scaled exactly (powers of two) in the inputs (R to a unit diagonal),
+/// in the states by the symplectic part diag(E, E^{-1}) of LAPACK's balance (dgebal) of the
+/// Hamiltonian H = [A - B R^{-1} N', -B R^{-1} B'; -(Q - N R^{-1} N'), -(A - B R^{-1} N')'], and by
+/// a scalar that gives its quadratic and constant blocks equal norms. H is reduced to real Schur
+/// form (dgees), its n leftmost eigenvalues are moved first (dtrsen), and S = U21 U11^{-1} from
+/// the first n Schur vectors (Laub, "A Schur method for solving algebraic Riccati equations",
+/// IEEE TAC 24(6), 1979). The solution is then refined by Newton steps (Kleinman 1968; each step
+/// a Lyapunov equation solved by Bartels-Stewart with dtrsyl) as long as they halve the residual.
+///
+/// Acceptance does not threshold the eigenvalues: an eigenvalue 1e-13 from the axis is fine when
+/// the answer checks out. The candidate is refused (NoSolution) when U11 is singular to working
+/// precision (reciprocal condition number <= eps: (A, B) not stabilizable), when the computed
+/// closed loop has a pole with Re >= 0, when S is not positive semidefinite (relative tolerance
+/// 1e-10), or when the relative residual after refinement exceeds 1e-8: these are what an
+/// uncontrollable or unobservable mode on the imaginary axis produces. Every such message names
+/// the Hamiltonian eigenvalue closest to the axis, its |Re| and |Re| / |s|.
 ///
 /// Throws DimensionError for sizes that do not fit, InvalidArgument for non-finite entries, an
 /// R that is not symmetric positive definite or weights that are not symmetric positive
-/// semidefinite, and NoSolution when no stabilizing solution exists: Hamiltonian eigenvalues on
-/// the imaginary axis (an uncontrollable or unobservable mode on the axis), U11 singular ((A, B)
-/// not stabilizable), or a closed loop that is not stable.
+/// semidefinite, and NoSolution when no stabilizing solution exists (above).
 RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R);
 /// care with the cross weight N (n x m).
 RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
@@ -60,12 +67,17 @@ RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
 ///   [A 0 B; -Q I -N; N' 0 R] - z [I 0 0; 0 A' 0; 0 -B' 0]
 /// of size 2n + m is compressed to 2n x 2n by an orthogonal transformation that annihilates
 /// its last m columns (Van Dooren, "A generalized eigenvalue approach for solving Riccati
-/// equations", SIAM J. Sci. Stat. Comput. 2(2), 1981), balanced (dggbal), reduced by QZ with the
-/// eigenvalues inside the unit circle ordered first (dgges with a selection function), and
-/// S = Z21 Z11^{-1} from the first n right Schur vectors. The residual is reported, no
-/// refinement is done.
+/// equations", SIAM J. Sci. Stat. Comput. 2(2), 1981). The data are scaled exactly as for care,
+/// the state scaling taken from the symplectic part of LAPACK's balance of the pencil (dggbal).
+/// The pencil is reduced by QZ with the eigenvalues inside the unit circle ordered first (dgges
+/// with a selection function; exactly n of them are required), S = Z21 Z11^{-1} from the first n
+/// right Schur vectors, and the solution is refined by Newton steps (Hewer 1971; each Stein
+/// equation mapped to a Lyapunov equation by the Cayley transform) as long as they halve the
+/// residual.
 ///
-/// Throws as care, with "on the unit circle" in place of "on the imaginary axis".
+/// Throws as care (no eigenvalue threshold; the same checks of the basis, the closed loop, the
+/// semidefiniteness and the residual), with the unit circle in place of the imaginary axis; the
+/// messages name the pencil eigenvalue closest to the circle and ||z| - 1|.
 RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R);
 /// dare with the cross weight N (n x m).
 RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "design_fixtures.hpp"
 #include "motobalance/core/error.hpp"
@@ -165,6 +166,146 @@ TEST(RiccatiDare, NoStabilizingSolutionThrows) {
   // Rotation by 90 degrees with Q = 0: eigenvalues +-i on the circle.
   EXPECT_THROW(dare(Matrix{{0.0, 1.0}, {-1.0, 0.0}}, Matrix{{0.0}, {1.0}}, Matrix::Zero(2, 2), R),
                NoSolution);
+}
+
+// Benner, Laub, Mehrmann, "A collection of benchmark examples for the numerical solution of
+// algebraic Riccati equations I: continuous-time case" (TU Chemnitz SPC 95_22), Example 7:
+// A = [1 0; 0 -2], B = [d; 0], Q = ones, R = 1. The unstable mode is weakly controllable, so
+// ||S|| ~ 2 / d^2 (2e14 here); the analytic solution is below. Refused before as "not
+// stabilizable" by an absolute threshold on the basis.
+TEST(RiccatiCare, CarexLargeSolutionAnalytic) {
+  for (const double d : {1e-6, 1e-7}) {
+    const double dd = d * d, s = std::sqrt(1.0 + dd), s2 = 2.0 + s;
+    const Matrix X{{(1.0 + s) / dd, 1.0 / s2}, {1.0 / s2, (1.0 - dd / (s2 * s2)) / 4.0}};
+    const RiccatiResult r =
+        care(Matrix{{1.0, 0.0}, {0.0, -2.0}}, Matrix{{d}, {0.0}}, Matrix::Ones(2, 2), Matrix::Identity(1, 1));
+    EXPECT_LT(testing::rel_diff(r.S, X), 1e-12) << "d = " << d;
+    EXPECT_NEAR(r.S(1, 1), X(1, 1), 1e-12);
+    EXPECT_LT(r.residual, 1e-14);
+    // Closed loop: -sqrt(1 + d^2) and -2.
+    EXPECT_NEAR(r.closed_loop_poles(0).real(), -std::sqrt(1.0 + dd), 1e-12);
+    EXPECT_NEAR(r.closed_loop_poles(1).real(), -2.0, 1e-12);
+  }
+}
+
+// CAREX Example 12 (badly scaled: A ~ d, R = d I, Q = C diag(1/d, 1, d) C, ||S|| ~ d^2) with its
+// analytic solution S = C diag(x) C, closed loop C diag(-d, -2d, -3d) C.
+TEST(RiccatiCare, CarexBadlyScaledAnalytic) {
+  for (const double d : {1e6, 1e8}) {
+    const Matrix C = Matrix::Identity(3, 3) - (2.0 / 3.0) * Matrix::Ones(3, 3);
+    const Matrix A = d * (C * Vector{{1.0, 2.0, 3.0}}.asDiagonal() * C);
+    const Matrix Q0 = C * Vector{{1.0 / d, 1.0, d}}.asDiagonal() * C;
+    const Matrix Q = 0.5 * (Q0 + Q0.transpose());
+    const double dd = d * d;
+    const Vector x{{dd + std::sqrt(1.0 + dd * dd), 2.0 * dd + std::sqrt(d + 4.0 * dd * dd),
+                    3.0 * dd + d * std::sqrt(1.0 + 9.0 * dd)}};
+    const Matrix X = C * x.asDiagonal() * C;
+    const RiccatiResult r = care(A, Matrix::Identity(3, 3), Q, d * Matrix::Identity(3, 3));
+    EXPECT_LT(testing::rel_diff(r.S, X), 1e-12) << "d = " << d;
+    EXPECT_LT(r.residual, 1e-14);
+    EXPECT_NEAR(r.closed_loop_poles(2).real(), -3.0 * d, 1e-9 * d);
+  }
+}
+
+// Closed-loop poles 1e-13 from the imaginary axis at |s| = 1 (stable A = [-e 1; -1 -e], Q = 0:
+// S = 0, K = 0). Refused before: "on the axis" was |Re| <= 1e-8 ||H||.
+TEST(RiccatiCare, PolesVeryCloseToTheAxisZeroWeight) {
+  for (const double e : {1e-8, 1e-13}) {
+    const RiccatiResult r =
+        care(Matrix{{-e, 1.0}, {-1.0, -e}}, Matrix{{0.0}, {1.0}}, Matrix::Zero(2, 2), Matrix::Identity(1, 1));
+    EXPECT_LT(r.S.norm(), 1e-14) << "e = " << e;
+    EXPECT_NEAR(r.closed_loop_poles(0).real(), -e, 1e-3 * e);
+  }
+}
+
+// A = [0 1; -1 0], B = R = I, Q = q I: by rotational symmetry S = sqrt(q) I, closed loop
+// -sqrt(q) +- i; q = 1e-26 puts the poles 1e-13 from the axis.
+TEST(RiccatiCare, PolesVeryCloseToTheAxisAnalytic) {
+  for (const double q : {1e-20, 1e-26}) {
+    const RiccatiResult r = care(Matrix{{0.0, 1.0}, {-1.0, 0.0}}, Matrix::Identity(2, 2),
+                                 q * Matrix::Identity(2, 2), Matrix::Identity(2, 2));
+    EXPECT_LT(testing::rel_diff(r.S, std::sqrt(q) * Matrix::Identity(2, 2)), 1e-4) << "q = " << q;
+    EXPECT_LT(r.residual, 1e-14);
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      EXPECT_LT(r.closed_loop_poles(i).real(), 0.0);
+      EXPECT_NEAR(r.closed_loop_poles(i).real(), -std::sqrt(q), 1e-3 * std::sqrt(q));
+    }
+  }
+}
+
+// CAREX Example 14: two oscillators at -d +- i and d +- i driven by one input; for small d the
+// Hamiltonian has four eigenvalues within d of +-i. No closed form: residual and closed loop.
+// (Refused before for d = 1e-6: "-5e-13+1i on the imaginary axis".) At d = 1e-13 the problem is
+// within rounding of d = 0, which has no stabilizing solution: refused, naming the eigenvalue.
+TEST(RiccatiCare, CarexNearAxisOscillators) {
+  for (const double d : {1e-6}) {
+    const Matrix A{{-d, 1.0, 0.0, 0.0}, {-1.0, -d, 0.0, 0.0}, {0.0, 0.0, d, 1.0}, {0.0, 0.0, -1.0, d}};
+    const RiccatiResult r = care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1));
+    EXPECT_LT(r.residual, 1e-14) << "d = " << d;
+    EXPECT_LT(care_residual(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1),
+                            Matrix::Zero(4, 1), r.S),
+              1e-14);
+    EXPECT_TRUE(is_psd(r.S));
+    for (Eigen::Index i = 0; i < 4; ++i) EXPECT_LT(r.closed_loop_poles(i).real(), 0.0) << "d = " << d;
+  }
+  const double d = 1e-13;
+  const Matrix A{{-d, 1.0, 0.0, 0.0}, {-1.0, -d, 0.0, 0.0}, {0.0, 0.0, d, 1.0}, {0.0, 0.0, -1.0, d}};
+  EXPECT_THROW(care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1)), NoSolution);
+}
+
+// The discrete analogue: A a rotation by 1 rad shrunk by 1 - e, Q = 0: S = 0, poles at |z| = 1 - e.
+// Refused before for e = 1e-13 ("on the unit circle" was ||z| - 1| <= 1e-8).
+TEST(RiccatiDare, PolesVeryCloseToTheCircleZeroWeight) {
+  for (const double e : {1e-8, 1e-13}) {
+    const Matrix A = (1.0 - e) * Matrix{{std::cos(1.0), std::sin(1.0)}, {-std::sin(1.0), std::cos(1.0)}};
+    const RiccatiResult r = dare(A, Matrix{{0.0}, {1.0}}, Matrix::Zero(2, 2), Matrix::Identity(1, 1));
+    EXPECT_LT(r.S.norm(), 1e-14) << "e = " << e;
+    EXPECT_NEAR(std::abs(r.closed_loop_poles(0)), 1.0 - e, 1e-3 * e);
+  }
+}
+
+// Benner, Laub, Mehrmann, discrete-time collection (SPC 95_23), Example 12: A = [0 d; 0 0],
+// B = [0; 1], Q = I, R = 1: S = diag(1, 1 + d^2), ||S|| = 1e12.
+TEST(RiccatiDare, DarexLargeSolutionAnalytic) {
+  const double d = 1e6;
+  const RiccatiResult r = dare(Matrix{{0.0, d}, {0.0, 0.0}}, Matrix{{0.0}, {1.0}}, Matrix::Identity(2, 2),
+                               Matrix::Identity(1, 1));
+  EXPECT_LT(testing::rel_diff(r.S, Matrix{{1.0, 0.0}, {0.0, 1.0 + d * d}}), 1e-14);
+  EXPECT_NEAR(r.S(0, 0), 1.0, 1e-10);
+}
+
+// DAREX Example 13: A = U diag(0, 1, 3) U, B = I, Q = R = d I, S = d U diag(1, (1 + sqrt 5)/2,
+// (9 + sqrt 85)/2) U.
+TEST(RiccatiDare, DarexScaledWeightsAnalytic) {
+  const double d = 1e6;
+  const Matrix U = Matrix::Identity(3, 3) - (2.0 / 3.0) * Matrix::Ones(3, 3);
+  const Matrix A = U * Vector{{0.0, 1.0, 3.0}}.asDiagonal() * U;
+  const Matrix X =
+      d * U * Vector{{1.0, (1.0 + std::sqrt(5.0)) / 2.0, (9.0 + std::sqrt(85.0)) / 2.0}}.asDiagonal() * U;
+  const RiccatiResult r =
+      dare(A, Matrix::Identity(3, 3), d * Matrix::Identity(3, 3), d * Matrix::Identity(3, 3));
+  EXPECT_LT(testing::rel_diff(r.S, X), 1e-13);
+  EXPECT_LT(r.residual, 1e-14);
+}
+
+// A refusal says what was found: the eigenvalue closest to the boundary and its distance.
+TEST(RiccatiCare, RefusalNamesTheEigenvalueOnTheAxis) {
+  try {
+    (void)care(Matrix{{0.0, 1.0}, {-1.0, 0.0}}, Matrix::Zero(2, 1), Matrix::Identity(2, 2),
+               Matrix::Identity(1, 1));
+    ADD_FAILURE() << "no exception";
+  } catch (const NoSolution& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("closest to the imaginary axis is"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("|Re| / |s|"), std::string::npos) << msg;
+  }
+  try {
+    (void)dare(Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1), Matrix::Identity(1, 1));
+    ADD_FAILURE() << "no exception";
+  } catch (const NoSolution& e) {
+    EXPECT_NE(std::string(e.what()).find("closest to the unit circle is 1+0i"), std::string::npos)
+        << e.what();
+  }
 }
 
 // An unobservable but stable mode is allowed: Q = 0 on a stable system gives S = 0, K = 0.
