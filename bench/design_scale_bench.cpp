@@ -1,0 +1,104 @@
+// Design solvers at scale: care/lqr for n = 10..200 (m = n/10) and MIMO place for n = 10..100,
+// on seeded random systems. Baselines in the same run: BM_MatrixProduct/n (one n x n product) and
+// BM_Eigenvalues/n (LAPACK dgeev of an n x n matrix); compare times as ratios to these.
+// Counters: `residual` (care_residual, relative), `pole_error` (PlaceResult::max_relative_error).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "motobalance/core/eig.hpp"
+#include "motobalance/design/lqr.hpp"
+#include "motobalance/design/place.hpp"
+#include "motobalance/design/riccati.hpp"
+
+namespace {
+
+using namespace motobalance;
+
+Matrix random_matrix(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> dist(0.0, 1.0);
+  Matrix M(rows, cols);
+  for (Eigen::Index j = 0; j < cols; ++j)
+    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
+  return M;
+}
+
+struct Problem {
+  Matrix A, B, Q, R;
+};
+
+// A with eigenvalues of order 1 (entries N(0, 1/n)), B n x max(1, n/10), Q = I, R = I.
+Problem random_problem(Eigen::Index n, unsigned seed) {
+  std::mt19937 gen(seed);
+  const Eigen::Index m = std::max<Eigen::Index>(1, n / 10);
+  Problem p;
+  p.A = random_matrix(gen, n, n) / std::sqrt(static_cast<double>(n));
+  p.B = random_matrix(gen, n, m);
+  p.Q = Matrix::Identity(n, n);
+  p.R = Matrix::Identity(m, m);
+  return p;
+}
+
+void BM_MatrixProduct(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  std::mt19937 gen(1);
+  const Matrix X = random_matrix(gen, n, n), Y = random_matrix(gen, n, n);
+  Matrix Z(n, n);
+  for (auto _ : state) {
+    Z.noalias() = X * Y;
+    benchmark::DoNotOptimize(Z.data());
+  }
+}
+BENCHMARK(BM_MatrixProduct)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+void BM_Eigenvalues(benchmark::State& state) {
+  const Problem p = random_problem(state.range(0), 2);
+  for (auto _ : state) benchmark::DoNotOptimize(eigenvalues(p.A));
+}
+BENCHMARK(BM_Eigenvalues)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+void BM_Lqr(benchmark::State& state) {
+  const Problem p = random_problem(state.range(0), 3);
+  double residual = 0.0;
+  for (auto _ : state) {
+    const design::LqrResult r = design::lqr(p.A, p.B, p.Q, p.R);
+    residual = r.residual;
+    benchmark::DoNotOptimize(r.K.data());
+  }
+  state.counters["residual"] = residual;
+}
+BENCHMARK(BM_Lqr)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+// Poles: -1 ... -3 spread over the real axis and conjugate pairs, closed under conjugation.
+CVector spread_poles(Eigen::Index n) {
+  CVector p(n);
+  Eigen::Index i = 0;
+  for (Eigen::Index k = 0; i < n; ++k) {
+    const double re = -1.0 - 2.0 * static_cast<double>(k) / static_cast<double>(n);
+    if (k % 3 == 0 || i + 1 == n) {
+      p(i++) = Complex(re, 0.0);
+    } else {
+      p(i++) = Complex(re, 0.5 + 0.01 * static_cast<double>(k));
+      p(i++) = Complex(re, -0.5 - 0.01 * static_cast<double>(k));
+    }
+  }
+  return p;
+}
+
+void BM_PlaceMimo(benchmark::State& state) {
+  const Eigen::Index n = state.range(0);
+  const Problem p = random_problem(n, 4);
+  const CVector poles = spread_poles(n);
+  double error = 0.0;
+  for (auto _ : state) {
+    const design::PlaceResult r = design::place(p.A, p.B, poles);
+    error = r.max_relative_error;
+    benchmark::DoNotOptimize(r.K.data());
+  }
+  state.counters["pole_error"] = error;
+}
+BENCHMARK(BM_PlaceMimo)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
