@@ -36,6 +36,11 @@ struct PlaceResult {
 /// K = Z^{-1} U0' (A - X Λ X^{-1}) with Λ real block diagonal. For m = 1 each S_p is a line, so
 /// X and the (unique) gain follow without iteration and without characteristic-polynomial
 /// coefficients. A rank-deficient B is reduced to its range first (B = U_r Σ_r V_r', K = V_r K_r).
+/// The placement is then repeated in the state coordinates that balance the closed loop just
+/// found (dgebal scaling, powers of two), and the result with the smaller max_relative_error is
+/// returned. No iteration stops on reaching a tolerance: at most 50 sweeps, or until the
+/// condition number of X changes by less than 1e-6 relative; max_relative_error reports what was
+/// achieved, which for large or ill-conditioned problems can be far from rounding level.
 ///
 /// Throws DimensionError for sizes that do not fit or a number of poles other than n,
 /// InvalidArgument for non-finite entries or poles and a set not closed under conjugation,
