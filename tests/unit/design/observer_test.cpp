@@ -10,6 +10,7 @@
 
 #include "design_fixtures.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/expm.hpp"
 #include "motobalance/design/compensator.hpp"
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/design/place.hpp"
@@ -173,11 +174,11 @@ TEST(ObserverCompensator, ImpulseResponsesAgreeAcrossCoordinates) {
   const lti::StateSpace err = compensator_closed_loop(plant, ctrl.K, obs.L).system;
   const lti::StateSpace fb = lti::feedback(plant, compensator(plant, ctrl.K, obs.L));
   for (const double t : {0.01, 0.1, 0.5}) {
-    const Vector xe = (err.A() * t).exp() * err.B();
-    const Vector xf = (fb.A() * t).exp() * fb.B();
-    // The two matrix exponentials of this stiff loop differ by ~1e-7 relative at t = 0.5, and by
-    // how much depends on the last bits of K: 2e-7 leaves room for that rounding.
-    EXPECT_LT((xe.head(3) - xf.head(3)).norm(), 2e-7 * xf.head(3).norm() + 1e-12) << "t = " << t;
+    // The balanced exponential (core/expm.hpp): Eigen's unbalanced one differs between the two
+    // coordinates of this stiff loop by ~1e-7 relative, depending on the last bits of K.
+    const Vector xe = expm(err.A() * t) * err.B();
+    const Vector xf = expm(fb.A() * t) * fb.B();
+    EXPECT_LT((xe.head(3) - xf.head(3)).norm(), 1e-7 * xf.head(3).norm() + 1e-12) << "t = " << t;
     EXPECT_LT((xe.tail(3) - (xf.head(3) - xf.tail(3))).norm(), 1e-6 * xf.norm() + 1e-12) << "t = " << t;
   }
 }
