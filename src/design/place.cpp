@@ -77,13 +77,14 @@ std::vector<Slot> make_slots(const CVector& poles) {
   return slots;
 }
 
-// Orthonormal basis of null(M) for M = U1'(A - lambda I) of full row rank n - m: the last m right
-// singular vectors.
+// Orthonormal basis of null(M) for M = U1'(A - lambda I) of full row rank n - m: the last m
+// columns of the full Q of M' = Q R (range(M') is spanned by the first n - m).
 template <typename Mat>
 Mat null_basis(const Mat& M, Eigen::Index n, Eigen::Index m) {
   if (M.rows() == 0) return Mat::Identity(n, n);
-  const Eigen::JacobiSVD<Mat> svd(M, Eigen::ComputeFullV);
-  return svd.matrixV().rightCols(m);
+  const Mat Mt = M.adjoint();
+  const Mat Qf = Eigen::HouseholderQR<Mat>(Mt).householderQ();
+  return Qf.rightCols(m);
 }
 
 // Orthonormal basis (n x k) of the orthogonal complement of range(Xo), Xo n x (n - k) with full
@@ -103,19 +104,17 @@ Matrix without_columns(const Matrix& X, Eigen::Index first, Eigen::Index count) 
 
 // Stores the complex eigenvector x of a pair as [Re x, Im x], rotated so that the two parts are
 // orthogonal (x^T x real), scaled so that ||Re x||^2 + ||Im x||^2 = 2.
-void store_pair(Matrix& X, Eigen::Index col, CVector x) {
+Matrix pair_columns(CVector x) {
   const Complex xtx = x.transpose() * x;
   if (std::abs(xtx) > 0.0) x *= std::exp(Complex(0.0, -0.5 * std::arg(xtx)));
   x *= std::sqrt(2.0) / x.norm();
-  X.col(col) = x.real();
-  X.col(col + 1) = x.imag();
+  Matrix W(x.size(), 2);
+  W.col(0) = x.real();
+  W.col(1) = x.imag();
+  return W;
 }
 
-double condition(const Matrix& X) {
-  const Eigen::JacobiSVD<Matrix> svd(X);
-  const Vector& s = svd.singularValues();
-  return s(s.size() - 1) > 0.0 ? s(0) / s(s.size() - 1) : std::numeric_limits<double>::infinity();
-}
+void store_pair(Matrix& X, Eigen::Index col, const CVector& x) { X.middleCols(col, 2) = pair_columns(x); }
 
 // One KNV sweep over all slots.
 void sweep(Matrix& X, const std::vector<Slot>& slots) {
@@ -138,6 +137,50 @@ void sweep(Matrix& X, const std::vector<Slot>& slots) {
   }
 }
 
+// One KNV sweep with the normals read off Xinv = X^{-1}: row j of X^{-1} is orthogonal to every
+// column of X but column j, so the complement of the other columns is span(Xinv.row(j)') (or of
+// rows c, c + 1 for a pair). After each replacement X^{-1} is updated by Sherman-Morrison
+// (Woodbury for a pair): O(n^2) per slot instead of a QR of X. Returns false (X^{-1} lost) if
+// an update would divide by a vanishing pivot; the caller then falls back to `sweep`.
+bool sweep_inverse(Matrix& X, Matrix& Xinv, const std::vector<Slot>& slots) {
+  for (const Slot& s : slots) {
+    if (!s.pair) {
+      const Vector y = Xinv.row(s.col).transpose().normalized();
+      Vector x = s.Sr * (s.Sr.transpose() * y);
+      const double nx = x.norm();
+      if (nx <= 1e-12) continue;
+      x /= nx;
+      const Vector z = Xinv * x;  // X^{-1} x; z(j) = 1 + e_j' X^{-1} (x - x_j)
+      if (std::abs(z(s.col)) <= 1e-10 * z.norm()) return false;
+      const Vector w = z - Vector::Unit(X.rows(), s.col);  // X^{-1} (x - x_j)
+      const Eigen::RowVectorXd r = Xinv.row(s.col);
+      Xinv.noalias() -= (w / z(s.col)) * r;
+      X.col(s.col) = x;
+    } else {
+      const Matrix N = Xinv.middleRows(s.col, 2).transpose();
+      const Matrix Y = Eigen::HouseholderQR<Matrix>(N).householderQ() * Matrix::Identity(X.rows(), 2);
+      const CVector yp = Y.col(0).cast<Complex>() + Complex(0.0, 1.0) * Y.col(1).cast<Complex>();
+      const CVector ym = Y.col(0).cast<Complex>() - Complex(0.0, 1.0) * Y.col(1).cast<Complex>();
+      const CVector xp = s.Sc * (s.Sc.adjoint() * yp);
+      const CVector xm = s.Sc * (s.Sc.adjoint() * ym);
+      const CVector& x = xp.norm() >= xm.norm() ? xp : xm;
+      if (x.norm() <= 1e-12) continue;
+      const Matrix W = pair_columns(x);
+      const Matrix Z = Xinv * W;                // X^{-1} W
+      const Matrix C = Z.middleRows(s.col, 2);  // I + E' X^{-1} (W - X E)
+      const Eigen::PartialPivLU<Matrix> lu(C);
+      if (std::abs(C.determinant()) <= 1e-10 * C.squaredNorm()) return false;
+      Matrix U = Z;  // X^{-1} (W - X E)
+      U(s.col, 0) -= 1.0;
+      U(s.col + 1, 1) -= 1.0;
+      const Matrix R = Xinv.middleRows(s.col, 2);
+      Xinv.noalias() -= U * lu.solve(R);
+      X.middleCols(s.col, 2) = W;
+    }
+  }
+  return true;
+}
+
 // Placement for B of full column rank m.
 Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
   const Eigen::Index n = A.rows(), m = B.cols();
@@ -146,6 +189,8 @@ Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
   const Matrix U0 = Uf.leftCols(m), U1 = Uf.rightCols(n - m);
   const Matrix Z = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
 
+  const Matrix U1t = U1.transpose();
+  const Matrix U1tA = U1t * A;
   std::vector<Slot> slots = make_slots(poles);
   for (size_t i = 0; i < slots.size(); ++i) {
     Slot& s = slots[i];
@@ -153,31 +198,44 @@ Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
       if (slots[j].pair == s.pair && same_value(slots[j].lambda, s.lambda)) ++s.repetition;
     }
     if (s.pair) {
-      const CMatrix M =
-          U1.transpose().cast<Complex>() * (A.cast<Complex>() - s.lambda * CMatrix::Identity(n, n));
+      const CMatrix M = U1tA.cast<Complex>() - s.lambda * U1t.cast<Complex>();
       s.Sc = null_basis<CMatrix>(M, n, m);
     } else {
-      const Matrix M = U1.transpose() * (A - s.lambda.real() * Matrix::Identity(n, n));
+      const Matrix M = U1tA - s.lambda.real() * U1t;
       s.Sr = null_basis<Matrix>(M, n, m);
     }
   }
 
-  // Start: the repetition-th basis vector of each space (independent for repeated poles).
+  // Start: the repetition-th basis vector of each space (independent for repeated poles). With
+  // m = n every space is the whole R^n and X = I (kappa = 1) is optimal.
   Matrix X(n, n);
-  for (const Slot& s : slots) {
-    const Eigen::Index k = s.repetition % m;
-    if (s.pair) {
-      store_pair(X, s.col, s.Sc.col(k));
-    } else {
-      X.col(s.col) = s.Sr.col(k);
+  if (m == n) {
+    X.setIdentity();
+  } else {
+    for (const Slot& s : slots) {
+      const Eigen::Index k = s.repetition % m;
+      if (s.pair) {
+        store_pair(X, s.col, s.Sc.col(k));
+      } else {
+        X.col(s.col) = s.Sr.col(k);
+      }
     }
   }
-  if (m > 1) {
+  if (m > 1 && m < n) {
+    // Frobenius condition ||X||_F ||X^{-1}||_F, the measure KNV sweeps decrease.
+    auto fresh_inverse = [&](Matrix& Xinv) {
+      const Eigen::PartialPivLU<Matrix> lu(X);
+      if (!(lu.rcond() > 1e-13)) return std::numeric_limits<double>::infinity();
+      Xinv = lu.inverse();
+      return X.norm() * Xinv.norm();
+    };
+    Matrix Xinv;
+    double c = fresh_inverse(Xinv);
     Matrix best = X;
-    double best_cond = condition(X), last = best_cond;
+    double best_cond = c, last = c;
     for (int it = 0; it < kMaxSweeps; ++it) {
-      sweep(X, slots);
-      const double c = condition(X);
+      if (!std::isfinite(c) || !sweep_inverse(X, Xinv, slots)) sweep(X, slots);
+      c = fresh_inverse(Xinv);
       if (c < best_cond) {
         best_cond = c;
         best = X;
@@ -202,9 +260,10 @@ Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
       L(c, c) = s.lambda.real();
     }
   }
-  // Acl = X L X^{-1}  <=>  X' Acl' = (X L)'.
-  const Matrix Acl = X.transpose().fullPivLu().solve((X * L).transpose()).transpose();
-  return Z.triangularView<Eigen::Upper>().solve(U0.transpose() * (A - Acl));
+  // (A - B K) X = X L with B = U0 Z: K X = Z^{-1} U0' (A X - X L) =: G, solved as X' K' = G'
+  // (a backward-stable solve with X; forming X L X^{-1} first would square kappa(X)).
+  const Matrix G = Z.triangularView<Eigen::Upper>().solve(U0.transpose() * (A * X - X * L));
+  return X.transpose().partialPivLu().solve(G.transpose()).transpose();
 }
 
 }  // namespace
