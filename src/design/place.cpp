@@ -240,7 +240,7 @@ Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
         best_cond = c;
         best = X;
       }
-      if (std::abs(last - c) <= 1e-6 * last) break;
+      if (std::isfinite(last) && std::abs(last - c) <= 1e-6 * last) break;
       last = c;
     }
     X = best;
