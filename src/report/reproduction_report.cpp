@@ -111,11 +111,13 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
       if (p.real() > worst.real()) worst = p;
     size_t ok = 0;
     for (const auto& c : d.comparisons) ok += (c.within_rounding || c.truncated) ? 1 : 0;
-    md += fmt::format("| {} | {} | {} | {} | {} of {} |\n", d.spec.id, d.spec.thesis,
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", d.spec.id, d.spec.thesis,
                       d.stability == analysis::Stability::kStable
                           ? std::string("stable")
                           : "**" + analysis::to_string(d.stability) + "**",
-                      complex(worst, 5), ok, d.comparisons.size());
+                      complex(worst, 5),
+                      d.comparisons.empty() ? std::string("none printed")
+                                            : fmt::format("{} of {}", ok, d.comparisons.size()));
   }
   md += "\n### §3.1.2: Ziegler-Nichols on the model\n\n";
   md += fmt::format("{}\n\n", r.ziegler_nichols.reason);
@@ -186,10 +188,12 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
       "thesis's. *Within rounding* means |computed − printed| ≤ half a unit of the last printed digit; "
       "*truncated* means the printed digits are the computed value cut off, not rounded (the thesis does "
       "this in places).\n\n";
-  md += fmt::format(
-      "**Chapter 2: {} of {} printed values reproduced within rounding, {} more as truncated "
-      "digits.**\n\n",
-      ok, total, cut);
+  md += total == 0
+            ? std::string("**Chapter 2: the study prints no values to compare with.**\n\n")
+            : fmt::format(
+                  "**Chapter 2: {} of {} printed values reproduced within rounding, {} more as truncated "
+                  "digits.**\n\n",
+                  ok, total, cut);
 
   md += "## Chapter 2: the model\n\n";
   if (m.source.robot) {

@@ -127,6 +127,9 @@ TEST(CliErrors, AStudyWithoutPrintedValuesRenders) {
   const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(has(md, "mine")) << md;
   EXPECT_FALSE(has(md, "### State matrices, eq. (2.14)")) << md.substr(0, 3000);
+  EXPECT_FALSE(has(md, "0 of 0")) << "no count of comparisons that do not exist";
+  EXPECT_TRUE(has(md, "| none printed |")) << md.substr(0, 3000);
+  EXPECT_TRUE(has(md, "the study prints no values to compare with")) << md.substr(0, 3000);
 }
 
 TEST(CliErrors, ARobotThatOverflowsTheModelNamesTheKey) {
