@@ -256,7 +256,8 @@ TEST(DigitalThesis, SamplingPeriodIsAParameter) {
 // (the ZOH at 1 us is the continuous feedback to O(|s| Ts)).
 TEST(DigitalThesis, MicrosecondSamplingMeasuresEverySampleAndKeepsThinTraces) {
   const Reproduction r = run("arduino-kit-rev2");
-  const Entry& e = by_id(r).at("lqr.case3");
+  const auto ids = by_id(r);
+  const Entry& e = ids.at("lqr.case3");
   const DigitalResult g = digital_implementation(*e.design, r.model, {}, 1e-6, r.ts_max_options);
   const Matrix& A = r.model.sys.A();
   const Matrix& B = r.model.sys.B();
