@@ -29,6 +29,10 @@ constexpr double kSemidefiniteTol = 1e-10;
 lapack_logical select_inside_unit_circle(const double* ar, const double* ai, const double* beta) {
   return std::hypot(*ar, *ai) < std::abs(*beta) ? 1 : 0;
 }
+// dgges returns beta >= 0: a finite eigenvalue in the open left half-plane has ar < 0 < beta.
+lapack_logical select_left_half_plane(const double* ar, const double* /*ai*/, const double* beta) {
+  return *beta > 0.0 && *ar < 0.0 ? 1 : 0;
+}
 
 Matrix zero_cross(const MatrixRef& B) { return Matrix::Zero(B.rows(), B.cols()); }
 
@@ -154,6 +158,29 @@ void symplectic_pencil(const Scaled& s, Matrix& F2, Matrix& E2) {
   E.block(0, 0, n, n).setIdentity();
   E.block(n, n, n, n) = s.A.transpose();
   E.block(2 * n, n, m, n) = -s.B.transpose();
+  const Eigen::HouseholderQR<Matrix> qr(F.rightCols(m));
+  const auto Wt = qr.householderQ().transpose();
+  F2 = (Wt * F).bottomLeftCorner(2 * n, 2 * n);
+  E2 = (Wt * E).bottomLeftCorner(2 * n, 2 * n);
+}
+
+// The continuous extended Hamiltonian pencil on [x; lambda; u],
+//   [A 0 B; -Q -A' -N; N' B' R] - s [I 0 0; 0 I 0; 0 0 0],
+// compressed to 2n x 2n as symplectic_pencil (Van Dooren 1981). R is never inverted, so the
+// eigenvalues of a problem with a small R keep their accuracy where those of H (with B R^-1 B')
+// do not.
+void hamiltonian_pencil(const Scaled& s, Matrix& F2, Matrix& E2) {
+  const Eigen::Index n = s.A.rows(), m = s.B.cols(), nt = 2 * n + m;
+  Matrix F = Matrix::Zero(nt, nt), E = Matrix::Zero(nt, nt);
+  F.block(0, 0, n, n) = s.A;
+  F.block(0, 2 * n, n, m) = s.B;
+  F.block(n, 0, n, n) = -s.Q;
+  F.block(n, n, n, n) = -s.A.transpose();
+  F.block(n, 2 * n, n, m) = -s.N;
+  F.block(2 * n, 0, m, n) = s.N.transpose();
+  F.block(2 * n, n, m, n) = s.B.transpose();
+  F.block(2 * n, 2 * n, m, m) = s.R;
+  E.block(0, 0, 2 * n, 2 * n).setIdentity();
   const Eigen::HouseholderQR<Matrix> qr(F.rightCols(m));
   const auto Wt = qr.householderQ().transpose();
   F2 = (Wt * F).bottomLeftCorner(2 * n, 2 * n);
@@ -293,6 +320,103 @@ void require_solution(const RiccatiResult& r, bool discrete, std::string_view wh
   }
 }
 
+// A stable-subspace solution before refinement, with the description of the eigenvalue closest
+// to the stability boundary that every refusal names.
+struct Candidate {
+  Scaled scaled;  // the coordinates S is in
+  Matrix S;
+  std::string boundary;
+};
+
+// eq. (4.18) by Laub's method: the real Schur form of H, its n leftmost eigenvalues moved to the
+// top (dtrsen), S = U21 U11^-1. Rounding can put eigenvalues very close to the axis on its wrong
+// side; the n leftmost are still the stable half of a Hamiltonian spectrum, and the closed loop
+// and the residual decide afterwards.
+Candidate care_schur(const Scaled& s) {
+  const Eigen::Index n = s.A.rows();
+  const lapack_int n2 = static_cast<lapack_int>(2 * n);
+  Matrix H = hamiltonian(s);
+  Matrix U(2 * n, 2 * n);
+  Vector wr(2 * n), wi(2 * n);
+  lapack_int sdim = 0;
+  lapack_int info = LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'N', nullptr, n2, H.data(), n2, &sdim, wr.data(),
+                                  wi.data(), U.data(), n2);
+  if (info != 0) {
+    throw NoSolution(fmt::format("care: the Schur form of the Hamiltonian failed (dgees info {})", info));
+  }
+  std::string boundary = describe(nearest_to_boundary(wr, wi, Vector::Ones(2 * n), false), false);
+  const Eigen::Index stable = (wr.array() < 0.0).count();
+  if (stable != n) {
+    boundary += fmt::format("; {} of the 2n = {} Hamiltonian eigenvalues are in the open left half-plane",
+                            stable, 2 * n);
+  }
+  std::vector<lapack_logical> select = leftmost(wr, wi, n);
+  if (select.empty()) {
+    throw NoSolution(fmt::format(
+        "care: no stabilizing solution: the n = {} leftmost Hamiltonian eigenvalues split a complex pair "
+        "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the imaginary axis); {}",
+        n, boundary));
+  }
+  lapack_int msel = 0;
+  double s_unused = 0.0, sep_unused = 0.0;
+  // The _work interface with explicit workspace: LAPACKE_dtrsen's own workspace query writes to
+  // an integer workspace it does not allocate for job 'N'.
+  std::vector<double> work(static_cast<size_t>(2 * n));
+  lapack_int iwork = 0;
+  info = LAPACKE_dtrsen_work(LAPACK_COL_MAJOR, 'N', 'V', select.data(), n2, H.data(), n2, U.data(), n2,
+                             wr.data(), wi.data(), &msel, &s_unused, &sep_unused, work.data(),
+                             static_cast<lapack_int>(work.size()), &iwork, 1);
+  if (info != 0) {
+    throw NoSolution(
+        fmt::format("care: no stabilizing solution: reordering the Schur form failed (dtrsen info {}: "
+                    "eigenvalues too close "
+                    "to separate); {}",
+                    info, boundary));
+  }
+  return Candidate{s, solution_from_basis(U.leftCols(n), "care", boundary), boundary};
+}
+
+// The same subspace from the compressed extended pencil (hamiltonian_pencil) by ordered QZ
+// (dgges, left half-plane first), S = Z21 Z11^-1; the states scaled by the symplectic part of
+// dggbal's balance of the pencil, the inputs not scaled (an input scaling that brings a tiny R
+// to 1 inflates B and costs the small eigenvalues the accuracy the pencil is there to keep).
+Candidate care_pencil(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                      const MatrixRef& N) {
+  const Eigen::Index n = A.rows();
+  const lapack_int n2 = static_cast<lapack_int>(2 * n);
+  Matrix F2, E2;
+  const Vector ones_u = Vector::Ones(B.cols());
+  hamiltonian_pencil(scale_problem(A, B, Q, R, N, Vector::Ones(n), ones_u), F2, E2);
+  Vector lscale = Vector::Ones(2 * n), rscale = Vector::Ones(2 * n);
+  lapack_int ilo = 0, ihi = 0;
+  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
+                     rscale.data()) != 0) {
+    rscale.setOnes();
+  }
+  const Scaled s = scale_problem(A, B, Q, R, N, symplectic_scale(rscale), ones_u);
+  hamiltonian_pencil(s, F2, E2);
+  Matrix Z(2 * n, 2 * n);
+  Vector ar(2 * n), ai(2 * n), be(2 * n);
+  double dummy = 0.0;
+  lapack_int sdim = 0;
+  const lapack_int info =
+      LAPACKE_dgges(LAPACK_COL_MAJOR, 'N', 'V', 'S', select_left_half_plane, n2, F2.data(), n2, E2.data(), n2,
+                    &sdim, ar.data(), ai.data(), be.data(), &dummy, 1, Z.data(), n2);
+  if (info != 0) {
+    throw NoSolution(
+        fmt::format("care: the ordered QZ form of the Hamiltonian pencil failed (dgges info {})", info));
+  }
+  const std::string boundary = describe(nearest_to_boundary(ar, ai, be, false), false);
+  if (sdim != static_cast<lapack_int>(n)) {
+    throw NoSolution(
+        fmt::format("care: no stabilizing solution: the Hamiltonian pencil has {} eigenvalues in the open "
+                    "left half-plane, "
+                    "not {}; {}",
+                    sdim, n, boundary));
+  }
+  return Candidate{s, solution_from_basis(Z.leftCols(n), "care", boundary), boundary};
+}
+
 }  // namespace
 
 double care_residual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
@@ -331,64 +455,36 @@ RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
     if (g > 0.0 && q > 0.0) e *= nearest_power_of_two(0.25 * (std::log2(g) - std::log2(q)));
   }
   const Scaled s = scale_problem(A, B, Q, R, N, e, t);
-  H = hamiltonian(s);
-
-  // Real Schur form, then the n leftmost eigenvalues moved to the top (dtrsen). Rounding can put
-  // eigenvalues very close to the axis on its wrong side; the n leftmost are still the stable
-  // half of a Hamiltonian spectrum, and the closed loop and the residual decide below.
-  Matrix U(2 * n, 2 * n);
-  Vector wr(2 * n), wi(2 * n);
-  lapack_int sdim = 0;
-  lapack_int info = LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'N', nullptr, n2, H.data(), n2, &sdim, wr.data(),
-                                  wi.data(), U.data(), n2);
-  if (info != 0) {
-    throw NoSolution(fmt::format("care: the Schur form of the Hamiltonian failed (dgees info {})", info));
+  // Newton (Kleinman) refinement in the scaled coordinates, (A - BK)' dS + dS (A - BK) = -Res(S),
+  // and the checks of the result in the original ones.
+  const auto finish = [&](Candidate c) {
+    const Scaled& s = c.scaled;
+    const Matrix S = refine(
+        std::move(c.S), [&](const Matrix& X) { return residual_c(s.A, s.B, s.Q, s.R, s.N, X); },
+        [&](const Matrix& X, const Matrix& res) {
+          return detail::lyapunov_continuous(s.A - s.B * gain_c(s.B, s.R, s.N, X), -res);
+        });
+    RiccatiResult out;
+    out.K = unscale_gain(s, gain_c(s.B, s.R, s.N, S));
+    out.S = unscale_solution(s, S);
+    out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
+    out.residual = residual_c(A, B, Q, R, N, out.S).relative();
+    require_solution(out, false, "care", c.boundary);
+    return out;
+  };
+  try {
+    return finish(care_schur(s));
+  } catch (const NoSolution& schur) {
+    // A small R makes B R^-1 B' dominate H and rounds its small eigenvalues away (Q = 1e8 I,
+    // R = 1e-6 on the motorcycle: |s| = 9.7 is lost next to 3.5e8); the extended pencil, which
+    // never inverts R and is not scaled in the inputs, keeps them. The Schur route's message
+    // stands when the pencil cannot do better.
+    try {
+      return finish(care_pencil(A, B, Q, R, N));
+    } catch (const NoSolution&) {
+      throw schur;
+    }
   }
-  std::string boundary = describe(nearest_to_boundary(wr, wi, Vector::Ones(2 * n), false), false);
-  const Eigen::Index stable = (wr.array() < 0.0).count();
-  if (stable != n) {
-    boundary += fmt::format("; {} of the 2n = {} Hamiltonian eigenvalues are in the open left half-plane",
-                            stable, 2 * n);
-  }
-  std::vector<lapack_logical> select = leftmost(wr, wi, n);
-  if (select.empty()) {
-    throw NoSolution(fmt::format(
-        "care: no stabilizing solution: the n = {} leftmost Hamiltonian eigenvalues split a complex pair "
-        "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the imaginary axis); {}",
-        n, boundary));
-  }
-  lapack_int msel = 0;
-  double s_unused = 0.0, sep_unused = 0.0;
-  // The _work interface with explicit workspace: LAPACKE_dtrsen's own workspace query writes to
-  // an integer workspace it does not allocate for job 'N'.
-  std::vector<double> work(static_cast<size_t>(2 * n));
-  lapack_int iwork = 0;
-  info = LAPACKE_dtrsen_work(LAPACK_COL_MAJOR, 'N', 'V', select.data(), n2, H.data(), n2, U.data(), n2,
-                             wr.data(), wi.data(), &msel, &s_unused, &sep_unused, work.data(),
-                             static_cast<lapack_int>(work.size()), &iwork, 1);
-  if (info != 0) {
-    throw NoSolution(
-        fmt::format("care: no stabilizing solution: reordering the Schur form failed (dtrsen info {}: "
-                    "eigenvalues too close "
-                    "to separate); {}",
-                    info, boundary));
-  }
-  Matrix S = solution_from_basis(U.leftCols(n), "care", boundary);
-
-  // Newton (Kleinman) refinement in the scaled coordinates: (A - BK)' dS + dS (A - BK) = -Res(S).
-  S = refine(
-      S, [&](const Matrix& X) { return residual_c(s.A, s.B, s.Q, s.R, s.N, X); },
-      [&](const Matrix& X, const Matrix& res) {
-        return detail::lyapunov_continuous(s.A - s.B * gain_c(s.B, s.R, s.N, X), -res);
-      });
-
-  RiccatiResult out;
-  out.K = unscale_gain(s, gain_c(s.B, s.R, s.N, S));
-  out.S = unscale_solution(s, S);
-  out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
-  out.residual = residual_c(A, B, Q, R, N, out.S).relative();
-  require_solution(out, false, "care", boundary);
-  return out;
 }
 
 RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R) {

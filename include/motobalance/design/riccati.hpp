@@ -36,7 +36,13 @@ struct RiccatiResult {
 /// a scalar that gives its quadratic and constant blocks equal norms. H is reduced to real Schur
 /// form (dgees), its n leftmost eigenvalues are moved first (dtrsen), and S = U21 U11^{-1} from
 /// the first n Schur vectors (Laub, "A Schur method for solving algebraic Riccati equations",
-/// IEEE TAC 24(6), 1979). The solution is then refined by Newton steps (Kleinman 1968; each step
+/// IEEE TAC 24(6), 1979). When that candidate is refused (below), the stable deflating subspace
+/// of the compressed extended pencil [A 0 B; -Q -A' -N; N' B' R] - s [I 0 0; 0 I 0; 0 0 0]
+/// (Van Dooren 1981; ordered QZ, dgges; states scaled by dggbal, inputs not scaled) is tried:
+/// it never inverts R and keeps the small eigenvalues that B R^{-1} B' rounds away in H when R
+/// is tiny (the motorcycle with Q = 1e8 I, R = 1e-6: poles -3.5e8 and -9.68 +- 0.14i; the
+/// relative residual there is about 1e-9, the equation's conditioning, not 1e-16). Either
+/// candidate is then refined by Newton steps (Kleinman 1968; each step
 /// a Lyapunov equation solved by Bartels-Stewart with dtrsyl) as long as they halve the residual.
 ///
 /// Acceptance does not threshold the eigenvalues: an eigenvalue 1e-13 from the axis is fine when

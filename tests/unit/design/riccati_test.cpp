@@ -207,6 +207,29 @@ TEST(RiccatiCare, CarexBadlyScaledAnalytic) {
   }
 }
 
+// Cheap control on the kit's linearization (A, B of `motobalance model`), Q = 1e8 I, R = 1e-6:
+// B R^-1 B' ~ 1e9 rounds the slow Hamiltonian eigenvalues to 9.62 and 9.75 (real) and the Schur
+// route gives an unstable loop; the extended pencil keeps them. Reference: the stable
+// eigenvalues of that pencil from GNU Octave, eig([A zeros(3) B; -Q -A' zeros(3,1);
+// zeros(1,3) B' R], blkdiag(eye(6), 0)); the fast one is also the cheap-control asymptote
+// -sqrt(B'QB / R) = -3.4818e8. (Octave's own lqr returns a pole at -3.74e8 here.)
+TEST(RiccatiCare, CheapControlKeepsTheSlowPoles) {
+  const Matrix A{{0.0, 1.0, 0.0},
+                 {96.51250837380675, 0.0, 0.019437655802772385},
+                 {-96.51250837380675, 0.0, -0.661256509987218}};
+  const Matrix B{{0.0}, {-1.0230345159353886}, {34.80297420985358}};
+  const RiccatiResult r = care(A, B, 1e8 * Matrix::Identity(3, 3), Matrix::Constant(1, 1, 1e-6));
+  ASSERT_EQ(r.closed_loop_poles.size(), 3);
+  EXPECT_NEAR(r.closed_loop_poles(0).real(), -9.675488490988778, 1e-6);
+  // A near-double pair of eig(A - BK), ||A - BK|| ~ 2e11: its split is sensitive (sqrt of the
+  // rounding), computed to about 5e-5 relative.
+  EXPECT_NEAR(std::abs(r.closed_loop_poles(0).imag()), 0.1414137045091396, 1e-5);
+  EXPECT_NEAR(r.closed_loop_poles(2).real(), -3.481800704188665e8, 1e-6 * 3.5e8);
+  EXPECT_NEAR(r.closed_loop_poles(2).real(), -std::sqrt(1e14 * B.squaredNorm()), 1e-4 * 3.5e8);
+  EXPECT_LT(r.residual, 1e-8);
+  EXPECT_TRUE(is_psd(r.S));
+}
+
 // Closed-loop poles 1e-13 from the imaginary axis at |s| = 1 (stable A = [-e 1; -1 -e], Q = 0:
 // S = 0, K = 0). Refused before: "on the axis" was |Re| <= 1e-8 ||H||.
 TEST(RiccatiCare, PolesVeryCloseToTheAxisZeroWeight) {
