@@ -58,122 +58,76 @@ SampledLoop sampled_loop(const lti::StateSpace& plant, const lti::StateSpace& co
         "so the controller must have {} inputs and {} outputs",
         controller.nu(), controller.ny(), p, m, p, m));
   }
-  const Matrix& Ad = Pd.A();
-  const Matrix& Bd = Pd.B();
-  const Matrix& Cp = Pd.C();
-  const Matrix& Dp = Pd.D();
-  const Matrix& Ac = controller.A();
-  const Matrix& Bc = controller.B();
-  const Matrix& Cc = controller.C();
-  const Matrix& Dc = controller.D();
-
+  // The controller, followed by the delay block w[k+1] = v[k] when the command is applied one
+  // sample late, closed around the plant by lti::feedback: states [x; x_c; w], input r, output y.
+  lti::StateSpace H = controller;
   const Eigen::Index nd = delay == ComputationDelay::kOneSample ? m : 0;
-  const Eigen::Index N = n + nc + nd;
-  // The plant input u and output y as linear maps of the loop state z = [x; x_c; w] and of r:
-  // u = Uz z + Ur r, y = Yz z + Yr r, and the controller output v = Vz z + Vr r.
-  Matrix Uz = Matrix::Zero(m, N), Ur(m, m);
-  if (delay == ComputationDelay::kNone) {
-    // u = r - Cc x_c - Dc (C x + D u)  =>  u = E (r - Dc C x - Cc x_c), E = (I + Dc D)^{-1}.
-    const Matrix W = Matrix::Identity(m, m) + Dc * Dp;
-    const Eigen::FullPivLU<Matrix> lu(W);
-    if (!lu.isInvertible()) {
+  if (nd > 0) {
+    const lti::StateSpace hold(Matrix::Zero(m, m), Matrix::Identity(m, m), Matrix::Identity(m, m),
+                               Matrix::Zero(m, m), Pd.timebase());
+    H = lti::series(H, hold);
+  }
+  lti::StateSpace loop = [&] {
+    try {
+      return lti::feedback(Pd, H);
+    } catch (const NoSolution&) {
       throw NoSolution(
           "sampled_loop: I + Dc D is singular, the loop u = r - Dc (C x + D u) - Cc x_c has no solution");
     }
-    const Matrix E = lu.inverse();
-    Uz.leftCols(n) = -E * Dc * Cp;
-    Uz.middleCols(n, nc) = -E * Cc;
-    Ur = E;
-  } else {
-    Uz.rightCols(m) = -Matrix::Identity(m, m);
-    Ur.setIdentity();
-  }
-  Matrix Yz = Dp * Uz, Yr = Dp * Ur;
-  Yz.leftCols(n) += Cp;
-  Matrix Vz = Dc * Yz, Vr = Dc * Yr;
-  Vz.middleCols(n, nc) += Cc;
-
-  Matrix A = Matrix::Zero(N, N), B(N, m);
-  A.topRows(n) = Bd * Uz;
-  A.topLeftCorner(n, n) += Ad;
-  B.topRows(n) = Bd * Ur;
-  A.middleRows(n, nc) = Bc * Yz;
-  A.block(n, n, nc, nc) += Ac;
-  B.middleRows(n, nc) = Bc * Yr;
-  if (nd > 0) {
-    A.bottomRows(nd) = Vz;
-    B.bottomRows(nd) = Vr;
-  }
+  }();
+  // The applied command as a second output: u = r - v, v = C_H z_H + D_H y.
+  const Eigen::Index N = loop.nx();
+  Matrix Uz = -H.D() * loop.C(), Ur = Matrix::Identity(m, m) - H.D() * loop.D();
+  Uz.rightCols(N - n) -= H.C();
   Matrix C(p + m, N), D(p + m, m);
-  C << Yz, Uz;
-  D << Yr, Ur;
-  return finish(lti::StateSpace(A, B, C, D, Pd.timebase()), Pd, nc, nd);
+  C << loop.C(), Uz;
+  D << loop.D(), Ur;
+  return finish(lti::StateSpace(loop.A(), loop.B(), C, D, Pd.timebase()), Pd, nc, nd);
+}
+
+SampledLoop sampled_loop(const lti::StateSpace& plant, const design::DigitalController& c) {
+  if (c.form == design::DigitalForm::kDelayAwareStateFeedback && c.delay != ComputationDelay::kOneSample) {
+    throw InvalidArgument(fmt::format(
+        "sampled_loop: {} is designed for one sample of computation delay and runs only with it", c.method));
+  }
+  if (!c.full_state) return sampled_loop(plant, c.law, c.delay);
+  const Eigen::Index n = plant.nx(), m = plant.nu();
+  const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
+                             plant.timebase());
+  return sampled_loop(full, c.law, c.delay);
 }
 
 SampledLoop sampled_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts,
                                    ComputationDelay delay) {
   check::size("K", K, plant.nu(), plant.nx());
-  check::finite("K", K);
-  const Eigen::Index n = plant.nx(), m = plant.nu();
-  const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
-                             plant.timebase());
-  const lti::StateSpace Pd = zoh_model(full, Ts);
-  return sampled_loop(Pd, lti::ss(K, Ts), delay);
+  return sampled_loop(plant, design::realize_state_feedback(K, Ts, "state_feedback_zoh", delay));
 }
 
 SampledLoop sampled_delay_aware_state_feedback(const lti::StateSpace& plant, const MatrixRef& K, double Ts) {
-  const Eigen::Index n = plant.nx(), m = plant.nu();
-  check::size("K", K, m, n + m);
-  check::finite("K", K);
-  const Matrix Kx = K.leftCols(n), Ku = K.rightCols(m);
-  const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
-                             plant.timebase());
-  const lti::StateSpace Pd = zoh_model(full, Ts);
-  const lti::StateSpace controller(-Ku, Kx, -Ku, Kx, Pd.timebase());
-  return sampled_loop(Pd, controller, ComputationDelay::kOneSample);
+  check::size("K", K, plant.nu(), plant.nx() + plant.nu());
+  return sampled_loop(plant, design::realize_delay_aware_state_feedback(K, plant.nx(), Ts));
 }
 
 SampledLoop sampled_compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                                 double Ts, design::EstimatorForm form, ComputationDelay delay) {
   const lti::StateSpace Pd = zoh_model(plant, Ts);
-  return sampled_loop(Pd, design::compensator(Pd, K, L, form), delay);
-}
-
-lti::StateSpace pid_realization(const design::Pid& pid, double Ts,
-                                const design::DiscretePidOptions& options) {
-  // Each term on its own (discrete_pid of that term alone), realized and put in parallel, so that
-  // Ki and Kp keep their own entries instead of vanishing in the Kd / Ts-sized coefficients of
-  // the combined polynomial.
-  lti::StateSpace c = lti::ss(Matrix::Constant(1, 1, pid.Kp), Ts);
-  if (pid.Ki != 0.0) {
-    const design::Pid term{0.0, pid.Ki, 0.0, 0.0};
-    c = lti::parallel(c, lti::ss(design::discrete_pid(term, Ts, options).controller));
-  }
-  if (pid.Kd != 0.0) {
-    const design::Pid term{0.0, 0.0, pid.Kd, pid.Tf};
-    c = lti::parallel(c, lti::ss(design::discrete_pid(term, Ts, options).controller));
-  }
-  return c;
+  return sampled_loop(Pd, design::realize_observer_compensator(Pd, K, L, "compensator", form, delay));
 }
 
 SampledLoop sampled_pid(const lti::StateSpace& plant, const design::Pid& pid, double Ts,
                         const design::DiscretePidOptions& options, ComputationDelay delay) {
   lti::require_siso(plant, "sampled_pid");
-  design::discrete_pid(pid, Ts, options);  // validates the gains, Ts and the options
-  return sampled_loop(plant, pid_realization(pid, Ts, options), delay);
+  return sampled_loop(plant, design::realize_pid(pid, Ts, options, delay));
 }
 
 SampledLoop emulated_controller(const lti::StateSpace& plant, const lti::StateSpace& controller, double Ts,
                                 lti::C2dMethod method, ComputationDelay delay) {
-  lti::require_continuous(controller.timebase(), "emulated_controller (the controller to discretize)");
-  lti::check_sampling_time("Ts", Ts);
-  return sampled_loop(plant, lti::c2d(controller, Ts, method), delay);
+  return sampled_loop(plant, design::realize_emulation(controller, Ts, method, "emulated", delay));
 }
 
 SampledLoop emulated_compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                                  double Ts, lti::C2dMethod method, ComputationDelay delay) {
-  lti::require_continuous(plant.timebase(), "emulated_compensator (the plant the gains were designed on)");
-  return emulated_controller(plant, design::compensator(plant, K, L), Ts, method, delay);
+  return sampled_loop(plant, design::realize_emulated_compensator(plant, K, L, Ts, method, delay));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include "motobalance/core/keys.hpp"
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/design/compensator.hpp"
+#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/design/kalman.hpp"
 #include "motobalance/design/lqg.hpp"
 #include "motobalance/design/lqr.hpp"
@@ -298,10 +299,8 @@ void require_length(const char* key, Eigen::Index size, Eigen::Index n, const ch
 
 // Impulse responses of every state of x' = (A - BK) x + B u, y = x.
 void state_feedback_responses(DesignResult& r, const ModelAnalysis& model, double dt) {
-  const Matrix& A = model.sys.A();
-  const Matrix& B = model.sys.B();
-  const Eigen::Index n = A.rows();
-  const lti::StateSpace cl(A - B * r.K, B, Matrix::Identity(n, n), Matrix::Zero(n, 1));
+  const Eigen::Index n = model.sys.nx();
+  const lti::StateSpace cl = design::state_feedback_loop(model.sys, r.K);
   r.controller_poles = analysis::pole(cl);
   r.closed_loop_poles = r.controller_poles;
   r.stability = analysis::classify(r.closed_loop_poles, cl.timebase());

@@ -190,13 +190,18 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
   const lti::StateSpace Pd = sim::zoh_model(sys, Ts);
   const Eigen::Index n = sys.A().rows();
   RedesignResult r;
-  const auto finish_state_feedback = [&](const std::string& method) {
-    r.controller_poles = analysis::sort_desc_real(analysis::pole(lti::StateSpace(
-        Pd.A() - Pd.B() * r.K, Pd.B(), Matrix::Identity(n, n), Matrix::Zero(n, 1), Pd.timebase())));
-    const sim::SampledLoop loop = sim::sampled_state_feedback(sys, r.K, Ts);
-    r.discrete = to_result(loop, Ts, method);
+  // The redesigned controller run without and with one sample of delay (which it ignores).
+  const auto run = [&](design::DigitalController c) {
+    const sim::SampledLoop loop = sim::sampled_loop(sys, c);
+    r.discrete = to_result(loop, Ts, c.method);
     r.discrete_delay1 =
-        to_result(sim::sampled_state_feedback(sys, r.K, Ts, sim::ComputationDelay::kOneSample), Ts, method);
+        to_result(sim::sampled_loop(sys, c.with_delay(sim::ComputationDelay::kOneSample)), Ts, c.method);
+    r.controller = std::move(c);
+    return loop;
+  };
+  const auto finish_state_feedback = [&](const std::string& method) {
+    r.controller_poles = analysis::sort_desc_real(analysis::pole(design::state_feedback_loop(Pd, r.K)));
+    const sim::SampledLoop loop = run(design::realize_state_feedback(r.K, Ts, method));
     r.discrete.responses = impulse_responses(loop, model, d.spec.window, Ts, false);
   };
   const auto controller_K = [&]() -> const Matrix& {
@@ -215,13 +220,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
     r.controller_poles = earlier.find(d.spec.controller)->second.redesign->controller_poles;  // checked above
     r.observer_poles = analysis::sort_desc_real(analysis::pole(lti::StateSpace(
         Pd.A() - r.L * Pd.C(), Pd.B(), Matrix::Identity(n, n), Matrix::Zero(n, 1), Pd.timebase())));
-    const sim::SampledLoop loop = sim::sampled_compensator(sys, r.K, r.L, Ts);
-    r.discrete = to_result(loop, Ts, method);
-    r.discrete_delay1 =
-        to_result(sim::sampled_compensator(sys, r.K, r.L, Ts, design::EstimatorForm::kPredictor,
-                                           sim::ComputationDelay::kOneSample),
-                  Ts, method);
-    return loop;
+    return run(design::realize_observer_compensator(Pd, r.K, r.L, method));
   };
   switch (d.spec.kind) {
     case DesignKind::kPid:
@@ -246,8 +245,9 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
       try {
         const design::LqrResult la = design::redesign_lqr_delayed(sys, d.Q, d.R, Ts);  // knows its delay
         r.K_delay_aware = la.K;
-        r.delay_aware =
-            to_result(sim::sampled_delay_aware_state_feedback(sys, la.K, Ts), Ts, "dlqr_delay_aware");
+        design::DigitalController c = design::realize_delay_aware_state_feedback(la.K, n, Ts);
+        r.delay_aware = to_result(sim::sampled_loop(sys, c), Ts, c.method);
+        r.delay_aware_controller = std::move(c);
       } catch (const Error& e) {
         r.delay_aware_note = e.what();
       }
@@ -298,19 +298,24 @@ void check_sampling_period(const std::string& what, double Ts) {
   }
 }
 
-sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
-                                     sim::ComputationDelay delay) {
+design::DigitalController digital_controller(const DesignResult& d, const ModelAnalysis& model, double Ts,
+                                             sim::ComputationDelay delay) {
   switch (d.spec.kind) {
     case DesignKind::kPid:
-      return sim::sampled_pid(model.sys, d.spec.pid, Ts, kPidForm, delay);
+      return design::realize_pid(d.spec.pid, Ts, kPidForm, delay);
     case DesignKind::kPlace:
     case DesignKind::kLqr:
-      return sim::sampled_state_feedback(model.sys, d.K, Ts, delay);
+      return design::realize_state_feedback(d.K, Ts, "state_feedback_zoh", delay);
     case DesignKind::kCompensator:
     case DesignKind::kLqg:
-      return sim::emulated_compensator(model.sys, d.K, d.L, Ts, lti::C2dMethod::kTustin, delay);
+      return design::realize_emulated_compensator(model.sys, d.K, d.L, Ts, lti::C2dMethod::kTustin, delay);
   }
-  throw InvalidArgument("sampled_design_loop: unknown design kind");
+  throw InvalidArgument("digital_controller: unknown design kind");
+}
+
+sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
+                                     sim::ComputationDelay delay) {
+  return sim::sampled_loop(model.sys, digital_controller(d, model, Ts, delay));
 }
 
 sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const ModelAnalysis& model,
@@ -348,6 +353,11 @@ DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis&
   r.Ts = Ts;
   r.fastest_pole = fastest(d);
   const std::string method = sampled_method(d.spec.kind);
+  try {
+    r.controller = digital_controller(d, model, Ts, sim::ComputationDelay::kNone);
+  } catch (const NoSolution&) {
+    // Not realizable at this Ts: the sampled results below say why.
+  }
   for (const auto delay : {sim::ComputationDelay::kNone, sim::ComputationDelay::kOneSample}) {
     std::optional<sim::SampledLoop> loop;
     SampledResult& out = delay == sim::ComputationDelay::kNone ? r.discrete : r.discrete_delay1;

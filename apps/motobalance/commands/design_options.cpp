@@ -7,6 +7,7 @@
 
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/design/bryson.hpp"
+#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 #include "options.hpp"
@@ -157,7 +158,7 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
     c.spec.id = "given";
     c.spec.kind = study::DesignKind::kPlace;
     c.K = parse_numbers("--K", K_text, n).transpose();
-    c.controller_poles = analysis::pole(lti::StateSpace(A - B * c.K, B, model.sys.C(), model.sys.D()));
+    c.controller_poles = analysis::pole(design::state_feedback_loop(model.sys, c.K));
     c.closed_loop_poles = c.controller_poles;
     return c;
   }

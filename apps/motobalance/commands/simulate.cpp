@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "design_options.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/report/digital_report.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
@@ -36,16 +37,13 @@ std::string state_name(Eigen::Index i) {
 // x' = (A - BK) x + B u, y = x: an impulse at u, or the free response from x0 (u = 0).
 study::DesignResult simulate_state_feedback(const study::ModelAnalysis& model, const Matrix& K,
                                             const std::optional<Vector>& x0, const Grid& grid) {
-  const Matrix& A = model.sys.A();
-  const Matrix& B = model.sys.B();
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = model.sys.nx();
   study::DesignResult d;
   d.spec.id = "simulate";
   d.spec.kind = study::DesignKind::kPlace;
   d.spec.window = grid.window;
   d.K = K;
-  const lti::StateSpace cl(A - B * K, B, Matrix::Identity(n, n), Matrix::Zero(n, B.cols()),
-                           model.sys.timebase());
+  const lti::StateSpace cl = design::state_feedback_loop(model.sys, K);
   d.controller_poles = analysis::pole(cl);
   d.closed_loop_poles = d.controller_poles;
   d.stability = analysis::classify(d.closed_loop_poles, cl.timebase());

@@ -13,6 +13,7 @@
 #include "motobalance/analysis/stability.hpp"
 #include "motobalance/core/types.hpp"
 #include "motobalance/design/compensator.hpp"
+#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/design/discrete_pid.hpp"
 #include "motobalance/design/pid.hpp"
 #include "motobalance/lti/c2d.hpp"
@@ -20,15 +21,9 @@
 
 namespace motobalance::sim {
 
-/// When the command computed from the sample y[k] reaches the plant.
-enum class ComputationDelay {
-  /// Immediately: u[k] is computed from y[k] and held on [k Ts, (k+1) Ts) (the textbook loop).
-  kNone,
-  /// One sample later: the command computed from y[k] is applied on [(k+1) Ts, (k+2) Ts) (the
-  /// controller computes during the interval and writes its output at the next tick). The held
-  /// command is an extra state w[k] (m entries) of the loop.
-  kOneSample,
-};
+/// When the command computed from the sample y[k] reaches the plant (design::ComputationDelay):
+/// with kOneSample the held command is an extra state w[k] (m entries) of the loop.
+using design::ComputationDelay;
 
 /// A sampled-data closed loop (sign convention: negative feedback, as lti::feedback(plant,
 /// controller) and MATLAB's feedback(G, C)).
@@ -79,6 +74,13 @@ lti::StateSpace zoh_model(const lti::StateSpace& plant, double Ts);
 SampledLoop sampled_loop(const lti::StateSpace& plant, const lti::StateSpace& controller,
                          ComputationDelay delay = ComputationDelay::kNone);
 
+/// The sampled-data loop of `plant` run by the digital controller `c` with its computation delay
+/// c.delay: sampled_loop(plant, c.law, c.delay), the plant's C and D replaced by I and 0 when the
+/// controller measures the full state. Every realization of a design (design::realize_*) is
+/// analysed here. Throws InvalidArgument for a delay-aware controller without its delay, and as
+/// sampled_loop.
+SampledLoop sampled_loop(const lti::StateSpace& plant, const design::DigitalController& c);
+
 /// Case (a), state feedback through a zero-order hold: every state measured (the plant's C and D
 /// are replaced by C = I, D = 0), controller the static gain v[k] = K x[k] (lti::ss(K, Ts)), so
 /// u[k] = r[k] - K x[k] (kNone) or u[k] = r[k] - K x[k-1] (kOneSample). A continuous K gives the
@@ -112,21 +114,9 @@ SampledLoop sampled_compensator(const lti::StateSpace& plant, const MatrixRef& K
                                 double Ts, design::EstimatorForm form = design::EstimatorForm::kPredictor,
                                 ComputationDelay delay = ComputationDelay::kNone);
 
-/// A state-space realization of design::discrete_pid(pid, Ts, options).controller in parallel
-/// form: the static Kp, then the integral term Ki F_I(z) (one state, if Ki != 0) and the
-/// derivative term Kd / (Tf + F_D(z)) (one state, if Kd != 0), each discretized by
-/// design::discrete_pid alone and realized by lti::ss, joined by lti::parallel. States
-/// [integral; derivative]. The transfer function is that of discrete_pid; the realization keeps
-/// Kp and Ki in entries of their own: in the single companion form of the combined polynomial
-/// they survive only in the low digits of Kd / Ts-sized coefficients (at Ts = 1e-6 the thesis's
-/// Ki Ts = 6e-5 sits next to Kd / Ts = 2.3e7), which decides the slow closed-loop poles.
-/// Throws as design::discrete_pid.
-lti::StateSpace pid_realization(const design::Pid& pid, double Ts,
-                                const design::DiscretePidOptions& options = {});
-
 /// Case (c), a PID in a named discrete form, closed around the SISO plant's output in the thesis's
 /// arrangement (feedback(G, C), negative feedback, negative gains for the motorcycle):
-/// controller pid_realization(pid, Ts, options) (= design::discrete_pid), u[k] = r[k] - C(z) y.
+/// controller design::pid_realization(pid, Ts, options) (= design::discrete_pid), u[k] = r[k] - C(z) y.
 /// The continuous gains Kp, Ki, Kd, Tf are used as they are (the PID "realized digitally").
 /// Throws DimensionError for a non-SISO plant, and as design::discrete_pid (InvalidArgument,
 /// e.g. a Tustin or forward-Euler derivative with Tf = 0) and sampled_loop.

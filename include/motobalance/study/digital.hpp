@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "motobalance/analysis/stability.hpp"
+#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/lti/transfer_function.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 #include "motobalance/study/designs.hpp"
@@ -47,6 +48,9 @@ struct SampledResult {
 /// The discrete redesign of a design on the ZOH model at Ts (same Q and R, mapped poles
 /// z = e^{s Ts}, Kalman filter from the same noise intensities).
 struct RedesignResult {
+  /// The redesigned controller as it runs at Ts (no delay): state feedback, or the predictor
+  /// observer compensator on the ZOH model; its gains are K and L below.
+  design::DigitalController controller;
   Matrix K;                       ///< 1 x n discrete state-feedback gain
   Matrix L;                       ///< n x 1 predictor observer / Kalman gain (compensators, LQG)
   CVector controller_poles;       ///< eig(Ad - Bd K)
@@ -58,6 +62,7 @@ struct RedesignResult {
   /// (design::redesign_lqr_delayed), K_ξ = [K_x, K_u] (1 x (n + 1)), and its loop with the delay
   /// (sim::sampled_delay_aware_state_feedback, method "dlqr_delay_aware").
   Matrix K_delay_aware;
+  std::optional<design::DigitalController> delay_aware_controller;
   std::optional<SampledResult> delay_aware;
   std::string delay_aware_note;  ///< why there is no delay-aware redesign of an LQR design
 };
@@ -87,6 +92,9 @@ struct DigitalResult {
   /// Ts it tells whether a loop at 1/Ts can follow the design at all (|s| Ts > pi: beyond the
   /// Nyquist frequency).
   double fastest_pole = 0;
+  /// The continuous gains as the microcontroller runs them at Ts, no delay (digital_controller);
+  /// nullopt when not realizable at Ts (discrete.note says why).
+  std::optional<design::DigitalController> controller;
   SampledResult discrete;         ///< the continuous gains run digitally, no delay (with responses)
   SampledResult discrete_delay1;  ///< the same with one sample of computation delay
   std::optional<RedesignResult> redesign;
@@ -102,10 +110,16 @@ inline constexpr double kMaxSamplingPeriod = 1.0;
 /// Throws InvalidArgument naming `what` unless kMinSamplingPeriod <= Ts <= kMaxSamplingPeriod.
 void check_sampling_period(const std::string& what, double Ts);
 
-/// The spectral radius of the sampled-data loop of a continuous design at Ts: PIDs in backward
-/// Euler form (sim::sampled_pid), state feedback through a ZOH (sim::sampled_state_feedback),
-/// compensators and LQG regulators emulated by Tustin (sim::emulated_compensator).
-/// Throws as those functions.
+/// A continuous design as the digital controller that runs its gains at Ts: PIDs in backward
+/// Euler form (design::realize_pid), state feedback sampled and held
+/// (design::realize_state_feedback), compensators and LQG regulators emulated by Tustin
+/// (design::realize_emulated_compensator). Throws as those functions (NoSolution: not
+/// realizable at this Ts).
+design::DigitalController digital_controller(const DesignResult& d, const ModelAnalysis& model, double Ts,
+                                             sim::ComputationDelay delay = sim::ComputationDelay::kNone);
+
+/// The sampled-data loop of a continuous design at Ts: sim::sampled_loop(model.sys,
+/// digital_controller(d, model, Ts, delay)). Throws as those functions.
 sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
                                      sim::ComputationDelay delay);
 

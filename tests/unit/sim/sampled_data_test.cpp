@@ -297,7 +297,7 @@ TEST(SampledDataPid, ParallelRealizationIsTheDiscretePid) {
     for (design::DiscretizationMethod integral :
          {design::DiscretizationMethod::kBackwardEuler, design::DiscretizationMethod::kTustin}) {
       const design::DiscretePidOptions o{integral, design::DiscretizationMethod::kBackwardEuler};
-      const lti::StateSpace c = pid_realization(pid, Ts, o);
+      const lti::StateSpace c = design::pid_realization(pid, Ts, o);
       const lti::TransferFunction g = design::discrete_pid(pid, Ts, o).controller;
       ASSERT_EQ(c.nx(), 2);
       EXPECT_DOUBLE_EQ(c.ts(), Ts);
@@ -309,8 +309,8 @@ TEST(SampledDataPid, ParallelRealizationIsTheDiscretePid) {
     }
   }
   // PD: one state; P: none.
-  EXPECT_EQ(pid_realization(design::Pid{-2209.0, 0.0, -70.0, 0.0}, 0.01).nx(), 1);
-  EXPECT_EQ(pid_realization(design::Pid{-2209.0, 0.0, 0.0, 0.0}, 0.01).nx(), 0);
+  EXPECT_EQ(design::pid_realization(design::Pid{-2209.0, 0.0, -70.0, 0.0}, 0.01).nx(), 1);
+  EXPECT_EQ(design::pid_realization(design::Pid{-2209.0, 0.0, 0.0, 0.0}, 0.01).nx(), 0);
 }
 
 TEST(SampledDataPid, TinySamplingPeriodsAgreeWithSixtyDigits) {

@@ -1,0 +1,133 @@
+// Digital controllers as values: each realization's law against its defining formula, the loop
+// sim::sampled_loop builds from it against closed forms written out here, and the errors.
+#include "motobalance/design/digital_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/lti/conversions.hpp"
+#include "motobalance/sim/sampled_data.hpp"
+
+namespace motobalance::design {
+namespace {
+
+lti::StateSpace random_plant(std::mt19937& rng, Eigen::Index n, Eigen::Index m, Eigen::Index p, bool with_d) {
+  std::normal_distribution<double> g;
+  const auto rnd = [&](Eigen::Index r, Eigen::Index c) {
+    Matrix M(r, c);
+    for (Eigen::Index i = 0; i < r; ++i)
+      for (Eigen::Index j = 0; j < c; ++j) M(i, j) = g(rng);
+    return M;
+  };
+  return lti::ss(rnd(n, n), rnd(n, m), rnd(p, n), with_d ? Matrix(0.3 * rnd(p, m)) : Matrix::Zero(p, m));
+}
+
+// H(z) of a discrete model at one point z.
+CMatrix frequency_response(const lti::StateSpace& s, Complex z) {
+  const Eigen::Index n = s.nx();
+  const CMatrix zI_A = z * CMatrix::Identity(n, n) - s.A().cast<Complex>();
+  return s.C().cast<Complex>() * zI_A.partialPivLu().solve(s.B().cast<Complex>()) + s.D().cast<Complex>();
+}
+
+TEST(DigitalController, StateFeedbackLoopIsAMinusBK) {
+  std::mt19937 rng(7);
+  const lti::StateSpace P = random_plant(rng, 4, 2, 1, false);
+  const Matrix K = Matrix::Random(2, 4);
+  const lti::StateSpace cl = state_feedback_loop(P, K);
+  EXPECT_EQ(cl.A(), P.A() - P.B() * K);  // bit for bit: the loop the designs' responses use
+  EXPECT_EQ(cl.B(), P.B());
+  EXPECT_EQ(cl.C(), Matrix::Identity(4, 4));
+  EXPECT_EQ(cl.D(), Matrix::Zero(4, 2));
+  EXPECT_THROW(state_feedback_loop(P, Matrix::Ones(1, 4)), DimensionError);
+}
+
+// With a direct feedthrough D the loop u = r - Dc (C x + D u) is solved:
+// u = (I + Dc D)^-1 (r - Dc C x), so A_cl = Ad - Bd (I + Dc D)^-1 Dc C.
+TEST(DigitalController, SampledLoopSolvesTheAlgebraicLoop) {
+  std::mt19937 rng(11);
+  const double Ts = 0.05;
+  const lti::StateSpace P = random_plant(rng, 3, 2, 2, true);
+  const Matrix Dc = 0.5 * Matrix::Random(2, 2);
+  DigitalController c = realize_emulation(lti::ss(Dc), Ts, lti::C2dMethod::kZoh, "static");
+  const sim::SampledLoop loop = sim::sampled_loop(P, c);
+  const lti::StateSpace Pd = sim::zoh_model(P, Ts);
+  const Matrix E = (Matrix::Identity(2, 2) + Dc * P.D()).inverse();
+  EXPECT_LT((loop.closed_loop.A() - (Pd.A() - Pd.B() * E * Dc * P.C())).norm(), 1e-12);
+  EXPECT_LT((loop.closed_loop.B() - Pd.B() * E).norm(), 1e-12);
+  // Outputs [y; u]: u = E r - E Dc C x.
+  EXPECT_LT((loop.closed_loop.C().bottomRows(2) + E * Dc * P.C()).norm(), 1e-12);
+  EXPECT_LT((loop.closed_loop.D().bottomRows(2) - E).norm(), 1e-12);
+}
+
+TEST(DigitalController, PidLawIsDiscretePid) {
+  const Pid pid{-280.0, -60.0, -23.0, 0.004};
+  for (const DiscretizationMethod mi :
+       {DiscretizationMethod::kForwardEuler, DiscretizationMethod::kBackwardEuler,
+        DiscretizationMethod::kTustin}) {
+    const DiscretePidOptions o{mi, DiscretizationMethod::kBackwardEuler};
+    const DigitalController c = realize_pid(pid, 0.01, o);
+    EXPECT_EQ(c.form, DigitalForm::kPid);
+    EXPECT_FALSE(c.full_state);
+    EXPECT_DOUBLE_EQ(c.Ts(), 0.01);
+    const lti::StateSpace ref = lti::ss(discrete_pid(pid, 0.01, o).controller);
+    for (const Complex z : {Complex(0.3, 0.4), Complex(-0.7, 0.1), Complex(1.5, -0.2)}) {
+      const Complex a = frequency_response(c.law, z)(0, 0), b = frequency_response(ref, z)(0, 0);
+      EXPECT_LT(std::abs(a - b), 1e-10 * std::abs(b));
+    }
+  }
+  EXPECT_EQ(realize_pid(pid, 0.01).method, "pid_backward_euler");
+  EXPECT_EQ(
+      realize_pid(pid, 0.01, {DiscretizationMethod::kTustin, DiscretizationMethod::kBackwardEuler}).method,
+      "pid_tustin_backward_euler");
+}
+
+TEST(DigitalController, ObserverCompensatorKeepsItsNumbers) {
+  std::mt19937 rng(3);
+  const lti::StateSpace Pd = lti::c2d(random_plant(rng, 3, 1, 1, false), 0.01, lti::C2dMethod::kZoh);
+  const Matrix K = Matrix::Random(1, 3), L = Matrix::Random(3, 1);
+  const DigitalController c = realize_observer_compensator(Pd, K, L, "compensator_mapped_poles");
+  EXPECT_EQ(c.K, K);
+  EXPECT_EQ(c.L, L);
+  EXPECT_EQ(c.model.A(), Pd.A());
+  // Predictor form (4.40): Ac = A - BK - LC, Bc = L, Cc = K.
+  EXPECT_LT((c.law.A() - (Pd.A() - Pd.B() * K - L * Pd.C())).norm(), 1e-14);
+  EXPECT_EQ(c.law.B(), L);
+  EXPECT_EQ(c.law.C(), K);
+  EXPECT_THROW(realize_observer_compensator(lti::ss(Pd.A(), Pd.B(), Pd.C(), Pd.D()), K, L, "x"),
+               TimebaseError);
+}
+
+TEST(DigitalController, DelayAwareRunsOnlyWithItsDelay) {
+  const lti::StateSpace P =
+      lti::ss(Matrix{{0.0, 1.0}, {2.0, 0.0}}, Matrix{{0.0}, {1.0}}, Matrix{{1.0, 0.0}}, Matrix::Zero(1, 1));
+  const Matrix Kxi{{5.0, 2.0, 0.3}};
+  const DigitalController c = realize_delay_aware_state_feedback(Kxi, 2, 0.01);
+  EXPECT_EQ(c.delay, ComputationDelay::kOneSample);
+  EXPECT_TRUE(c.full_state);
+  EXPECT_THROW(c.with_delay(ComputationDelay::kNone), InvalidArgument);
+  DigitalController wrong = c;
+  wrong.delay = ComputationDelay::kNone;
+  EXPECT_THROW(sim::sampled_loop(P, wrong), InvalidArgument);
+  EXPECT_THROW(realize_delay_aware_state_feedback(Matrix::Ones(1, 2), 2, 0.01), DimensionError);
+  // The same value and the wrapper give the same loop.
+  EXPECT_EQ(sim::sampled_loop(P, c).closed_loop.A(),
+            sim::sampled_delay_aware_state_feedback(P, Kxi, 0.01).closed_loop.A());
+}
+
+TEST(DigitalController, BadInput) {
+  EXPECT_THROW(realize_state_feedback(Matrix::Constant(1, 2, std::nan("")), 0.01), InvalidArgument);
+  EXPECT_THROW(realize_state_feedback(Matrix::Ones(1, 2), 0.0), InvalidArgument);
+  EXPECT_THROW(realize_state_feedback(Matrix::Ones(1, 2), -0.01), InvalidArgument);
+  EXPECT_THROW(realize_emulation(lti::ss(Matrix::Ones(1, 1), 0.01), 0.01, lti::C2dMethod::kTustin, "x"),
+               TimebaseError);
+  const lti::StateSpace Pd =
+      lti::ss(Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1), 0.01);
+  EXPECT_THROW(realize_emulated_compensator(Pd, Matrix::Ones(1, 1), Matrix::Ones(1, 1), 0.01), TimebaseError);
+}
+
+}  // namespace
+}  // namespace motobalance::design
