@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "detail.hpp"
@@ -304,22 +305,31 @@ PlaceResult place(const MatrixRef& A, const MatrixRef& B, const CVector& poles) 
   }
   const Matrix Vr = svd.matrixV().leftCols(r);
   const Matrix Br = svd.matrixU().leftCols(r) * svd.singularValues().head(r).asDiagonal();
-  auto evaluate = [&](Matrix K) {
+  // A gain that is not finite (the eigenvector matrix X singular to working precision, as for
+  // nearly coincident poles next to a badly graded A) is no candidate.
+  auto evaluate = [&](Matrix K) -> std::optional<PlaceResult> {
+    if (!K.allFinite() || !(A - B * K).allFinite()) return std::nullopt;
     PlaceResult res;
     res.achieved_poles = detail::eigenvalues(A - B * K);
     res.max_relative_error = detail::max_matched_relative_error(poles, res.achieved_poles);
     res.K = std::move(K);
     return res;
   };
-  PlaceResult first = evaluate(Vr * place_full_rank(A, Br, poles));
+  const std::optional<PlaceResult> first = evaluate(Vr * place_full_rank(A, Br, poles));
+  if (!first) {
+    throw NoSolution(
+        "place: the computed gain is not finite: the eigenvectors of the requested poles are numerically "
+        "dependent (poles too close together for this A and B)");
+  }
   // Second pass in the coordinates that balance the closed loop just found: with large gains
   // the eigenvectors are strongly graded and the first pass loses their small components.
   // x = D x~ gives A~ = D^{-1} A D, B~ = D^{-1} B and K = K~ D^{-1}.
-  const Vector d = detail::balancing_scale(A - B * first.K);
+  const Vector d = detail::balancing_scale(A - B * first->K);
   const Matrix As = d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
   const Matrix Bs = d.cwiseInverse().asDiagonal() * Br;
-  PlaceResult second = evaluate(Vr * place_full_rank(As, Bs, poles) * d.cwiseInverse().asDiagonal());
-  return second.max_relative_error <= first.max_relative_error ? second : first;
+  const std::optional<PlaceResult> second =
+      evaluate(Vr * place_full_rank(As, Bs, poles) * d.cwiseInverse().asDiagonal());
+  return second && second->max_relative_error <= first->max_relative_error ? *second : *first;
 }
 
 PlaceResult place(const MatrixRef& A, const MatrixRef& B, const Vector& poles) {

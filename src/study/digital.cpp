@@ -184,6 +184,35 @@ ThesisC2dResult thesis_c2d(const DesignResult& d, const ModelAnalysis& model) {
   return r;
 }
 
+// Why design `d` has no discrete redesign, or nullopt when it has one: a PID has no redesign
+// rule, a given gain no poles to map, a compensator or LQG none when its controller has none.
+std::optional<std::string> no_redesign_reason(const DesignResult& d,
+                                              const std::map<std::string, DigitalResult>& earlier) {
+  switch (d.spec.kind) {
+    case DesignKind::kPid:
+      return "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital form "
+             "is "
+             "the backward-Euler PID of the sampled-data loop";
+    case DesignKind::kPlace:
+      if (d.spec.poles.size() == 0)
+        return "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)";
+      return std::nullopt;
+    case DesignKind::kLqr:
+      return std::nullopt;
+    case DesignKind::kCompensator:
+    case DesignKind::kLqg: {
+      const auto it = earlier.find(d.spec.controller);
+      if (it == earlier.end())
+        return fmt::format("the controller {} has no digital result to take K from", d.spec.controller);
+      if (!it->second.redesign)
+        return fmt::format("the controller {} has no discrete redesign ({})", d.spec.controller,
+                           it->second.redesign_note);
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
 RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
                            const std::map<std::string, DigitalResult>& earlier, double Ts) {
   const lti::StateSpace& sys = model.sys;
@@ -205,16 +234,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
     r.discrete.responses = impulse_responses(loop, model, d.spec.window, Ts, false);
   };
   const auto controller_K = [&]() -> const Matrix& {
-    const auto it = earlier.find(d.spec.controller);
-    if (it == earlier.end())
-      throw NoSolution(
-          fmt::format("the controller {} has no digital result to take K from", d.spec.controller));
-    const DigitalResult& c = it->second;
-    if (!c.redesign) {
-      throw NoSolution(
-          fmt::format("the controller {} has no discrete redesign ({})", d.spec.controller, c.redesign_note));
-    }
-    return c.redesign->K;
+    return earlier.at(d.spec.controller).redesign->K;  // present: see no_redesign_reason
   };
   const auto finish_compensator = [&](const std::string& method) {
     r.controller_poles = earlier.find(d.spec.controller)->second.redesign->controller_poles;  // checked above
@@ -224,13 +244,8 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
   };
   switch (d.spec.kind) {
     case DesignKind::kPid:
-      throw NoSolution(
-          "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital form is "
-          "the backward-Euler PID of the sampled-data loop");
+      break;  // no_redesign_reason
     case DesignKind::kPlace: {
-      if (d.spec.poles.size() == 0)
-        throw NoSolution(
-            "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)");
       const design::PlaceResult p = design::redesign_place(sys, d.spec.poles, Ts);  // z = e^{s Ts}
       r.K = p.K;
       r.design_error = p.max_relative_error;
@@ -248,7 +263,7 @@ RedesignResult redesign_of(const DesignResult& d, const ModelAnalysis& model,
         design::DigitalController c = design::realize_delay_aware_state_feedback(la.K, n, Ts);
         r.delay_aware = to_result(sim::sampled_loop(sys, c), Ts, c.method);
         r.delay_aware_controller = std::move(c);
-      } catch (const Error& e) {
+      } catch (const NoSolution& e) {
         r.delay_aware_note = e.what();
       }
       break;
@@ -369,10 +384,14 @@ DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis&
     if (loop && delay == sim::ComputationDelay::kNone && d.spec.kind != DesignKind::kLqg)
       out.responses = impulse_responses(*loop, model, d.spec.window, Ts, d.spec.kind == DesignKind::kPid);
   }
-  try {
-    r.redesign = redesign_of(d, model, earlier, Ts);
-  } catch (const Error& e) {
-    r.redesign_note = e.what();
+  if (const std::optional<std::string> reason = no_redesign_reason(d, earlier)) {
+    r.redesign_note = *reason;
+  } else {
+    try {
+      r.redesign = redesign_of(d, model, earlier, Ts);
+    } catch (const NoSolution& e) {  // the redesign itself fails at this Ts (e.g. the ZOH model's placement)
+      r.redesign_note = e.what();
+    }
   }
   if (d.spec.thesis_c2d) r.thesis_c2d = thesis_c2d(d, model);
   return r;

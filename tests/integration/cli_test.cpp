@@ -117,6 +117,20 @@ TEST(Cli, ReproduceDigitalJsonAndTsOption) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   }();
   EXPECT_NE(md.find("## Digital implementation at Ts = 0.005 s"), std::string::npos);
+  // The longest accepted Ts: fast placements cannot be redesigned there (z = e^{-60 s}), which the
+  // report states per design; the run itself succeeds.
+  const CliRun slow = run("reproduce --no-figures --ts 1 --out " + (d / "slow").string() + " --json " +
+                          (d / "slow.json").string());
+  ASSERT_EQ(slow.status, 0) << slow.out;
+  const auto js = nlohmann::json::parse(std::ifstream(d / "slow.json"));
+  int refused = 0;
+  for (const auto& x : js["designs"]) {
+    if (x["kind"] != "pid" && x["redesign"].is_null()) {
+      ++refused;
+      EXPECT_FALSE(x["redesign_note"].get<std::string>().empty()) << x["id"];
+    }
+  }
+  EXPECT_GT(refused, 0);
   for (const char* bad : {"0", "-1", "nan", "x"}) {
     const CliRun r =
         run(std::string("reproduce --no-figures --ts ") + bad + " --out " + (d / "bad").string());

@@ -44,8 +44,9 @@ struct PlaceResult {
 ///
 /// Throws DimensionError for sizes that do not fit or a number of poles other than n,
 /// InvalidArgument for non-finite entries or poles and a set not closed under conjugation,
-/// NoSolution for an uncontrollable pair (analysis::is_controllable) and for a pole repeated
-/// more than rank(B) times.
+/// NoSolution for an uncontrollable pair (analysis::is_controllable), for a pole repeated
+/// more than rank(B) times, and when the computed gain is not finite (the eigenvectors of the
+/// requested poles numerically dependent).
 PlaceResult place(const MatrixRef& A, const MatrixRef& B, const CVector& poles);
 /// place with real poles.
 PlaceResult place(const MatrixRef& A, const MatrixRef& B, const Vector& poles);

@@ -10,6 +10,7 @@
 #include "design_fixtures.hpp"
 #include "motobalance/analysis/controllability.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/lti/c2d.hpp"
 
 namespace motobalance::design {
 namespace {
@@ -188,6 +189,26 @@ TEST(PlaceErrors, BadInputThrows) {
 TEST(PlaceErrors, UncontrollablePairThrows) {
   const Matrix A{{-1.0, 0.0}, {0.0, 2.0}}, B{{1.0}, {0.0}};
   EXPECT_THROW(place(A, B, Vector{{-1.0, -2.0}}), NoSolution);
+}
+
+// Fast poles mapped at a long sampling period, z = e^{s Ts} for s = -60, -30, -20 at Ts = 1 s on
+// the ZOH model (entries of e^{A Ts} ~ 1e4): the requested eigenvectors are dependent to working
+// precision. The refusal says so (NoSolution), instead of an error about a non-finite matrix.
+TEST(PlaceErrors, NumericallyDependentEigenvectorsThrowNoSolution) {
+  // The kit's linearization (`motobalance model`).
+  const Matrix A{{0.0, 1.0, 0.0},
+                 {96.51250837380675, 0.0, 0.019437655802772385},
+                 {-96.51250837380675, 0.0, -0.661256509987218}};
+  const Matrix B{{0.0}, {-1.0230345159353886}, {34.80297420985358}};
+  const lti::StateSpace Pd =
+      lti::c2d(lti::ss(A, B, Matrix{{1.0, 0.0, 0.0}}, Matrix::Zero(1, 1)), 1.0, lti::C2dMethod::kZoh);
+  const Vector z{{std::exp(-60.0), std::exp(-30.0), std::exp(-20.0)}};
+  try {
+    const PlaceResult r = place(Pd.A(), Pd.B(), z);
+    ADD_FAILURE() << "expected NoSolution; K = " << r.K << ", pole error " << r.max_relative_error;
+  } catch (const NoSolution& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
 }
 
 // Octave 7.3.0 (SLICOT SB01BD) reference data for Table 4.1 on every robot file, continuous and
