@@ -187,6 +187,46 @@ void hamiltonian_pencil(const Scaled& s, Matrix& F2, Matrix& E2) {
   E2 = (Wt * E).bottomLeftCorner(2 * n, 2 * n);
 }
 
+// A compressed pencil in scaled coordinates: `build` makes it from the data scaled by (e, t);
+// the state scaling e is the symplectic part of dggbal's balance of the pencil of the data
+// scaled in the inputs only.
+using PencilBuilder = void (*)(const Scaled&, Matrix&, Matrix&);
+Scaled balance_pencil(PencilBuilder build, const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q,
+                      const MatrixRef& R, const MatrixRef& N, const Vector& t) {
+  const Eigen::Index n = A.rows();
+  const lapack_int n2 = static_cast<lapack_int>(2 * n);
+  Matrix F2, E2;
+  build(scale_problem(A, B, Q, R, N, Vector::Ones(n), t), F2, E2);
+  Vector lscale = Vector::Ones(2 * n), rscale = Vector::Ones(2 * n);
+  lapack_int ilo = 0, ihi = 0;
+  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
+                     rscale.data()) != 0) {
+    rscale.setOnes();
+  }
+  return scale_problem(A, B, Q, R, N, symplectic_scale(rscale), t);
+}
+
+// The generalized real Schur form of F - z E with the eigenvalues `select` accepts first
+// (dgges); `what` names the pencil in the error.
+struct OrderedQz {
+  Matrix Z;  // right Schur vectors
+  Vector ar, ai, be;
+  lapack_int selected = 0;
+};
+OrderedQz ordered_qz(Matrix F, Matrix E, LAPACK_D_SELECT3 select, std::string_view what) {
+  const Eigen::Index n2 = F.rows();
+  const lapack_int ld = static_cast<lapack_int>(n2);
+  OrderedQz q{Matrix(n2, n2), Vector(n2), Vector(n2), Vector(n2), 0};
+  double dummy = 0.0;
+  const lapack_int info =
+      LAPACKE_dgges(LAPACK_COL_MAJOR, 'N', 'V', 'S', select, ld, F.data(), ld, E.data(), ld, &q.selected,
+                    q.ar.data(), q.ai.data(), q.be.data(), &dummy, 1, q.Z.data(), ld);
+  if (info != 0) {
+    throw NoSolution(fmt::format("{}: the ordered QZ form failed (dgges info {})", what, info));
+  }
+  return q;
+}
+
 // Selection of the n leftmost eigenvalues of a real Schur form (a complex pair counts twice and
 // is taken whole); empty when the n-th and (n+1)-th are the two halves of one pair.
 std::vector<lapack_logical> leftmost(const Vector& wr, const Vector& wi, Eigen::Index n) {
@@ -383,30 +423,13 @@ Candidate care_schur(const Scaled& s) {
 Candidate care_pencil(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                       const MatrixRef& N) {
   const Eigen::Index n = A.rows();
-  const lapack_int n2 = static_cast<lapack_int>(2 * n);
+  const Scaled s = balance_pencil(hamiltonian_pencil, A, B, Q, R, N, Vector::Ones(B.cols()));
   Matrix F2, E2;
-  const Vector ones_u = Vector::Ones(B.cols());
-  hamiltonian_pencil(scale_problem(A, B, Q, R, N, Vector::Ones(n), ones_u), F2, E2);
-  Vector lscale = Vector::Ones(2 * n), rscale = Vector::Ones(2 * n);
-  lapack_int ilo = 0, ihi = 0;
-  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
-                     rscale.data()) != 0) {
-    rscale.setOnes();
-  }
-  const Scaled s = scale_problem(A, B, Q, R, N, symplectic_scale(rscale), ones_u);
   hamiltonian_pencil(s, F2, E2);
-  Matrix Z(2 * n, 2 * n);
-  Vector ar(2 * n), ai(2 * n), be(2 * n);
-  double dummy = 0.0;
-  lapack_int sdim = 0;
-  const lapack_int info =
-      LAPACKE_dgges(LAPACK_COL_MAJOR, 'N', 'V', 'S', select_left_half_plane, n2, F2.data(), n2, E2.data(), n2,
-                    &sdim, ar.data(), ai.data(), be.data(), &dummy, 1, Z.data(), n2);
-  if (info != 0) {
-    throw NoSolution(
-        fmt::format("care: the ordered QZ form of the Hamiltonian pencil failed (dgges info {})", info));
-  }
-  const std::string boundary = describe(nearest_to_boundary(ar, ai, be, false), false);
+  const OrderedQz q =
+      ordered_qz(std::move(F2), std::move(E2), select_left_half_plane, "care: the Hamiltonian pencil");
+  const lapack_int sdim = q.selected;
+  const std::string boundary = describe(nearest_to_boundary(q.ar, q.ai, q.be, false), false);
   if (sdim != static_cast<lapack_int>(n)) {
     throw NoSolution(
         fmt::format("care: no stabilizing solution: the Hamiltonian pencil has {} eigenvalues in the open "
@@ -414,7 +437,7 @@ Candidate care_pencil(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q
                     "not {}; {}",
                     sdim, n, boundary));
   }
-  return Candidate{s, solution_from_basis(Z.leftCols(n), "care", boundary), boundary};
+  return Candidate{s, solution_from_basis(q.Z.leftCols(n), "care", boundary), boundary};
 }
 
 }  // namespace
@@ -496,34 +519,16 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
   detail::check_riccati_data(A, B, Q, R, N);
   const Eigen::Index n = A.rows(), m = B.cols();
   if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(m, 0), CVector(0), 0.0};
-  const lapack_int n2 = static_cast<lapack_int>(2 * n);
 
   // Scaling: inputs to a unit-diagonal R, then the symplectic part of LAPACK's balance of the
   // compressed pencil (its right scaling, which acts on [x; lambda]).
-  const Vector t = input_scale(R);
+  const Scaled s = balance_pencil(symplectic_pencil, A, B, Q, R, N, input_scale(R));
   Matrix F2, E2;
-  symplectic_pencil(scale_problem(A, B, Q, R, N, Vector::Ones(n), t), F2, E2);
-  Vector lscale = Vector::Ones(2 * n), rscale = Vector::Ones(2 * n);
-  lapack_int ilo = 0, ihi = 0;
-  if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', n2, F2.data(), n2, E2.data(), n2, &ilo, &ihi, lscale.data(),
-                     rscale.data()) != 0) {
-    rscale.setOnes();
-  }
-  const Scaled s = scale_problem(A, B, Q, R, N, symplectic_scale(rscale), t);
   symplectic_pencil(s, F2, E2);
-
-  Matrix Z(2 * n, 2 * n);
-  Vector ar(2 * n), ai(2 * n), be(2 * n);
-  double dummy = 0.0;
-  lapack_int sdim = 0;
-  const lapack_int info =
-      LAPACKE_dgges(LAPACK_COL_MAJOR, 'N', 'V', 'S', select_inside_unit_circle, n2, F2.data(), n2, E2.data(),
-                    n2, &sdim, ar.data(), ai.data(), be.data(), &dummy, 1, Z.data(), n2);
-  if (info != 0) {
-    throw NoSolution(
-        fmt::format("dare: the ordered QZ form of the symplectic pencil failed (dgges info {})", info));
-  }
-  const std::string boundary = describe(nearest_to_boundary(ar, ai, be, true), true);
+  const OrderedQz q =
+      ordered_qz(std::move(F2), std::move(E2), select_inside_unit_circle, "dare: the symplectic pencil");
+  const lapack_int sdim = q.selected;
+  const std::string boundary = describe(nearest_to_boundary(q.ar, q.ai, q.be, true), true);
   if (sdim != static_cast<lapack_int>(n)) {
     throw NoSolution(
         fmt::format("dare: no stabilizing solution: the symplectic pencil has {} eigenvalues inside the unit "
@@ -531,7 +536,7 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
                     "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the circle); {}",
                     sdim, n, boundary));
   }
-  Matrix S = solution_from_basis(Z.leftCols(n), "dare", boundary);
+  Matrix S = solution_from_basis(q.Z.leftCols(n), "dare", boundary);
 
   // Newton (Hewer) refinement: Ac' dS Ac - dS = -Res(S), mapped by the Cayley transform
   // F = (Ac - I)(Ac + I)^{-1} to the Lyapunov equation F' dS + dS F = -2 (Ac + I)^{-T} Res (Ac + I)^{-1}.
