@@ -13,18 +13,6 @@ namespace {
 
 std::string c(Complex z) { return detail::complex_text(z); }
 
-std::string ts_max_text(const SampledResult& s) {
-  if (!s.Ts_max_searched) return "not searched";
-  if (!s.Ts_max) return fmt::format("none (not stable at the smallest period searched, {:g} s)", s.ts_lo);
-  if (*s.Ts_max >= s.ts_hi) return fmt::format(">= {:g} s (stable over the whole range searched)", s.ts_hi);
-  return fmt::format("{:.4g} s", *s.Ts_max);
-}
-
-std::string verdict(const SampledResult& s) {
-  if (!s.realizable) return fmt::format("not realizable ({})", s.note);
-  return fmt::format("spectral radius {:.6f}, {}", s.spectral_radius, analysis::to_string(s.stability));
-}
-
 // Where a pole of the sampled continuous loop lies, relative to the unit circle, beyond rounding.
 std::string circle_position(double magnitude) {
   const double d = magnitude - 1.0;
@@ -61,7 +49,7 @@ Finding thesis_c2d_finding(const DigitalResult& g) {
   text += fmt::format(
       "The thesis calls this discrete loop {}; its poles make it {}. The loop the robot would run at the "
       "thesis's Ts = {} s (ZOH plant, backward-Euler PID, no delay): {}. ",
-      t.spec.thesis_verdict, analysis::to_string(c2d_verdict), t.spec.Ts, verdict(t.sampled));
+      t.spec.thesis_verdict, analysis::to_string(c2d_verdict), t.spec.Ts, sampled_verdict_text(t.sampled));
   text += t.spec.thesis_verdict == sampled
               ? fmt::format("The thesis's conclusion ({}) holds for the sampled-data loop.",
                             t.spec.thesis_verdict)
@@ -69,12 +57,24 @@ Finding thesis_c2d_finding(const DigitalResult& g) {
                             t.spec.thesis_verdict, sampled);
   text +=
       fmt::format(" At the study's Ts = {} s: {}; with one sample of delay: {}; Ts_max = {}; with delay, {}.",
-                  g.Ts, verdict(g.discrete), verdict(g.discrete_delay1), ts_max_text(g.discrete),
-                  ts_max_text(g.discrete_delay1));
+                  g.Ts, sampled_verdict_text(g.discrete), sampled_verdict_text(g.discrete_delay1),
+                  ts_max_text(g.discrete), ts_max_text(g.discrete_delay1));
   return Finding{fmt::format("§3.2, eq. {}", t.spec.equation), text};
 }
 
 }  // namespace
+
+std::string ts_max_text(const SampledResult& s) {
+  if (!s.Ts_max_searched) return "not searched";
+  if (!s.Ts_max) return fmt::format("none (not stable at the smallest period searched, {:g} s)", s.ts_lo);
+  if (*s.Ts_max >= s.ts_hi) return fmt::format(">= {:g} s (stable over the whole range searched)", s.ts_hi);
+  return fmt::format("{:.4g} s", *s.Ts_max);
+}
+
+std::string sampled_verdict_text(const SampledResult& s) {
+  if (!s.realizable) return fmt::format("not realizable ({})", s.note);
+  return fmt::format("spectral radius {:.6f}, {}", s.spectral_radius, analysis::to_string(s.stability));
+}
 
 std::vector<Finding> digital_findings(const Reproduction& r) {
   std::vector<Finding> out;

@@ -95,12 +95,8 @@ std::string responses_csv(const std::vector<study::ResponseResult>& responses) {
 
 std::string digital_text(const study::DigitalResult& g) {
   const auto loop = [](const study::SampledResult& s) {
-    std::string t = fmt::format("spectral radius {}, {}", report::num(s.spectral_radius, 6),
-                                analysis::to_string(s.stability));
-    if (s.Ts_max_searched)
-      t += s.Ts_max ? fmt::format("; Ts_max = {} s", report::num(*s.Ts_max, 4))
-                    : "; Ts_max: none (unstable at 1e-6 s)";
-    return t;
+    const std::string v = study::sampled_verdict_text(s);
+    return s.Ts_max_searched ? fmt::format("{}; Ts_max = {}", v, study::ts_max_text(s)) : v;
   };
   Lines lines{
       {"method", g.discrete.method},
