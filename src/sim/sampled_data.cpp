@@ -218,18 +218,6 @@ TsMaxResult ts_max(const std::function<analysis::Stability(double)>& verdict, co
   return search([&](double Ts) { return verdict(Ts) == analysis::Stability::kStable; }, options);
 }
 
-Vector log_grid(double lo, double hi, int count) {
-  check::positive("log_grid: lo", lo);
-  check::positive("log_grid: hi", hi);
-  if (!(hi > lo)) throw InvalidArgument(fmt::format("log_grid: hi = {} must exceed lo = {}", hi, lo));
-  if (count < 2) throw InvalidArgument(fmt::format("log_grid: count = {} must be >= 2", count));
-  Vector g(count);
-  const double span = std::log(hi / lo);
-  for (int k = 0; k < count; ++k) g(k) = lo * std::exp(span * k / (count - 1));
-  g(count - 1) = hi;
-  return g;
-}
-
 SpectralRadiusCurve spectral_radius_curve(const std::function<double(double)>& spectral_radius,
                                           const VectorRef& Ts_grid) {
   if (!spectral_radius) throw InvalidArgument("spectral_radius_curve: the function is empty");

@@ -29,8 +29,10 @@ CVector freqresp(const lti::Zpk& g, const VectorRef& omega);
 CVector freqresp(const lti::StateSpace& sys, const VectorRef& omega, Eigen::Index output = 0,
                  Eigen::Index input = 0);
 
-/// `points` frequencies spaced logarithmically from `w_min` to `w_max` (rad/s), both included.
-/// Throws InvalidArgument unless 0 < w_min < w_max (finite) and points >= 2.
+/// `points` values spaced logarithmically from `w_min` to `w_max` (frequencies in rad/s, or
+/// sampling periods), 10^(a + (b - a) k / (points - 1)) with a = log10 w_min, b = log10 w_max;
+/// both ends exactly as given. Throws InvalidArgument unless 0 < w_min < w_max (finite) and
+/// points >= 2.
 Vector log_grid(double w_min, double w_max, Eigen::Index points);
 
 /// Bode data on a frequency grid: magnitude 20 log10 |G| in dB and phase arg G in degrees,

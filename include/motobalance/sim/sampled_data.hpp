@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 
+#include "motobalance/analysis/frequency.hpp"
 #include "motobalance/analysis/stability.hpp"
 #include "motobalance/core/types.hpp"
 #include "motobalance/design/compensator.hpp"
@@ -204,9 +205,8 @@ TsMaxResult ts_max(const std::function<double(double)>& spectral_radius, const T
 TsMaxResult ts_max(const std::function<analysis::Stability(double)>& verdict,
                    const TsMaxOptions& options = {});
 
-/// `count` logarithmically spaced values from `lo` to `hi` inclusive: lo (hi/lo)^(k/(count-1)),
-/// the last one exactly hi. Throws InvalidArgument unless 0 < lo < hi (finite) and count >= 2.
-Vector log_grid(double lo, double hi, int count);
+/// Logarithmically spaced sampling periods (analysis::log_grid: both ends included exactly).
+using analysis::log_grid;
 
 /// A spectral radius against the sampling period, for a figure.
 struct SpectralRadiusCurve {
