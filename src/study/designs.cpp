@@ -19,6 +19,7 @@
 #include "motobalance/design/observer.hpp"
 #include "motobalance/design/pidtune.hpp"
 #include "motobalance/design/place.hpp"
+#include "motobalance/lti/conversions.hpp"
 #include "motobalance/sim/response.hpp"
 #include "motobalance/study/digital.hpp"
 #include "toml_util.hpp"
@@ -393,6 +394,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
   switch (spec.kind) {
     case DesignKind::kPid: {
       const design::ClosedLoop cl = design::pid_closed_loop(model.tf, spec.pid);  // feedback(G, C), §3.1
+      r.design = PidDesign{spec.pid, cl};
       r.closed_loop_poles = cl.poles;
       r.stability = cl.stability;
       r.margins = analysis::margin(cl.loop);
@@ -408,6 +410,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
     case DesignKind::kPlace: {
       require_length("poles", spec.poles.size(), n, "one per state of the model");
       const design::PlaceResult p = design::place(A, B, spec.poles);  // §4.4
+      r.design = PlaceDesign{p};
       r.K = p.K;
       r.design_error = p.max_relative_error;
       state_feedback_responses(r, model, dt);
@@ -429,6 +432,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
         if (r.R.size() == 0) r.R = w.R;
       }
       const design::LqrResult l = design::lqr(A, B, r.Q, r.R);  // eqs. (4.18)-(4.19)
+      r.design = LqrDesign{r.Q, r.R, l};
       r.K = l.K;
       r.design_error = l.residual;
       state_feedback_responses(r, model, dt);
@@ -440,6 +444,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       r.controller_poles = ctrl.controller_poles;
       r.observer_poles = design::faster_poles(ctrl.controller_poles, spec.observer_factor);
       const design::ObserverResult obs = design::observer_gain(A, C, r.observer_poles);  // §4.6
+      r.design = CompensatorDesign{r.K, obs};
       r.L = obs.L;
       r.design_error = obs.max_relative_error;
       // The closed loop of appendix .5 in [x; e] coordinates, eq. (4.39); impulse at the plant input.
@@ -462,6 +467,7 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       require_size("Qn", spec.Qn, n, n, "noise on every state");
       require_size("Rn", spec.Rn, C.rows(), C.rows(), "one row and column per output");
       const design::LqeResult k = design::lqe(A, Matrix::Identity(n, n), C, spec.Qn, spec.Rn);  // Table 5.1
+      r.design = LqgDesign{r.K, k};
       r.L = k.L;
       r.observer_poles = k.estimator_poles;
       r.design_error = k.residual;
@@ -480,6 +486,32 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
   }
   compare_printed(r);
   return r;
+}
+
+lti::StateSpace continuous_loop(const DesignResult& d, const ModelAnalysis& model) {
+  struct Loop {
+    const ModelAnalysis& model;
+    lti::StateSpace operator()(const std::monostate&) const {
+      throw InvalidArgument("continuous_loop: the result has no typed design");
+    }
+    lti::StateSpace operator()(const PidDesign& p) const { return lti::ss(p.loop.closed_loop); }
+    lti::StateSpace operator()(const PlaceDesign& p) const {
+      return design::state_feedback_loop(model.sys, p.place.K);
+    }
+    lti::StateSpace operator()(const LqrDesign& l) const {
+      return design::state_feedback_loop(model.sys, l.lqr.K);
+    }
+    lti::StateSpace operator()(const CompensatorDesign& c) const {
+      return design::compensator_closed_loop(model.sys, c.K, c.observer.L).system;
+    }
+    lti::StateSpace operator()(const LqgDesign& g) const {
+      return design::lqg_closed_loop(model.sys, g.K, g.filter.L);
+    }
+    lti::StateSpace operator()(const GivenGain& g) const {
+      return design::state_feedback_loop(model.sys, g.K);
+    }
+  };
+  return std::visit(Loop{model}, d.design);
 }
 
 }  // namespace motobalance::study

@@ -194,7 +194,7 @@ std::optional<std::string> no_redesign_reason(const DesignResult& d,
              "is "
              "the backward-Euler PID of the sampled-data loop";
     case DesignKind::kPlace:
-      if (d.spec.poles.size() == 0)
+      if (std::holds_alternative<GivenGain>(d.design))
         return "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)";
       return std::nullopt;
     case DesignKind::kLqr:
@@ -315,17 +315,32 @@ void check_sampling_period(const std::string& what, double Ts) {
 
 design::DigitalController digital_controller(const DesignResult& d, const ModelAnalysis& model, double Ts,
                                              sim::ComputationDelay delay) {
-  switch (d.spec.kind) {
-    case DesignKind::kPid:
-      return design::realize_pid(d.spec.pid, Ts, kPidForm, delay);
-    case DesignKind::kPlace:
-    case DesignKind::kLqr:
-      return design::realize_state_feedback(d.K, Ts, "state_feedback_zoh", delay);
-    case DesignKind::kCompensator:
-    case DesignKind::kLqg:
-      return design::realize_emulated_compensator(model.sys, d.K, d.L, Ts, lti::C2dMethod::kTustin, delay);
-  }
-  throw InvalidArgument("digital_controller: unknown design kind");
+  struct Realize {
+    const ModelAnalysis& model;
+    double Ts;
+    sim::ComputationDelay delay;
+    design::DigitalController operator()(const std::monostate&) const {
+      throw InvalidArgument("digital_controller: the result has no typed design");
+    }
+    design::DigitalController operator()(const PidDesign& p) const {
+      return design::realize_pid(p.pid, Ts, kPidForm, delay);
+    }
+    design::DigitalController operator()(const PlaceDesign& p) const { return state_feedback(p.place.K); }
+    design::DigitalController operator()(const LqrDesign& l) const { return state_feedback(l.lqr.K); }
+    design::DigitalController operator()(const GivenGain& g) const { return state_feedback(g.K); }
+    design::DigitalController operator()(const CompensatorDesign& c) const {
+      return design::realize_emulated_compensator(model.sys, c.K, c.observer.L, Ts, lti::C2dMethod::kTustin,
+                                                  delay);
+    }
+    design::DigitalController operator()(const LqgDesign& g) const {
+      return design::realize_emulated_compensator(model.sys, g.K, g.filter.L, Ts, lti::C2dMethod::kTustin,
+                                                  delay);
+    }
+    design::DigitalController state_feedback(const Matrix& K) const {
+      return design::realize_state_feedback(K, Ts, "state_feedback_zoh", delay);
+    }
+  };
+  return std::visit(Realize{model, Ts, delay}, d.design);
 }
 
 sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,

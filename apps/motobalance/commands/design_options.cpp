@@ -158,6 +158,7 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
     c.spec.id = "given";
     c.spec.kind = study::DesignKind::kPlace;
     c.K = parse_numbers("--K", K_text, n).transpose();
+    c.design = study::GivenGain{c.K};
     c.controller_poles = analysis::pole(design::state_feedback_loop(model.sys, c.K));
     c.closed_loop_poles = c.controller_poles;
     return c;
@@ -176,7 +177,7 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
 }
 
 Lines controller_lines(const study::DesignResult& c) {
-  if (c.spec.id == "given")
+  if (std::holds_alternative<study::GivenGain>(c.design))
     return {{"controller", "the given state feedback"}, {"K", report::matrix(c.K, 5)}};
   if (c.spec.kind == study::DesignKind::kPlace) {
     return {{"controller", "pole placement"},
@@ -191,7 +192,7 @@ Lines controller_lines(const study::DesignResult& c) {
 }
 
 nlohmann::json controller_json(const study::DesignResult& c) {
-  if (c.spec.id == "given") {
+  if (std::holds_alternative<study::GivenGain>(c.design)) {
     return {{"id", "given"},
             {"K", report::to_json(c.K)},
             {"controller_poles", report::to_json(c.controller_poles)}};

@@ -43,6 +43,7 @@ study::DesignResult simulate_state_feedback(const study::ModelAnalysis& model, c
   d.spec.kind = study::DesignKind::kPlace;
   d.spec.window = grid.window;
   d.K = K;
+  d.design = study::GivenGain{K};
   const lti::StateSpace cl = design::state_feedback_loop(model.sys, K);
   d.controller_poles = analysis::pole(cl);
   d.closed_loop_poles = d.controller_poles;

@@ -4,11 +4,16 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "motobalance/analysis/margins.hpp"
 #include "motobalance/analysis/stability.hpp"
+#include "motobalance/design/kalman.hpp"
+#include "motobalance/design/lqr.hpp"
+#include "motobalance/design/observer.hpp"
 #include "motobalance/design/pid.hpp"
+#include "motobalance/design/place.hpp"
 #include "motobalance/design/ziegler_nichols.hpp"
 #include "motobalance/sim/metrics.hpp"
 #include "motobalance/study/chapter2.hpp"
@@ -63,9 +68,39 @@ struct ResponseResult {
   sim::ResponseMetrics metrics;
 };
 
+/// The design-layer result of each kind, as the design step computed it (DesignResult::design).
+struct PidDesign {
+  design::Pid pid;
+  design::ClosedLoop loop;  ///< feedback(G, C), every pole kept
+};
+struct PlaceDesign {
+  design::PlaceResult place;
+};
+struct LqrDesign {
+  Matrix Q, R;  ///< the weights used (explicit, or Bryson's rule)
+  design::LqrResult lqr;
+};
+struct CompensatorDesign {
+  Matrix K;  ///< the controller design's gain
+  design::ObserverResult observer;
+};
+struct LqgDesign {
+  Matrix K;  ///< the controller design's gain
+  design::LqeResult filter;
+};
+/// A state-feedback gain given as it is (no design step, no poles to map).
+struct GivenGain {
+  Matrix K;
+};
+using TypedDesign =
+    std::variant<std::monostate, PidDesign, PlaceDesign, LqrDesign, CompensatorDesign, LqgDesign, GivenGain>;
+
 /// Everything computed for one design.
 struct DesignResult {
   DesignSpec spec;
+  /// The design step's own result (std::monostate until one is set); the fields below
+  /// summarize it for the report.
+  TypedDesign design;
   Matrix K;                   ///< 1 x n (state feedback, compensators, LQG)
   Matrix L;                   ///< n x 1 (observers, Kalman filters)
   Matrix Q, R;                ///< the weights used (lqr)
@@ -96,6 +131,13 @@ std::vector<DesignSpec> parse_designs(const std::string& toml_text, const std::s
 /// messages do not name the design: the caller prefixes it (in_context).
 DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
                         const std::map<std::string, DesignResult>& earlier, double dt);
+
+/// The continuous closed loop of a design run by run_design, every pole kept, input at the plant
+/// input (the thesis's impulse): feedback(G, C) for a PID, x' = (A - BK) x + B r with every state
+/// as output for state feedback, the observer-based loop in [x; e] (eq. (4.39)) for a
+/// compensator and in [x; e] (eq. (5.16)) for LQG. Throws InvalidArgument for a result without
+/// its typed design.
+lti::StateSpace continuous_loop(const DesignResult& d, const ModelAnalysis& model);
 
 /// A response and its metrics (sim::response_metrics, final value 0). Throws InvalidArgument
 /// "the response NAME diverges: it overflows at t = ... s (sample k of N; ...)" when an entry
