@@ -52,7 +52,7 @@ motobalance_layer(sim plant design analysis lti core)
 target_link_libraries(motobalance_sim PUBLIC motobalance_embedded)
 motobalance_layer(study sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)
-motobalance_layer(report study plant analysis lti io core)
+motobalance_layer(report study plant design analysis lti io core)
 target_link_libraries(motobalance_report PUBLIC nlohmann_json::nlohmann_json)
 
 # Built-in data (default study) compiled into the study layer.

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "motobalance/design/ziegler_nichols.hpp"
 #include "motobalance/study/chapter2.hpp"
 #include "motobalance/study/designs.hpp"
 #include "motobalance/study/model_analysis.hpp"
