@@ -36,7 +36,8 @@ target_include_directories(motobalance_embedded INTERFACE
 add_library(motobalance::embedded ALIAS motobalance_embedded)
 
 # One static library per layer; the dependency lists are the allowed include directions
-# (docs/architecture.md), checked by the `layering` test.
+# (docs/architecture.md): each layer compiles against an include root holding only the layers it
+# may see (cmake/Layers.cmake), and the `Layering` test checks that every direct include is declared.
 motobalance_layer(core)
 target_link_libraries(motobalance_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE motobalance_lapack)
 motobalance_layer(io core)
@@ -48,8 +49,7 @@ motobalance_layer(design analysis lti core)
 target_link_libraries(motobalance_design PRIVATE motobalance_lapack)
 motobalance_layer(plant lti core)
 target_link_libraries(motobalance_plant PRIVATE tomlplusplus::tomlplusplus)
-motobalance_layer(sim plant design analysis lti core)
-target_link_libraries(motobalance_sim PUBLIC motobalance_embedded)
+motobalance_layer(sim plant design analysis lti core embedded)
 motobalance_layer(study sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)
 motobalance_layer(report study plant design analysis lti io core)
@@ -62,6 +62,8 @@ add_library(motobalance INTERFACE)
 target_link_libraries(motobalance INTERFACE motobalance_core motobalance_io motobalance_lti motobalance_analysis
                                             motobalance_design motobalance_plant motobalance_sim
                                             motobalance_study motobalance_report motobalance_embedded)
+target_include_directories(motobalance INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 add_library(motobalance::motobalance ALIAS motobalance)
 
 add_subdirectory(apps/motobalance)

@@ -16,9 +16,8 @@ set(layer_spec "embedded=")
 foreach(l IN LISTS layers)
   get_property(deps GLOBAL PROPERTY MOTOBALANCE_LAYER_DEPS_${l})
   string(REPLACE ";" "," deps "${deps}")
-  list(APPEND layer_spec "${l}=${deps},embedded")
+  list(APPEND layer_spec "${l}=${deps}")
 endforeach()
-string(REPLACE ";" "|" layer_arg "${layer_spec}")
 add_test(NAME Layering COMMAND ${CMAKE_COMMAND} "-DLAYERS=${layer_spec}" -DROOT=${PROJECT_SOURCE_DIR}
                                -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
 
