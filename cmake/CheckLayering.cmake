@@ -1,5 +1,8 @@
-# Script mode: fails when a header or source of a layer includes a motobalance header of a layer it
-# may not use. LAYERS is "name=dep1,dep2;name2=..." (generated from CMakeLists.txt), ROOT the tree.
+# Script mode: fails when a public header, source or private header of a layer includes a motobalance
+# header of a layer it did not declare. LAYERS is "name=dep1,dep2;name2=..." (generated from
+# CMakeLists.txt), ROOT the tree. The compiler's wall (cmake/Layers.cmake) lets through the transitive
+# closure of the deps; this check asks for the direct include to be declared too.
+cmake_minimum_required(VERSION 3.25)
 set(errors "")
 foreach(entry IN LISTS LAYERS)
   string(REPLACE "=" ";" parts "${entry}")
@@ -14,7 +17,8 @@ foreach(entry IN LISTS LAYERS)
   if(layer STREQUAL "embedded")
     file(GLOB_RECURSE files ${ROOT}/embedded/include/*.hpp)
   else()
-    file(GLOB_RECURSE files ${ROOT}/include/motobalance/${layer}/*.hpp ${ROOT}/src/${layer}/*.cpp)
+    file(GLOB_RECURSE files ${ROOT}/include/motobalance/${layer}/*.hpp ${ROOT}/src/${layer}/*.cpp
+                            ${ROOT}/src/${layer}/*.hpp)
   endif()
   foreach(f IN LISTS files)
     file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]motobalance/")

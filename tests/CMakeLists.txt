@@ -20,6 +20,11 @@ foreach(l IN LISTS layers)
 endforeach()
 add_test(NAME Layering COMMAND ${CMAKE_COMMAND} "-DLAYERS=${layer_spec}" -DROOT=${PROJECT_SOURCE_DIR}
                                -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+# The regex check reads private headers too.
+add_test(NAME LayeringCheckPrivateHeaders
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/layering_check
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_regex.cmake)
 
 # Formatting: clang-format must leave every C++ file unchanged.
 find_program(CLANG_FORMAT clang-format)
