@@ -20,6 +20,11 @@ foreach(l IN LISTS layers)
 endforeach()
 add_test(NAME Layering COMMAND ${CMAKE_COMMAND} "-DLAYERS=${layer_spec}" -DROOT=${PROJECT_SOURCE_DIR}
                                -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+# The compiler's wall: each layer's own include root hides the layers it may not use.
+add_test(NAME LayeringWall
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DBINARY_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/layering_wall
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/wall.cmake)
 # The regex check reads private headers too.
 add_test(NAME LayeringCheckPrivateHeaders
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
