@@ -16,11 +16,20 @@ set(layer_spec "embedded=")
 foreach(l IN LISTS layers)
   get_property(deps GLOBAL PROPERTY MOTOBALANCE_LAYER_DEPS_${l})
   string(REPLACE ";" "," deps "${deps}")
-  list(APPEND layer_spec "${l}=${deps},embedded")
+  list(APPEND layer_spec "${l}=${deps}")
 endforeach()
-string(REPLACE ";" "|" layer_arg "${layer_spec}")
 add_test(NAME Layering COMMAND ${CMAKE_COMMAND} "-DLAYERS=${layer_spec}" -DROOT=${PROJECT_SOURCE_DIR}
                                -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
+# The compiler's wall: each layer's own include root hides the layers it may not use.
+add_test(NAME LayeringWall
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DBINARY_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/layering_wall
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/wall.cmake)
+# The regex check reads private headers too.
+add_test(NAME LayeringCheckPrivateHeaders
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/layering_check
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_regex.cmake)
 
 # Formatting: clang-format must leave every C++ file unchanged.
 find_program(CLANG_FORMAT clang-format)
