@@ -2,15 +2,14 @@
 // crossover, for continuous and discrete loops, together with the closed-loop poles that decide
 // stability.
 //
-// A warning that matters for this project: the classical margins describe distances of the
+// A warning for open-loop unstable plants: the classical margins describe distances of the
 // Nyquist curve from -1, not stability. For a loop with open-loop poles in the unstable region
-// (the motorcycle has one at s = +9.8) the Nyquist criterion requires the curve to encircle -1
-// counter-clockwise once per such pole, and positive margins can belong to an unstable loop
-// (or negative ones to a stable one). Margins therefore carries the closed-loop poles (roots of
-// den L + num L, nothing cancelled), their classification, and the open- and closed-loop
-// unstable pole counts P and Z with the Nyquist encirclement count N = Z - P they imply.
-// A gain margin below 1 (negative dB) is a "lower" gain margin: the loop reaches -1 when its
-// gain is reduced by that factor, as happens for open-loop unstable plants.
+// the Nyquist criterion requires the curve to encircle -1 counter-clockwise once per such pole, and positive
+// margins can belong to an unstable loop (or negative ones to a stable one). Margins therefore carries the
+// closed-loop poles (roots of den L + num L, nothing cancelled), their classification, and the open- and
+// closed-loop unstable pole counts P and Z with the Nyquist encirclement count N = Z - P they imply. A gain
+// margin below 1 (negative dB) is a "lower" gain margin: the loop reaches -1 when its gain is reduced by that
+// factor, as happens for open-loop unstable plants.
 #pragma once
 
 #include <optional>

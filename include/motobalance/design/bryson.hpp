@@ -16,8 +16,7 @@ struct BrysonWeights {
 
 /// Bryson's rule (Bryson and Ho, "Applied Optimal Control", 1975; thesis §4.5): each state and
 /// input is weighted by the inverse square of its largest acceptable absolute value, so that
-/// every term of the cost is 1 at its limit. The thesis takes θ_max = 0.1 rad,
-/// θ̇_max = 2 rad/s, ω_max = 300 rad/s, V_max = 12 V (eqs. (4.24)-(4.27)).
+/// every term of the cost is 1 at its limit (the thesis's limits: docs/thesis-findings.md).
 ///
 /// Sizes: `max_abs_state` n values, `max_abs_input` m values, each finite and > 0 (n, m >= 1).
 /// Throws InvalidArgument otherwise (DimensionError for an empty vector).

@@ -29,7 +29,7 @@ enum class LoopCoordinates {
 
 /// The observer-based compensator from y to -u: x_c' = A_c x_c + B_c y, and
 /// u = -(C_c x_c + D_c y), to be closed with negative feedback, lti::feedback(plant, compensator),
-/// as MATLAB's feedback(G, tf(ss(Ac, Bc, Cc, D))) in appendix .5.
+/// as MATLAB's feedback(G, tf(ss(Ac, Bc, Cc, D))) (thesis appendix .5).
 ///
 /// Predictor form, eq. (4.40) (with the plant's D included): A_c = A - BK - L(C - DK), B_c = L,
 /// C_c = K, D_c = 0, on the plant's timebase (continuous or discrete).
@@ -42,7 +42,7 @@ enum class LoopCoordinates {
 lti::StateSpace compensator(const lti::StateSpace& plant, const MatrixRef& K, const MatrixRef& L,
                             EstimatorForm form = EstimatorForm::kPredictor);
 
-/// The thesis's continuous compensator (4.40) from raw matrices (D = 0): ss(A - BK - LC, L, K, 0).
+/// The continuous compensator of eq. (4.40) from raw matrices (D = 0): ss(A - BK - LC, L, K, 0).
 lti::StateSpace compensator(const MatrixRef& A, const MatrixRef& B, const MatrixRef& C, const MatrixRef& K,
                             const MatrixRef& L);
 
@@ -59,8 +59,8 @@ struct CompensatorLoop {
 };
 
 /// The closed loop of the plant and its observer-based compensator, driven by an input r added at
-/// the plant input (u = r - K x̂, the impulse input of thesis Tables 4.7-4.15), with all 2n states
-/// as outputs (C = I, D = 0), on the plant's timebase. No pole is cancelled.
+/// the plant input (u = r - K x̂, the input of an impulse response taken at the plant input), with all 2n
+/// states as outputs (C = I, D = 0), on the plant's timebase. No pole is cancelled.
 ///
 /// In [x; e] coordinates:
 ///   predictor: x' = (A - BK) x + BK e + B r,            e' = (A - LC) e + (B - LD) r;

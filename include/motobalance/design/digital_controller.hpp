@@ -95,8 +95,9 @@ DigitalController realize_delay_aware_state_feedback(const MatrixRef& K, Eigen::
 /// discretized by design::discrete_pid alone, realized by lti::ss and joined by lti::parallel
 /// (states [integral; derivative]). Its transfer function is discrete_pid's; the realization
 /// keeps Kp and Ki in entries of their own: in the single companion form of the combined
-/// polynomial they survive only in the low digits of Kd / Ts-sized coefficients (at Ts = 1e-6 the
-/// thesis's Ki Ts = 6e-5 sits next to Kd / Ts = 2.3e7), which decides the slow closed-loop poles.
+/// polynomial they survive only in the low digits of Kd / Ts-sized coefficients (for a PID with
+/// Ki Ts much smaller than Kd / Ts, as at a tiny Ts), and they decide the slow closed-loop poles
+/// (an example with numbers: docs/thesis-findings.md).
 /// Throws as design::discrete_pid.
 lti::StateSpace pid_realization(const Pid& pid, double Ts, const DiscretePidOptions& options = {});
 
@@ -121,7 +122,7 @@ DigitalController realize_observer_compensator(const lti::StateSpace& model, con
 DigitalController realize_emulation(const lti::StateSpace& controller, double Ts, lti::C2dMethod method,
                                     std::string name, ComputationDelay delay = ComputationDelay::kNone);
 
-/// The continuous observer-based compensator (thesis eq. (4.40)) of a continuous plant with
+/// The continuous observer-based compensator (eq. (4.40)) of a continuous plant with
 /// continuous gains K, L, emulated: realize_emulation(design::compensator(plant, K, L), Ts, method,
 /// "compensator_tustin" / "compensator_zoh"). Throws TimebaseError for a discrete plant.
 DigitalController realize_emulated_compensator(const lti::StateSpace& plant, const MatrixRef& K,
@@ -130,8 +131,8 @@ DigitalController realize_emulated_compensator(const lti::StateSpace& plant, con
                                                ComputationDelay delay = ComputationDelay::kNone);
 
 /// The state-feedback closed loop of a design, x' = (A - BK) x + B r with every state as output:
-/// lti::feedback(ss(A, B, I, 0), ss(K)) on the plant's timebase (the loop the thesis's impulse
-/// responses are taken of: impulse at the plant input r). Throws DimensionError unless K is
+/// lti::feedback(ss(A, B, I, 0), ss(K)) on the plant's timebase (the loop of an impulse response
+/// taken at the plant input r). Throws DimensionError unless K is
 /// m x n.
 lti::StateSpace state_feedback_loop(const lti::StateSpace& plant, const MatrixRef& K);
 

@@ -1,5 +1,5 @@
-// Discrete-time forms of the parallel PID (thesis §3.2 runs its controllers at Ts = 0.01 s):
-// the z-domain transfer function and the difference equation a microcontroller executes.
+// Discrete-time forms of the parallel PID (thesis §3.2): the z-domain transfer function and the
+// difference equation a microcontroller executes.
 #pragma once
 
 #include "motobalance/design/pid.hpp"

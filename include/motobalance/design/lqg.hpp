@@ -15,9 +15,9 @@ namespace motobalance::design {
 /// - `regulator`: the compensator from y to -u, compensator(sys, K, L) (eq. (4.40)), to be closed
 ///   with negative feedback.
 /// - `closed_loop`: eq. (5.16), states [x; e] (e = x - x̂), inputs [w; v] (n + p), outputs the
-///   2n states:  A_cl = [A - BK, BK; 0, A - LC], B_cl = [I, 0; I, -L], C_cl = I, D_cl = 0;
-///   the model `ss([A-B*KK B*KK; zeros(3,3) A-LLL*C], ...)` of appendix .6, whose initial
-///   response from [x(0); e(0)] (eq. (5.19)) is Figures 5.3-5.6.
+///   2n states:  A_cl = [A - BK, BK; 0, A - LC], B_cl = [I, 0; I, -L], C_cl = I, D_cl = 0
+///   (the model of thesis appendix .6: docs/thesis-findings.md); its initial response from
+///   [x(0); e(0)] is eq. (5.19).
 /// - `closed_loop_poles`: eig(A_cl) = eig(A - BK) ∪ eig(A - LC) (computed block by block),
 ///   sorted by descending real part, then imaginary part.
 struct LqgResult {

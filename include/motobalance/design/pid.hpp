@@ -1,5 +1,6 @@
 // The PID controller of thesis §3.1 in parallel form, its transfer-function and state-space
-// forms, and the closed loop the thesis analyses (appendix .4: tfPID = feedback(tfu, Cpi)).
+// forms, and its closed loop feedback(G, C) with the controller in the feedback path (as thesis
+// appendix .4, tfPID = feedback(tfu, Cpi)).
 #pragma once
 
 #include "motobalance/analysis/stability.hpp"
@@ -10,8 +11,9 @@
 namespace motobalance::design {
 
 /// Parallel-form PID gains: C(s) = Kp + Ki / s + Kd s / (Tf s + 1). Tf = 0 is the ideal
-/// derivative of eq. (3.2), C(s) = Kp + Ki / s + Kd s. For the motorcycle the gains are
-/// negative (its high-frequency gain is negative; docs/conventions.md).
+/// derivative of eq. (3.2), C(s) = Kp + Ki / s + Kd s. In the negative-feedback loop
+/// closed_loop(G, C) a plant with a negative high-frequency gain needs negative gains
+/// (the motorcycle's case: docs/conventions.md).
 struct Pid {
   double Kp = 0.0;  ///< proportional gain
   double Ki = 0.0;  ///< integral gain (1/s)
@@ -34,10 +36,13 @@ lti::StateSpace pid_ss(const Pid& c);
 /// C(j omega), the controller's frequency response (omega in rad/s).
 Complex pid_response(const Pid& c, double omega);
 
-/// A SISO closed loop of plant G and controller C in the thesis's arrangement: G in the forward
-/// path, C in the feedback path, negative feedback: T = feedback(G, C) = G / (1 + G C).
-/// This is the transfer from a signal added at the plant input (the thesis applies its impulse
-/// there) to the output y.
+/// A SISO closed loop of plant G and controller C with the CONTROLLER IN THE FEEDBACK PATH:
+/// G in the forward path, C measuring y, negative feedback, u = r - C y:
+/// T = feedback(G, C) = G / (1 + G C), the transfer from a signal r added at the PLANT INPUT
+/// (an input disturbance, or the impulse of an impulse response taken there) to the output y.
+/// It is not the reference-to-output loop C G / (1 + C G) = lti::feedback(C * G, 1) (controller
+/// in the forward path): both have the poles of 1 + G C, but the numerator is nG dC here and
+/// nC nG there. The thesis's PID loops are this one (docs/thesis-findings.md).
 struct ClosedLoop {
   lti::TransferFunction closed_loop;  ///< nG dC / (dG dC + nG nC), no factor cancelled
   lti::TransferFunction loop;         ///< L = G C = nG nC / (dG dC)
@@ -51,8 +56,9 @@ struct ClosedLoop {
 /// and a derivative filter), n for PD. Throws TimebaseError when G is discrete, InvalidArgument
 /// for invalid gains, NoSolution when 1 + G C is identically zero.
 ClosedLoop pid_closed_loop(const lti::TransferFunction& G, const Pid& c);
-/// The same with any controller transfer function C on G's timebase (for example a discretized
-/// PID with a discretized plant). Throws TimebaseError on mixed timebases.
+/// The same arrangement (C in the feedback path, input at the plant input: T = G / (1 + G C)) with
+/// any controller transfer function C on G's timebase (for example a discretized PID with a
+/// discretized plant). Throws TimebaseError on mixed timebases, NoSolution as pid_closed_loop.
 ClosedLoop closed_loop(const lti::TransferFunction& G, const lti::TransferFunction& C);
 
 }  // namespace motobalance::design

@@ -1,14 +1,7 @@
 // PID tuning for an exact crossover frequency and phase margin (the targets of the thesis's
 // MATLAB pidtune, §3.1.3), solved in closed form, with the true closed-loop stability reported.
 //
-// Findings on the thesis's plant (appendix .2 matrices): the thesis's pidtune gains Kp = -256,
-// Ki = -733, Kd = -22.4 (ideal derivative) give one gain crossover at 19.952 rad/s with phase
-// margin 59.913 deg, and one phase crossover at 5.0366 rad/s with a lower gain margin 0.46530
-// (-6.65 dB: scaling the gains by 0.465 puts -1 on the Nyquist curve); closed-loop poles -15.901, -3.8419
-// +- 5.3414i, -0.0085753 (stable). Their ratio Ti / Td = (Kp / Ki) / (Kd / Kp) = 3.99, which is why the
-// default rule below (Ti = 4 Td) reproduces them: for wc = 20 rad/s and PM = 60 deg it gives
-// Kp = -256.33, Ki = -732.04, Kd = -22.439 (test PidtuneThesis), and MATLAB's 20 rad/s and 60 deg
-// exactly, where the thesis's rounded gains give 19.952 rad/s and 59.913 deg.
+// The default rule Ti = 4 Td is the ratio of the thesis's pidtune gains (docs/thesis-findings.md).
 #pragma once
 
 #include "motobalance/analysis/margins.hpp"

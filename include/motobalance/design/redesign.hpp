@@ -1,4 +1,4 @@
-// Discrete redesign at a sampling period Ts of the thesis's continuous designs: the same weights,
+// Discrete redesign at a sampling period Ts of continuous designs: the same weights,
 // poles or noise intensities applied to the zero-order-hold model of the plant, so that the gains
 // are exact for the sampled plant instead of being continuous gains run by a sampler.
 #pragma once
@@ -24,6 +24,10 @@ CVector map_poles(const Vector& s_poles, double Ts);
 /// minimizes sum_k x[k]'Q x[k] + u[k]'R u[k] for x[k+1] = Ad x[k] + Bd u[k],
 /// (Ad, Bd) = lti::c2d(sys, Ts, kZoh). Scaling both weights by Ts (the Riemann sum of the
 /// continuous cost) leaves K unchanged, so K tends to the continuous lqr gain as Ts -> 0.
+/// This is NOT MATLAB's lqrd(A, B, Q, R, Ts), which minimizes the continuous cost
+/// ∫ x'Q x + u'R u dt over the held input and so uses the sampled weights Qd, Rd and a cross
+/// weight Nd (integrals of e^{A t} over one period) in dlqr; both gains tend to the continuous
+/// lqr gain as Ts -> 0, but they differ at any finite Ts.
 /// Sizes: Q n x n, R m x m. Throws TimebaseError when `sys` is discrete, InvalidArgument for a
 /// bad Ts, and as dlqr.
 LqrResult redesign_lqr(const lti::StateSpace& sys, const MatrixRef& Q, const MatrixRef& R, double Ts);

@@ -40,8 +40,9 @@ struct RiccatiResult {
 /// of the compressed extended pencil [A 0 B; -Q -A' -N; N' B' R] - s [I 0 0; 0 I 0; 0 0 0]
 /// (Van Dooren 1981; ordered QZ, dgges; states scaled by dggbal, inputs not scaled) is tried:
 /// it never inverts R and keeps the small eigenvalues that B R^{-1} B' rounds away in H when R
-/// is tiny (the motorcycle with Q = 1e8 I, R = 1e-6: poles -3.5e8 and -9.68 +- 0.14i; the
-/// relative residual there is about 1e-9, the equation's conditioning, not 1e-16). Either
+/// is tiny next to Q (cheap control, closed-loop poles many decades apart; the relative residual
+/// is then limited by the equation's conditioning, not eps; an example with numbers is in
+/// docs/thesis-findings.md). Either
 /// candidate is then refined by Newton steps (Kleinman 1968; each step
 /// a Lyapunov equation solved by Bartels-Stewart with dtrsyl) as long as they halve the residual.
 ///

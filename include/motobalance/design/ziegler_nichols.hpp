@@ -1,35 +1,14 @@
 // Ziegler-Nichols ultimate-cycle tuning (thesis §3.1.2, Table 3.2), with the ultimate gain and
 // period computed exactly from the model instead of by experiment.
 //
-// Sign convention (the thesis's): the proportional loop is feedback(G, K) = G / (1 + K G), i.e.
+// Sign convention (thesis §3.1.2): the proportional loop is feedback(G, K) = G / (1 + K G), i.e.
 // u = -K y, with characteristic polynomial den G + K num G. Its roots reach the imaginary axis
 // s = j w only where den(jw) + K num(jw) = 0: with num(jw) = Nr + j Ni, den(jw) = Dr + j Di the
 // frequencies are the real roots w >= 0 of Dr Ni - Di Nr (eliminating K), and K = -den/num there.
 //
-// What the exact computation says about the thesis's plant (appendix .2 matrices,
-// G = (-1.0235 s - 0.0080531) / (s^3 + 0.667 s^2 - 96.524 s - 62.509)):
-// - The only imaginary-axis crossing is at w = 0, for K = -den(0)/num(0) = -7762.116: a real
-//   root passes through s = 0. Dr Ni - Di Nr = w (0.6747 w^2 + 63.2) has no other real root.
-// - P control stabilizes exactly for K < -7762.116 (all the real gains below); every K above it,
-//   0 included, leaves one root in the right half plane (the plant's pole at +9.8 for K = 0).
-//   So the ultimate-cycle premise (stable at small gains, oscillating at Ku) fails: the loop is
-//   unstable for small gains, becomes stable at |K| = 7762 and stays stable for all larger |K|.
-// - -7762.116 is what the thesis's rlocfind(-tfu, 0) returns (printed "-7760"), the gain that
-//   puts a closed-loop pole at s = 0, a non-oscillating boundary. At that gain the other poles
-//   are -0.3335 +- 88.588i, a damped oscillation of period 2 pi / 88.588 = 0.070926 s; the
-//   thesis's Pu = 0.07 s is the peak spacing of that damped oscillation in the impulse response
-//   (appendix .4: findpeaks on the 0.01 s grid over 3 s; the same peak search in GNU Octave gives
-//   42 peaks, mean spacing 0.070976 s), not an ultimate period.
-// - Table 3.2 with Ku = -7762.116, P = 0.070926 gives PID Kp = -4657.27, Ti = 0.035463,
-//   Td = 0.0088657, Ki = 2 Kp / P = -131328, Kd = -41.290 (printed -4657, -130000, -41.3: Ki is
-//   rounded to two digits; with P = 0.07 exactly, Ki would be -133065 and Kd -40.75, so the
-//   thesis's Kd shows it used P = 0.0709..., not 0.07) and PD Kp = -6209.69, Kd = -55.05
-//   (printed -6209, -55.1). Ki = 2 Kp / Pu is Kp / Ti with Ti = Pu / 2, consistent.
-// - Closed loops with the printed gains: PID -4657/-130000/-41.3: poles -5.9965 +- 65.291i,
-//   -30.937, -0.0078718 (stable); PD -6209/-55.1: -28.532 +- 73.789i and +0.0019983 (unstable,
-//   printed "-28.5 +- 73i, 0"); PD -2209/-70: -36.166 +- 29.299i and +0.020642 (unstable,
-//   printed "-36 +- 29.2i, 0"). A PD needs |Kp| > 7762.1 for its constant coefficient
-//   -62.509 - 0.0080531 Kp to be positive, so both printed PD loops keep a slow unstable pole.
+// An open-loop unstable plant may violate the method's premise (stable at small gains, oscillating
+// at Ku): the result reports that (premise_holds, reason, the stabilizing gain intervals) next to
+// Ku and Pu. What it finds for the thesis's plant is in docs/thesis-findings.md.
 #pragma once
 
 #include <optional>
@@ -100,7 +79,8 @@ struct ZieglerNicholsResult {
   std::vector<GainInterval> stabilizing;  ///< stabilizing_gains
   CVector boundary_poles;                 ///< closed-loop poles at K = Ku (empty without Ku)
   /// At K = Ku, 2 pi / Im p of the least damped complex pole pair p off the axis, if any: the
-  /// period a simulated impulse response at Ku shows (the thesis's "Pu" for its plant).
+  /// period a simulated impulse response at Ku shows (what a peak search on such a response
+  /// reports when Pu itself is empty).
   std::optional<double> boundary_oscillation_period;
 };
 

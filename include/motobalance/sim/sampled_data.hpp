@@ -1,10 +1,11 @@
 // Sampled-data closed loops: a continuous plant behind a zero-order hold and a sampler, closed by a
-// discrete controller running at Ts (the robot's microcontroller), with or without one sample of
+// discrete controller running at Ts (a microcontroller), with or without one sample of
 // computation delay; and the largest sampling period for which such a loop stays stable.
 //
-// This is the analysis thesis §3.2 approximates by c2d(feedback(G, C), Ts, 'zoh'), which samples the
-// continuous closed loop (its poles are e^{s_cl Ts}, stable for every Ts whenever the continuous loop
-// is) instead of closing the loop around the sampled plant with a discrete controller.
+// This is not c2d(feedback(G, C), Ts, 'zoh'), which samples the continuous closed loop (its poles
+// are e^{s_cl Ts}, stable for every Ts whenever the continuous loop is) instead of closing the loop
+// around the sampled plant with a discrete controller (thesis §3.2 uses the former: see
+// docs/thesis-findings.md).
 #pragma once
 
 #include <functional>
@@ -33,7 +34,7 @@ using design::ComputationDelay;
 /// x_c[k+1] = Ac x_c[k] + Bc y[k], v[k] = Cc x_c[k] + Dc y[k] produces v, and the plant receives
 /// - kNone:      u[k] = r[k] - v[k];
 /// - kOneSample: u[k] = r[k] - w[k], w[k+1] = v[k] (so u[k] = r[k] - v[k-1]).
-/// `r` (m entries) is a signal added at the plant input (the thesis applies its impulses there).
+/// `r` (m entries) is a signal added at the plant input (an input disturbance or impulse).
 ///
 /// - `closed_loop`: the discrete model on the timebase Ts with states [x; x_c; w] (n + nc + nd,
 ///   none removed or cancelled; nd = m with a delay, 0 without), input r, outputs [y; u] (p + m).
@@ -114,8 +115,8 @@ SampledLoop sampled_compensator(const lti::StateSpace& plant, const MatrixRef& K
                                 double Ts, design::EstimatorForm form = design::EstimatorForm::kPredictor,
                                 ComputationDelay delay = ComputationDelay::kNone);
 
-/// Case (c), a PID in a named discrete form, closed around the SISO plant's output in the thesis's
-/// arrangement (feedback(G, C), negative feedback, negative gains for the motorcycle):
+/// Case (c), a PID in a named discrete form in the feedback path of the SISO plant
+/// (feedback(G, C), negative feedback, as design::closed_loop):
 /// controller design::pid_realization(pid, Ts, options) (= design::discrete_pid), u[k] = r[k] - C(z) y.
 /// The continuous gains Kp, Ki, Kd, Tf are used as they are (the PID "realized digitally").
 /// Throws DimensionError for a non-SISO plant, and as design::discrete_pid (InvalidArgument,
@@ -136,7 +137,7 @@ SampledLoop emulated_controller(const lti::StateSpace& plant, const lti::StateSp
                                 lti::C2dMethod method = lti::C2dMethod::kTustin,
                                 ComputationDelay delay = ComputationDelay::kNone);
 
-/// The continuous observer-based compensator (thesis eq. (4.40)) with continuous gains K and L,
+/// The continuous observer-based compensator (eq. (4.40)) with continuous gains K and L,
 /// realized digitally: emulated_controller(plant, design::compensator(plant, K, L), Ts, method,
 /// delay) for a continuous plant. Throws TimebaseError for a discrete plant, and as
 /// design::compensator and emulated_controller.
@@ -173,10 +174,11 @@ struct TsMaxOptions {
 ///
 /// Numerical reach: at small Ts a pole s of the loop sits at |z| = e^{Re(s) Ts}, so
 /// 1 - |z| ~ |Re s| Ts must exceed both the stability tolerance and the eigenvalue error of the
-/// loop matrix (about eps ||A_cl|| times the eigenvalue condition number). For the thesis's PID
-/// (slowest closed-loop poles -0.0029 ± 0.05i) 1 - rho is 2.9e-9 at Ts = 1e-6, which the parallel
-/// PID realization resolves to 0.2 % (tests/oracle/sampled_mpmath.py); loops with observer gains
-/// of 1e7 or more lose all accuracy near Ts = 1e-7 in the [x; x_c] coordinates used here.
+/// loop matrix (about eps ||A_cl|| times the eigenvalue condition number). A PID loop with a
+/// slowest pole at Re s = -0.003 has 1 - rho = 3e-9 at Ts = 1e-6, resolved only by a realization
+/// that keeps Kp and Ki in entries of their own (design::pid_realization); loops with observer
+/// gains of 1e7 or more lose all accuracy near Ts = 1e-7 in the [x; x_c] coordinates used here
+/// (the thesis's cases with their numbers: docs/thesis-findings.md).
 struct TsMaxResult {
   std::optional<double> ts_max;
   std::optional<double> first_unstable;
