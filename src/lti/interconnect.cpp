@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::lti {
@@ -19,6 +21,20 @@ Matrix blkdiag(const Matrix& a, const Matrix& b) {
 void check_sign(int sign) {
   if (sign != 1 && sign != -1)
     throw InvalidArgument(fmt::format("feedback sign is {}: it must be +1 or -1", sign));
+}
+
+void check_gain(double k) {
+  if (!std::isfinite(k)) throw InvalidArgument(fmt::format("the gain k is {}: it must be finite", k));
+}
+
+StateSpace scale_output(const StateSpace& a, double k) {
+  check_gain(k);
+  return StateSpace(a.A(), a.B(), k * a.C(), k * a.D(), a.timebase());
+}
+
+TransferFunction scale_output(const TransferFunction& a, double k) {
+  check_gain(k);
+  return TransferFunction(k * a.num(), a.den(), a.timebase());
 }
 
 }  // namespace
@@ -82,12 +98,14 @@ StateSpace feedback(const StateSpace& g, const StateSpace& h, int sign) {
   return StateSpace(A, B, Cy, Dy, g.timebase());
 }
 
-StateSpace feedback(const StateSpace& g, int sign) {
+StateSpace feedback(const StateSpace& g, double k, int sign) {
+  check_sign(sign);
+  check_gain(k);
   if (g.ny() != g.nu()) {
-    throw DimensionError(
-        fmt::format("unity feedback needs as many outputs as inputs, got {}x{}", g.ny(), g.nu()));
+    throw DimensionError(fmt::format(
+        "feedback through a scalar gain needs as many outputs as inputs, got {}x{}", g.ny(), g.nu()));
   }
-  return feedback(g, ss(Matrix::Identity(g.ny(), g.ny()), g.ts()), sign);
+  return feedback(g, ss(k * Matrix::Identity(g.ny(), g.ny()), g.ts()), sign);
 }
 
 TransferFunction series(const TransferFunction& g1, const TransferFunction& g2) {
@@ -112,5 +130,24 @@ TransferFunction feedback(const TransferFunction& g, const TransferFunction& h, 
   }
   return TransferFunction(poly_mul(g.num(), h.den()), den, g.timebase());
 }
+
+TransferFunction feedback(const TransferFunction& g, double k, int sign) {
+  check_gain(k);
+  return feedback(g, TransferFunction(Polynomial::Constant(1, k), Polynomial::Ones(1), g.timebase()), sign);
+}
+
+StateSpace operator*(const StateSpace& a, const StateSpace& b) { return series(b, a); }
+StateSpace operator+(const StateSpace& a, const StateSpace& b) { return parallel(a, b); }
+StateSpace operator-(const StateSpace& a, const StateSpace& b) { return parallel(a, -b); }
+StateSpace operator-(const StateSpace& a) { return scale_output(a, -1.0); }
+StateSpace operator*(double k, const StateSpace& a) { return scale_output(a, k); }
+StateSpace operator*(const StateSpace& a, double k) { return scale_output(a, k); }
+
+TransferFunction operator*(const TransferFunction& a, const TransferFunction& b) { return series(b, a); }
+TransferFunction operator+(const TransferFunction& a, const TransferFunction& b) { return parallel(a, b); }
+TransferFunction operator-(const TransferFunction& a, const TransferFunction& b) { return parallel(a, -b); }
+TransferFunction operator-(const TransferFunction& a) { return scale_output(a, -1.0); }
+TransferFunction operator*(double k, const TransferFunction& a) { return scale_output(a, k); }
+TransferFunction operator*(const TransferFunction& a, double k) { return scale_output(a, k); }
 
 }  // namespace motobalance::lti

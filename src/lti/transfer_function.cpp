@@ -29,6 +29,16 @@ TransferFunction tf(const Polynomial& num, const Polynomial& den, double Ts) {
   return TransferFunction(num, den, Timebase(Ts));
 }
 
+TransferFunction tf(std::initializer_list<double> num, std::initializer_list<double> den, double Ts) {
+  const auto to_polynomial = [](std::initializer_list<double> c) {
+    Polynomial p(static_cast<Eigen::Index>(c.size()));
+    Eigen::Index i = 0;
+    for (const double v : c) p(i++) = v;
+    return p;
+  };
+  return tf(to_polynomial(num), to_polynomial(den), Ts);
+}
+
 namespace {
 
 void check_conjugate_closed(const char* name, const CVector& v) {

@@ -1,6 +1,8 @@
 // SISO transfer functions num(s)/den(s) (or of z for discrete time).
 #pragma once
 
+#include <initializer_list>
+
 #include "motobalance/lti/polynomial.hpp"
 #include "motobalance/lti/timebase.hpp"
 
@@ -33,5 +35,11 @@ class TransferFunction {
 
 /// MATLAB-style factory: `tf(num, den)` continuous, `tf(num, den, Ts)` discrete.
 TransferFunction tf(const Polynomial& num, const Polynomial& den, double Ts = 0.0);
+/// The same from coefficient lists, highest power first, as MATLAB's `tf([1 2], [1 3 2])`:
+/// `tf({1, 2}, {1, 3, 2})` is (s + 2) / (s^2 + 3 s + 2), `tf({1}, {1, -0.5}, 0.1)` is
+/// 1 / (z - 0.5) with Ts = 0.1 s. (A braced list must not be passed to the Polynomial overload:
+/// Eigen reads two integers as the sizes of a matrix.) An empty numerator is 0. Throws as the
+/// TransferFunction constructor (InvalidArgument for an empty or zero denominator).
+TransferFunction tf(std::initializer_list<double> num, std::initializer_list<double> den, double Ts = 0.0);
 
 }  // namespace motobalance::lti

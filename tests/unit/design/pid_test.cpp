@@ -8,6 +8,7 @@
 
 #include "motobalance/analysis/frequency.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/lti/interconnect.hpp"
 #include "thesis_plant.hpp"
 
 namespace motobalance::design {
@@ -122,6 +123,32 @@ TEST(Pid, ClosedLoopIsGOverOnePlusGc) {
     const Complex expect = G(s) / (1.0 + G(s) * pid_response(c, w));
     EXPECT_NEAR(std::abs(cl.closed_loop(s) - expect), 0.0, 1e-10 * std::abs(expect));
     EXPECT_NEAR(std::abs(cl.loop(s) - G(s) * pid_response(c, w)), 0.0, 1e-10 * std::abs(cl.loop(s)));
+  }
+}
+
+// closed_loop puts C in the feedback path: G / (1 + G C) from the plant input, not the
+// reference loop feedback(C * G, 1) = C G / (1 + C G). For G = 1 / (s (s + 1)) and
+// C = (s + 2) / (s + 5): nG dC = s + 5 over s^3 + 6 s^2 + 6 s + 2, against s + 2 over the same.
+TEST(Pid, ClosedLoopHasTheControllerInTheFeedbackPath) {
+  const lti::TransferFunction G = lti::tf({1}, {1, 1, 0}), C = lti::tf({1, 2}, {1, 5});
+  const ClosedLoop cl = closed_loop(G, C);
+  ASSERT_EQ(cl.closed_loop.num().size(), 2);
+  EXPECT_NEAR(cl.closed_loop.num()(0), 1.0, 1e-14);
+  EXPECT_NEAR(cl.closed_loop.num()(1), 5.0, 1e-14);
+  ASSERT_EQ(cl.closed_loop.den().size(), 4);
+  const lti::TransferFunction T = lti::feedback(C * G, 1);
+  const double den[] = {1.0, 6.0, 6.0, 2.0};
+  ASSERT_EQ(T.den().size(), 4);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(cl.closed_loop.den()(i), den[i], 1e-14);
+    EXPECT_NEAR(T.den()(i), den[i], 1e-14);
+  }
+  ASSERT_EQ(T.num().size(), 2);
+  EXPECT_NEAR(T.num()(0), 1.0, 1e-14);
+  EXPECT_NEAR(T.num()(1), 2.0, 1e-14);
+  for (double w : {0.2, 1.0, 5.0}) {
+    const Complex s(0.0, w);
+    EXPECT_NEAR(std::abs(cl.loop(s) - (C * G)(s)), 0.0, 1e-12 * std::abs(cl.loop(s)));
   }
 }
 
