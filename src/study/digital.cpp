@@ -190,9 +190,8 @@ std::optional<std::string> no_redesign_reason(const DesignResult& d,
                                               const std::map<std::string, DigitalResult>& earlier) {
   switch (d.spec.kind) {
     case DesignKind::kPid:
-      return "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital form "
-             "is "
-             "the backward-Euler PID of the sampled-data loop";
+      return "a PID has no discrete redesign rule here (3 gains for a loop of 4-5 poles); its digital "
+             "form is the backward-Euler PID of the sampled-data loop";
     case DesignKind::kPlace:
       if (std::holds_alternative<GivenGain>(d.design))
         return "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)";
