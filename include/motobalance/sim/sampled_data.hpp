@@ -39,8 +39,9 @@ using design::ComputationDelay;
 ///
 /// - `closed_loop`: the discrete model on the timebase Ts with states [x; x_c; w] (n + nc + nd,
 ///   none removed or cancelled; nd = m with a delay, 0 without), input r, outputs [y; u] (p + m).
-///   With kNone and D Dc != 0 the algebraic loop u = r - Cc x_c - Dc (C x + D u) is solved by
-///   (I + Dc D)^{-1}.
+///   It is lti::feedback(Pd, controller), the controller followed by the delay block
+///   w[k+1] = v[k] with kOneSample, with u = r - v appended as an output; with kNone and
+///   D Dc != 0 feedback solves the algebraic loop u = r - Cc x_c - Dc (C x + D u).
 /// - `plant`: the discrete plant model the loop was built with (the ZOH equivalent).
 /// - `plant_states`, `controller_states`, `delay_states`: n, nc, nd (the blocks of the state).
 /// - `poles`: eig of the closed-loop A (sorted by descending real part, then imaginary part).
