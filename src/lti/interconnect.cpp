@@ -84,7 +84,8 @@ StateSpace feedback(const StateSpace& g, const StateSpace& h, int sign) {
   // y = Cy x + Dy r,  u = Cu x + Du r  (x = [xG; xH]).
   Matrix Cy0(p, nx);
   Cy0 << g.C(), s * g.D() * h.C();
-  const Matrix Cy = lu.solve(Cy0);
+  // (Eigen's solve with an empty right-hand side binds a reference to null: a static loop has none.)
+  const Matrix Cy = nx > 0 ? Matrix(lu.solve(Cy0)) : Matrix(p, 0);
   const Matrix Dy = lu.solve(g.D());
   Matrix Cu(g.nu(), nx);
   Cu << Matrix::Zero(g.nu(), g.nx()), s * h.C();
