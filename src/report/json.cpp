@@ -2,6 +2,7 @@
 #include "motobalance/report/json.hpp"
 
 #include <cmath>
+#include <variant>
 
 namespace motobalance::report {
 
@@ -117,10 +118,13 @@ json responses_json(const std::vector<study::ResponseResult>& responses) {
   return out;
 }
 
-json design_json(const study::DesignResult& d) {
+json loop_json(const study::DesignResult& d) {
   const auto& s = d.spec;
-  json j{{"id", s.id}, {"kind", study::to_string(s.kind)}, {"thesis", s.thesis}, {"window", s.window}};
-  switch (s.kind) {
+  const bool given = std::holds_alternative<study::GivenGain>(d.design);
+  json j{{"id", s.id},
+         {"kind", given ? std::string("state_feedback") : study::to_string(s.kind)},
+         {"window", s.window}};
+  switch (given ? study::DesignKind::kLqr : s.kind) {
     case study::DesignKind::kPid:
       j["Kp"] = s.pid.Kp;
       j["Ki"] = s.pid.Ki;
@@ -137,6 +141,7 @@ json design_json(const study::DesignResult& d) {
       j["poles"] = to_json(s.poles);
       break;
     case study::DesignKind::kLqr:
+      if (given) break;  // a gain given as it is: no design inputs
       j["Q"] = to_json(d.Q);
       j["R"] = to_json(d.R);
       break;
@@ -159,8 +164,14 @@ json design_json(const study::DesignResult& d) {
   if (d.controller_poles.size() > 0) j["controller_poles"] = to_json(d.controller_poles);
   j["closed_loop_poles"] = to_json(d.closed_loop_poles);
   j["stability"] = analysis::to_string(d.stability);
-  j["design_error"] = d.design_error;
   j["responses"] = responses_json(d.responses);
+  return j;
+}
+
+json design_json(const study::DesignResult& d) {
+  json j = loop_json(d);
+  j["thesis"] = d.spec.thesis;
+  j["design_error"] = d.design_error;
   json cmp = json::array();
   for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));
   j["comparisons"] = cmp;

@@ -100,15 +100,8 @@ void run(const Options& o) {
       digital_of(o.common, d, nullptr, model, pid ? "simulate pid" : "simulate");
   std::string out;
   if (o.common.json) {
-    nlohmann::json j = report::design_json(d);
+    nlohmann::json j = report::loop_json(d);
     if (digital) j.update(report::digital_json(*digital));
-    j.erase("design_error");
-    j.erase("comparisons");
-    j.erase("thesis");
-    if (!pid) {
-      j.erase("poles");
-      j["kind"] = "state_feedback";
-    }
     j["schema"] = kSimulationSchema;
     j["robot"] = report::robot_json(model.source);
     j["dt"] = grid.dt;

@@ -22,7 +22,10 @@ nlohmann::json model_body_json(const study::ModelAnalysis& model);
 nlohmann::json model_json(const study::ModelAnalysis& model);
 /// Comparisons and findings of chapter 2.
 nlohmann::json chapter2_json(const study::Chapter2& ch2);
-/// One design of CONTRACT.md: id, thesis, inputs, K/L, poles, stability, responses, comparisons.
+/// A closed loop's facts: id, kind ("state_feedback" for a given gain), window, inputs, K/L,
+/// poles, stability, responses (what `simulate --json` shows).
+nlohmann::json loop_json(const study::DesignResult& d);
+/// One design of CONTRACT.md: loop_json plus thesis, design_error and comparisons.
 nlohmann::json design_json(const study::DesignResult& d);
 /// CONTRACT.md responses: {name: {min, max, peak_time, settling_time (null: not settled)}}.
 nlohmann::json responses_json(const std::vector<study::ResponseResult>& responses);
