@@ -367,11 +367,16 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
     }
     out.push_back(DesignFigure{im_number, im.title, im});
   }
-  // Spectral radius of every design's sampled-data loop against the sampling period.
-  // The curves are computed only when the figure is drawn (`with_data`).
+  // Spectral radius of every design's sampled-data loop against the sampling period: the
+  // study's curves (computed when the figures were asked for, ReproduceOptions::curves).
   study::SpectralRadiusCurves curves;
   if (with_data) {
-    curves = study::spectral_radius_curves(r);
+    if (!r.rho_curves) {
+      throw InvalidArgument(
+          "digital_figures: the reproduction has no spectral-radius curves (run it with "
+          "ReproduceOptions::curves)");
+    }
+    curves = *r.rho_curves;
   } else {
     curves.Ts = Vector::LinSpaced(2, r.ts_max_options.ts_lo, r.ts_max_options.ts_hi);
     curves.rho = Matrix::Ones(static_cast<Eigen::Index>(r.designs.size()), 2);

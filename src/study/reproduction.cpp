@@ -150,6 +150,7 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
     r.digital.push_back(std::move(g));
   }
   r.digital_findings = digital_findings(r);
+  if (options.curves) r.rho_curves = spectral_radius_curves(r);
   return r;
 }
 

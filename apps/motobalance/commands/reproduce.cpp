@@ -63,6 +63,7 @@ void add_reproduce_command(CLI::App& app) {
     }
     study::ReproduceOptions ro;
     ro.ts = o->ts;
+    ro.curves = !o->no_figures;
     const study::Reproduction r = study::reproduce(load_robot(o->robot), text, origin, ro);
     report::WriteOptions w;
     w.figures = !o->no_figures;

@@ -27,8 +27,9 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures);
 
 /// Figures 3.8-3.11 (pole-zero maps of (3.6)/(3.7) with the unit circle; continuous, thesis-c2d
 /// and sampled-data impulse responses; further thesis_c2d entries get C.1, C.2, ...) and D.1, the
-/// spectral radius against Ts of every design. Without `with_data` only the figures' numbers,
-/// captions and stems are meaningful (the curves of D.1 are not computed).
+/// spectral radius against Ts of every design, from r.rho_curves (InvalidArgument when absent).
+/// Without `with_data` only the figures' numbers, captions and stems are meaningful (D.1's
+/// curves are not read).
 std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool with_data = true);
 
 }  // namespace motobalance::report

@@ -15,6 +15,15 @@ namespace motobalance::study {
 /// The text of the built-in thesis study (studies/thesis.toml, compiled in).
 std::string_view builtin_thesis_study();
 
+/// The spectral radius of every design's sampled-data loop (continuous gains, no delay) against
+/// the sampling period (Figure D.1): `Ts` holds `points` logarithmically spaced periods from
+/// max(1e-4, ts_lo) to ts_hi, `rho` one row per design of r.designs (NaN where the controller
+/// cannot be realized at that period).
+struct SpectralRadiusCurves {
+  Vector Ts;
+  Matrix rho;
+};
+
 /// Everything `motobalance reproduce` computes.
 struct Reproduction {
   std::string study_name;
@@ -32,23 +41,20 @@ struct Reproduction {
   sim::TsMaxOptions ts_max_options{};       ///< the Ts_max search range and resolution
   std::vector<DigitalResult> digital{};     ///< the designs at ts, in the order of `designs`
   std::vector<Finding> digital_findings{};  ///< §3.2 and the digital implementation
+  /// Figure D.1's curves (spectral_radius_curves), computed when ReproduceOptions::curves asks.
+  std::optional<SpectralRadiusCurves> rho_curves{};
 };
 
-/// The spectral radius of every design's sampled-data loop (continuous gains, no delay) against
-/// the sampling period (Figure D.1): `Ts` holds `points` logarithmically spaced periods from
-/// max(1e-4, ts_lo) to ts_hi, `rho` one row per design of r.designs (NaN where the controller
-/// cannot be realized at that period).
-struct SpectralRadiusCurves {
-  Vector Ts;
-  Matrix rho;
-};
-/// Throws InvalidArgument for points < 2.
+/// Figure D.1's curves of the reproduction's designs (SpectralRadiusCurves). Throws
+/// InvalidArgument for points < 2.
 SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points = 61);
 
 /// Options of reproduce().
 struct ReproduceOptions {
   /// The sampling period of the digital implementation, s (overrides the study's `ts`).
   std::optional<double> ts;
+  /// Also compute Figure D.1's curves (Reproduction::rho_curves; 61 periods x every design).
+  bool curves = false;
 };
 
 /// The findings of chapters 3-5 from the design results (computed, with numbers).
