@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/error.hpp"
@@ -116,6 +117,53 @@ TEST(DigitalController, DelayAwareRunsOnlyWithItsDelay) {
   // The same value and the wrapper give the same loop.
   EXPECT_EQ(sim::sampled_loop(P, c).closed_loop.A(),
             sim::sampled_delay_aware_state_feedback(P, Kxi, 0.01).closed_loop.A());
+}
+
+// The loop sim::sampled_loop builds, stepped by hand as a microcontroller runs it: sample the
+// measurement, step the controller's difference equation, apply u = -v now (kNone) or at the
+// next tick (kOneSample), and let the ZOH plant move; the trajectory must be the closed loop's
+// free response from the same state, for every form.
+TEST(DigitalController, SampledLoopIsTheControllerSteppedByHand) {
+  std::mt19937 rng(5);
+  const double Ts = 0.02;
+  const lti::StateSpace P = random_plant(rng, 3, 1, 1, false);
+  const lti::StateSpace Pd = sim::zoh_model(P, Ts);
+  const Matrix K = 0.3 * Matrix::Random(1, 3), L = 0.3 * Matrix::Random(3, 1);
+  const std::vector<DigitalController> forms{
+      realize_state_feedback(K, Ts),
+      realize_delay_aware_state_feedback(Matrix{{0.4, -0.2, 0.1, 0.3}}, 3, Ts),
+      realize_pid(Pid{0.8, 0.3, 0.05, 0.01}, Ts),
+      realize_observer_compensator(Pd, K, L, "compensator"),
+      realize_observer_compensator(Pd, K, L, "compensator", EstimatorForm::kCurrent),
+      realize_emulated_compensator(P, K, L, Ts, lti::C2dMethod::kTustin),
+  };
+  for (const DigitalController& base : forms) {
+    for (const ComputationDelay delay : {ComputationDelay::kNone, ComputationDelay::kOneSample}) {
+      if (base.form == DigitalForm::kDelayAwareStateFeedback && delay == ComputationDelay::kNone) continue;
+      const DigitalController c = base.with_delay(delay);
+      const sim::SampledLoop loop = sim::sampled_loop(P, c);
+      const Eigen::Index n = 3, nc = c.law.nx(), N = loop.closed_loop.nx();
+      Vector z(N);
+      for (Eigen::Index i = 0; i < N; ++i) z(i) = 0.1 * (i + 1) * (i % 2 == 0 ? 1.0 : -1.0);
+      Vector x = z.head(n), xc = z.segment(n, nc), w = z.tail(N - n - nc);
+      Vector zl = z;
+      for (int k = 0; k < 25; ++k) {
+        const Vector meas = c.full_state ? x : Vector(Pd.C() * x);
+        const Vector v = c.law.C() * xc + c.law.D() * meas;
+        const Vector u = delay == ComputationDelay::kNone ? Vector(-v) : Vector(-w);
+        xc = c.law.A() * xc + c.law.B() * meas;
+        if (delay == ComputationDelay::kOneSample) w = v;
+        x = Pd.A() * x + Pd.B() * u;
+        zl = loop.closed_loop.A() * zl;
+        const double scale = 1.0 + zl.norm();
+        ASSERT_LT((zl.head(n) - x).norm(), 1e-10 * scale) << c.method << " step " << k;
+        ASSERT_LT((zl.segment(n, nc) - xc).norm(), 1e-10 * scale) << c.method << " step " << k;
+        if (delay == ComputationDelay::kOneSample) {
+          ASSERT_LT((zl.tail(N - n - nc) - w).norm(), 1e-10 * scale) << c.method << " step " << k;
+        }
+      }
+    }
+  }
 }
 
 TEST(DigitalController, BadInput) {
