@@ -21,6 +21,27 @@ CVector sort_desc_real(CVector v) {
   return v;
 }
 
+std::vector<Eigen::Index> nearest_match(const CVector& targets, const CVector& candidates) {
+  std::vector<bool> used(static_cast<size_t>(candidates.size()), false);
+  std::vector<Eigen::Index> out(static_cast<size_t>(targets.size()), -1);
+  for (Eigen::Index i = 0; i < targets.size(); ++i) {
+    Eigen::Index best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < candidates.size(); ++j) {
+      if (used[static_cast<size_t>(j)]) continue;
+      const double d = std::abs(targets(i) - candidates(j));
+      if (best < 0 || d < best_d) {
+        best = j;
+        best_d = d;
+      }
+    }
+    if (best < 0) break;
+    used[static_cast<size_t>(best)] = true;
+    out[static_cast<size_t>(i)] = best;
+  }
+  return out;
+}
+
 CVector pole(const lti::StateSpace& sys) {
   if (sys.nx() == 0) return CVector(0);
   return sort_desc_real(eigenvalues(sys.A()));  // balanced dgeev

@@ -43,20 +43,8 @@ CVector match(const CVector& prev, const CVector& next) {
       out(static_cast<Eigen::Index>(i)) = next(static_cast<Eigen::Index>(best[i]));
     return out;
   }
-  std::vector<bool> used(n, false);
-  for (size_t i = 0; i < n; ++i) {
-    size_t bj = 0;
-    double bd = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < n; ++j) {
-      const double d = std::abs(prev(static_cast<Eigen::Index>(i)) - next(static_cast<Eigen::Index>(j)));
-      if (!used[j] && d < bd) {
-        bd = d;
-        bj = j;
-      }
-    }
-    used[bj] = true;
-    out(static_cast<Eigen::Index>(i)) = next(static_cast<Eigen::Index>(bj));
-  }
+  const std::vector<Eigen::Index> m = nearest_match(prev, next);
+  for (size_t i = 0; i < n; ++i) out(static_cast<Eigen::Index>(i)) = next(m[i]);
   return out;
 }
 

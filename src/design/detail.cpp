@@ -73,23 +73,14 @@ void check_riccati_data(const MatrixRef& A, const MatrixRef& B, const MatrixRef&
 }
 
 double max_matched_relative_error(const CVector& desired, const CVector& achieved) {
-  std::vector<bool> used(static_cast<size_t>(achieved.size()), false);
+  const std::vector<Eigen::Index> match = analysis::nearest_match(desired, achieved);
   double worst = 0.0;
   for (Eigen::Index i = 0; i < desired.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    Eigen::Index arg = -1;
-    for (Eigen::Index j = 0; j < achieved.size(); ++j) {
-      if (used[static_cast<size_t>(j)]) continue;
-      const double d = std::abs(desired(i) - achieved(j));
-      if (d < best) {
-        best = d;
-        arg = j;
-      }
-    }
-    if (arg < 0) return std::numeric_limits<double>::infinity();
-    used[static_cast<size_t>(arg)] = true;
-    const double mag = std::abs(desired(i));
-    worst = std::max(worst, mag > 0.0 ? best / mag : best);
+    const Eigen::Index j = match[static_cast<size_t>(i)];
+    if (j < 0) return std::numeric_limits<double>::infinity();
+    const double d = std::abs(desired(i) - achieved(j)), mag = std::abs(desired(i));
+    if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, mag > 0.0 ? d / mag : d);
   }
   return worst;
 }

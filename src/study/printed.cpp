@@ -6,6 +6,7 @@
 #include <cmath>
 #include <regex>
 
+#include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/error.hpp"
 #include "toml_util.hpp"
 
@@ -55,23 +56,21 @@ std::vector<Comparison> compare(const std::string& name, const PrintedMatrix& pr
 
 std::vector<Comparison> compare_roots(const std::string& name, const PrintedMatrix& printed,
                                       const CVector& computed) {
-  std::vector<bool> used(static_cast<size_t>(computed.size()), false);
+  CVector targets(static_cast<Eigen::Index>(printed.size()));
+  for (size_t r = 0; r < printed.size(); ++r)
+    targets(static_cast<Eigen::Index>(r)) =
+        Complex(printed[r][0].value, printed[r].size() == 2 ? printed[r][1].value : 0.0);
+  const std::vector<Eigen::Index> match = analysis::nearest_match(targets, computed);
   std::vector<Comparison> out;
   size_t k = 0;
   for (const auto& row : printed) {
     ++k;
     const bool complex_printed = row.size() == 2;
-    const Complex target(row[0].value, complex_printed ? row[1].value : 0.0);
-    Eigen::Index best = -1;
-    for (Eigen::Index i = 0; i < computed.size(); ++i) {
-      if (used[static_cast<size_t>(i)]) continue;
-      if (best < 0 || std::abs(computed(i) - target) < std::abs(computed(best) - target)) best = i;
-    }
+    const Eigen::Index best = match[k - 1];
     if (best < 0) {
       throw DimensionError(
           fmt::format("{}: more printed values than computed ones ({})", name, computed.size()));
     }
-    used[static_cast<size_t>(best)] = true;
     if (complex_printed) {
       out.push_back(compare(fmt::format("{} {} (re)", name, k), row[0], computed(best).real()));
       out.push_back(compare(fmt::format("{} {} (im)", name, k), row[1], computed(best).imag()));

@@ -1,6 +1,8 @@
 // Poles, transmission zeros and DC gain of LTI models.
 #pragma once
 
+#include <vector>
+
 #include "motobalance/lti/state_space.hpp"
 #include "motobalance/lti/transfer_function.hpp"
 #include "motobalance/lti/zpk.hpp"
@@ -32,5 +34,11 @@ Matrix dcgain(const lti::StateSpace& sys);
 
 /// Sorts complex values by descending real part, then descending imaginary part.
 CVector sort_desc_real(CVector v);
+
+/// Greedy nearest matching: each target in order takes the nearest candidate not taken yet
+/// (|target - candidate|, the first one on a tie). Returns, per target, the candidate's index,
+/// -1 once every candidate is taken. Not an optimal assignment: a target's choice can take a
+/// later target's nearest candidate.
+std::vector<Eigen::Index> nearest_match(const CVector& targets, const CVector& candidates);
 
 }  // namespace motobalance::analysis
