@@ -32,12 +32,16 @@ void BM_AnalyzeModel(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyzeModel)->Unit(benchmark::kMicrosecond);
 
+// The whole study as `reproduce --no-figures` runs it, with the Ts_max searches on 1 or 2 threads
+// (the argument); wall time, since the searches run on worker threads.
 void BM_ReproduceStudyNoFigures(benchmark::State& state) {
   const auto robot = plant::builtin_robot();
   const auto text = study::builtin_thesis_study();
-  for (auto _ : state) benchmark::DoNotOptimize(study::reproduce(robot, text, "built-in"));
+  study::ReproduceOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(study::reproduce(robot, text, "built-in", o));
 }
-BENCHMARK(BM_ReproduceStudyNoFigures)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReproduceStudyNoFigures)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
@@ -135,7 +136,7 @@ json digital_json(const study::DigitalResult& g) {
       r["L"] = to_json(d.L);
       r["observer_poles"] = to_json(d.observer_poles);
     }
-    j["redesign"] = r;
+    j["redesign"] = std::move(r);
   } else {
     j["redesign"] = nullptr;
     j["redesign_note"] = g.redesign_note;

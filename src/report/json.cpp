@@ -2,6 +2,7 @@
 #include "motobalance/report/json.hpp"
 
 #include <cmath>
+#include <utility>
 #include <variant>
 
 namespace motobalance::report {
@@ -174,7 +175,7 @@ json design_json(const study::DesignResult& d) {
   j["design_error"] = d.design_error;
   json cmp = json::array();
   for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));
-  j["comparisons"] = cmp;
+  j["comparisons"] = std::move(cmp);
   return j;
 }
 

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <optional>
+#include <utility>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/report/digital_report.hpp"
@@ -18,11 +19,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json reproduction_json(const study::Reproduction& r) {
+  // Built by moves: an initializer list would copy every subtree (the designs are most of it).
   json designs = json::array();
   for (size_t i = 0; i < r.designs.size(); ++i) {
     json d = design_json(r.designs[i]);
     if (i < r.digital.size()) d.update(digital_json(r.digital[i]));
-    designs.push_back(d);
+    designs.push_back(std::move(d));
   }
   json digital_findings = json::array();
   for (const auto& f : r.digital_findings)
@@ -31,18 +33,20 @@ json reproduction_json(const study::Reproduction& r) {
   for (const auto& f : r.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
   json zn = json::array();
   for (const auto& c : r.zn_comparisons) zn.push_back(comparison_json(c));
-  return json{{"schema", "motobalance.reproduction/1"},
-              {"study", r.study_name},
-              {"grid", r.grid},
-              {"ts", r.ts},
-              {"robot", robot_json(r.model.source)},
-              {"model", model_body_json(r.model)},
-              {"chapter2", chapter2_json(r.chapter2)},
-              {"ziegler_nichols", ziegler_nichols_json(r.ziegler_nichols)},
-              {"ziegler_nichols_comparisons", zn},
-              {"designs", designs},
-              {"findings", findings},
-              {"digital_findings", digital_findings}};
+  json out = json::object();
+  out["schema"] = "motobalance.reproduction/1";
+  out["study"] = r.study_name;
+  out["grid"] = r.grid;
+  out["ts"] = r.ts;
+  out["robot"] = robot_json(r.model.source);
+  out["model"] = model_body_json(r.model);
+  out["chapter2"] = chapter2_json(r.chapter2);
+  out["ziegler_nichols"] = ziegler_nichols_json(r.ziegler_nichols);
+  out["ziegler_nichols_comparisons"] = std::move(zn);
+  out["designs"] = std::move(designs);
+  out["findings"] = std::move(findings);
+  out["digital_findings"] = std::move(digital_findings);
+  return out;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
@@ -195,25 +196,40 @@ void check_options(const TsMaxOptions& o) {
   }
 }
 
+// The spectral radius at Ts; +inf (a loop that cannot be built there) counts as not stable.
 double checked_radius(const std::function<double(double)>& f, double Ts) {
   const double rho = f(Ts);
-  if (!std::isfinite(rho) || rho < 0.0) {
-    throw InvalidArgument(
-        fmt::format("ts_max: the spectral radius at Ts = {} s is {}, not a finite value >= 0", Ts, rho));
+  if (std::isnan(rho) || rho < 0.0 || rho == -std::numeric_limits<double>::infinity()) {
+    throw InvalidArgument(fmt::format(
+        "ts_max: the spectral radius at Ts = {} s is {}, not a value >= 0 (or +inf for not stable)", Ts,
+        rho));
   }
   return rho;
 }
 
+// The criterion of the search: g(Ts) < 0 iff the loop is stable at Ts. With `graded`, g is
+// rho(Ts) - (1 - stability_tol), whose size the final bracket's refinement uses (+inf: not stable
+// and nothing to interpolate); without it, g is -1 or +1 and the refinement bisects.
+struct Criterion {
+  std::function<double(double)> g;
+  bool graded = false;
+};
+
 // The first grid point that is not stable, coarse points first (TsMaxOptions::coarse_stride),
-// then bisection of the interval before it.
-TsMaxResult search(const std::function<bool(double)>& stable, const TsMaxOptions& o) {
+// then the points after the last stable coarse point; the bracket [stable, not stable] around it
+// is then narrowed until hi - lo <= rel_tol * lo, in x = ln Ts: by the Illinois variant of regula
+// falsi when g is graded and finite at both ends, by bisection otherwise and whenever two
+// interpolation steps have not halved the bracket.
+TsMaxResult search(const Criterion& c, const TsMaxOptions& o) {
   check_options(o);
   TsMaxResult r;
   const Vector grid = log_grid(o.ts_lo, o.ts_hi, o.grid_points);
   const Eigen::Index last = grid.size() - 1, stride = o.coarse_stride;
+  Vector g = Vector::Constant(grid.size(), std::nan(""));
   const auto stable_at = [&](Eigen::Index k) {
     ++r.evaluations;
-    return stable(grid(k));
+    g(k) = c.g(grid(k));
+    return g(k) < 0.0;
   };
   if (!stable_at(0)) return r;  // not stable at ts_lo: no stable range
   Eigen::Index good = 0, bad = -1;
@@ -231,14 +247,42 @@ TsMaxResult search(const std::function<bool(double)>& stable, const TsMaxOptions
   }
   Eigen::Index k = good + 1;
   while (k < bad && stable_at(k)) ++k;  // the first failure after `good` (at `bad` at the latest)
-  double lo = grid(k - 1), hi = grid(k);
-  while (hi - lo > o.rel_tol * lo) {
-    const double mid = std::sqrt(lo * hi);
+  double xl = std::log(grid(k - 1)), xh = std::log(grid(k)), gl = g(k - 1), gh = g(k);
+  const double x_tol = std::log1p(o.rel_tol);
+  double checked_width = xh - xl;
+  int slow_steps = 0;  // interpolation steps since the bracket last halved
+  int kept = 0;        // -1: the low end was kept last step, +1: the high end
+  while (std::expm1(xh - xl) > o.rel_tol) {
+    const double w = xh - xl;
+    double x = 0.5 * (xl + xh);
+    if (c.graded && std::isfinite(gh) && slow_steps < 2) {
+      x = xl + w * (-gl) / (gh - gl);
+      // Not closer to an end than half the tolerance, so that the next step can close the bracket.
+      const double margin = std::min(0.5 * x_tol, 0.25 * w);
+      x = std::clamp(x, xl + margin, xh - margin);
+    }
     ++r.evaluations;
-    (stable(mid) ? lo : hi) = mid;
+    const double gx = c.g(std::exp(x));
+    if (gx < 0.0) {
+      xl = x;
+      gl = gx;
+      if (kept == 1) gh *= 0.5;  // Illinois: the high end kept twice
+      kept = 1;
+    } else {
+      xh = x;
+      gh = gx;
+      if (kept == -1) gl *= 0.5;
+      kept = -1;
+    }
+    if (xh - xl <= 0.5 * checked_width) {
+      checked_width = xh - xl;
+      slow_steps = 0;
+    } else {
+      ++slow_steps;
+    }
   }
-  r.ts_max = lo;
-  r.first_unstable = hi;
+  r.ts_max = std::exp(xl);
+  r.first_unstable = std::exp(xh);
   return r;
 }
 
@@ -247,12 +291,13 @@ TsMaxResult search(const std::function<bool(double)>& stable, const TsMaxOptions
 TsMaxResult ts_max(const std::function<double(double)>& spectral_radius, const TsMaxOptions& options) {
   if (!spectral_radius) throw InvalidArgument("ts_max: the spectral-radius function is empty");
   const double limit = 1.0 - options.stability_tol;
-  return search([&](double Ts) { return checked_radius(spectral_radius, Ts) < limit; }, options);
+  return search({[&](double Ts) { return checked_radius(spectral_radius, Ts) - limit; }, true}, options);
 }
 
 TsMaxResult ts_max(const std::function<analysis::Stability(double)>& verdict, const TsMaxOptions& options) {
   if (!verdict) throw InvalidArgument("ts_max: the verdict function is empty");
-  return search([&](double Ts) { return verdict(Ts) == analysis::Stability::kStable; }, options);
+  return search({[&](double Ts) { return verdict(Ts) == analysis::Stability::kStable ? -1.0 : 1.0; }, false},
+                options);
 }
 
 SpectralRadiusCurve spectral_radius_curve(const std::function<double(double)>& spectral_radius,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "motobalance/analysis/poles_zeros.hpp"
@@ -59,17 +60,17 @@ SampledResult evaluate(const std::function<sim::SampledLoop()>& build, double Ts
   }
 }
 
-// Unrealizable sampling periods count as not stable.
+// Unrealizable sampling periods count as not stable (spectral radius +inf).
 void search_ts_max(SampledResult& r, const std::function<sim::SampledLoop(double)>& loop,
                    const sim::TsMaxOptions& o) {
-  const std::function<analysis::Stability(double)> verdict = [&](double T) {
+  const std::function<double(double)> radius = [&](double T) {
     try {
-      return loop(T).stability;
+      return loop(T).spectral_radius;
     } catch (const NoSolution&) {
-      return analysis::Stability::kUnstable;
+      return std::numeric_limits<double>::infinity();
     }
   };
-  r.Ts_max = sim::ts_max(verdict, o).ts_max;
+  r.Ts_max = sim::ts_max(radius, o).ts_max;
   r.Ts_max_searched = true;
   r.ts_lo = o.ts_lo;
   r.ts_hi = o.ts_hi;
@@ -379,9 +380,15 @@ SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points) {
   return out;
 }
 
+void search_design_ts_max(SampledResult& r, const DesignResult& d, const ModelAnalysis& model,
+                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options) {
+  search_ts_max(
+      r, [&](double T) { return sampled_design_loop(d, model, T, delay); }, ts_max_options);
+}
+
 DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
                                      const std::map<std::string, DigitalResult>& earlier, double Ts,
-                                     const sim::TsMaxOptions& ts_max_options) {
+                                     const sim::TsMaxOptions& ts_max_options, TsMaxSearch search) {
   check_sampling_period("sampling time Ts", Ts);
   DigitalResult r;
   r.id = d.spec.id;
@@ -397,8 +404,7 @@ DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis&
     std::optional<sim::SampledLoop> loop;
     SampledResult& out = delay == sim::ComputationDelay::kNone ? r.discrete : r.discrete_delay1;
     out = evaluate([&] { return sampled_design_loop(d, model, Ts, delay); }, Ts, method, &loop);
-    search_ts_max(
-        out, [&](double T) { return sampled_design_loop(d, model, T, delay); }, ts_max_options);
+    if (search == TsMaxSearch::kNow) search_design_ts_max(out, d, model, delay, ts_max_options);
     // Responses of the loop without delay (LQG: its Tustin state is not x̂, so no initial-state
     // response; its redesign has one).
     if (loop && delay == sim::ComputationDelay::kNone && d.spec.kind() != DesignKind::kLqg)

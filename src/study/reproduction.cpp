@@ -9,6 +9,7 @@
 #include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/keys.hpp"
+#include "motobalance/core/parallel.hpp"
 #include "toml_util.hpp"
 
 namespace motobalance::data {
@@ -143,13 +144,34 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   r.ts = ts;
   // Ts_max is searched over [1e-6, 0.1] s, and beyond the study's Ts when that is larger.
   r.ts_max_options.ts_hi = std::max(r.ts_max_options.ts_hi, 2.0 * ts);
+  // The Ts_max searches (two per design, most of the digital chapter's work) depend on the design
+  // alone: they run on the worker threads while this one computes the rest in design order.
+  const std::size_t n = r.designs.size();
+  std::vector<SampledResult> searched(2 * n);
+  constexpr sim::ComputationDelay kDelays[] = {sim::ComputationDelay::kNone,
+                                               sim::ComputationDelay::kOneSample};
+  ParallelJobs searches(2 * n, thread_count(options.threads), [&](std::size_t k) {
+    const DesignResult& d = r.designs[k / 2];
+    in_context(fmt::format("{}: design '{}': Ts_max", origin, d.spec.id),
+               [&] { search_design_ts_max(searched[k], d, r.model, kDelays[k % 2], r.ts_max_options); });
+  });
   std::map<std::string, DigitalResult> digital;
   for (const DesignResult& d : r.designs) {
     DigitalResult g = in_context(fmt::format("{}: design '{}': at Ts = {} s", origin, d.spec.id, ts), [&] {
-      return digital_implementation(d, r.model, digital, ts, r.ts_max_options);
+      return digital_implementation(d, r.model, digital, ts, r.ts_max_options, TsMaxSearch::kLater);
     });
     digital.emplace(d.spec.id, g);
     r.digital.push_back(std::move(g));
+  }
+  searches.wait();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const std::size_t k : {2 * i, 2 * i + 1}) {
+      SampledResult& to = k % 2 == 0 ? r.digital[i].discrete : r.digital[i].discrete_delay1;
+      to.Ts_max = searched[k].Ts_max;
+      to.Ts_max_searched = searched[k].Ts_max_searched;
+      to.ts_lo = searched[k].ts_lo;
+      to.ts_hi = searched[k].ts_hi;
+    }
   }
   r.digital_findings = digital_findings(r);
   if (options.curves) r.rho_curves = spectral_radius_curves(r);

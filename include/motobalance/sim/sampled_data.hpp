@@ -197,12 +197,15 @@ struct TsMaxResult {
 /// Algorithm: the first grid point that is not stable among `grid_points` logarithmically
 /// spaced periods from ts_lo to ts_hi (log_grid) is found by testing ts_lo, every
 /// coarse_stride-th point and ts_hi in order, then one by one the points after the last stable
-/// coarse point; the interval from the grid point before it (stable) is bisected (geometric
-/// midpoints) until hi - lo <= rel_tol * lo. Without a loss and recovery between two stable
-/// coarse points this is the point-by-point scan's answer, with about 1/coarse_stride of its
-/// evaluations.
-/// Throws InvalidArgument for invalid options or a non-finite or negative spectral radius
-/// (naming the Ts); exceptions of `spectral_radius` propagate.
+/// coarse point. The bracket from the grid point before it (stable) is then narrowed in ln Ts
+/// until hi - lo <= rel_tol * lo: by regula falsi on rho - (1 - stability_tol) (Illinois variant,
+/// a new point never closer to an end than half the tolerance), with a bisection step whenever
+/// two steps have not halved the bracket; on a smooth rho this takes about half the bisection's
+/// evaluations. Without a loss and recovery between two stable coarse points the scan is the
+/// point-by-point scan's answer, with about 1/coarse_stride of its evaluations.
+/// A radius of +inf means "not stable" (a loop that cannot be built at that Ts).
+/// Throws InvalidArgument for invalid options or a NaN or negative spectral radius (naming the
+/// Ts); exceptions of `spectral_radius` propagate.
 TsMaxResult ts_max(const std::function<double(double)>& spectral_radius, const TsMaxOptions& options = {});
 /// The sampled-data loop broken at the plant input, L(z) = H(z) Pd(z) from the plant input u to
 /// the controller's output v (H: the law, followed by the one-sample hold when the controller runs
@@ -229,7 +232,8 @@ struct SampledMargins {
 SampledMargins sampled_margins(const lti::StateSpace& plant, const design::DigitalController& c);
 
 /// ts_max with a stability verdict per sampling period (stable iff `verdict(Ts)` is kStable;
-/// options.stability_tol is not used).
+/// options.stability_tol is not used). With no size to interpolate, the final bracket is bisected
+/// (geometric midpoints), about log2(grid step / rel_tol) evaluations more than the scan.
 TsMaxResult ts_max(const std::function<analysis::Stability(double)>& verdict,
                    const TsMaxOptions& options = {});
 

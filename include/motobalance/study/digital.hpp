@@ -146,8 +146,18 @@ std::string sampled_method(DesignKind kind);
 /// is left empty with the error in redesign_note; a loop that cannot be built at Ts is marked
 /// not realizable. Throws InvalidArgument for a Ts outside [kMinSamplingPeriod,
 /// kMaxSamplingPeriod].
+/// With TsMaxSearch::kLater the Ts_max fields are left unsearched, for search_design_ts_max to
+/// fill (reproduce runs those searches on several threads).
+enum class TsMaxSearch { kNow, kLater };
 DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,
                                      const std::map<std::string, DigitalResult>& earlier, double Ts,
-                                     const sim::TsMaxOptions& ts_max_options = {});
+                                     const sim::TsMaxOptions& ts_max_options = {},
+                                     TsMaxSearch search = TsMaxSearch::kNow);
+
+/// Searches Ts_max of design `d`'s sampled-data loop with `delay` (sampled_design_loop; a period
+/// at which the loop cannot be built counts as not stable): sets r.Ts_max, r.Ts_max_searched,
+/// r.ts_lo and r.ts_hi, nothing else.
+void search_design_ts_max(SampledResult& r, const DesignResult& d, const ModelAnalysis& model,
+                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options);
 
 }  // namespace motobalance::study

@@ -56,6 +56,8 @@ struct ReproduceOptions {
   /// Also compute the figures' curves: Figure D.1's (Reproduction::rho_curves; 61 periods x every
   /// design) and the root locus of Figure 2.5 (ModelAnalysis::root_locus, empty otherwise).
   bool curves = false;
+  /// Threads for the Ts_max searches (0: one per hardware thread). The results do not depend on it.
+  int threads = 0;
 };
 
 /// The findings of chapters 3-5 from the design results (computed, with numbers).

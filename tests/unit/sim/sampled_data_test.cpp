@@ -441,7 +441,10 @@ TEST(TsMax, EdgesOfTheRange) {
   EXPECT_LT(*r.ts_max, T);
   EXPECT_GE(*r.first_unstable, T);
   EXPECT_LE(*r.first_unstable - *r.ts_max, 1e-4 * *r.ts_max);
-  EXPECT_EQ(*v.ts_max, *r.ts_max);
+  ASSERT_TRUE(v.first_unstable.has_value());
+  EXPECT_LT(*v.ts_max, T);
+  EXPECT_GE(*v.first_unstable, T);
+  EXPECT_LE(*v.first_unstable - *v.ts_max, 1e-4 * *v.ts_max);
   // Custom range and resolution.
   TsMaxOptions o;
   o.ts_lo = 1e-3;
@@ -479,6 +482,46 @@ TEST(TsMax, CoarseScanGivesThePointByPointAnswer) {
   const auto island = [&](double Ts) { return Ts > a && Ts < b ? 1.1 : 0.9; };
   EXPECT_EQ(*ts_max(island).ts_max, 0.1);
   EXPECT_LT(*ts_max(island, each).ts_max, b);
+}
+
+// On a smooth spectral radius the final bracket is narrowed by regula falsi, in fewer
+// evaluations than the bisection that a bare verdict allows, to the same tolerance around the
+// crossing rho = 1 - stability_tol (known here in closed form).
+TEST(TsMax, InterpolationNeedsFewerEvaluationsThanBisection) {
+  for (const double a : {6.0, 40.0, 900.0}) {
+    const auto rho = [&](double Ts) { return 0.2 + std::exp(a * Ts) - 1.0 + 0.4 * std::sqrt(Ts); };
+    const TsMaxOptions o;
+    const double limit = 1.0 - o.stability_tol;
+    double lo = 1e-6, hi = 0.1;  // the crossing, by bisection to the last bit
+    for (int i = 0; i < 200; ++i) (rho(0.5 * (lo + hi)) < limit ? lo : hi) = 0.5 * (lo + hi);
+    const double T = lo;
+    const TsMaxResult graded = ts_max(std::function<double(double)>(rho), o);
+    const TsMaxResult verdict =
+        ts_max(std::function<analysis::Stability(double)>([&](double Ts) {
+                 return rho(Ts) < limit ? analysis::Stability::kStable : analysis::Stability::kUnstable;
+               }),
+               o);
+    for (const TsMaxResult* r : {&graded, &verdict}) {
+      ASSERT_TRUE(r->ts_max && r->first_unstable) << a;
+      EXPECT_LE(*r->ts_max, T) << a;
+      EXPECT_GE(*r->first_unstable, T) << a;
+      EXPECT_LE(*r->first_unstable - *r->ts_max, o.rel_tol * *r->ts_max) << a;
+    }
+    EXPECT_LE(graded.evaluations + 4, verdict.evaluations) << a;
+  }
+}
+
+// A radius of +inf (a loop that cannot be built at that Ts) is "not stable"; the refinement then
+// bisects, and still meets the tolerance.
+TEST(TsMax, InfiniteRadiusIsNotStable) {
+  const double T = 0.0321;
+  const TsMaxResult r =
+      ts_max([&](double Ts) { return Ts < T ? 0.5 : std::numeric_limits<double>::infinity(); });
+  ASSERT_TRUE(r.ts_max && r.first_unstable);
+  EXPECT_LT(*r.ts_max, T);
+  EXPECT_GE(*r.first_unstable, T);
+  EXPECT_LE(*r.first_unstable - *r.ts_max, 1e-4 * *r.ts_max);
+  EXPECT_THROW(ts_max([](double) { return -std::numeric_limits<double>::infinity(); }), InvalidArgument);
 }
 
 TEST(TsMax, BadInput) {

@@ -307,6 +307,25 @@ TEST(DigitalThesis, TsMaxOfTheCoarseScanIsThePointByPointOne) {
   }
 }
 
+// The Ts_max searches run on worker threads; their results do not depend on how many.
+TEST(DigitalThesis, TsMaxDoesNotDependOnTheThreadCount) {
+  ReproduceOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const Reproduction a = run("arduino-kit-rev2", one), b = run("arduino-kit-rev2", three);
+  ASSERT_EQ(a.digital.size(), b.digital.size());
+  int searched = 0;
+  for (size_t i = 0; i < a.digital.size(); ++i) {
+    for (const auto& [x, y] : {std::pair{&a.digital[i].discrete, &b.digital[i].discrete},
+                               std::pair{&a.digital[i].discrete_delay1, &b.digital[i].discrete_delay1}}) {
+      EXPECT_TRUE(x->Ts_max_searched && y->Ts_max_searched) << a.digital[i].id;
+      EXPECT_EQ(x->Ts_max.value_or(-1), y->Ts_max.value_or(-1)) << a.digital[i].id;
+      searched += x->Ts_max.has_value();
+    }
+  }
+  EXPECT_GT(searched, 20);
+}
+
 TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
   const auto msg = [](const std::string& c2d) {
     try {
