@@ -349,9 +349,23 @@ design::DigitalController digital_controller(const DesignResult& d, const ModelA
   return std::visit(Realize{model, Ts, delay}, d.design);
 }
 
+ZohModels::ZohModels(lti::StateSpace plant) : plant_(std::move(plant)) {}
+
+lti::StateSpace ZohModels::at(double Ts) const {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = models_.find(Ts);
+    if (it != models_.end()) return it->second;
+  }
+  lti::StateSpace m = sim::zoh_model(plant_, Ts);  // outside the lock: the other threads go on
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return models_.emplace(Ts, std::move(m)).first->second;
+}
+
 sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
-                                     sim::ComputationDelay delay) {
-  return sim::sampled_loop(model.sys, digital_controller(d, model, Ts, delay));
+                                     sim::ComputationDelay delay, const ZohModels* zoh) {
+  design::DigitalController c = digital_controller(d, model, Ts, delay);
+  return zoh ? sim::sampled_loop(zoh->at(Ts), c) : sim::sampled_loop(model.sys, c);
 }
 
 sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const ModelAnalysis& model,
@@ -381,9 +395,10 @@ SpectralRadiusCurves spectral_radius_curves(const Reproduction& r, int points) {
 }
 
 void search_design_ts_max(SampledResult& r, const DesignResult& d, const ModelAnalysis& model,
-                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options) {
+                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options,
+                          const ZohModels* zoh) {
   search_ts_max(
-      r, [&](double T) { return sampled_design_loop(d, model, T, delay); }, ts_max_options);
+      r, [&](double T) { return sampled_design_loop(d, model, T, delay, zoh); }, ts_max_options);
 }
 
 DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis& model,

@@ -150,10 +150,12 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
   std::vector<SampledResult> searched(2 * n);
   constexpr sim::ComputationDelay kDelays[] = {sim::ComputationDelay::kNone,
                                                sim::ComputationDelay::kOneSample};
+  const ZohModels zoh(r.model.sys);
   ParallelJobs searches(2 * n, thread_count(options.threads), [&](std::size_t k) {
     const DesignResult& d = r.designs[k / 2];
-    in_context(fmt::format("{}: design '{}': Ts_max", origin, d.spec.id),
-               [&] { search_design_ts_max(searched[k], d, r.model, kDelays[k % 2], r.ts_max_options); });
+    in_context(fmt::format("{}: design '{}': Ts_max", origin, d.spec.id), [&] {
+      search_design_ts_max(searched[k], d, r.model, kDelays[k % 2], r.ts_max_options, &zoh);
+    });
   });
   std::map<std::string, DigitalResult> digital;
   for (const DesignResult& d : r.designs) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -125,10 +126,26 @@ void check_sampling_period(const std::string& what, double Ts);
 design::DigitalController digital_controller(const DesignResult& d, const ModelAnalysis& model, double Ts,
                                              sim::ComputationDelay delay = sim::ComputationDelay::kNone);
 
+/// The ZOH models of one continuous plant (sim::zoh_model), each sampling period's computed once:
+/// the Ts_max scans of every design, with and without delay, evaluate the same grid periods.
+/// Safe to share between threads.
+class ZohModels {
+ public:
+  explicit ZohModels(lti::StateSpace plant);
+  /// zoh_model(plant, Ts), from the cache when this Ts (its exact value) was asked for before.
+  lti::StateSpace at(double Ts) const;
+
+ private:
+  lti::StateSpace plant_;
+  mutable std::mutex mutex_;
+  mutable std::map<double, lti::StateSpace> models_;
+};
+
 /// The sampled-data loop of a continuous design at Ts: sim::sampled_loop(model.sys,
-/// digital_controller(d, model, Ts, delay)). Throws as those functions.
+/// digital_controller(d, model, Ts, delay)), the plant's ZOH model from `zoh` when given (a
+/// ZohModels of model.sys). Throws as those functions.
 sim::SampledLoop sampled_design_loop(const DesignResult& d, const ModelAnalysis& model, double Ts,
-                                     sim::ComputationDelay delay);
+                                     sim::ComputationDelay delay, const ZohModels* zoh = nullptr);
 
 /// The spectral radius of sampled_design_loop(d, model, Ts, delay) at every Ts of `Ts_grid`
 /// (sim::spectral_radius_curve), for the figure of spectral radius against the sampling period.
@@ -158,6 +175,7 @@ DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis&
 /// at which the loop cannot be built counts as not stable): sets r.Ts_max, r.Ts_max_searched,
 /// r.ts_lo and r.ts_hi, nothing else.
 void search_design_ts_max(SampledResult& r, const DesignResult& d, const ModelAnalysis& model,
-                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options);
+                          sim::ComputationDelay delay, const sim::TsMaxOptions& ts_max_options,
+                          const ZohModels* zoh = nullptr);
 
 }  // namespace motobalance::study
