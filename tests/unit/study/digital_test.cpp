@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/parallel.hpp"
 #include "motobalance/sim/metrics.hpp"
 #include "motobalance/sim/response.hpp"
 #include "motobalance/study/reproduction.hpp"
@@ -324,6 +326,33 @@ TEST(DigitalThesis, TsMaxDoesNotDependOnTheThreadCount) {
     }
   }
   EXPECT_GT(searched, 20);
+}
+
+// The cached ZOH models are sim::zoh_model's, to the bit, also when threads ask for the same
+// periods at once; a loop built on them is the loop built on the continuous plant.
+TEST(DigitalThesis, ZohModelsAreTheZohModelsOfThePlant) {
+  const Reproduction r = run("arduino-kit-rev2");
+  const ZohModels zoh(r.model.sys);
+  const Vector periods = sim::log_grid(1e-5, 0.1, 40);
+  std::vector<std::optional<lti::StateSpace>> got(2 * static_cast<size_t>(periods.size()));
+  ParallelJobs jobs(got.size(), 4, [&](std::size_t k) {
+    got[k] = zoh.at(periods(static_cast<Eigen::Index>(k) % periods.size()));
+  });
+  jobs.wait();
+  for (size_t k = 0; k < got.size(); ++k) {
+    const lti::StateSpace want =
+        sim::zoh_model(r.model.sys, periods(static_cast<Eigen::Index>(k) % periods.size()));
+    ASSERT_TRUE(got[k].has_value()) << k;
+    EXPECT_EQ(got[k]->A(), want.A()) << k;
+    EXPECT_EQ(got[k]->B(), want.B()) << k;
+    EXPECT_EQ(got[k]->C(), want.C()) << k;
+    EXPECT_EQ(got[k]->ts(), want.ts()) << k;
+  }
+  for (const DesignResult& d : r.designs) {
+    const auto a = sampled_design_loop(d, r.model, 0.004, sim::ComputationDelay::kOneSample);
+    const auto b = sampled_design_loop(d, r.model, 0.004, sim::ComputationDelay::kOneSample, &zoh);
+    EXPECT_EQ(a.spectral_radius, b.spectral_radius) << d.spec.id;
+  }
 }
 
 TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
