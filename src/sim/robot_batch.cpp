@@ -159,6 +159,7 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
   };
   Work w{};
   Increments d;
+  alignas(64) double before[kW];  // |θ| before the current RK4 step
   const Coefs coefs{c_.km, c_.ke, c_.gb_over_j, c_.inv_j, c_.inv_iw};
   w.x = x0_;
   for (int j = 0; j < kW; ++j) {
@@ -196,6 +197,7 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
           std::abs(piece - static_cast<double>(n) * h_max) <= eps ? h_max : piece / static_cast<double>(n);
       for (long i = 0; i < n; ++i) {
         rk4_increments(coefs, w.x, w.u, h, d);
+        int falls = 0;
         for (int j = 0; j < kW; ++j) {
           const double live = w.alive[j];
           const double th = w.x.theta[j];
@@ -204,19 +206,31 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
           w.x.theta_dot[j] += live * d.theta_dot[j];
           w.x.omega[j] += live * d.omega[j];
           w.x.phi[j] += live * d.phi[j];
-          // RobotSimulator::step_to: the fall, interpolated within the step, and the statistics.
-          // Branch-free so that the loop vectorizes: the fraction is computed in every lane (NaN in
-          // a frozen lane, where it is not used); min/max give std::clamp's values.
-          const double before = std::abs(th), a = std::abs(th_new);
-          const double fraction = std::min(std::max((fall - before) / (a - before), 0.0), 1.0);
-          const bool falls = (live != 0.0) & (a >= fall);
-          const double used = falls ? h * fraction : live * h;
-          w.fell_at[j] = falls ? t + used : w.fell_at[j];
-          w.alive[j] = falls ? 0.0 : live;
+          // RobotSimulator::step_to's statistics, branch-free so that the loop vectorizes; a lane
+          // that falls within this step counts only from the loop below (its `used` is a fraction
+          // of h; here it adds 0, which leaves the sums as they were).
+          const double a = std::abs(th_new);
+          const bool fell = (live != 0.0) & (a >= fall);
+          falls += fell ? 1 : 0;
+          before[j] = std::abs(th);
+          const double used = fell ? 0.0 : live * h;
           w.max_theta[j] = std::max(w.max_theta[j], std::min(a, fall));
           w.max_omega[j] = std::max(w.max_omega[j], std::abs(w.x.omega[j]));
           w.u2[j] += w.u[j] * w.u[j] * used;
           w.saturated_time[j] += w.saturated[j] * used;
+        }
+        // The fall, interpolated within the step (std::clamp's value by min/max), in the lanes
+        // that fell: rare, so the division is not paid in every lane of every step.
+        for (int j = 0; falls > 0 && j < kW; ++j) {
+          const double a = std::abs(w.x.theta[j]);
+          if (!(w.alive[j] != 0.0 && a >= fall)) continue;
+          const double fraction = std::min(std::max((fall - before[j]) / (a - before[j]), 0.0), 1.0);
+          const double used = h * fraction;
+          w.fell_at[j] = t + used;
+          w.alive[j] = 0.0;
+          w.u2[j] += w.u[j] * w.u[j] * used;
+          w.saturated_time[j] += w.saturated[j] * used;
+          --falls;
         }
         t += h;
       }
