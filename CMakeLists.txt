@@ -48,7 +48,7 @@ target_link_libraries(motobalance_analysis PRIVATE motobalance_lapack)
 motobalance_layer(design analysis lti core)
 target_link_libraries(motobalance_design PRIVATE motobalance_lapack)
 motobalance_layer(plant lti core)
-target_link_libraries(motobalance_plant PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(motobalance_plant PUBLIC tomlplusplus::tomlplusplus)
 motobalance_layer(sim plant design analysis lti core embedded)
 # The batched robot loop must vectorize across robots: its fall test and min/max are if-converted
 # only when floating-point operations may be assumed not to trap (values are unchanged: IEEE results

@@ -2,15 +2,14 @@
 #include "motobalance/plant/robot.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/keys.hpp"
+#include "motobalance/plant/toml_read.hpp"
 
 namespace motobalance::plant {
 
@@ -80,46 +79,15 @@ RobotSource builtin_robot() {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& origin, const std::string& what) {
-  throw ParseError(fmt::format("{}: {}", origin, what));
-}
+namespace tr = toml_read;
 
-double number(const toml::node& node, const std::string& origin, const std::string& key) {
-  if (auto v = node.value<double>(); v && (node.is_floating_point() || node.is_integer())) return *v;
-  fail(origin, fmt::format("{} must be a number", key));
-}
+// The messages below say what is wrong and name the table and key ("[robot] m_r ..."); the
+// file is prefixed by parse_robot_file.
 
-Matrix matrix(const toml::node& node, const std::string& origin, const std::string& key) {
-  const auto* rows = node.as_array();
-  if (rows == nullptr || rows->empty())
-    fail(origin, fmt::format("{} must be a non-empty array of rows", key));
-  Eigen::Index cols = -1;
-  Matrix M;
-  for (size_t i = 0; i < rows->size(); ++i) {
-    const auto* row = (*rows)[i].as_array();
-    if (row == nullptr) fail(origin, fmt::format("{} row {} must be an array of numbers", key, i + 1));
-    if (cols < 0) {
-      cols = static_cast<Eigen::Index>(row->size());
-      if (cols == 0) fail(origin, fmt::format("{} row 1 is empty", key));
-      M.resize(static_cast<Eigen::Index>(rows->size()), cols);
-    } else if (static_cast<Eigen::Index>(row->size()) != cols) {
-      fail(origin, fmt::format("{} row {} has {} entries, row 1 has {}", key, i + 1, row->size(), cols));
-    }
-    for (size_t j = 0; j < row->size(); ++j) {
-      const double v = number((*row)[j], origin, fmt::format("{}[{}][{}]", key, i + 1, j + 1));
-      if (!std::isfinite(v))
-        fail(origin, fmt::format("{}[{}][{}] is {}: it must be finite", key, i + 1, j + 1, v));
-      M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
-    }
-  }
-  return M;
-}
-
-void require_size(const std::string& origin, const char* key, const Matrix& M, Eigen::Index r, Eigen::Index c,
-                  const char* why) {
+void require_size(const char* key, const Matrix& M, Eigen::Index r, Eigen::Index c, const char* why) {
   if (M.rows() != r || M.cols() != c) {
-    fail(origin,
-         fmt::format("[model] {} is {}x{} but must be {}x{} ({})", key, M.rows(), M.cols(), r, c, why));
+    throw ParseError(
+        fmt::format("[model] {} is {}x{} but must be {}x{} ({})", key, M.rows(), M.cols(), r, c, why));
   }
 }
 
@@ -127,73 +95,66 @@ RobotParameters parse_robot_table(const toml::table& t, const std::string& origi
   RobotParameters p{};
   std::vector<std::string> known{"name"};
   for (const auto& info : parameter_table()) known.emplace_back(info.key);
-  keys::require_known(origin + ": [robot]", t, known);
+  keys::require_known("[robot]", t, known);
   for (const auto& info : parameter_table()) {
     const toml::node* node = t.get(info.key);
-    if (node == nullptr)
-      fail(origin, fmt::format("[robot] is missing the required key {} ({}, {})", info.key, info.description,
-                               info.unit));
-    const double v = number(*node, origin, std::string("[robot] ") + info.key);
-    if (!std::isfinite(v) || !(v > 0.0)) {
-      fail(origin, fmt::format("[robot] {} is {}: it must be finite and positive ({}, {})", info.key, v,
-                               info.description, info.unit));
+    if (node == nullptr) {
+      throw ParseError(fmt::format("[robot] is missing the required key {} ({}, {})", info.key,
+                                   info.description, info.unit));
+    }
+    const double v = tr::number(*node, std::string("[robot] ") + info.key);
+    if (!(v > 0.0)) {
+      throw ParseError(fmt::format("[robot] {} is {}: it must be finite and positive ({}, {})", info.key, v,
+                                   info.description, info.unit));
     }
     p.*info.member = v;
   }
-  if (const toml::node* n = t.get("name")) {
-    if (!n->is_string()) fail(origin, "[robot] name must be a string");
-    p.name = n->value<std::string>().value();
-  } else {
-    p.name = origin;
-  }
+  const toml::node* n = t.get("name");
+  p.name = n != nullptr ? tr::string(*n, "[robot] name") : origin;
   return p;
 }
 
 LinearMatrices parse_model_table(const toml::table& t, const std::string& origin, RobotSource& out) {
-  keys::require_known(origin + ": [model]", t, {"name", "A", "B", "C", "D", "F", "V_max"});
+  keys::require_known("[model]", t, {"name", "A", "B", "C", "D", "F", "V_max"});
   LinearMatrices m;
   for (const char* key : {"A", "B", "C", "D"}) {
-    if (t.get(key) == nullptr) fail(origin, fmt::format("[model] is missing the required key {}", key));
+    if (t.get(key) == nullptr) throw ParseError(fmt::format("[model] is missing the required key {}", key));
   }
-  m.A = matrix(*t.get("A"), origin, "[model] A");
-  m.B = matrix(*t.get("B"), origin, "[model] B");
-  m.C = matrix(*t.get("C"), origin, "[model] C");
-  m.D = matrix(*t.get("D"), origin, "[model] D");
+  m.A = tr::matrix(*t.get("A"), "[model] A");
+  m.B = tr::matrix(*t.get("B"), "[model] B");
+  m.C = tr::matrix(*t.get("C"), "[model] C");
+  m.D = tr::matrix(*t.get("D"), "[model] D");
   const Eigen::Index n = m.A.rows();
-  require_size(origin, "A", m.A, n, n, "A must be square");
-  require_size(origin, "B", m.B, n, m.B.cols(), "B needs as many rows as A");
-  require_size(origin, "C", m.C, m.C.rows(), n, "C needs as many columns as A");
-  require_size(origin, "D", m.D, m.C.rows(), m.B.cols(), "D is outputs x inputs");
+  require_size("A", m.A, n, n, "A must be square");
+  require_size("B", m.B, n, m.B.cols(), "B needs as many rows as A");
+  require_size("C", m.C, m.C.rows(), n, "C needs as many columns as A");
+  require_size("D", m.D, m.C.rows(), m.B.cols(), "D is outputs x inputs");
   if (const toml::node* f = t.get("F")) {
-    m.F = matrix(*f, origin, "[model] F");
-    require_size(origin, "F", m.F, n, m.F.cols(), "F needs as many rows as A");
+    m.F = tr::matrix(*f, "[model] F");
+    require_size("F", m.F, n, m.F.cols(), "F needs as many rows as A");
   } else {
     m.F = Matrix::Zero(n, 0);
   }
-  out.name = origin;
-  if (const toml::node* nm = t.get("name")) {
-    if (!nm->is_string()) fail(origin, "[model] name must be a string");
-    out.name = nm->value<std::string>().value();
-  }
+  const toml::node* nm = t.get("name");
+  out.name = nm != nullptr ? tr::string(*nm, "[model] name") : origin;
   if (const toml::node* v = t.get("V_max")) {
-    out.V_max = number(*v, origin, "[model] V_max");
-    if (!std::isfinite(out.V_max) || !(out.V_max > 0)) {
-      fail(origin, fmt::format("[model] V_max is {}: it must be finite and positive", out.V_max));
+    out.V_max = tr::number(*v, "[model] V_max");
+    if (!(out.V_max > 0)) {
+      throw ParseError(fmt::format("[model] V_max is {}: it must be finite and positive", out.V_max));
     }
   }
   return m;
 }
 
-void parse_hardware_table(const toml::table& t, const std::string& table, const std::string& origin,
-                          RobotHardware& hw) {
+void parse_hardware_table(const toml::table& t, const std::string& table, RobotHardware& hw) {
   std::vector<std::string> known;
   for (const auto& k : hardware_keys())
     if (table == k.table) known.emplace_back(k.key);
-  keys::require_known(fmt::format("{}: [{}]", origin, table), t, known);
+  keys::require_known(fmt::format("[{}]", table), t, known);
   for (const auto& k : hardware_keys()) {
     if (table != k.table) continue;
     if (const toml::node* node = t.get(k.key)) {
-      *k.field(hw) = number(*node, origin, fmt::format("[{}] {}", table, k.key));
+      *k.field(hw) = tr::number(*node, fmt::format("[{}] {}", table, k.key));
     }
   }
 }
@@ -201,40 +162,37 @@ void parse_hardware_table(const toml::table& t, const std::string& table, const 
 }  // namespace
 
 RobotSource parse_robot_file(std::string_view text, const std::string& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    fail(origin, fmt::format("TOML syntax error at line {}, column {}: {}", e.source().begin.line,
-                             e.source().begin.column, e.description()));
-  }
-  RobotSource out;
-  out.origin = origin;
-  keys::require_known(origin, root, {"robot", "model", "sensors", "actuator", "timing"});
-  for (const auto& [k, v] : root) {
-    if (!v.is_table()) fail(origin, fmt::format("{} must be a table ([{}])", k.str(), k.str()));
-  }
-  const toml::table* robot = root["robot"].as_table();
-  const toml::table* model = root["model"].as_table();
-  if ((robot == nullptr) == (model == nullptr)) {
-    fail(origin, "a robot file needs exactly one of the tables [robot] (parameters) or [model] (matrices)");
-  }
-  if (robot != nullptr) {
-    out.robot = parse_robot_table(*robot, origin);
-    out.name = out.robot->name;
-    out.V_max = out.robot->V_max;
-  } else {
-    out.matrices = parse_model_table(*model, origin, out);
-  }
-  for (const char* table : {"sensors", "actuator", "timing"}) {
-    if (const toml::table* t = root[table].as_table()) parse_hardware_table(*t, table, origin, out.hardware);
-  }
-  try {
-    validate(out.hardware);
-  } catch (const InvalidArgument& e) {
-    fail(origin, e.what());
-  }
-  return out;
+  const toml::table root = tr::parse(text, origin);
+  return in_context(origin, [&] {
+    RobotSource out;
+    out.origin = origin;
+    keys::require_known("", root, {"robot", "model", "sensors", "actuator", "timing"});
+    for (const auto& [k, v] : root) {
+      if (!v.is_table()) throw ParseError(fmt::format("{} must be a table ([{}])", k.str(), k.str()));
+    }
+    const toml::table* robot = root["robot"].as_table();
+    const toml::table* model = root["model"].as_table();
+    if ((robot == nullptr) == (model == nullptr)) {
+      throw ParseError(
+          "a robot file needs exactly one of the tables [robot] (parameters) or [model] (matrices)");
+    }
+    if (robot != nullptr) {
+      out.robot = parse_robot_table(*robot, origin);
+      out.name = out.robot->name;
+      out.V_max = out.robot->V_max;
+    } else {
+      out.matrices = parse_model_table(*model, origin, out);
+    }
+    for (const char* table : {"sensors", "actuator", "timing"}) {
+      if (const toml::table* t = root[table].as_table()) parse_hardware_table(*t, table, out.hardware);
+    }
+    try {
+      validate(out.hardware);
+    } catch (const InvalidArgument& e) {
+      throw ParseError(e.what());
+    }
+    return out;
+  });
 }
 
 RobotSource load_robot_file(const std::filesystem::path& path) {

@@ -95,7 +95,8 @@ TEST(RobotFile, NegativeNanAndUnknownKeysAreErrors) {
 TEST(RobotFile, SyntaxErrorsAndShapeErrors) {
   EXPECT_NE(message_of("[robot\nm_r = 1").find("syntax"), std::string::npos);
   EXPECT_NE(message_of("").find("exactly one"), std::string::npos);
-  EXPECT_NE(message_of("[model]\nA = [[0, 1], [2]]\nB = [[0],[1]]\nC = [[1, 0]]\nD = [[0]]\n").find("row 2"),
+  EXPECT_NE(message_of("[model]\nA = [[0, 1], [2]]\nB = [[0],[1]]\nC = [[1, 0]]\nD = [[0]]\n")
+                .find("test.toml: [model] A[2] has 1 entries, [model] A[1] has 2"),
             std::string::npos);
   EXPECT_NE(
       message_of("[model]\nA = [[0, 1], [2, 3]]\nB = [[0],[1],[2]]\nC = [[1, 0]]\nD = [[0]]\n").find("B"),
