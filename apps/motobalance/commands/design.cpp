@@ -10,8 +10,8 @@
 #include "commands.hpp"
 #include "design_options.hpp"
 #include "motobalance/design/kalman.hpp"
-#include "motobalance/report/digital_report.hpp"
-#include "motobalance/report/format.hpp"
+#include "motobalance/report/command_json.hpp"
+#include "motobalance/report/design_text.hpp"
 #include "motobalance/report/json.hpp"
 #include "options.hpp"
 #include "output.hpp"
@@ -32,70 +32,6 @@ struct Options {
   std::string Qn, Rn, x0, e0;
 };
 
-// Readable text of a design: its inputs and what was computed.
-std::string design_text(Kind kind, const study::DesignResult& d, const study::DesignResult* controller,
-                        const plant::RobotSource& source, double dt) {
-  const auto& s = d.spec;
-  Lines lines;
-  std::string title;
-  switch (kind) {
-    case Kind::kPid:
-      title = "PID controller C(s) = Kp + Ki/s + Kd s/(Tf s + 1), loop feedback(G, C) (thesis §3.1)";
-      lines = pid_lines(d);
-      break;
-    case Kind::kPlace:
-      title = "pole placement u = -K x (thesis §4.4)";
-      lines = {{"requested poles", pole_list(s.get<study::PlaceSpec>().poles)},
-               {"K", report::matrix(d.K, 5)},
-               {"closed-loop poles", pole_list(d.closed_loop_poles)},
-               {"placement error", report::num(d.design_error, 3) + " (largest relative pole error)"}};
-      break;
-    case Kind::kLqr:
-      title = "linear-quadratic regulator u = -K x (thesis §4.5)";
-      lines = {{"Q", weights(d.Q)},
-               {"R", weights(d.R)},
-               {"K", report::matrix(d.K, 5)},
-               {"closed-loop poles", pole_list(d.closed_loop_poles)},
-               {"Riccati residual", report::num(d.design_error, 3) + " (relative)"}};
-      break;
-    case Kind::kObserver:
-    case Kind::kLqg: {
-      title = kind == Kind::kObserver
-                  ? "Luenberger observer and state feedback u = -K x_hat (thesis §4.6-4.7)"
-                  : "LQG: Kalman filter and state feedback u = -K x_hat (thesis §5.2-5.3)";
-      lines = controller_lines(*controller);
-      lines.push_back({"controller poles", pole_list(d.controller_poles)});
-      if (kind == Kind::kObserver) {
-        lines.push_back({"observer factor", report::num(s.get<study::CompensatorSpec>().observer_factor, 6)});
-        lines.push_back({"observer poles", pole_list(d.observer_poles)});
-        lines.push_back({"L", report::matrix(d.L, 5)});
-        lines.push_back(
-            {"observer error", report::num(d.design_error, 3) + " (largest relative pole error)"});
-      } else {
-        const study::LqgSpec& g = s.get<study::LqgSpec>();
-        lines.push_back({"Qn", weights(g.Qn)});
-        lines.push_back({"Rn", weights(g.Rn)});
-        lines.push_back({"L", report::matrix(d.L, 5)});
-        lines.push_back({"estimator poles", pole_list(d.observer_poles)});
-        lines.push_back({"Riccati residual", report::num(d.design_error, 3) + " (relative, filter)"});
-        lines.push_back({"x0", report::matrix(Matrix(g.x0.transpose()), 6)});
-        lines.push_back({"e0", report::matrix(Matrix(g.e0.transpose()), 6)});
-      }
-      lines.push_back({"closed-loop poles", pole_list(d.closed_loop_poles)});
-      break;
-    }
-    case Kind::kKalman:
-      break;
-  }
-  lines.push_back({"stability", analysis::to_string(d.stability)});
-  std::string out = robot_line(source) + "Design: " + title + "\n" + aligned(lines) + "\n";
-  const char* what = kind == Kind::kLqg   ? "Initial response of [x; e] from [x0; e0]"
-                     : kind == Kind::kPid ? "Response of theta to an impulse at the plant input u"
-                                          : "Response of every state to an impulse at the plant input u";
-  out += metrics_text(what, d.responses, s.window, dt);
-  return out;
-}
-
 void run_kalman(const Options& o) {
   const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
   const Matrix& A = model.sys.A();
@@ -109,35 +45,8 @@ void run_kalman(const Options& o) {
   const design::LqeResult k =
       in_context("design kalman", [&] { return design::lqe(A, Matrix::Identity(n, n), C, Qn, Rn); });
   const analysis::Stability stability = analysis::classify(k.estimator_poles, model.sys.timebase());
-  std::string out;
-  if (o.common.json) {
-    nlohmann::json j{{"schema", kDesignSchema},
-                     {"id", "kalman"},
-                     {"kind", "kalman"},
-                     {"robot", report::robot_json(model.source)},
-                     {"Qn", report::to_json(Qn)},
-                     {"Rn", report::to_json(Rn)},
-                     {"L", report::to_json(k.L)},
-                     {"P", report::to_json(k.P)},
-                     {"estimator_poles", report::to_json(k.estimator_poles)},
-                     {"stability", analysis::to_string(stability)},
-                     {"design_error", k.residual}};
-    out = report::dump(j);
-  } else {
-    const Lines lines{
-        {"Qn", weights(Qn)},
-        {"Rn", weights(Rn)},
-        {"L", report::matrix(k.L, 5)},
-        {"P", report::matrix(k.P, 5)},
-        {"estimator poles", pole_list(k.estimator_poles)},
-        {"stability", analysis::to_string(stability) + " (of the estimator error, eig(A - LC))"},
-        {"Riccati residual", report::num(k.residual, 3) + " (relative)"}};
-    out = robot_line(model.source) +
-          "Design: steady-state Kalman filter x_hat' = A x_hat + B u + L (y - C x_hat), noise on every "
-          "state (thesis §5.2)\n" +
-          aligned(lines);
-  }
-  std::cout << out;
+  std::cout << (o.common.json ? report::dump(report::kalman_json(k, Qn, Rn, stability, model.source))
+                              : report::kalman_text(k, Qn, Rn, stability, model.source));
 }
 
 void run(Kind kind, const Options& o) {
@@ -202,22 +111,13 @@ void run(Kind kind, const Options& o) {
   const study::DesignResult d =
       in_context(context, [&] { return study::run_design(spec, model, earlier, grid.dt); });
   const std::optional<study::DigitalResult> digital = digital_of(o.common, d, controller, model, context);
-  std::string out;
-  if (o.common.json) {
-    nlohmann::json j = report::design_json(d);
-    if (digital) j.update(report::digital_json(*digital));
-    j["schema"] = kDesignSchema;
-    j["robot"] = report::robot_json(model.source);
-    j["dt"] = grid.dt;
-    if (controller != nullptr) j["controller_design"] = controller_json(*controller);
-    out = report::dump(j);
-  } else {
-    out = design_text(kind, d, controller, model.source, grid.dt);
-    if (digital) out += digital_text(*digital);
-  }
+  const std::string out = o.common.json
+                              ? report::dump(report::design_command_json(d, digital ? &*digital : nullptr,
+                                                                         controller, model.source, grid.dt))
+                              : report::design_text(d, controller, model.source, grid.dt) +
+                                    (digital ? report::digital_text(*digital) : std::string());
   // Nothing is written before everything has been computed; the CSV is written whole.
-  if (csv) csv->write(responses_csv(d.responses));
-  std::cout << out;
+  write_results(out, csv, d.responses);
 }
 
 void add_kind(CLI::App* design, Kind kind, const std::string& name, const std::string& description,

@@ -8,8 +8,6 @@
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/design/digital_controller.hpp"
-#include "motobalance/report/format.hpp"
-#include "motobalance/report/json.hpp"
 #include "options.hpp"
 
 namespace motobalance::cli {
@@ -64,27 +62,6 @@ design::Pid parse_pid(const PidOptions& o) {
   if (!o.Tf.empty()) c.Tf = parse_number("--Tf", o.Tf);
   if (c.Tf < 0) throw InvalidArgument(fmt::format("--Tf is {}: it must be >= 0", c.Tf));
   return c;
-}
-
-Lines pid_lines(const study::DesignResult& d) {
-  const design::Pid& c = d.spec.get<study::PidSpec>().pid;
-  Lines lines{{"Kp", report::num(c.Kp, 6)},
-              {"Ki", report::num(c.Ki, 6)},
-              {"Kd", report::num(c.Kd, 6)},
-              {"Tf", report::num(c.Tf, 6)},
-              {"closed-loop poles", pole_list(d.closed_loop_poles)}};
-  if (d.margins) {
-    const auto& pm = d.margins->phase_margin;
-    const auto& gm = d.margins->gain_margin;
-    lines.push_back({"phase margin", pm ? fmt::format("{} deg at {} rad/s", report::num(pm->phase_deg, 4),
-                                                      report::num(pm->frequency, 5))
-                                        : "none (|L| never crosses 1)"});
-    lines.push_back(
-        {"gain margin", gm ? fmt::format("{} ({} dB) at {} rad/s", report::num(gm->gain, 4),
-                                         report::num(gm->gain_db, 4), report::num(gm->frequency, 5))
-                           : "infinite (L never reaches the negative real axis)"});
-  }
-  return lines;
 }
 
 void add_weight_options(CLI::App* cmd, WeightOptions& o, const std::string& prefix) {
@@ -174,30 +151,6 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
   s.window = grid.window;
   const std::string context = poles_text.empty() ? "controller lqr --Q/--R" : "--controller-poles";
   return in_context(context, [&] { return study::run_design(s, model, {}, grid.dt); });
-}
-
-Lines controller_lines(const study::DesignResult& c) {
-  if (std::holds_alternative<study::GivenGain>(c.design))
-    return {{"controller", "the given state feedback"}, {"K", report::matrix(c.K, 5)}};
-  if (c.spec.kind() == study::DesignKind::kPlace) {
-    return {{"controller", "pole placement"},
-            {"requested poles", pole_list(c.spec.get<study::PlaceSpec>().poles)},
-            {"K", report::matrix(c.K, 5)}};
-  }
-  return {{"controller", "LQR"},
-          {"Q", weights(c.Q)},
-          {"R", weights(c.R)},
-          {"K", report::matrix(c.K, 5)},
-          {"Riccati residual", report::num(c.design_error, 3) + " (relative)"}};
-}
-
-nlohmann::json controller_json(const study::DesignResult& c) {
-  if (std::holds_alternative<study::GivenGain>(c.design)) {
-    return {{"id", "given"},
-            {"K", report::to_json(c.K)},
-            {"controller_poles", report::to_json(c.controller_poles)}};
-  }
-  return report::design_json(c);
 }
 
 void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn) {

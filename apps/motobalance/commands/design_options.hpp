@@ -4,7 +4,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -12,13 +11,8 @@
 #include "motobalance/io/output.hpp"
 #include "motobalance/study/designs.hpp"
 #include "motobalance/study/digital.hpp"
-#include "output.hpp"
 
 namespace motobalance::cli {
-
-/// Schema tags of the JSON the two commands print (a design is the CONTRACT.md design object).
-inline constexpr const char* kDesignSchema = "motobalance.design/1";
-inline constexpr const char* kSimulationSchema = "motobalance.simulation/1";
 
 /// --robot, --json, and for commands with responses --window, --dt, --csv (kept as text and
 /// parsed strictly by parse_grid).
@@ -48,8 +42,6 @@ void add_pid_options(CLI::App* cmd, PidOptions& o);
 /// The gains (absent ones 0). Throws InvalidArgument when none of --Kp, --Ki, --Kd is given, for
 /// a bad number, or a negative --Tf.
 design::Pid parse_pid(const PidOptions& o);
-/// Readable lines of a PID design: gains, closed-loop poles, the critical margins.
-Lines pid_lines(const study::DesignResult& d);
 
 /// --Q, --R (diagonals) and Bryson's --bryson-x-max, --bryson-u-max.
 struct WeightOptions {
@@ -71,10 +63,6 @@ study::DesignSpec lqr_spec(const WeightOptions& o, Eigen::Index n, Eigen::Index 
 study::DesignResult state_feedback(const std::string& K_text, const std::string& poles_text,
                                    const WeightOptions& weights, const study::ModelAnalysis& model,
                                    const Grid& grid);
-/// Readable lines of that state feedback: where it comes from, its inputs and K.
-Lines controller_lines(const study::DesignResult& c);
-/// Its JSON: the design object, or {id: "given", K, controller_poles} for a given K.
-nlohmann::json controller_json(const study::DesignResult& c);
 
 /// --Qn and --Rn, the diagonal noise intensities (required).
 void add_noise_options(CLI::App* cmd, std::string& Qn, std::string& Rn);

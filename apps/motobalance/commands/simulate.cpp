@@ -8,8 +8,8 @@
 #include "design_options.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/design/digital_controller.hpp"
-#include "motobalance/report/digital_report.hpp"
-#include "motobalance/report/format.hpp"
+#include "motobalance/report/command_json.hpp"
+#include "motobalance/report/design_text.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/sim/metrics.hpp"
 #include "motobalance/sim/response.hpp"
@@ -97,37 +97,12 @@ void run(const Options& o) {
   }
   const std::optional<study::DigitalResult> digital =
       digital_of(o.common, d, nullptr, model, pid ? "simulate pid" : "simulate");
-  std::string out;
-  if (o.common.json) {
-    nlohmann::json j = report::loop_json(d);
-    if (digital) j.update(report::digital_json(*digital));
-    j["schema"] = kSimulationSchema;
-    j["robot"] = report::robot_json(model.source);
-    j["dt"] = grid.dt;
-    j["excitation"] = initial ? "initial" : "impulse";
-    if (x0) j["x0"] = report::to_json(Matrix(*x0));
-    out = report::dump(j);
-  } else {
-    Lines lines;
-    std::string title;
-    if (pid) {
-      title = "PID loop feedback(G, C), C(s) = Kp + Ki/s + Kd s/(Tf s + 1)";
-      lines = pid_lines(d);
-    } else {
-      title = "state feedback u = -K x, x' = (A - BK) x";
-      lines = {{"K", report::matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
-      if (x0) lines.push_back({"x0", report::matrix(Matrix(x0->transpose()), 6)});
-    }
-    lines.push_back({"stability", analysis::to_string(d.stability)});
-    const char* what = pid       ? "Response of theta to an impulse at the plant input u"
-                       : initial ? "Free response of every state from x0 (u = 0)"
-                                 : "Response of every state to an impulse at the plant input u";
-    out = robot_line(model.source) + "Simulation: " + title + "\n" + aligned(lines) + "\n" +
-          metrics_text(what, d.responses, grid.window, grid.dt);
-    if (digital) out += digital_text(*digital);
-  }
-  if (csv) csv->write(responses_csv(d.responses));
-  std::cout << out;
+  const std::string out =
+      o.common.json
+          ? report::dump(report::simulation_json(d, digital ? &*digital : nullptr, x0, model.source, grid.dt))
+          : report::simulation_text(d, x0, model.source, grid.window, grid.dt) +
+                (digital ? report::digital_text(*digital) : std::string());
+  write_results(out, csv, d.responses);
 }
 
 }  // namespace

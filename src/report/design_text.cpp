@@ -1,0 +1,243 @@
+// Readable text of a design, a simulation and a Kalman filter, as the CLI prints them.
+#include "motobalance/report/design_text.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "motobalance/core/error.hpp"
+#include "motobalance/report/format.hpp"
+
+namespace motobalance::report {
+
+namespace {
+
+// The unit of a response from the state it shows (CONTRACT.md names: "<kind>.<state>").
+std::string unit_of(const std::string& name) {
+  const auto dot = name.rfind('.');
+  const std::string state = dot == std::string::npos ? name : name.substr(dot + 1);
+  if (state == "theta" || state == "e_theta") return "rad";
+  if (state == "theta_dot" || state == "omega" || state == "e_theta_dot" || state == "e_omega")
+    return "rad/s";
+  return "";
+}
+
+}  // namespace
+
+std::string aligned(const Lines& lines) {
+  size_t width = 0;
+  for (const auto& [label, value] : lines) width = std::max(width, label.size());
+  std::string out;
+  for (const auto& [label, value] : lines) out += fmt::format("  {:<{}} = {}\n", label, width, value);
+  return out;
+}
+
+std::string weights(const Matrix& m) {
+  if (m.size() == 1) return num(m(0, 0), 6);
+  if (m.rows() == m.cols() && m.rows() > 0 && Matrix(m.diagonal().asDiagonal()) == m) {
+    std::string out = "diag(";
+    for (Eigen::Index i = 0; i < m.rows(); ++i) out += (i ? ", " : "") + num(m(i, i), 6);
+    return out + ")";
+  }
+  return matrix(m, 6);
+}
+
+std::string pole_list(const CVector& poles) {
+  if (poles.size() == 0) return "none";
+  const CVector p = chop(poles, poles.cwiseAbs().maxCoeff());
+  std::string out;
+  for (Eigen::Index i = 0; i < p.size(); ++i) out += (i ? ", " : "") + complex(p(i), 5);
+  return out;
+}
+
+std::string robot_line(const plant::RobotSource& source) {
+  return fmt::format("Robot: {} ({})\n", source.name, source.origin);
+}
+
+std::string metrics_text(const std::string& title, const std::vector<study::ResponseResult>& responses,
+                         double window, double dt) {
+  std::string out = fmt::format("{} (window {} s, grid step {} s):\n", title, num(window, 6), num(dt, 6));
+  size_t width = 8;
+  for (const auto& r : responses) width = std::max(width, r.name.size());
+  out += fmt::format("  {:<{}}  {:>12}  {:>12}  {:>6}  {:>10}  {}\n", "response", width, "min", "max", "unit",
+                     "peak time", "settling time");
+  for (const auto& r : responses) {
+    const auto& m = r.metrics;
+    const std::string settle =
+        m.settling_time ? num(*m.settling_time, 4) + " s" : "does not settle in the window";
+    out += fmt::format("  {:<{}}  {:>12}  {:>12}  {:>6}  {:>10}  {}\n", r.name, width, num(m.min, 5),
+                       num(m.max, 5), unit_of(r.name), num(m.peak_time, 4) + " s", settle);
+  }
+  return out;
+}
+
+Lines pid_lines(const study::DesignResult& d) {
+  const design::Pid& c = d.spec.get<study::PidSpec>().pid;
+  Lines lines{{"Kp", num(c.Kp, 6)},
+              {"Ki", num(c.Ki, 6)},
+              {"Kd", num(c.Kd, 6)},
+              {"Tf", num(c.Tf, 6)},
+              {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+  if (d.margins) {
+    const auto& pm = d.margins->phase_margin;
+    const auto& gm = d.margins->gain_margin;
+    lines.push_back(
+        {"phase margin", pm ? fmt::format("{} deg at {} rad/s", num(pm->phase_deg, 4), num(pm->frequency, 5))
+                            : "none (|L| never crosses 1)"});
+    lines.push_back({"gain margin", gm ? fmt::format("{} ({} dB) at {} rad/s", num(gm->gain, 4),
+                                                     num(gm->gain_db, 4), num(gm->frequency, 5))
+                                       : "infinite (L never reaches the negative real axis)"});
+  }
+  return lines;
+}
+
+Lines controller_lines(const study::DesignResult& c) {
+  if (std::holds_alternative<study::GivenGain>(c.design))
+    return {{"controller", "the given state feedback"}, {"K", matrix(c.K, 5)}};
+  if (c.spec.kind() == study::DesignKind::kPlace) {
+    return {{"controller", "pole placement"},
+            {"requested poles", pole_list(c.spec.get<study::PlaceSpec>().poles)},
+            {"K", matrix(c.K, 5)}};
+  }
+  return {{"controller", "LQR"},
+          {"Q", weights(c.Q)},
+          {"R", weights(c.R)},
+          {"K", matrix(c.K, 5)},
+          {"Riccati residual", num(c.design_error, 3) + " (relative)"}};
+}
+
+std::string digital_text(const study::DigitalResult& g) {
+  const auto loop = [](const study::SampledResult& s) {
+    const std::string v = study::sampled_verdict_text(s);
+    return s.Ts_max_searched ? fmt::format("{}; Ts_max = {}", v, study::ts_max_text(s)) : v;
+  };
+  Lines lines{{"method", g.discrete.method},
+              {"sampled-data loop", loop(g.discrete)},
+              {"with one sample delay", loop(g.discrete_delay1)},
+              {"fastest continuous pole",
+               fmt::format("{} rad/s (|s| Ts = {}; Nyquist pi / Ts = {} rad/s)", num(g.fastest_pole, 4),
+                           num(g.fastest_pole * g.Ts, 3), num(M_PI / g.Ts, 4))}};
+  if (g.redesign) {
+    const study::RedesignResult& x = *g.redesign;
+    lines.push_back({"redesign", x.discrete.method});
+    lines.push_back({"redesign K", matrix(x.K, 5)});
+    if (x.L.size() > 0) lines.push_back({"redesign L", matrix(x.L, 5)});
+    lines.push_back({"redesign loop", loop(x.discrete)});
+    lines.push_back({"redesign with delay", loop(x.discrete_delay1)});
+    if (x.delay_aware) {
+      lines.push_back({"delay-aware dlqr K", matrix(x.K_delay_aware, 5)});
+      lines.push_back({"delay-aware loop", loop(*x.delay_aware)});
+    }
+  } else {
+    lines.push_back({"redesign", g.redesign_note});
+  }
+  return fmt::format("\nAs a digital controller at Ts = {} s (plant behind a zero-order hold):\n{}",
+                     num(g.Ts, 6), aligned(lines));
+}
+
+std::string design_text(const study::DesignResult& d, const study::DesignResult* controller,
+                        const plant::RobotSource& source, double dt) {
+  const auto& s = d.spec;
+  const study::DesignKind kind = s.kind();
+  Lines lines;
+  std::string title;
+  switch (kind) {
+    case study::DesignKind::kPid:
+      title = "PID controller C(s) = Kp + Ki/s + Kd s/(Tf s + 1), loop feedback(G, C) (thesis §3.1)";
+      lines = pid_lines(d);
+      break;
+    case study::DesignKind::kPlace:
+      title = "pole placement u = -K x (thesis §4.4)";
+      lines = {{"requested poles", pole_list(s.get<study::PlaceSpec>().poles)},
+               {"K", matrix(d.K, 5)},
+               {"closed-loop poles", pole_list(d.closed_loop_poles)},
+               {"placement error", num(d.design_error, 3) + " (largest relative pole error)"}};
+      break;
+    case study::DesignKind::kLqr:
+      title = "linear-quadratic regulator u = -K x (thesis §4.5)";
+      lines = {{"Q", weights(d.Q)},
+               {"R", weights(d.R)},
+               {"K", matrix(d.K, 5)},
+               {"closed-loop poles", pole_list(d.closed_loop_poles)},
+               {"Riccati residual", num(d.design_error, 3) + " (relative)"}};
+      break;
+    case study::DesignKind::kCompensator:
+    case study::DesignKind::kLqg: {
+      if (controller == nullptr)
+        throw InvalidArgument("design_text: an observer or LQG needs its controller");
+      title = kind == study::DesignKind::kCompensator
+                  ? "Luenberger observer and state feedback u = -K x_hat (thesis §4.6-4.7)"
+                  : "LQG: Kalman filter and state feedback u = -K x_hat (thesis §5.2-5.3)";
+      lines = controller_lines(*controller);
+      lines.push_back({"controller poles", pole_list(d.controller_poles)});
+      if (kind == study::DesignKind::kCompensator) {
+        lines.push_back({"observer factor", num(s.get<study::CompensatorSpec>().observer_factor, 6)});
+        lines.push_back({"observer poles", pole_list(d.observer_poles)});
+        lines.push_back({"L", matrix(d.L, 5)});
+        lines.push_back({"observer error", num(d.design_error, 3) + " (largest relative pole error)"});
+      } else {
+        const study::LqgSpec& g = s.get<study::LqgSpec>();
+        lines.push_back({"Qn", weights(g.Qn)});
+        lines.push_back({"Rn", weights(g.Rn)});
+        lines.push_back({"L", matrix(d.L, 5)});
+        lines.push_back({"estimator poles", pole_list(d.observer_poles)});
+        lines.push_back({"Riccati residual", num(d.design_error, 3) + " (relative, filter)"});
+        lines.push_back({"x0", matrix(Matrix(g.x0.transpose()), 6)});
+        lines.push_back({"e0", matrix(Matrix(g.e0.transpose()), 6)});
+      }
+      lines.push_back({"closed-loop poles", pole_list(d.closed_loop_poles)});
+      break;
+    }
+    case study::DesignKind::kGain:
+      title = "the given state feedback u = -K x";
+      lines = {{"K", matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+      break;
+  }
+  lines.push_back({"stability", analysis::to_string(d.stability)});
+  std::string out = robot_line(source) + "Design: " + title + "\n" + aligned(lines) + "\n";
+  const char* what = kind == study::DesignKind::kLqg ? "Initial response of [x; e] from [x0; e0]"
+                     : kind == study::DesignKind::kPid
+                         ? "Response of theta to an impulse at the plant input u"
+                         : "Response of every state to an impulse at the plant input u";
+  out += metrics_text(what, d.responses, s.window, dt);
+  return out;
+}
+
+std::string simulation_text(const study::DesignResult& d, const std::optional<Vector>& x0,
+                            const plant::RobotSource& source, double window, double dt) {
+  const bool pid = d.spec.kind() == study::DesignKind::kPid;
+  Lines lines;
+  std::string title;
+  if (pid) {
+    title = "PID loop feedback(G, C), C(s) = Kp + Ki/s + Kd s/(Tf s + 1)";
+    lines = pid_lines(d);
+  } else {
+    title = "state feedback u = -K x, x' = (A - BK) x";
+    lines = {{"K", matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+    if (x0) lines.push_back({"x0", matrix(Matrix(x0->transpose()), 6)});
+  }
+  lines.push_back({"stability", analysis::to_string(d.stability)});
+  const char* what = pid  ? "Response of theta to an impulse at the plant input u"
+                     : x0 ? "Free response of every state from x0 (u = 0)"
+                          : "Response of every state to an impulse at the plant input u";
+  return robot_line(source) + "Simulation: " + title + "\n" + aligned(lines) + "\n" +
+         metrics_text(what, d.responses, window, dt);
+}
+
+std::string kalman_text(const design::LqeResult& k, const Matrix& Qn, const Matrix& Rn,
+                        analysis::Stability stability, const plant::RobotSource& source) {
+  const Lines lines{{"Qn", weights(Qn)},
+                    {"Rn", weights(Rn)},
+                    {"L", matrix(k.L, 5)},
+                    {"P", matrix(k.P, 5)},
+                    {"estimator poles", pole_list(k.estimator_poles)},
+                    {"stability", analysis::to_string(stability) + " (of the estimator error, eig(A - LC))"},
+                    {"Riccati residual", num(k.residual, 3) + " (relative)"}};
+  return robot_line(source) +
+         "Design: steady-state Kalman filter x_hat' = A x_hat + B u + L (y - C x_hat), noise on every "
+         "state (thesis §5.2)\n" +
+         aligned(lines);
+}
+
+}  // namespace motobalance::report
