@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/report/findings.hpp"
 #include "motobalance/report/format.hpp"
 
 namespace motobalance::report {
@@ -109,8 +110,9 @@ Lines controller_lines(const study::DesignResult& c) {
 
 std::string digital_text(const study::DigitalResult& g) {
   const auto loop = [](const study::SampledResult& s) {
-    const std::string v = study::sampled_verdict_text(s);
-    return s.Ts_max_searched ? fmt::format("{}; Ts_max = {}", v, study::ts_max_text(s)) : v;
+    const study::LoopVerdict l = study::loop_verdict(s);
+    const std::string v = sampled_verdict_text(l);
+    return l.Ts_max_searched ? fmt::format("{}; Ts_max = {}", v, ts_max_text(l)) : v;
   };
   Lines lines{{"method", g.discrete.method},
               {"sampled-data loop", loop(g.discrete)},

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "motobalance/report/findings.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 
@@ -264,7 +265,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
     }
   }
   md += fmt::format("### Findings (digital implementation)\n\n");
-  for (const auto& f : r.digital_findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
+  for (const auto& f : r.digital_findings) md += fmt::format("- **{}.** {}\n", f.where, finding_text(f));
   return md + "\n";
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <variant>
 
+#include "motobalance/report/findings.hpp"
+
 namespace motobalance::report {
 
 using nlohmann::json;
@@ -81,7 +83,7 @@ json chapter2_json(const study::Chapter2& ch2) {
     groups.push_back(json{{"id", g.id}, {"title", g.title}, {"rows", rows}, {"note", g.note}});
   }
   json findings = json::array();
-  for (const auto& f : ch2.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
+  for (const auto& f : ch2.findings) findings.push_back(finding_json(f));
   return json{{"comparisons", groups}, {"findings", findings}};
 }
 

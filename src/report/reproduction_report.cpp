@@ -9,6 +9,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/report/digital_report.hpp"
 #include "motobalance/report/figures.hpp"
+#include "motobalance/report/findings.hpp"
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 
@@ -25,10 +26,9 @@ json reproduction_json(const study::Reproduction& r) {
     designs.push_back(d);
   }
   json digital_findings = json::array();
-  for (const auto& f : r.digital_findings)
-    digital_findings.push_back(json{{"where", f.where}, {"text", f.text}});
+  for (const auto& f : r.digital_findings) digital_findings.push_back(finding_json(f));
   json findings = json::array();
-  for (const auto& f : r.findings) findings.push_back(json{{"where", f.where}, {"text", f.text}});
+  for (const auto& f : r.findings) findings.push_back(finding_json(f));
   json zn = json::array();
   for (const auto& c : r.zn_comparisons) zn.push_back(comparison_json(c));
   return json{{"schema", "motobalance.reproduction/1"},
@@ -172,7 +172,7 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
     }
   }
   md += "### Findings (chapters 3-5)\n\n";
-  for (const auto& f : r.findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
+  for (const auto& f : r.findings) md += fmt::format("- **{}.** {}\n", f.where, finding_text(f));
   return md + "\n";
 }
 
@@ -242,7 +242,7 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
         "([SVG](figures/fig2_5_root_locus.svg)).*\n\n";
   }
   md += "### Findings\n\n";
-  for (const auto& f : ch2.findings) md += fmt::format("- **{}.** {}\n", f.where, f.text);
+  for (const auto& f : ch2.findings) md += fmt::format("- **{}.** {}\n", f.where, finding_text(f));
   md += "\n";
   md += designs_markdown(r, with_figures);
   md += digital_markdown(r, with_figures);

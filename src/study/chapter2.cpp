@@ -45,7 +45,10 @@ size_t count_truncated(const std::vector<Comparison>& rows) {
       std::count_if(rows.begin(), rows.end(), [](const Comparison& c) { return c.truncated; }));
 }
 
-std::string describe_worst(const std::vector<Comparison>& rows) {
+// The entry of `rows` that deviates most (relative to its printed value) beyond rounding, as the
+// values "<prefix>.quantity", ".printed" (as printed), ".computed" and ".percent" (signed: positive
+// when the computed value is larger in magnitude); nothing when every entry is within rounding.
+void add_worst(FindingValues& v, const std::string& prefix, const std::vector<Comparison>& rows) {
   const Comparison* worst = nullptr;
   double wr = -1;
   for (const auto& c : rows) {
@@ -56,10 +59,27 @@ std::string describe_worst(const std::vector<Comparison>& rows) {
       worst = &c;
     }
   }
-  if (worst == nullptr) return "";
-  return fmt::format("{}: printed {}, computed {:.6g} ({:+.3g} %)", worst->quantity, worst->printed.text,
-                     worst->computed,
-                     100 * wr * (worst->deviation >= 0 ? 1 : -1) * (worst->printed.value >= 0 ? 1 : -1));
+  if (worst == nullptr) return;
+  v.add(prefix + ".quantity", worst->quantity)
+      .add(prefix + ".printed", worst->printed.text)
+      .add(prefix + ".computed", worst->computed)
+      .add(prefix + ".percent",
+           100 * wr * (worst->deviation >= 0 ? 1 : -1) * (worst->printed.value >= 0 ? 1 : -1));
+}
+
+std::int64_t count(size_t n) { return static_cast<std::int64_t>(n); }
+
+// The thesis's name of what a comparison group holds.
+std::string group_reference(const std::string& id) {
+  if (id == "table_2_1") return "Table 2.1";
+  if (id == "appendix_2") return "appendix .2";
+  if (id == "eq_2_20") return "eqs. (2.19)-(2.20)";
+  if (id.rfind("eq_", 0) == 0 && id.size() > 4) {  // eq_2_14 -> eq. (2.14)
+    std::string n = id.substr(3);
+    std::replace(n.begin(), n.end(), '_', '.');
+    return "eq. (" + n + ")";
+  }
+  return id;
 }
 
 std::vector<Comparison> compare_ab(const PrintedValues& printed, const std::string& id,
@@ -69,7 +89,10 @@ std::vector<Comparison> compare_ab(const PrintedValues& printed, const std::stri
   return rows;
 }
 
-// Which parameter set do the printed appendix .2 matrices come from?
+// Which parameter set do the printed appendix .2 matrices come from? Values: the appendix .1
+// inertias I_w_C, I_r_B; for the entries that depend on g and the inertias (A(2,1), A(3,1), B),
+// with Table 2.1 ("table") and with appendix .1 ("appendix"): <p>.off (beyond rounding),
+// <p>.count, the worst entry <p>.worst.* (add_worst), and appendix.truncated.
 Finding provenance(const PrintedValues& printed) {
   const auto table = compare_ab(printed, "appendix_2", plant::Motorcycle(plant::kit_rev2()).linearize());
   const auto appx =
@@ -82,20 +105,24 @@ Finding provenance(const PrintedValues& printed) {
     return r;
   };
   const auto bt = b_only(table), ba = b_only(appx);
-  return Finding{
-      "eq. (2.14), appendix .2",
-      fmt::format(
-          "The printed matrices were computed with the appendix .1 parameters (g = 9.80665 m/s^2, "
-          "inertias from the geometry: I_w^C = {:.6g}, I_r^B = {:.6g} kg m^2), not with Table 2.1 "
-          "(g = 9.81, I_w^C = 8.68e-5, I_r^B = 4.46e-4). Of the entries that depend on g and the "
-          "inertias (A(2,1), A(3,1), B), {} of {} differ beyond rounding for Table 2.1 (worst {}); "
-          "for appendix .1 {} of {} differ{}, and {} are its values truncated after the printed digits.",
-          plant::appendix_geometry_robot().I_w_C, plant::appendix_geometry_robot().I_r_B, count_off(bt),
-          bt.size(), describe_worst(bt), count_off(ba), ba.size(),
-          count_off(ba) ? fmt::format(" (worst {})", describe_worst(ba)) : "", count_truncated(ba))};
+  Finding f{"eq. (2.14), appendix .2"};
+  f.kind = FindingKind::kPrintedProvenance;
+  f.refs = {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"};
+  f.values.add("I_w_C", plant::appendix_geometry_robot().I_w_C)
+      .add("I_r_B", plant::appendix_geometry_robot().I_r_B)
+      .add("table.off", count(count_off(bt)))
+      .add("table.count", count(bt.size()));
+  add_worst(f.values, "table.worst", bt);
+  f.values.add("appendix.off", count(count_off(ba))).add("appendix.count", count(ba.size()));
+  add_worst(f.values, "appendix.worst", ba);
+  f.values.add("appendix.truncated", count(count_truncated(ba)));
+  return f;
 }
 
-// A(3,3) = -(A_1 / I_w) A(2,3) and B(3) = -(A_1 / I_w) B(2) by the structure of (2.14).
+// A(3,3) = -(A_1 / I_w) A(2,3) and B(3) = -(A_1 / I_w) B(2) by the structure of (2.14). Values:
+// the printed A(3,3) (as printed), the ratio A_1/I_w^C the printed B implies, the A(3,3) it
+// implies and that value's uncertainty from the rounding of A(2,3), A(3,3) for Table 2.1 and for
+// appendix .1, and by how much (%) the printed value is too large in magnitude.
 Finding a33_consistency(const PrintedValues& printed) {
   const auto& A = printed.at("appendix_2.A");
   const auto& B = printed.at("appendix_2.B");
@@ -103,38 +130,37 @@ Finding a33_consistency(const PrintedValues& printed) {
   const double implied = -ratio * A[1][2].value;
   const double kit = plant::Motorcycle(plant::kit_rev2()).linearize().A(2, 2);
   const double appx = plant::Motorcycle(plant::appendix_geometry_robot()).linearize().A(2, 2);
-  return Finding{
-      "eq. (2.14), A(3,3)",
-      fmt::format("The printed A(3,3) = {} contradicts the printed B and A(2,3): the model's structure "
-                  "gives A(3,3) = -(A_1/I_w^C) A(2,3) and B(3) = -(A_1/I_w^C) B(2), so the printed "
-                  "B implies A_1/I_w^C = {:.5g} and A(3,3) = {:.5g} (+-{:.1g} from the rounding of "
-                  "A(2,3)). Table 2.1 gives {:.5g}, appendix .1 gives {:.5g}: the printed value is "
-                  "{:.2g} % too large in magnitude, beyond any rounding.",
-                  A[2][2].text, ratio, implied, ratio * A[1][2].half_unit, kit, appx,
-                  100 * (std::abs(A[2][2].value) / std::abs(appx) - 1))};
+  Finding f{"eq. (2.14), A(3,3)"};
+  f.kind = FindingKind::kA33Inconsistent;
+  f.refs = {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"};
+  f.values.add("printed_A33", A[2][2].text)
+      .add("ratio", ratio)
+      .add("implied_A33", implied)
+      .add("implied_A33_rounding", ratio * A[1][2].half_unit)
+      .add("table_A33", kit)
+      .add("appendix_A33", appx)
+      .add("excess_percent", 100 * (std::abs(A[2][2].value) / std::abs(appx) - 1));
+  return f;
 }
 
 // The printed zero -0.0078 comes from the inconsistent A(3,3): with the structural value the
-// numerator's constant term a23 b3 - a33 b2 vanishes and the zero sits at s = 0.
+// numerator's constant term a23 b3 - a33 b2 vanishes and the zero sits at s = 0. Values: that
+// constant term from the printed numbers, the consistent A(3,3) = a23 b3 / b2, and this robot's
+// computed zero.
 Finding zero_at_origin(const PrintedValues& printed, const ModelAnalysis& model) {
   const auto& A = printed.at("appendix_2.A");
   const auto& B = printed.at("appendix_2.B");
   const double a23 = A[1][2].value, a33 = A[2][2].value, b2 = B[1][0].value, b3 = B[2][0].value;
-  const double constant = a23 * b3 - a33 * b2;  // numerator of (2.16): b2 s + (a23 b3 - a33 b2)
-  const double consistent_a33 = a23 * b3 / b2;
   double zero_here = 0;
   for (auto z : model.zeros) zero_here = z.real();
-  return Finding{
-      "eqs. (2.16)-(2.17), the zero",
-      fmt::format("The numerator of G(s) is b2 s + (a23 b3 - a33 b2). For any parameters the "
-                  "structure of (2.14) makes a23 b3 = a33 b2, so the exact zero is at s = 0 and the DC "
-                  "gain is 0 (a constant voltage cannot hold a constant lean: in steady state the wheel "
-                  "spins at V/K_e and the motor gives no torque). The printed -0.0078 exists only "
-                  "because the printed A(3,3) is inconsistent: the printed numbers give "
-                  "a23 b3 - a33 b2 = {:.5g}, while A(3,3) = a23 b3 / b2 = {:.5g} gives 0. For this "
-                  "robot the computed zero is {:.3g}. This matters for chapter 3: a PID's integrator "
-                  "at s = 0 meets this zero.",
-                  constant, consistent_a33, zero_here)};
+  Finding f{"eqs. (2.16)-(2.17), the zero"};
+  f.kind = FindingKind::kZeroAtOrigin;
+  f.refs = {"eq. (2.14)", "eq. (2.16)", "eq. (2.17)", "appendix .2"};
+  f.values
+      .add("printed_constant", a23 * b3 - a33 * b2)  // numerator of (2.16): b2 s + (a23 b3 - a33 b2)
+      .add("consistent_A33", a23 * b3 / b2)
+      .add("zero", zero_here);
+  return f;
 }
 
 }  // namespace
@@ -197,18 +223,18 @@ Chapter2 reproduce_chapter2(const ModelAnalysis& model, const PrintedValues& pri
   for (const auto& g : out.groups) {
     const size_t off = count_off(g.rows);
     if (off == 0) continue;
-    out.findings.push_back(
-        Finding{g.title, fmt::format("for {}: {} of {} values differ beyond the printed rounding "
-                                     "(largest relative deviation {}); they follow from the "
-                                     "matrices, see the findings above",
-                                     model.source.name, off, g.rows.size(), describe_worst(g.rows))});
+    Finding f{g.title};
+    f.kind = FindingKind::kPrintedDeviations;
+    f.refs = {group_reference(g.id)};
+    f.values.add("group", g.id);
+    f.values.add("robot", model.source.name).add("off", count(off)).add("count", count(g.rows.size()));
+    add_worst(f.values, "worst", g.rows);
+    out.findings.push_back(std::move(f));
   }
-  out.findings.push_back(
-      Finding{"eq. (2.1)",
-              "The kinetic energy (2.1) pairs m_w with |v_B| and m_r with |v_C|; the pairing of "
-              "(2.2) (m_r l_AB^2 + m_w l_AC^2), which (2.6) and (2.14) use, is the right one and is "
-              "what this model implements (tests check energy conservation of the nonlinear "
-              "equations)."});
+  Finding pairing{"eq. (2.1)"};
+  pairing.kind = FindingKind::kKineticEnergyPairing;
+  pairing.refs = {"eq. (2.1)", "eq. (2.2)", "eq. (2.6)", "eq. (2.14)"};
+  out.findings.push_back(std::move(pairing));
   return out;
 }
 

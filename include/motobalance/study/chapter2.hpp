@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "motobalance/study/finding.hpp"
 #include "motobalance/study/model_analysis.hpp"
 #include "motobalance/study/printed.hpp"
 
@@ -15,12 +16,6 @@ struct ComparisonGroup {
   std::string title;  ///< e.g. "State matrices, eq. (2.14)"
   std::vector<Comparison> rows;
   std::string note;  ///< why the group is empty or not comparable, if so
-};
-
-/// A place where the thesis's printed values or claims do not hold, with the numbers.
-struct Finding {
-  std::string where;
-  std::string text;
 };
 
 struct Chapter2 {

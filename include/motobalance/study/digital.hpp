@@ -14,6 +14,7 @@
 #include "motobalance/lti/transfer_function.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 #include "motobalance/study/designs.hpp"
+#include "motobalance/study/finding.hpp"
 
 namespace motobalance::study {
 
@@ -102,12 +103,9 @@ struct DigitalResult {
   std::optional<ThesisC2dResult> thesis_c2d;
 };
 
-/// Ts_max in words: "0.0123 s", ">= 0.1 s (stable over the whole range searched)",
-/// "none (not stable at the smallest period searched, 1e-06 s)" or "not searched".
-std::string ts_max_text(const SampledResult& s);
-/// A sampled-data loop's verdict in words: "spectral radius 0.981234, stable", or "not
-/// realizable (why)".
-std::string sampled_verdict_text(const SampledResult& s);
+/// The verdict and Ts_max search of a sampled-data loop, as findings record it
+/// (report::sampled_verdict_text and report::ts_max_text phrase it).
+LoopVerdict loop_verdict(const SampledResult& s);
 
 /// The sampling periods the digital implementation accepts, s: from the smallest period of the
 /// Ts_max search to 1 s (a loop slower than 1 Hz cannot balance the robot, and e^{A Ts} of a fast

@@ -166,8 +166,11 @@ TEST(DigitalThesis, EquationsThreeSixAndSevenAndWhatTheyShow) {
   EXPECT_EQ(pid.sampled.stability, analysis::Stability::kStable);
   EXPECT_EQ(pid.spec.thesis_verdict, "unstable");
   bool stated = false;
-  for (const Finding& f : r.digital_findings)
-    stated = stated || (f.where == "§3.2, eq. (3.7)" && f.text.find("does not survive") != std::string::npos);
+  for (const Finding& f : r.digital_findings) {
+    stated = stated || (f.kind == FindingKind::kThesisC2d && f.where == "§3.2, eq. (3.7)" &&
+                        !f.values.flag("thesis_holds") && f.values.text("thesis_verdict") == "unstable" &&
+                        f.values.loop("sampled").stability == analysis::Stability::kStable);
+  }
   EXPECT_TRUE(stated);
   // With another study Ts the verdict on the thesis's claim is still the one at 0.01 s.
   ReproduceOptions o;
@@ -216,9 +219,14 @@ TEST(DigitalThesis, RedesignsHitTheMappedPolesAndStartAtB) {
   }
   // A continuous loop with poles beyond the Nyquist frequency is named with its numbers.
   bool named = false;
-  for (const Finding& f : r.digital_findings)
-    named = named ||
-            (f.text.find("Nyquist") != std::string::npos && f.text.find("lqr.case1") != std::string::npos);
+  for (const Finding& f : r.digital_findings) {
+    if (f.kind != FindingKind::kBeyondNyquist) continue;
+    EXPECT_DOUBLE_EQ(f.values.number("nyquist"), M_PI / r.ts);
+    for (const FindingItem& item : f.items) {
+      EXPECT_GT(item.values.number("fastest_pole"), M_PI / r.ts) << item.id;
+      named = named || item.id == "lqr.case1";
+    }
+  }
   EXPECT_TRUE(named);
 }
 

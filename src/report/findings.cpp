@@ -1,0 +1,273 @@
+// The findings phrased: one function per kind, from the values the study computed.
+#include "motobalance/report/findings.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "motobalance/core/error.hpp"
+#include "motobalance/report/json.hpp"
+
+namespace motobalance::report {
+
+using nlohmann::json;
+using study::Finding;
+using study::FindingValues;
+
+namespace {
+
+// "a" for a real number (imaginary part below 1e-12 relative), "a + bi" / "a - bi" otherwise, 5
+// significant digits (the findings' own form, as design_findings.cpp writes it).
+std::string c(Complex z) {
+  if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
+  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
+}
+
+// "<list>; <entry>" (entries joined by "; ").
+template <class F>
+std::string joined(const std::vector<study::FindingItem>& items, F&& entry) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : "; ") + entry(item);
+  return out;
+}
+
+// The worst entry recorded by chapter2.cpp's add_worst under `prefix`, or "" when there is none.
+std::string worst(const FindingValues& v, const std::string& prefix) {
+  if (!v.has(prefix + ".quantity")) return "";
+  return fmt::format("{}: printed {}, computed {:.6g} ({:+.3g} %)", v.text(prefix + ".quantity"),
+                     v.text(prefix + ".printed"), v.number(prefix + ".computed"),
+                     v.number(prefix + ".percent"));
+}
+
+std::string provenance(const FindingValues& v) {
+  const std::int64_t appendix_off = v.count("appendix.off");
+  return fmt::format(
+      "The printed matrices were computed with the appendix .1 parameters (g = 9.80665 m/s^2, "
+      "inertias from the geometry: I_w^C = {:.6g}, I_r^B = {:.6g} kg m^2), not with Table 2.1 "
+      "(g = 9.81, I_w^C = 8.68e-5, I_r^B = 4.46e-4). Of the entries that depend on g and the "
+      "inertias (A(2,1), A(3,1), B), {} of {} differ beyond rounding for Table 2.1 (worst {}); "
+      "for appendix .1 {} of {} differ{}, and {} are its values truncated after the printed digits.",
+      v.number("I_w_C"), v.number("I_r_B"), v.count("table.off"), v.count("table.count"),
+      worst(v, "table.worst"), appendix_off, v.count("appendix.count"),
+      appendix_off > 0 ? fmt::format(" (worst {})", worst(v, "appendix.worst")) : "",
+      v.count("appendix.truncated"));
+}
+
+std::string a33_inconsistent(const FindingValues& v) {
+  return fmt::format(
+      "The printed A(3,3) = {} contradicts the printed B and A(2,3): the model's structure "
+      "gives A(3,3) = -(A_1/I_w^C) A(2,3) and B(3) = -(A_1/I_w^C) B(2), so the printed "
+      "B implies A_1/I_w^C = {:.5g} and A(3,3) = {:.5g} (+-{:.1g} from the rounding of "
+      "A(2,3)). Table 2.1 gives {:.5g}, appendix .1 gives {:.5g}: the printed value is "
+      "{:.2g} % too large in magnitude, beyond any rounding.",
+      v.text("printed_A33"), v.number("ratio"), v.number("implied_A33"), v.number("implied_A33_rounding"),
+      v.number("table_A33"), v.number("appendix_A33"), v.number("excess_percent"));
+}
+
+std::string zero_at_origin(const FindingValues& v) {
+  return fmt::format(
+      "The numerator of G(s) is b2 s + (a23 b3 - a33 b2). For any parameters the "
+      "structure of (2.14) makes a23 b3 = a33 b2, so the exact zero is at s = 0 and the DC "
+      "gain is 0 (a constant voltage cannot hold a constant lean: in steady state the wheel "
+      "spins at V/K_e and the motor gives no torque). The printed -0.0078 exists only "
+      "because the printed A(3,3) is inconsistent: the printed numbers give "
+      "a23 b3 - a33 b2 = {:.5g}, while A(3,3) = a23 b3 / b2 = {:.5g} gives 0. For this "
+      "robot the computed zero is {:.3g}. This matters for chapter 3: a PID's integrator "
+      "at s = 0 meets this zero.",
+      v.number("printed_constant"), v.number("consistent_A33"), v.number("zero"));
+}
+
+std::string printed_deviations(const FindingValues& v) {
+  return fmt::format(
+      "for {}: {} of {} values differ beyond the printed rounding (largest relative deviation {}); they "
+      "follow from the matrices, see the findings above",
+      v.text("robot"), v.count("off"), v.count("count"), worst(v, "worst"));
+}
+
+// Where a pole lies relative to the unit circle, as the study classified it.
+std::string circle_position(const FindingValues& v) {
+  const std::string& circle = v.text("circle");
+  if (circle == "on") return "on the unit circle";
+  return fmt::format("{} the unit circle (|z| - 1 = {:+.3g})", circle, v.number("abs_z_minus_1"));
+}
+
+std::string thesis_c2d(const Finding& f) {
+  const FindingValues& v = f.values;
+  const std::string near_one = joined(f.items, [](const study::FindingItem& item) {
+    const FindingValues& p = item.values;
+    return fmt::format("z = {} (|z| = {:.9f}, {}; the image of the continuous pole s = {})",
+                       c(p.complex("z")), p.number("abs_z"), circle_position(p), c(p.complex("s")));
+  });
+  const std::string& thesis = v.text("thesis_verdict");
+  std::string text = fmt::format(
+      "Eq. {} is c2d(feedback(G, C), {} s, 'zoh'): it samples the continuous closed loop after it was "
+      "closed, so every pole is z = e^(s Ts) of a continuous closed-loop pole and |z| < 1 exactly when "
+      "Re s < 0. It cannot show a loss of stability by discretization, only the continuous loop's own "
+      "stability. Poles with |z| within 1e-3 of 1: {}. ",
+      v.text("equation"), v.number("Ts"), near_one.empty() ? "none" : near_one);
+  text += fmt::format(
+      "The thesis calls this discrete loop {}; its poles make it {}. The loop the robot would run at the "
+      "thesis's Ts = {} s (ZOH plant, backward-Euler PID, no delay): {}. ",
+      thesis, v.text("c2d_verdict"), v.number("Ts"), sampled_verdict_text(v.loop("sampled")));
+  text += v.flag("thesis_holds")
+              ? fmt::format("The thesis's conclusion ({}) holds for the sampled-data loop.", thesis)
+              : fmt::format("The thesis's conclusion ({}) does not survive the correct analysis ({}).",
+                            thesis, analysis::to_string(v.loop("sampled").stability));
+  text +=
+      fmt::format(" At the study's Ts = {} s: {}; with one sample of delay: {}; Ts_max = {}; with delay, {}.",
+                  v.number("study_Ts"), sampled_verdict_text(v.loop("discrete")),
+                  sampled_verdict_text(v.loop("discrete_delay1")), ts_max_text(v.loop("discrete")),
+                  ts_max_text(v.loop("discrete_delay1")));
+  return text;
+}
+
+std::string digital_summary(const FindingValues& v) {
+  return fmt::format(
+      "Of {} designs, {} are stable in continuous time, {} as sampled-data loops at Ts = {} s "
+      "(continuous gains, no delay) and {} with one sample of computation delay.",
+      v.count("designs"), v.count("continuous_stable"), v.count("sampled_stable"), v.number("Ts"),
+      v.count("delay_stable"));
+}
+
+// "id (rho = 1.234, Ts_max = ...)" for each lost design.
+std::string lost_list(const Finding& f) {
+  return joined(f.items, [](const study::FindingItem& item) {
+    const study::LoopVerdict& l = item.values.loop("loop");
+    return fmt::format("{} (rho = {:.4g}, Ts_max = {})", item.id, l.spectral_radius, ts_max_text(l));
+  });
+}
+
+std::string beyond_nyquist(const Finding& f) {
+  const std::string list = joined(f.items, [](const study::FindingItem& item) {
+    return fmt::format("{} ({:.4g} rad/s, |s| Ts = {:.3g})", item.id, item.values.number("fastest_pole"),
+                       item.values.number("pole_Ts"));
+  });
+  return fmt::format(
+      "Closed-loop or observer poles beyond the Nyquist frequency pi / Ts = {:.4g} rad/s: at "
+      "{:.4g} Hz the continuous gains are no valid approximation of these designs (only a "
+      "redesign for the sampled plant can place such poles): {}.",
+      f.values.number("nyquist"), f.values.number("sampling_frequency"), list);
+}
+
+std::string redesigns(const Finding& f) {
+  const FindingValues& v = f.values;
+  const std::string fails = joined(f.items, [](const study::FindingItem& item) {
+    return fmt::format("{}: {}", item.id, item.values.text("note"));
+  });
+  return fmt::format(
+      "Discrete redesigns at Ts (dlqr with the same Q and R, placement of z = e^(s Ts), "
+      "observers and Kalman filters on the ZOH model): {} of {} designed ({} PID/PD designs "
+      "have no redesign rule), {} of them stable without delay.{}",
+      v.count("redesigned"), v.count("designs"), v.count("pids"), v.count("redesign_stable"),
+      fails.empty() ? "" : fmt::format(" Not redesigned: {}.", fails));
+}
+
+std::string delay_aware(const Finding& f) {
+  const std::string list = joined(f.items, [](const study::FindingItem& item) {
+    const study::LoopVerdict& a = item.values.loop("ignoring");
+    const study::LoopVerdict& b = item.values.loop("knowing");
+    return fmt::format("{}: rho {:.4g} ({}) ignoring the delay, {:.4g} ({}) knowing it", item.id,
+                       a.spectral_radius, analysis::to_string(a.stability), b.spectral_radius,
+                       analysis::to_string(b.stability));
+  });
+  return fmt::format(
+      "One sample of computation delay, LQR redesigns at Ts = {} s (dlqr, and dlqr on the ZOH model with "
+      "the delay as a state): {}.",
+      f.values.number("Ts"), list);
+}
+
+json value_json(const study::FindingValue& value) {
+  return std::visit(
+      [](const auto& x) -> json {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Complex>) {
+          return json::array({x.real(), x.imag()});
+        } else if constexpr (std::is_same_v<T, study::LoopVerdict>) {
+          return loop_verdict_json(x);
+        } else {
+          return json(x);
+        }
+      },
+      value);
+}
+
+json values_json(const FindingValues& v) {
+  json j = json::object();
+  for (const auto& e : v.entries()) j[e.name] = value_json(e.value);
+  return j;
+}
+
+}  // namespace
+
+std::string sampled_verdict_text(const study::LoopVerdict& v) {
+  if (!v.realizable) return fmt::format("not realizable ({})", v.note);
+  return fmt::format("spectral radius {:.6f}, {}", v.spectral_radius, analysis::to_string(v.stability));
+}
+
+std::string ts_max_text(const study::LoopVerdict& v) {
+  if (!v.Ts_max_searched) return "not searched";
+  if (!v.Ts_max) return fmt::format("none (not stable at the smallest period searched, {:g} s)", v.ts_lo);
+  if (*v.Ts_max >= v.ts_hi) return fmt::format(">= {:g} s (stable over the whole range searched)", v.ts_hi);
+  return fmt::format("{:.4g} s", *v.Ts_max);
+}
+
+std::string finding_text(const Finding& f) {
+  using K = study::FindingKind;
+  switch (f.kind) {
+    case K::kText:
+      return f.text;
+    case K::kPrintedProvenance:
+      return provenance(f.values);
+    case K::kA33Inconsistent:
+      return a33_inconsistent(f.values);
+    case K::kZeroAtOrigin:
+      return zero_at_origin(f.values);
+    case K::kPrintedDeviations:
+      return printed_deviations(f.values);
+    case K::kKineticEnergyPairing:
+      return "The kinetic energy (2.1) pairs m_w with |v_B| and m_r with |v_C|; the pairing of "
+             "(2.2) (m_r l_AB^2 + m_w l_AC^2), which (2.6) and (2.14) use, is the right one and is "
+             "what this model implements (tests check energy conservation of the nonlinear "
+             "equations).";
+    case K::kThesisC2d:
+      return thesis_c2d(f);
+    case K::kDigitalSummary:
+      return digital_summary(f.values);
+    case K::kLostBySampling:
+      return fmt::format("Stable in continuous time but not as digital controllers at Ts = {} s: {}.",
+                         f.values.number("Ts"), lost_list(f));
+    case K::kLostByDelay:
+      return fmt::format(
+          "Stable at Ts = {} s without delay but not with one sample of computation delay: {}.",
+          f.values.number("Ts"), lost_list(f));
+    case K::kBeyondNyquist:
+      return beyond_nyquist(f);
+    case K::kRedesigns:
+      return redesigns(f);
+    case K::kDelayAwareRedesigns:
+      return delay_aware(f);
+  }
+  throw InvalidArgument(fmt::format("finding '{}': unknown kind", f.where));
+}
+
+json loop_verdict_json(const study::LoopVerdict& v) {
+  return json{{"realizable", v.realizable},
+              {"note", v.note},
+              {"spectral_radius", v.realizable ? json(v.spectral_radius) : json()},
+              {"stability", analysis::to_string(v.stability)},
+              {"Ts_max_searched", v.Ts_max_searched},
+              {"Ts_max", v.Ts_max ? json(*v.Ts_max) : json()},
+              {"ts_lo", v.ts_lo},
+              {"ts_hi", v.ts_hi}};
+}
+
+json finding_json(const Finding& f) {
+  json items = json::array();
+  for (const auto& item : f.items)
+    items.push_back(json{{"id", item.id}, {"values", values_json(item.values)}});
+  return json{
+      {"where", f.where}, {"text", finding_text(f)},         {"kind", std::string(study::to_string(f.kind))},
+      {"refs", f.refs},   {"values", values_json(f.values)}, {"items", items}};
+}
+
+}  // namespace motobalance::report
