@@ -120,6 +120,17 @@ void BM_TsMaxStateFeedback(benchmark::State& state) {
 }
 BENCHMARK(BM_TsMaxStateFeedback)->Unit(benchmark::kMicrosecond);
 
+// The same search from a bare verdict (stable or not): the final bracket bisected, the baseline of
+// the regula falsi above.
+void BM_TsMaxStateFeedbackBisection(benchmark::State& state) {
+  const Matrix K = kit_lqr_gain();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sim::ts_max(std::function<analysis::Stability(double)>(
+        [&](double Ts) { return sim::sampled_state_feedback(kit_plant(), K, Ts).stability; })));
+  }
+}
+BENCHMARK(BM_TsMaxStateFeedbackBisection)->Unit(benchmark::kMicrosecond);
+
 // The digital chapter alone: every design's sampled loops, Ts_max (with and without delay) and redesign.
 void BM_DigitalAllDesigns(benchmark::State& state) {
   const study::Reproduction r =
