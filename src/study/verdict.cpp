@@ -3,14 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 #include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/parallel.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/sim/robot_controller.hpp"
 #include "motobalance/sim/robot_limits.hpp"
@@ -212,38 +210,22 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
     }
     if (!any) out.skipped.push_back({d.id, d.discrete.note});
   }
-  // Every variant on its own, spread over the threads; results in study order whatever the count.
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = std::min<unsigned>(options.threads > 0 ? unsigned(options.threads) : hw,
-                                              unsigned(std::max<size_t>(1, out.designs.size())));
-  std::atomic<size_t> next{0};
-  std::vector<std::string> errors(out.designs.size());
-  std::vector<std::exception_ptr> failures(out.designs.size());
+  // Every variant on its own, spread over the threads; results in study order whatever the count,
+  // and the error of the first variant (in study order) that fails.
   std::mutex progress_mutex;
   size_t done = 0;
-  const auto work = [&] {
-    for (size_t k = next++; k < out.designs.size(); k = next++) {
-      try {
-        evaluate(out.designs[k], m, profile, kit, r.model.sys, options);
-      } catch (const Error& e) {
-        errors[k] = fmt::format("{} ({}): {}", out.designs[k].id, out.designs[k].gains, e.what());
-      } catch (...) {
-        failures[k] = std::current_exception();  // a programming error keeps its type
-      }
-      if (options.progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        options.progress(++done, out.designs.size());
-      }
+  ParallelJobs jobs(out.designs.size(), thread_count(options.threads), [&](size_t k) {
+    try {
+      evaluate(out.designs[k], m, profile, kit, r.model.sys, options);
+    } catch (const Error& e) {  // a programming error keeps its type
+      throw InvalidArgument(fmt::format("{} ({}): {}", out.designs[k].id, out.designs[k].gains, e.what()));
     }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  for (size_t k = 0; k < errors.size(); ++k) {
-    if (failures[k]) std::rethrow_exception(failures[k]);
-    if (!errors[k].empty()) throw InvalidArgument(errors[k]);
-  }
+    if (options.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++done, out.designs.size());
+    }
+  });
+  jobs.wait();
 
   // The ranking of the rule: the eligible variants first, each group by region of attraction
   // (widest first), then RMS voltage from 2° (lowest first).
