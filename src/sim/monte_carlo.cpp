@@ -16,11 +16,6 @@
 
 namespace motobalance::sim {
 
-int default_thread_count() {
-  const unsigned n = std::thread::hardware_concurrency();
-  return n == 0 ? 1 : static_cast<int>(n);
-}
-
 void validate(const MonteCarloOptions& o) {
   if (o.robots < 1)
     throw InvalidArgument(fmt::format("monte carlo: robots is {}: it must be at least 1", o.robots));

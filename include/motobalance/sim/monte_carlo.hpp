@@ -10,14 +10,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "motobalance/core/parallel.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/sim/robot_batch.hpp"
 #include "motobalance/sim/robot_sim.hpp"
 
 namespace motobalance::sim {
-
-/// std::thread::hardware_concurrency(), or 1 when it is unknown.
-int default_thread_count();
 
 /// The Monte Carlo's inputs (CONTRACT.md "verdict", `monte_carlo`).
 /// - `robots` N >= 1.
@@ -45,7 +43,7 @@ struct MonteCarloOptions {
   bool fixed_lean = false;
   double horizon = 10.0;
   std::uint64_t seed = 1;
-  int threads = default_thread_count();
+  int threads = thread_count(0);  // one per hardware thread
   bool batched = true;
   RobotRunOptions run{};
   std::function<void(long done, long total)> progress;
