@@ -143,6 +143,12 @@ struct InputsJson {
     j["controller"] = s.controller;
     j["observer_factor"] = s.observer_factor;
     j["observer_poles"] = to_json(d.observer_poles);
+    j["from_printed_poles"] = s.from_printed_poles;
+    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->exact) {
+      j["exact_observer"] = {{"observer_poles", to_json(c->exact->poles)},
+                             {"L", to_json(c->exact->observer.L)},
+                             {"responses", responses_json({c->exact->theta})}};
+    }
   }
   void operator()(const study::LqgSpec& s) const {
     j["controller"] = s.controller;

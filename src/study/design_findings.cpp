@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motobalance/design/bryson.hpp"
+#include "motobalance/design/observer.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "text.hpp"
 
@@ -62,6 +63,102 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
     text += ".";
   }
   return Finding{"§3.1.2, Ziegler-Nichols", text};
+}
+
+std::string matrix_list(const Matrix& m) {
+  std::string out;
+  for (Eigen::Index i = 0; i < m.size(); ++i) out += fmt::format("{}{:.6g}", i ? ", " : "", m(i));
+  return out;
+}
+
+std::string printed_list(const PrintedMatrix& p) {
+  std::string out;
+  for (const auto& row : p) {
+    out += out.empty() ? "" : ", ";
+    out += row.size() == 2 && row[1].value != 0
+               ? fmt::format("{} {} {}i", row[0].text, row[1].value < 0 ? "-" : "+",
+                             row[1].text.substr(row[1].text[0] == '-' ? 1 : 0))
+               : row[0].text;
+  }
+  return out;
+}
+
+// Tables 4.12, 4.14: an observer placed at the printed poles (N x the printed, rounded controller
+// poles) beside the exact one (N x the computed poles), and printed poles that are not N x printed.
+std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignResult& d,
+                                            const std::string& where) {
+  const auto* typed = std::get_if<CompensatorDesign>(&d.design);
+  if (typed == nullptr || !typed->exact) return {};
+  const ExactObserver& e = *typed->exact;
+  const auto& spec = d.spec.get<CompensatorSpec>();
+  const double N = spec.observer_factor;
+  std::string rel;
+  for (Eigen::Index i = 0; i < d.L.size(); ++i)
+    rel += fmt::format("{}{:+.2g} %", i ? ", " : "", 100.0 * (e.observer.L(i) / d.L(i) - 1.0));
+  bool L_reproduced = d.spec.printed.count("L") > 0;
+  for (const Comparison& cmp : d.comparisons)
+    if (cmp.quantity.rfind("L(", 0) == 0)
+      L_reproduced = L_reproduced && (cmp.within_rounding || cmp.truncated);
+  const ResponseResult* theta = nullptr;
+  for (const auto& x : d.responses)
+    if (x.name == "impulse.theta") theta = &x;
+  std::vector<Finding> out;
+  out.push_back(
+      {where,
+       fmt::format(
+           "The observer is placed at the printed poles {} ({:g} x the thesis's printed, rounded controller "
+           "poles), not at {:g} x the computed ones ({}). With the printed poles L = [{}]{}; with the exact "
+           "poles L = [{}] ({} relative to the printed-poles L){}.",
+           printed_list(d.spec.printed.at("observer_poles")), N, N, list(e.poles), matrix_list(d.L),
+           L_reproduced ? ", which reproduces the printed L: the thesis computed its L this way, and so does "
+                          "this study"
+                        : "",
+           matrix_list(e.observer.L), rel,
+           theta == nullptr
+               ? std::string()
+               : fmt::format(", and the impulse response of θ spans [{:.4g}, {:.4g}] rad instead of "
+                             "[{:.4g}, {:.4g}] rad",
+                             e.theta.metrics.min, e.theta.metrics.max, theta->metrics.min,
+                             theta->metrics.max))});
+  // Printed observer poles that are not N x the controller's printed poles.
+  const DesignResult* ctrl = nullptr;
+  for (const DesignResult& x : r.designs)
+    if (x.spec.id == spec.controller) ctrl = &x;
+  if (ctrl == nullptr || !ctrl->spec.printed.count("closed_loop_poles")) return out;
+  const CVector printed_ctrl = N * [&] {
+    const PrintedMatrix& p = ctrl->spec.printed.at("closed_loop_poles");
+    CVector v(static_cast<Eigen::Index>(p.size()));
+    for (size_t i = 0; i < p.size(); ++i)
+      v(static_cast<Eigen::Index>(i)) = Complex(p[i][0].value, p[i].size() == 2 ? p[i][1].value : 0.0);
+    return v;
+  }();
+  // N x a printed pole is exact arithmetic: a printed observer pole that differs from it at all was
+  // not computed as N x the printed controller pole.
+  std::string off;
+  CVector scaled = d.observer_poles;
+  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) {
+    const Complex p = d.observer_poles(i);
+    Eigen::Index best = 0;
+    for (Eigen::Index j = 1; j < printed_ctrl.size(); ++j)
+      if (std::abs(printed_ctrl(j) - p) < std::abs(printed_ctrl(best) - p)) best = j;
+    if (std::abs(printed_ctrl(best) - p) > 1e-9 * std::abs(p)) {
+      off += fmt::format("{}{} (not {:g} x {} = {})", off.empty() ? "" : "; ", c(p), N,
+                         c(printed_ctrl(best) / N), c(printed_ctrl(best)));
+      scaled(i) = printed_ctrl(best);
+    }
+  }
+  if (!off.empty()) {
+    const design::ObserverResult o = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
+    out.push_back(
+        {where,
+         fmt::format("Printed observer poles that are not {:g} x the printed controller poles of {}: "
+                     "{}. With {:g} x the printed controller poles L would be [{}]{}.",
+                     N, spec.controller, off, N, matrix_list(o.L),
+                     L_reproduced ? ": the printed L is reproduced with the printed observer poles, so "
+                                    "the thesis computed with those"
+                                  : "")});
+  }
+  return out;
 }
 
 }  // namespace
@@ -132,6 +229,7 @@ std::vector<Finding> design_findings(const Reproduction& r) {
                               std::isfinite(worst->computed) ? fmt::format("{:.6g}", worst->computed)
                                                              : std::string("none (does not settle)"))});
     }
+    for (Finding& f : printed_poles_findings(r, d, where)) out.push_back(std::move(f));
     const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
     if (lqr != nullptr && lqr->bryson_x_max.size() > 0 && lqr->bryson_u_max.size() == 0) {
       // Bryson's Q with a hand-chosen R: only Q comes from the rule.

@@ -88,7 +88,7 @@ std::vector<std::string> keys_for(DesignKind k) {
       add({"Q", "R", "bryson"});
       break;
     case DesignKind::kCompensator:
-      add({"controller", "observer_factor"});
+      add({"controller", "observer_factor", "from_printed_poles"});
       break;
     case DesignKind::kLqg:
       add({"controller", "Qn", "Rn", "x0", "e0"});
@@ -259,6 +259,10 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       c.observer_factor = detail::number(
           detail::required(t, "observer_factor", "observer poles / controller poles"), "observer_factor");
       check::positive("observer_factor", c.observer_factor);
+      if (const toml::node* f = t.get("from_printed_poles")) {
+        if (!f->is_boolean()) throw ParseError("from_printed_poles must be true or false");
+        c.from_printed_poles = f->value<bool>().value();
+      }
       d.parameters = std::move(c);
       break;
     }
@@ -284,6 +288,10 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       const std::string key(k.str());
       d.printed[key] = detail::printed(v, "printed." + key);
     }
+  }
+  if (const auto* c = std::get_if<CompensatorSpec>(&d.parameters);
+      c != nullptr && c->from_printed_poles && !d.printed.count("observer_poles")) {
+    throw ParseError("from_printed_poles = true needs printed.observer_poles (the poles the thesis placed)");
   }
 }
 
@@ -365,7 +373,18 @@ double metric_value(const ResponseResult& resp, const std::string& metric) {
   throw InvalidArgument(fmt::format("unknown response metric '{}'", metric));
 }
 
+// The printed roots as complex numbers (rows [re] or [re, im]).
+CVector printed_roots(const PrintedMatrix& printed) {
+  CVector v(static_cast<Eigen::Index>(printed.size()));
+  for (size_t i = 0; i < printed.size(); ++i)
+    v(static_cast<Eigen::Index>(i)) =
+        Complex(printed[i][0].value, printed[i].size() == 2 ? printed[i][1].value : 0.0);
+  return v;
+}
+
 void compare_printed(DesignResult& r) {
+  const auto* typed = std::get_if<CompensatorDesign>(&r.design);
+  const ExactObserver* exact = typed != nullptr && typed->exact ? &*typed->exact : nullptr;
   for (const auto& [key, printed] : r.spec.printed) {
     std::vector<Comparison> rows;
     if (key == "K") {
@@ -375,7 +394,9 @@ void compare_printed(DesignResult& r) {
     } else if (key == "closed_loop_poles") {
       rows = compare_roots("closed-loop pole", printed, r.closed_loop_poles);
     } else if (key == "observer_poles") {
-      rows = compare_roots("observer pole", printed, r.observer_poles);
+      // Observer placed at the printed poles: they are set beside N x the computed controller poles.
+      rows = exact != nullptr ? compare_roots("observer pole (N x computed)", printed, exact->poles)
+                              : compare_roots("observer pole", printed, r.observer_poles);
     } else if (key == "crossover" && r.margins && r.margins->phase_margin) {
       rows.push_back(compare("crossover (rad/s)", printed[0][0], r.margins->phase_margin->frequency));
     } else if (key == "phase_margin_deg" && r.margins && r.margins->phase_margin) {
@@ -479,13 +500,28 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       break;
     }
     case DesignKind::kCompensator: {
-      const DesignResult& ctrl = earlier.at(spec.controller());
+      const CompensatorSpec& cs = spec.get<CompensatorSpec>();
+      const DesignResult& ctrl = earlier.at(cs.controller);
       r.K = ctrl.K;
       r.controller_poles = ctrl.controller_poles;
-      r.observer_poles =
-          design::faster_poles(ctrl.controller_poles, spec.get<CompensatorSpec>().observer_factor);
+      const CVector faster = design::faster_poles(ctrl.controller_poles, cs.observer_factor);  // §4.7
+      r.observer_poles = faster;
+      if (cs.from_printed_poles) {
+        // Tables 4.12, 4.14: the thesis placed N x its printed, rounded controller poles.
+        r.observer_poles = printed_roots(spec.printed.at("observer_poles"));
+        require_length("printed.observer_poles", r.observer_poles.size(), n, "one per state");
+      }
       const design::ObserverResult obs = design::observer_gain(A, C, r.observer_poles);  // §4.6
-      r.design = CompensatorDesign{r.K, obs};
+      CompensatorDesign typed{r.K, obs};
+      if (cs.from_printed_poles) {
+        // The exact variant: N x the computed controller poles, and its closed loop's impulse θ.
+        ExactObserver e{faster, design::observer_gain(A, C, faster), {}};
+        const lti::StateSpace exact_loop = design::compensator_closed_loop(sys, r.K, e.observer.L).system;
+        const sim::Response er = sim::impulse(exact_loop, spec.window, dt);
+        e.theta = response_result("impulse.theta", er.t, er.output(0));
+        typed.exact = std::move(e);
+      }
+      r.design = std::move(typed);
       r.L = obs.L;
       r.design_error = obs.max_relative_error;
       // The closed loop of appendix .5 in [x; e] coordinates, eq. (4.39); impulse at the plant input.

@@ -18,8 +18,15 @@ PrintedValue parse_printed(const std::string& text) {
   if (!std::regex_match(text, m, re)) {
     throw ParseError(fmt::format("printed value '{}' is not a number", text));
   }
-  const int decimals = m[3].matched ? static_cast<int>(m[3].length()) : 0;
+  int decimals = m[3].matched ? static_cast<int>(m[3].length()) : 0;
   const int exponent = m[4].matched ? std::stoi(m[4].str()) : 0;
+  if (!m[3].matched) {
+    // Trailing zeros of an integer are placeholders: the thesis writes MATLAB's five significant
+    // digits 1.6899e+05 as 168990 (Table 4.12), and -131328 as -130000 (Table 3.2).
+    const std::string digits = m[2].str();
+    const auto last = digits.find_last_not_of('0');
+    if (last != std::string::npos) decimals = -static_cast<int>(digits.size() - 1 - last);
+  }
   return PrintedValue{text, std::stod(text), 0.5 * std::pow(10.0, exponent - decimals), decimals - exponent};
 }
 

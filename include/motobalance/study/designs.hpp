@@ -53,6 +53,10 @@ struct LqrSpec {
 struct CompensatorSpec {
   std::string controller{};  ///< id of the state-feedback design whose K is used
   double observer_factor = 0;
+  /// Place the observer at the design's printed `observer_poles` (what the thesis computed its L
+  /// with: observer_factor x its printed, rounded controller poles, Tables 4.12 and 4.14) instead
+  /// of observer_factor x the computed controller poles; the exact variant is computed beside it.
+  bool from_printed_poles = false;
 };
 struct LqgSpec {
   std::string controller{};  ///< id of the state-feedback design whose K is used
@@ -106,9 +110,17 @@ struct LqrDesign {
   Matrix Q, R;  ///< the weights used (explicit, or Bryson's rule)
   design::LqrResult lqr;
 };
+/// The observer at observer_factor x the computed controller poles, beside a compensator whose
+/// observer is placed at the thesis's printed poles (CompensatorSpec::from_printed_poles).
+struct ExactObserver {
+  CVector poles;                    ///< observer_factor x eig(A - BK)
+  design::ObserverResult observer;  ///< L = place(A', C', poles)'
+  ResponseResult theta;             ///< impulse.theta of the closed loop (4.39) with this L
+};
 struct CompensatorDesign {
   Matrix K;  ///< the controller design's gain
   design::ObserverResult observer;
+  std::optional<ExactObserver> exact{};  ///< when the observer is placed at the printed poles
 };
 struct LqgDesign {
   Matrix K;  ///< the controller design's gain
@@ -131,7 +143,8 @@ struct DesignResult {
   Matrix L;                   ///< n x 1 (observers, Kalman filters)
   Matrix Q, R;                ///< the weights used (lqr)
   CVector controller_poles;   ///< eig(A - BK)
-  CVector observer_poles;     ///< the poles asked of the observer (N x controller poles)
+  CVector observer_poles;     ///< the poles asked of the observer (N x controller poles, or the
+                              ///< printed ones: CompensatorSpec::from_printed_poles)
   CVector closed_loop_poles;  ///< every pole of the interconnection, none cancelled
   analysis::Stability stability = analysis::Stability::kUnstable;
   double design_error = 0;                   ///< placement error or Riccati residual of the design step

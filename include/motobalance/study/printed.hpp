@@ -18,8 +18,9 @@ struct PrintedValue {
   double half_unit;
   int decimals;  ///< digits after the decimal point, counting the exponent (4.46e-4: 6)
 };
-/// Parses "96.52", "-1.0235", "4.46e-4", "130000"; throws ParseError otherwise. Integers printed
-/// without a decimal point are taken as exact to the units digit.
+/// Parses "96.52", "-1.0235", "4.46e-4", "130000"; throws ParseError otherwise. An integer printed
+/// without a decimal point is exact to its last nonzero digit: its trailing zeros are placeholders
+/// ("168990": 16899 x 10, half unit 5; "130000": half unit 5000; "0" and "549": half unit 0.5).
 PrintedValue parse_printed(const std::string& text);
 
 /// A printed table or vector: rows of printed values (a scalar is 1x1, a vector is n x 1).

@@ -33,12 +33,19 @@ TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
     if (d.spec.kind() == DesignKind::kLqg) ref = design["kalman"][id];
     if (ref.is_null()) continue;
     EXPECT_LT(rel_diff(d.K, matrix_of(ref["K"])), 1e-9) << id;
-    if (d.L.size() > 0) {
+    // The oracle places observers at N x the computed controller poles: for an observer at the
+    // thesis's printed poles that is the exact variant (its impulse θ alone is kept).
+    const auto* typed = std::get_if<CompensatorDesign>(&d.design);
+    const bool exact_variant = typed != nullptr && typed->exact.has_value();
+    const Matrix& L = exact_variant ? typed->exact->observer.L : d.L;
+    if (L.size() > 0) {
       // The fastest observers have gains ~1e9; placement there agrees to ~1e-10 relative.
-      EXPECT_LT(rel_diff(d.L, matrix_of(ref["L"])), 1e-8) << id;
+      EXPECT_LT(rel_diff(L, matrix_of(ref["L"])), 1e-8) << id;
     }
+    const std::vector<ResponseResult> responses =
+        exact_variant ? std::vector<ResponseResult>{typed->exact->theta} : d.responses;
     if (response["metrics"].contains(id)) {
-      for (const auto& x : d.responses) {
+      for (const auto& x : responses) {
         const auto& m = response["metrics"][id];
         if (!m.contains(x.name)) continue;
         const auto& mm = m[x.name];
@@ -108,6 +115,75 @@ TEST(StudyDesigns, ExactKitModelHasAMarginalPidAndNoStabilizingProportionalGain)
   }
 }
 
+// The observer gain of C = [1 0 0] in closed form: det(sI - A + LC) = s^3 + (l1 - a33) s^2 +
+// (l2 - a21 - a33 l1) s + a33 (a21 - l2) - a23 (a31 - l3), matched to prod(s - p) (independent of
+// place()).
+Matrix observer_gain_by_coefficients(const Matrix& A, const CVector& p) {
+  const Complex c2 = -(p(0) + p(1) + p(2));
+  const Complex c1 = p(0) * p(1) + p(0) * p(2) + p(1) * p(2);
+  const Complex c0 = -p(0) * p(1) * p(2);
+  const double a21 = A(1, 0), a23 = A(1, 2), a31 = A(2, 0), a33 = A(2, 2);
+  Matrix L(3, 1);
+  L(0) = c2.real() + a33;
+  L(1) = c1.real() + a21 + a33 * L(0);
+  L(2) = a31 - (a33 * (a21 - L(1)) - c0.real()) / a23;
+  return L;
+}
+
+// Tables 4.12 and 4.14: the observer at the thesis's printed poles (N x its rounded controller
+// poles) reproduces the printed L digits; the exact variant (N x the computed poles) is 0.2-0.4 %
+// larger.
+TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  const Matrix& A = r.model.sys.A();
+  // Printed L of Tables 4.12 (5x) and 4.14 (5x) with half a unit of the last printed digit.
+  const struct {
+    const char* id;
+    double L[3], half[3];
+  } cases[] = {{"compensator.lqr.case1.x5", {1831, 168990, 203310000}, {0.5, 5, 5000}},
+               {"compensator.lqr.case3.x5", {411, 32743, 6763300}, {0.5, 0.5, 50}}};
+  for (const auto& k : cases) {
+    const DesignResult* d = nullptr;
+    for (const auto& x : r.designs)
+      if (x.spec.id == k.id) d = &x;
+    ASSERT_NE(d, nullptr) << k.id;
+    ASSERT_TRUE(d->spec.get<CompensatorSpec>().from_printed_poles);
+    const Matrix by_hand = observer_gain_by_coefficients(A, d->observer_poles);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(d->L(i), by_hand(i), 1e-9 * std::abs(by_hand(i))) << k.id << " L(" << i + 1 << ")";
+      EXPECT_NEAR(d->L(i), k.L[i], k.half[i]) << k.id << " L(" << i + 1 << ")";
+    }
+    for (const Comparison& c : d->comparisons) {
+      if (c.quantity.rfind("L(", 0) == 0) {
+        EXPECT_TRUE(c.within_rounding) << k.id << " " << c.quantity;
+      }
+    }
+    const auto& typed = std::get<CompensatorDesign>(d->design);
+    ASSERT_TRUE(typed.exact);
+    const Matrix exact_by_hand = observer_gain_by_coefficients(A, 5.0 * d->controller_poles);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(typed.exact->observer.L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
+      const double rel = typed.exact->observer.L(i) / d->L(i) - 1.0;
+      EXPECT_GT(rel, 0.001) << k.id;  // the exact poles are faster: the exact L is larger
+      EXPECT_LT(rel, 0.02) << k.id;
+      EXPECT_GT(std::abs(typed.exact->observer.L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
+    }
+  }
+  // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
+  bool said = false, said_101 = false;
+  for (const Finding& f : r.findings) {
+    if (f.where.rfind("compensator.lqr.case1.x5", 0) == 0 &&
+        f.text.find("reproduces the printed L") != std::string::npos)
+      said = true;
+    if (f.where.rfind("compensator.lqr.case3.x5", 0) == 0 && f.text.find("-101.5") != std::string::npos)
+      said_101 = true;  // Table 4.14 prints -101 for 5 x -20.3
+  }
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(said_101);
+}
+
 TEST(StudyDesigns, BadDesignsAreNamed) {
   const auto msg = [](const std::string& text) {
     try {
@@ -127,6 +203,15 @@ TEST(StudyDesigns, BadDesignsAreNamed) {
                 .find("duplicate"),
             std::string::npos);
   EXPECT_NE(msg("[[design]]\nid = \"a\"\nkind = \"pid\"\nwindow = -1\n").find("window"), std::string::npos);
+  const std::string place = "[[design]]\nid = \"p\"\nkind = \"place\"\npoles = [-1, -2, -3]\n";
+  EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
+                        "observer_factor = 5\nfrom_printed_poles = true\n")
+                .find("needs printed.observer_poles"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
+                        "observer_factor = 5\nfrom_printed_poles = 1\n")
+                .find("from_printed_poles must be true or false"),
+            std::string::npos);
 }
 
 // A spec's kind is the alternative of its parameters; a gain given as it is runs as the same

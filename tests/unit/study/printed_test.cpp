@@ -12,7 +12,16 @@ TEST(Printed, HalfUnitOfTheLastDigit) {
   EXPECT_DOUBLE_EQ(parse_printed("96.52").half_unit, 0.005);
   EXPECT_DOUBLE_EQ(parse_printed("-1.0235").half_unit, 0.00005);
   EXPECT_DOUBLE_EQ(parse_printed("4.46e-4").half_unit, 0.5e-6);
-  EXPECT_DOUBLE_EQ(parse_printed("130000").half_unit, 0.5);
+  // Trailing zeros of an integer are placeholders (MATLAB's 1.6899e+05 written as 168990).
+  EXPECT_DOUBLE_EQ(parse_printed("130000").half_unit, 5000);
+  EXPECT_DOUBLE_EQ(parse_printed("168990").half_unit, 5);
+  EXPECT_EQ(parse_printed("168990").decimals, -1);
+  EXPECT_DOUBLE_EQ(parse_printed("-7760").half_unit, 5);
+  EXPECT_DOUBLE_EQ(parse_printed("549").half_unit, 0.5);
+  EXPECT_DOUBLE_EQ(parse_printed("0").half_unit, 0.5);
+  EXPECT_DOUBLE_EQ(parse_printed("190.0").half_unit, 0.05);
+  EXPECT_TRUE(compare("L(2)", parse_printed("168990"), 168988.0).within_rounding);
+  EXPECT_FALSE(compare("L(2)", parse_printed("168990"), 169524.0).within_rounding);
   EXPECT_DOUBLE_EQ(parse_printed("4.46e-4").value, 4.46e-4);
   EXPECT_THROW(parse_printed("1,5"), ParseError);
   EXPECT_THROW(parse_printed(""), ParseError);
