@@ -84,7 +84,7 @@ TEST(Cli, ReproduceDigitalJsonAndTsOption) {
   ASSERT_EQ(ok.status, 0) << ok.out;
   const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
   EXPECT_EQ(j["ts"], 0.005);
-  ASSERT_EQ(j["designs"].size(), 30u);
+  ASSERT_EQ(j["designs"].size(), 34u);
   int c2d = 0;
   for (const auto& x : j["designs"]) {
     for (const char* key : {"discrete", "discrete_delay1"}) {

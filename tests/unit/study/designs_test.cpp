@@ -27,10 +27,14 @@ TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
     const std::string& id = d.spec.id;
     const std::string short_id = id.substr(id.find('.') + 1);  // "case1", "place.case4.x5", ...
     nlohmann::json ref;
-    if (d.spec.kind() == DesignKind::kPlace) ref = design["place"][short_id];
-    if (d.spec.kind() == DesignKind::kLqr) ref = design["lqr"][short_id];
-    if (d.spec.kind() == DesignKind::kCompensator) ref = design["observers"][short_id];
-    if (d.spec.kind() == DesignKind::kLqg) ref = design["kalman"][id];
+    // The designs the oracle has (not the 2x and 1x observers of the text).
+    const auto at = [&](const char* group, const std::string& key) {
+      return design[group].contains(key) ? design[group][key] : nlohmann::json();
+    };
+    if (d.spec.kind() == DesignKind::kPlace) ref = at("place", short_id);
+    if (d.spec.kind() == DesignKind::kLqr) ref = at("lqr", short_id);
+    if (d.spec.kind() == DesignKind::kCompensator) ref = at("observers", short_id);
+    if (d.spec.kind() == DesignKind::kLqg) ref = at("kalman", id);
     if (ref.is_null()) continue;
     EXPECT_LT(rel_diff(d.K, matrix_of(ref["K"])), 1e-9) << id;
     // The oracle places observers at N x the computed controller poles: for an observer at the
@@ -182,6 +186,45 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
   }
   EXPECT_TRUE(said);
   EXPECT_TRUE(said_101);
+}
+
+// §4.7.1-§4.7.2 and appendix .5: the slower observers the thesis also ran, with the angles it
+// printed in the text (degrees).
+TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  const auto find = [&](const std::string& id) -> const DesignResult& {
+    for (const auto& d : r.designs)
+      if (d.spec.id == id) return d;
+    throw std::runtime_error("no design " + id);
+  };
+  const auto deg = [&](const DesignResult& d, bool max) {
+    return (max ? d.responses[0].metrics.max : d.responses[0].metrics.min) * 180.0 / M_PI;
+  };
+  // The printed angles: rounded or cut off after the printed digits, except two minima.
+  EXPECT_EQ(std::trunc(deg(find("compensator.place.case4.x2"), true)), 105);       // 105.68
+  EXPECT_EQ(std::trunc(10 * deg(find("compensator.place.case3.x2"), true)), 218);  // 21.858
+  EXPECT_NEAR(deg(find("compensator.place.case3.x2"), false), -8.84, 0.01);        // printed -8.7
+  EXPECT_EQ(std::round(deg(find("compensator.place.case3.x1"), true)), 12);        // 12.1
+  EXPECT_NEAR(deg(find("compensator.place.case3.x1"), false), -5.21, 0.01);        // printed -5.16
+  const DesignResult& lqr = find("compensator.lqr.case1.x2");
+  EXPECT_NEAR(deg(lqr, true), 21.4, 0.05);
+  EXPECT_EQ(std::trunc(10 * deg(lqr, false)), -85);  // -8.599
+  // Appendix .5: the observer at -694, -19.34 +- 0.28i (2 x the printed -347, -9.67 +- 0.14i).
+  CVector appendix(3);
+  appendix << Complex(-694, 0), Complex(-19.34, 0.28), Complex(-19.34, -0.28);
+  const Matrix by_hand = observer_gain_by_coefficients(r.model.sys.A(), appendix);
+  EXPECT_LT((lqr.L - by_hand).norm(), 1e-9 * by_hand.norm());
+  // Observers 1x and 2x as fast as the controller: N x the controller poles.
+  const DesignResult& x1 = find("compensator.place.case3.x1");
+  for (Eigen::Index i = 0; i < 3; ++i)
+    EXPECT_NEAR(std::abs(x1.observer_poles(i) - x1.controller_poles(i)), 0, 1e-12);
+  for (const char* id : {"compensator.place.case4.x2", "compensator.place.case3.x2",
+                         "compensator.place.case3.x1", "compensator.lqr.case1.x2"}) {
+    EXPECT_EQ(find(id).stability, analysis::Stability::kStable) << id;
+    EXPECT_FALSE(find(id).comparisons.empty()) << id;
+  }
 }
 
 TEST(StudyDesigns, BadDesignsAreNamed) {
