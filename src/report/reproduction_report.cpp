@@ -185,6 +185,61 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   return md + "\n";
 }
 
+// Printed values of one chapter: how many, how many within rounding, how many truncated.
+struct Tally {
+  size_t total = 0, ok = 0, cut = 0, uncompared = 0;
+  // `printed`: how many printed numbers the rows stand for (the rest were not compared).
+  void add(const std::vector<study::Comparison>& rows, size_t printed) {
+    for (const auto& c : rows) {
+      ++total;
+      ok += c.within_rounding ? 1 : 0;
+      cut += c.truncated ? 1 : 0;
+    }
+    uncompared += printed > rows.size() ? printed - rows.size() : 0;
+  }
+};
+
+// The numbers of a printed matrix, a printed real root [re, "0"] being two (as compared).
+size_t cells(const study::PrintedMatrix& m) {
+  size_t n = 0;
+  for (const auto& row : m) n += row.size();
+  return n;
+}
+
+// The summary lines of chapters 3-5: every printed value of the designs (PID designs, the
+// Ziegler-Nichols values and §3.2's c2d coefficients in chapter 3; placement, LQR and compensators
+// in chapter 4; LQG in chapter 5), each counted once.
+std::string chapter_summaries(const study::Reproduction& r) {
+  std::map<int, Tally> chapters;
+  size_t zn = 0;
+  for (const char* key : {"Ku", "Pu", "pid_Kp", "pid_Ki", "pid_Kd", "pd_Kp", "pd_Kd"})
+    zn += r.printed.contains(std::string("zn.") + key) ? 1 : 0;
+  chapters[3].add(r.zn_comparisons, zn);
+  for (const auto& d : r.designs) {
+    const auto k = d.spec.kind();
+    const int chapter = k == study::DesignKind::kPid ? 3 : k == study::DesignKind::kLqg ? 5 : 4;
+    size_t printed = 0;
+    for (const auto& [key, m] : d.spec.printed) printed += key.ends_with("poles") ? 2 * m.size() : cells(m);
+    if (k != study::DesignKind::kGain) chapters[chapter].add(d.comparisons, printed);
+  }
+  for (const auto& g : r.digital)
+    if (g.thesis_c2d)
+      chapters[3].add(g.thesis_c2d->comparisons,
+                      cells(g.thesis_c2d->spec.num) + cells(g.thesis_c2d->spec.den));
+  std::string md;
+  for (const auto& [chapter, t] : chapters) {
+    if (t.total + t.uncompared == 0) continue;
+    md += fmt::format(
+        "**Chapter {}: {} of {} printed values reproduced within rounding, {} more as truncated digits, {} "
+        "not{}.**\n\n",
+        chapter, t.ok, t.total, t.cut, t.total - t.ok - t.cut,
+        t.uncompared
+            ? fmt::format("; {} more printed values could not be compared on this model", t.uncompared)
+            : "");
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string reproduction_markdown(const study::Reproduction& r, bool with_figures) {
@@ -212,6 +267,7 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
                   "**Chapter 2: {} of {} printed values reproduced within rounding, {} more as truncated "
                   "digits.**\n\n",
                   ok, total, cut);
+  md += chapter_summaries(r);
 
   md += "## Chapter 2: the model\n\n";
   if (m.source.robot) {

@@ -161,6 +161,64 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   return out;
 }
 
+// Tables 4.2-4.15: a degree cell against the radian cell of the same metric. Consistent when some
+// value within the radian cell's rounding, in degrees, rounds or truncates to the degree cell.
+std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::string& where) {
+  constexpr double kDeg = 180.0 / M_PI;
+  std::vector<Finding> out;
+  for (const auto& [key, deg_cell] : d.spec.printed) {
+    if (!key.ends_with("_deg")) continue;
+    const auto rad_it = d.spec.printed.find(key.substr(0, key.size() - 4));
+    if (rad_it == d.spec.printed.end()) continue;
+    const PrintedValue& deg = deg_cell[0][0];
+    const PrintedValue& rad = rad_it->second[0][0];
+    const double lo = (rad.value - rad.half_unit) * kDeg, hi = (rad.value + rad.half_unit) * kDeg;
+    const double unit = 2 * deg.half_unit;
+    const auto overlaps = [&](double a, double b) { return a <= hi * (1 + 1e-12) && b >= lo * (1 - 1e-12); };
+    const bool rounded = overlaps(deg.value - deg.half_unit, deg.value + deg.half_unit);
+    // Truncation cuts printed digits, not an integer's placeholder zeros (as compare()).
+    const bool truncated = deg.decimals >= 0 && (deg.value >= 0 ? overlaps(deg.value, deg.value + unit)
+                                                                : overlaps(deg.value - unit, deg.value));
+    if (rounded || truncated) continue;
+    out.push_back(
+        {where, fmt::format("The degree cell of {} contradicts its own radian cell: printed {}° beside "
+                            "{} rad = {:.4g}° ({:.4g}° to {:.4g}° within the radian cell's "
+                            "rounding).",
+                            rad_it->first, deg.text, rad.text, rad.value * kDeg, lo, hi)});
+  }
+  return out;
+}
+
+// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time.
+std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string& where) {
+  std::vector<Finding> out;
+  for (const Comparison& cmp : d.comparisons) {
+    const auto at = cmp.quantity.find(" rise_time");
+    if (at == std::string::npos || cmp.within_rounding || cmp.truncated) continue;
+    for (const auto& x : d.responses) {
+      if (x.name != cmp.quantity.substr(0, at)) continue;
+      if (compare("", cmp.printed, x.metrics.peak_time).within_rounding)
+        out.push_back({where, fmt::format("The printed rise time {} s of {} is its peak time ({:.3g} s, the "
+                                          "time from 0 to the peak); its 10-90 % rise time is {:.3g} s.",
+                                          cmp.printed.text, x.name, x.metrics.peak_time, cmp.computed)});
+    }
+  }
+  return out;
+}
+
+// "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not stay.
+std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
+  if (d.stability == analysis::Stability::kStable) return {};
+  std::string settled;
+  for (const Comparison& cmp : d.comparisons)
+    if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
+      settled += (settled.empty() ? "" : ", ") + cmp.quantity.substr(0, cmp.quantity.find(" final value"));
+  if (settled.empty()) return {};
+  return {{where, fmt::format("{} end within the 2 % band about 0 at the end of the {:g} s window, as the "
+                              "thesis's \"stability at 0\" says, but the loop is {}: the window hides it.",
+                              settled, d.spec.window, analysis::to_string(d.stability))}};
+}
+
 }  // namespace
 
 std::vector<Finding> design_findings(const Reproduction& r) {
@@ -230,6 +288,9 @@ std::vector<Finding> design_findings(const Reproduction& r) {
                                                              : std::string("none (does not settle)"))});
     }
     for (Finding& f : printed_poles_findings(r, d, where)) out.push_back(std::move(f));
+    for (Finding& f : degree_cell_findings(d, where)) out.push_back(std::move(f));
+    for (Finding& f : final_value_findings(d, where)) out.push_back(std::move(f));
+    for (Finding& f : rise_time_findings(d, where)) out.push_back(std::move(f));
     const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
     if (lqr != nullptr && lqr->bryson_x_max.size() > 0 && lqr->bryson_u_max.size() == 0) {
       // Bryson's Q with a hand-chosen R: only Q comes from the rule.

@@ -20,6 +20,7 @@
 #include "motobalance/design/pidtune.hpp"
 #include "motobalance/design/place.hpp"
 #include "motobalance/lti/conversions.hpp"
+#include "motobalance/sim/metrics.hpp"
 #include "motobalance/sim/response.hpp"
 #include "motobalance/study/digital.hpp"
 #include "toml_util.hpp"
@@ -117,7 +118,8 @@ std::vector<std::string> responses_of(DesignKind k) {
 }
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> m{"min", "max", "peak", "peak_abs", "peak_time", "settling_time"};
+  static const std::vector<std::string> m{"min",       "max",           "peak",  "peak_abs",
+                                          "peak_time", "settling_time", "final", "rise_time"};
   return m;
 }
 
@@ -135,7 +137,7 @@ std::vector<std::string> printed_keys_for(DesignKind k) {
       break;
     case DesignKind::kCompensator:
     case DesignKind::kLqg:
-      keys.insert(keys.end(), {"K", "L", "observer_poles"});
+      keys.insert(keys.end(), {"K", "L", "observer_poles", "controller_poles"});
       break;
   }
   for (const auto& r : responses_of(k)) {
@@ -366,10 +368,17 @@ double metric_value(const ResponseResult& resp, const std::string& metric) {
   if (metric == "max") return m.max;
   if (metric == "peak_time") return m.peak_time;
   if (metric == "settling_time") return m.settling_time.value_or(std::nan(""));
+  if (metric == "final") return resp.y(resp.y.size() - 1);  // "Stability at:" of Tables 4.2-5.3
   Eigen::Index k = 0;
   resp.y.cwiseAbs().maxCoeff(&k);
   if (metric == "peak") return resp.y(k);
   if (metric == "peak_abs") return std::abs(resp.y(k));
+  if (metric == "rise_time") {
+    // §3.1.2.2's rise time of an impulse response: 10-90 % of the way from y(0) to its peak.
+    if (k == 0) return std::nan("");
+    return sim::step_metrics(resp.t.head(k + 1), resp.y.head(k + 1), resp.y(k))
+        .rise_time.value_or(std::nan(""));
+  }
   throw InvalidArgument(fmt::format("unknown response metric '{}'", metric));
 }
 
@@ -393,6 +402,8 @@ void compare_printed(DesignResult& r) {
       rows = compare("L", printed, r.L);
     } else if (key == "closed_loop_poles") {
       rows = compare_roots("closed-loop pole", printed, r.closed_loop_poles);
+    } else if (key == "controller_poles") {
+      rows = compare_roots("controller pole", printed, r.controller_poles);
     } else if (key == "observer_poles") {
       // Observer placed at the printed poles: they are set beside N x the computed controller poles.
       rows = exact != nullptr ? compare_roots("observer pole (N x computed)", printed, exact->poles)
@@ -414,8 +425,19 @@ void compare_printed(DesignResult& r) {
         throw InvalidArgument(fmt::format("printed.{}: refers to no computed response", key));
       }
       const double v = metric_value(*resp, metric) * (degrees ? 180.0 / M_PI : 1.0);
-      rows.push_back(
-          compare(fmt::format("{} {}{}", response, metric, degrees ? " (deg)" : ""), printed[0][0], v));
+      if (metric == "final") {
+        // "Stability at: 0", "Error goes to 0: yes": the window ends within the 2 % settling band
+        // about the printed value (the rounding of a printed "0" would accept anything below 0.5).
+        const double band = sim::kSettlingBand * (resp->y.array() - printed[0][0].value).abs().maxCoeff() *
+                            (degrees ? 180.0 / M_PI : 1.0);
+        Comparison c = compare(fmt::format("{} final value (2 % band)", response), printed[0][0], v);
+        c.within_rounding = std::abs(c.deviation) <= band;
+        c.truncated = false;
+        rows.push_back(c);
+      } else {
+        rows.push_back(
+            compare(fmt::format("{} {}{}", response, metric, degrees ? " (deg)" : ""), printed[0][0], v));
+      }
     }
     r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
   }

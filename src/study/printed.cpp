@@ -36,8 +36,9 @@ Comparison compare(const std::string& quantity, const PrintedValue& printed, dou
   // Truncation toward zero at the printed number of decimals.
   const double unit = std::pow(10.0, -printed.decimals);
   const double cut = std::trunc(computed / unit * (1 + 1e-12)) * unit;
-  const bool truncated =
-      !ok && std::abs(cut - printed.value) <= 1e-9 * unit + 1e-12 * std::abs(printed.value);
+  // Cut digits are printed digits: an integer's placeholder zeros (decimals < 0) are only rounded.
+  const bool truncated = !ok && printed.decimals >= 0 &&
+                         std::abs(cut - printed.value) <= 1e-9 * unit + 1e-12 * std::abs(printed.value);
   return Comparison{quantity, printed, computed, dev, ok, truncated};
 }
 

@@ -34,7 +34,8 @@ struct Comparison {
   double deviation;      ///< computed - printed
   bool within_rounding;  ///< |deviation| <= half a unit of the last printed digit (+ 1e-12 relative)
   bool truncated;        ///< not within rounding, but the computed value cut off after the printed
-                         ///< digits gives the printed text (the thesis truncates in places)
+                         ///< digits gives the printed text (the thesis truncates in places); never
+                         ///< at an integer's placeholder zeros (160 is not 169 cut off)
 };
 Comparison compare(const std::string& quantity, const PrintedValue& printed, double computed);
 /// Element-wise comparison of a matrix; names entries `name(i,j)` (1-based) or `name(i)` for vectors.

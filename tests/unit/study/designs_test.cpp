@@ -227,6 +227,87 @@ TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
   }
 }
 
+// Tables 4.2-5.3 and §3.1: the degree rows against their radian cells, "Stability at: 0" and
+// "Error goes to 0" against the final values, θ̇'s peak time "≈ 0", pd.zn's rise time.
+TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  std::vector<std::string> contradictions;
+  bool rise = false;
+  for (const Finding& f : r.findings) {
+    if (f.text.find("contradicts its own radian cell") != std::string::npos)
+      contradictions.push_back(f.text.substr(f.text.find("printed ")));
+    if (f.where.rfind("pd.zn", 0) == 0 && f.text.find("is its peak time (0.02 s") != std::string::npos)
+      rise = true;
+  }
+  // 2.95 rad = 169.0°, -0.0299 rad = -1.713°, 0.801 rad = 45.89°; every other degree cell agrees.
+  ASSERT_EQ(contradictions.size(), 3u);
+  EXPECT_EQ(contradictions[0].rfind("printed -1.65° beside -0.0299 rad", 0), 0u) << contradictions[0];
+  EXPECT_EQ(contradictions[1].rfind("printed 160° beside 2.95 rad", 0), 0u) << contradictions[1];
+  EXPECT_EQ(contradictions[2].rfind("printed 45.3° beside 0.801 rad", 0), 0u) << contradictions[2];
+  EXPECT_TRUE(rise);
+  size_t finals = 0, degrees = 0, settled = 0;
+  for (const DesignResult& d : r.designs) {
+    for (const Comparison& c : d.comparisons) {
+      if (c.quantity.find("(deg)") != std::string::npos) ++degrees;
+      if (c.quantity.find("final value") == std::string::npos) continue;
+      ++finals;
+      settled += c.within_rounding ? 1 : 0;
+      // The value at the end of the window, judged against 2 % of the largest |y|.
+      const std::string name = c.quantity.substr(0, c.quantity.find(" final value"));
+      for (const auto& x : d.responses) {
+        if (x.name != name) continue;
+        EXPECT_EQ(c.computed, x.y(x.y.size() - 1)) << d.spec.id << " " << name;
+        EXPECT_EQ(c.within_rounding, std::abs(x.y(x.y.size() - 1)) <= 0.02 * x.y.cwiseAbs().maxCoeff());
+      }
+    }
+    if (d.spec.id == "pd.zn") {
+      // 10-90 % of the rise to the peak -0.0078 at 0.02 s, interpolated between grid points.
+      const ResponseResult& th = d.responses[0];
+      const double p = th.y(2), t10 = (0.1 * p - th.y(0)) / (th.y(1) - th.y(0)) * 0.01;
+      const double t90 = th.y(1) / p >= 0.9 ? (0.9 * p - th.y(0)) / (th.y(1) - th.y(0)) * 0.01
+                                            : 0.01 + (0.9 * p - th.y(1)) / (th.y(2) - th.y(1)) * 0.01;
+      ASSERT_EQ(th.metrics.peak_time, 0.02);
+      for (const Comparison& c : d.comparisons) {
+        if (c.quantity == "impulse.theta rise_time") {
+          EXPECT_NEAR(c.computed, t90 - t10, 1e-12);
+        }
+      }
+    }
+    if (d.spec.kind() == DesignKind::kPlace || d.spec.kind() == DesignKind::kLqr) {
+      for (const Comparison& c : d.comparisons) {
+        if (c.quantity == "impulse.theta_dot peak_time") {
+          EXPECT_EQ(c.computed, 0.0) << d.spec.id;
+        }
+      }
+    }
+  }
+  // 37 "Stability at: 0" cells and 6 "Error goes to 0: yes"; only LQG's ω error is still outside
+  // the band at 4 s (it decays with the estimator's slowest pole).
+  EXPECT_EQ(finals, 43u);
+  EXPECT_EQ(settled, 41u);
+  // 46 table cells, 0.6° and -1.74° of the text, the 7 angles of the slower observers, LQG's θ
+  // extremes in degrees (Tables 5.2-5.3) and pid.pidtune's phase margin.
+  EXPECT_EQ(degrees, 46u + 2u + 7u + 4u + 1u);
+}
+
+// A response that ends at 0 in the window of a loop that is not stable is said to be so.
+TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
+  // On the exact kit model the PID's integrator meets the plant's zero at s = 0 (marginal).
+  const Reproduction r =
+      reproduce(plant::builtin_robot(),
+                "[[design]]\nid = \"p\"\nkind = \"pid\"\nKp = -4657\nKi = -130000\n"
+                "Kd = -41.3\nwindow = 3.0\n[design.printed]\n\"impulse.theta.final\" = \"0\"\n",
+                "s.toml");
+  ASSERT_EQ(r.designs[0].stability, analysis::Stability::kMarginal);
+  ASSERT_TRUE(r.designs[0].comparisons[0].within_rounding);
+  bool said = false;
+  for (const Finding& f : r.findings)
+    said = said || f.text.find("but the loop is marginal") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(StudyDesigns, BadDesignsAreNamed) {
   const auto msg = [](const std::string& text) {
     try {

@@ -39,6 +39,16 @@ TEST(Printed, RoundingAndTruncation) {
   EXPECT_NEAR(n.deviation, -0.00006818, 1e-12);
 }
 
+// Table 4.7: "160" is not 169 cut off (its zero is a placeholder, only rounding applies), and
+// "190" is 193 rounded to the tens.
+TEST(Printed, PlaceholderZerosAreRoundedNotTruncated) {
+  const Comparison c = compare("x", parse_printed("160"), 169.0);
+  EXPECT_FALSE(c.within_rounding);
+  EXPECT_FALSE(c.truncated);
+  EXPECT_TRUE(compare("x", parse_printed("190"), 193.1).within_rounding);
+  EXPECT_TRUE(compare("x", parse_printed("199"), 199.96).truncated);
+}
+
 TEST(Printed, RootsAreMatchedToTheNearest) {
   PrintedMatrix printed{{parse_printed("9.816")}, {parse_printed("-9.835")}, {parse_printed("-0.6475")}};
   CVector roots(3);
