@@ -177,6 +177,7 @@ json loop_json(const study::DesignResult& d) {
 json design_json(const study::DesignResult& d) {
   json j = loop_json(d);
   j["thesis"] = d.spec.thesis;
+  if (!d.spec.inferred.empty()) j["inferred"] = d.spec.inferred;
   j["design_error"] = d.design_error;
   json cmp = json::array();
   for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));

@@ -144,6 +144,10 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   for (const auto& d : r.designs) {
     md += fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
     md += inputs_of(d) + ".\n\n";
+    for (const auto& [key, why] : d.spec.inferred) {
+      md += fmt::format("- *inferred* (the thesis does not state it): {}{}: {}\n", key,
+                        key == "window" ? fmt::format(" = {} s", num(d.spec.window)) : std::string(), why);
+    }
     if (d.K.size() > 0) md += fmt::format("- K = {}\n", matrix(d.K, 6));
     if (d.L.size() > 0) md += fmt::format("- L = {}\n", matrix(d.L.transpose(), 6));
     if (d.observer_poles.size() > 0)

@@ -74,7 +74,7 @@ DesignKind kind_of(const std::string& s) {
 
 // The keys a [[design]] of each kind may hold (besides id, kind, thesis, window, printed).
 std::vector<std::string> keys_for(DesignKind k) {
-  std::vector<std::string> keys{"id", "kind", "thesis", "window", "printed"};
+  std::vector<std::string> keys{"id", "kind", "thesis", "window", "printed", "inferred"};
   const auto add = [&](std::initializer_list<const char*> more) {
     keys.insert(keys.end(), more.begin(), more.end());
   };
@@ -289,6 +289,21 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
     for (const auto& [k, v] : pr) {
       const std::string key(k.str());
       d.printed[key] = detail::printed(v, "printed." + key);
+    }
+  }
+  if (t.get("inferred")) {
+    // The inputs a study took without the thesis stating them: input keys of this kind only.
+    const toml::table& inf = detail::table(t, "inferred", "{ KEY = \"why this value\" } for unstated inputs");
+    std::vector<std::string> inputs;
+    for (const auto& k : keys_for(kind))
+      if (k != "id" && k != "kind" && k != "thesis" && k != "printed" && k != "inferred") inputs.push_back(k);
+    keys::require_known("inferred", inf, inputs);
+    for (const auto& [k, v] : inf) {
+      const std::string key(k.str());
+      const std::string why = detail::string(v, "inferred." + key);
+      if (why.empty()) throw ParseError(fmt::format("inferred.{} must say why (a non-empty string)", key));
+      if (!t.get(key)) throw ParseError(fmt::format("inferred.{}: the design does not give {}", key, key));
+      d.inferred[key] = why;
     }
   }
   if (const auto* c = std::get_if<CompensatorSpec>(&d.parameters);

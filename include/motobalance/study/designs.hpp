@@ -80,6 +80,9 @@ struct DesignSpec {
   /// Printed values: "K", "L", "closed_loop_poles", "observer_poles", "crossover",
   /// "phase_margin_deg", and "<response>.<metric>[_deg]".
   std::map<std::string, PrintedMatrix> printed;
+  /// Inputs the thesis does not state, by key as in a study file ("window", "pidtune"), each with
+  /// the reason for the value taken (`inferred = { KEY = "reason" }`).
+  std::map<std::string, std::string> inferred;
 
   DesignKind kind() const { return static_cast<DesignKind>(parameters.index()); }
   /// The inputs of kind T (std::bad_variant_access for another kind).

@@ -308,6 +308,21 @@ TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
   EXPECT_TRUE(said);
 }
 
+// Inputs the thesis does not state are marked as inferred, with the reason: pidtune's targets and
+// the 5 s windows of the placement and compensator cases (appendix: t = 0:Ts:5 for LQR only).
+TEST(StudyDesigns, InferredInputsAreMarked) {
+  const std::vector<DesignSpec> specs = parse_designs(std::string(builtin_thesis_study()), "built-in");
+  size_t windows = 0;
+  for (const DesignSpec& d : specs) {
+    const bool unstated_window = d.kind() == DesignKind::kPlace || d.kind() == DesignKind::kCompensator;
+    EXPECT_EQ(d.inferred.count("window"), unstated_window ? 1u : 0u) << d.id;
+    windows += d.inferred.count("window");
+    EXPECT_EQ(d.inferred.count("pidtune"), d.id == "pid.pidtune" ? 1u : 0u) << d.id;
+    for (const auto& [key, why] : d.inferred) EXPECT_FALSE(why.empty()) << d.id << " " << key;
+  }
+  EXPECT_EQ(windows, 5u + 19u);
+}
+
 TEST(StudyDesigns, BadDesignsAreNamed) {
   const auto msg = [](const std::string& text) {
     try {
@@ -328,6 +343,12 @@ TEST(StudyDesigns, BadDesignsAreNamed) {
             std::string::npos);
   EXPECT_NE(msg("[[design]]\nid = \"a\"\nkind = \"pid\"\nwindow = -1\n").find("window"), std::string::npos);
   const std::string place = "[[design]]\nid = \"p\"\nkind = \"place\"\npoles = [-1, -2, -3]\n";
+  EXPECT_NE(msg(place + "inferred = { Q = \"guess\" }\n").find("inferred: unknown key 'Q'"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "inferred = { poles = \"\" }\n").find("inferred.poles must say why"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "inferred = { window = \"a guess\" }\n").find("the design does not give window"),
+            std::string::npos);
   EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
                         "observer_factor = 5\nfrom_printed_poles = true\n")
                 .find("needs printed.observer_poles"),
