@@ -189,7 +189,7 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   return md + "\n";
 }
 
-// Printed values of one chapter: how many, how many within rounding, how many truncated.
+// Printed values of one thesis chapter: how many, how many within rounding, how many truncated.
 struct Tally {
   size_t total = 0, ok = 0, cut = 0, uncompared = 0;
   // `printed`: how many printed numbers the rows stand for (the rest were not compared).
@@ -203,7 +203,7 @@ struct Tally {
   }
 };
 
-// The numbers of a printed matrix, a printed real root [re, "0"] being two (as compared).
+// The numbers of a printed table (chapters 3-5), a printed real root [re, "0"] being two (as compared).
 size_t cells(const study::PrintedMatrix& m) {
   size_t n = 0;
   for (const auto& row : m) n += row.size();

@@ -65,12 +65,14 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
   return Finding{"§3.1.2, Ziegler-Nichols", text};
 }
 
+// A gain (Tables 4.6-4.14: L) as "a, b, c" for the findings.
 std::string matrix_list(const Matrix& m) {
   std::string out;
   for (Eigen::Index i = 0; i < m.size(); ++i) out += fmt::format("{}{:.6g}", i ? ", " : "", m(i));
   return out;
 }
 
+// Printed poles (Tables 4.12, 4.14) as printed: "-1735, -48.35 + 0.7i".
 std::string printed_list(const PrintedMatrix& p) {
   std::string out;
   for (const auto& row : p) {
@@ -206,7 +208,8 @@ std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string
   return out;
 }
 
-// "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not stay.
+// Tables 4.2-5.3, "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not
+// stay.
 std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
   if (d.stability == analysis::Stability::kStable) return {};
   std::string settled;

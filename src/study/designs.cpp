@@ -397,7 +397,7 @@ double metric_value(const ResponseResult& resp, const std::string& metric) {
   throw InvalidArgument(fmt::format("unknown response metric '{}'", metric));
 }
 
-// The printed roots as complex numbers (rows [re] or [re, im]).
+// Printed roots (Tables 4.12, 4.14: observer poles) as complex numbers, rows [re] or [re, im].
 CVector printed_roots(const PrintedMatrix& printed) {
   CVector v(static_cast<Eigen::Index>(printed.size()));
   for (size_t i = 0; i < printed.size(); ++i)
