@@ -92,6 +92,11 @@ struct Inputs {
     return fmt::format("LQR with Q = {}, R = {}", matrix(d.Q, 4), matrix(d.R, 4));
   }
   std::string operator()(const study::CompensatorSpec& s) const {
+    if (s.from_printed_poles)
+      return fmt::format(
+          "controller {} with a Luenberger observer {}x faster, placed at the observer poles the thesis "
+          "printed ({} x its rounded controller poles)",
+          s.controller, num(s.observer_factor), num(s.observer_factor));
     return fmt::format(
         "controller {} with a Luenberger observer {}x faster (observer poles = {} x controller poles)",
         s.controller, num(s.observer_factor), num(s.observer_factor));
@@ -143,10 +148,18 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   for (const auto& d : r.designs) {
     md += fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
     md += inputs_of(d) + ".\n\n";
+    for (const auto& [key, why] : d.spec.inferred) {
+      md += fmt::format("- *inferred* (the thesis does not state it): {}{}: {}\n", key,
+                        key == "window" ? fmt::format(" = {} s", num(d.spec.window)) : std::string(), why);
+    }
     if (d.K.size() > 0) md += fmt::format("- K = {}\n", matrix(d.K, 6));
     if (d.L.size() > 0) md += fmt::format("- L = {}\n", matrix(d.L.transpose(), 6));
     if (d.observer_poles.size() > 0)
       md += fmt::format("- observer poles: {}\n", roots_list(d.observer_poles));
+    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->exact) {
+      md += fmt::format("- exact variant (observer at N x the computed controller poles {}): L = {}\n",
+                        roots_list(c->exact->poles), matrix(c->exact->observer.L.transpose(), 6));
+    }
     md += fmt::format("- closed-loop poles: {}\n", roots_list(d.closed_loop_poles));
     md += fmt::format("- stability: **{}**\n", analysis::to_string(d.stability));
     if (d.margins && d.margins->phase_margin) {
@@ -180,6 +193,61 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   return md + "\n";
 }
 
+// Printed values of one thesis chapter: how many, how many within rounding, how many truncated.
+struct Tally {
+  size_t total = 0, ok = 0, cut = 0, uncompared = 0;
+  // `printed`: how many printed numbers the rows stand for (the rest were not compared).
+  void add(const std::vector<study::Comparison>& rows, size_t printed) {
+    for (const auto& c : rows) {
+      ++total;
+      ok += c.within_rounding ? 1 : 0;
+      cut += c.truncated ? 1 : 0;
+    }
+    uncompared += printed > rows.size() ? printed - rows.size() : 0;
+  }
+};
+
+// The numbers of a printed table (chapters 3-5), a printed real root [re, "0"] being two (as compared).
+size_t cells(const study::PrintedMatrix& m) {
+  size_t n = 0;
+  for (const auto& row : m) n += row.size();
+  return n;
+}
+
+// The summary lines of chapters 3-5: every printed value of the designs (PID designs, the
+// Ziegler-Nichols values and §3.2's c2d coefficients in chapter 3; placement, LQR and compensators
+// in chapter 4; LQG in chapter 5), each counted once.
+std::string chapter_summaries(const study::Reproduction& r) {
+  std::map<int, Tally> chapters;
+  size_t zn = 0;
+  for (const char* key : {"Ku", "Pu", "pid_Kp", "pid_Ki", "pid_Kd", "pd_Kp", "pd_Kd"})
+    zn += r.printed.contains(std::string("zn.") + key) ? 1 : 0;
+  chapters[3].add(r.zn_comparisons, zn);
+  for (const auto& d : r.designs) {
+    const auto k = d.spec.kind();
+    const int chapter = k == study::DesignKind::kPid ? 3 : k == study::DesignKind::kLqg ? 5 : 4;
+    size_t printed = 0;
+    for (const auto& [key, m] : d.spec.printed) printed += key.ends_with("poles") ? 2 * m.size() : cells(m);
+    if (k != study::DesignKind::kGain) chapters[chapter].add(d.comparisons, printed);
+  }
+  for (const auto& g : r.digital)
+    if (g.thesis_c2d)
+      chapters[3].add(g.thesis_c2d->comparisons,
+                      cells(g.thesis_c2d->spec.num) + cells(g.thesis_c2d->spec.den));
+  std::string md;
+  for (const auto& [chapter, t] : chapters) {
+    if (t.total + t.uncompared == 0) continue;
+    md += fmt::format(
+        "**Chapter {}: {} of {} printed values reproduced within rounding, {} more as truncated digits, {} "
+        "not{}.**\n\n",
+        chapter, t.ok, t.total, t.cut, t.total - t.ok - t.cut,
+        t.uncompared
+            ? fmt::format("; {} more printed values could not be compared on this model", t.uncompared)
+            : "");
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string reproduction_markdown(const study::Reproduction& r, bool with_figures) {
@@ -207,6 +275,7 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
                   "**Chapter 2: {} of {} printed values reproduced within rounding, {} more as truncated "
                   "digits.**\n\n",
                   ok, total, cut);
+  md += chapter_summaries(r);
 
   md += "## Chapter 2: the model\n\n";
   if (m.source.robot) {

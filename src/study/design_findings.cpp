@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motobalance/design/bryson.hpp"
+#include "motobalance/design/observer.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "text.hpp"
 
@@ -62,6 +63,163 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
     text += ".";
   }
   return Finding{"§3.1.2, Ziegler-Nichols", text};
+}
+
+// A gain (Tables 4.6-4.14: L) as "a, b, c" for the findings.
+std::string matrix_list(const Matrix& m) {
+  std::string out;
+  for (Eigen::Index i = 0; i < m.size(); ++i) out += fmt::format("{}{:.6g}", i ? ", " : "", m(i));
+  return out;
+}
+
+// Printed poles (Tables 4.12, 4.14) as printed: "-1735, -48.35 + 0.7i".
+std::string printed_list(const PrintedMatrix& p) {
+  std::string out;
+  for (const auto& row : p) {
+    out += out.empty() ? "" : ", ";
+    out += row.size() == 2 && row[1].value != 0
+               ? fmt::format("{} {} {}i", row[0].text, row[1].value < 0 ? "-" : "+",
+                             row[1].text.substr(row[1].text[0] == '-' ? 1 : 0))
+               : row[0].text;
+  }
+  return out;
+}
+
+// Tables 4.12, 4.14: an observer placed at the printed poles (N x the printed, rounded controller
+// poles) beside the exact one (N x the computed poles), and printed poles that are not N x printed.
+std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignResult& d,
+                                            const std::string& where) {
+  const auto* typed = std::get_if<CompensatorDesign>(&d.design);
+  if (typed == nullptr || !typed->exact) return {};
+  const ExactObserver& e = *typed->exact;
+  const auto& spec = d.spec.get<CompensatorSpec>();
+  const double N = spec.observer_factor;
+  std::string rel;
+  for (Eigen::Index i = 0; i < d.L.size(); ++i)
+    rel += fmt::format("{}{:+.2g} %", i ? ", " : "", 100.0 * (e.observer.L(i) / d.L(i) - 1.0));
+  bool L_reproduced = d.spec.printed.count("L") > 0;
+  for (const Comparison& cmp : d.comparisons)
+    if (cmp.quantity.rfind("L(", 0) == 0)
+      L_reproduced = L_reproduced && (cmp.within_rounding || cmp.truncated);
+  const ResponseResult* theta = nullptr;
+  for (const auto& x : d.responses)
+    if (x.name == "impulse.theta") theta = &x;
+  std::vector<Finding> out;
+  out.push_back(
+      {where,
+       fmt::format(
+           "The observer is placed at the printed poles {} ({:g} x the thesis's printed, rounded controller "
+           "poles), not at {:g} x the computed ones ({}). With the printed poles L = [{}]{}; with the exact "
+           "poles L = [{}] ({} relative to the printed-poles L){}.",
+           printed_list(d.spec.printed.at("observer_poles")), N, N, list(e.poles), matrix_list(d.L),
+           L_reproduced ? ", which reproduces the printed L: the thesis computed its L this way, and so does "
+                          "this study"
+                        : "",
+           matrix_list(e.observer.L), rel,
+           theta == nullptr
+               ? std::string()
+               : fmt::format(", and the impulse response of θ spans [{:.4g}, {:.4g}] rad instead of "
+                             "[{:.4g}, {:.4g}] rad",
+                             e.theta.metrics.min, e.theta.metrics.max, theta->metrics.min,
+                             theta->metrics.max))});
+  // Printed observer poles that are not N x the controller's printed poles.
+  const DesignResult* ctrl = nullptr;
+  for (const DesignResult& x : r.designs)
+    if (x.spec.id == spec.controller) ctrl = &x;
+  if (ctrl == nullptr || !ctrl->spec.printed.count("closed_loop_poles")) return out;
+  const CVector printed_ctrl = N * [&] {
+    const PrintedMatrix& p = ctrl->spec.printed.at("closed_loop_poles");
+    CVector v(static_cast<Eigen::Index>(p.size()));
+    for (size_t i = 0; i < p.size(); ++i)
+      v(static_cast<Eigen::Index>(i)) = Complex(p[i][0].value, p[i].size() == 2 ? p[i][1].value : 0.0);
+    return v;
+  }();
+  // N x a printed pole is exact arithmetic: a printed observer pole that differs from it at all was
+  // not computed as N x the printed controller pole.
+  std::string off;
+  CVector scaled = d.observer_poles;
+  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) {
+    const Complex p = d.observer_poles(i);
+    Eigen::Index best = 0;
+    for (Eigen::Index j = 1; j < printed_ctrl.size(); ++j)
+      if (std::abs(printed_ctrl(j) - p) < std::abs(printed_ctrl(best) - p)) best = j;
+    if (std::abs(printed_ctrl(best) - p) > 1e-9 * std::abs(p)) {
+      off += fmt::format("{}{} (not {:g} x {} = {})", off.empty() ? "" : "; ", c(p), N,
+                         c(printed_ctrl(best) / N), c(printed_ctrl(best)));
+      scaled(i) = printed_ctrl(best);
+    }
+  }
+  if (!off.empty()) {
+    const design::ObserverResult o = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
+    out.push_back(
+        {where,
+         fmt::format("Printed observer poles that are not {:g} x the printed controller poles of {}: "
+                     "{}. With {:g} x the printed controller poles L would be [{}]{}.",
+                     N, spec.controller, off, N, matrix_list(o.L),
+                     L_reproduced ? ": the printed L is reproduced with the printed observer poles, so "
+                                    "the thesis computed with those"
+                                  : "")});
+  }
+  return out;
+}
+
+// Tables 4.2-4.15: a degree cell against the radian cell of the same metric. Consistent when some
+// value within the radian cell's rounding, in degrees, rounds or truncates to the degree cell.
+std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::string& where) {
+  constexpr double kDeg = 180.0 / M_PI;
+  std::vector<Finding> out;
+  for (const auto& [key, deg_cell] : d.spec.printed) {
+    if (!key.ends_with("_deg")) continue;
+    const auto rad_it = d.spec.printed.find(key.substr(0, key.size() - 4));
+    if (rad_it == d.spec.printed.end()) continue;
+    const PrintedValue& deg = deg_cell[0][0];
+    const PrintedValue& rad = rad_it->second[0][0];
+    const double lo = (rad.value - rad.half_unit) * kDeg, hi = (rad.value + rad.half_unit) * kDeg;
+    const double unit = 2 * deg.half_unit;
+    const auto overlaps = [&](double a, double b) { return a <= hi * (1 + 1e-12) && b >= lo * (1 - 1e-12); };
+    const bool rounded = overlaps(deg.value - deg.half_unit, deg.value + deg.half_unit);
+    // Truncation cuts printed digits, not an integer's placeholder zeros (as compare()).
+    const bool truncated = deg.decimals >= 0 && (deg.value >= 0 ? overlaps(deg.value, deg.value + unit)
+                                                                : overlaps(deg.value - unit, deg.value));
+    if (rounded || truncated) continue;
+    out.push_back(
+        {where, fmt::format("The degree cell of {} contradicts its own radian cell: printed {}° beside "
+                            "{} rad = {:.4g}° ({:.4g}° to {:.4g}° within the radian cell's "
+                            "rounding).",
+                            rad_it->first, deg.text, rad.text, rad.value * kDeg, lo, hi)});
+  }
+  return out;
+}
+
+// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time.
+std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string& where) {
+  std::vector<Finding> out;
+  for (const Comparison& cmp : d.comparisons) {
+    const auto at = cmp.quantity.find(" rise_time");
+    if (at == std::string::npos || cmp.within_rounding || cmp.truncated) continue;
+    for (const auto& x : d.responses) {
+      if (x.name != cmp.quantity.substr(0, at)) continue;
+      if (compare("", cmp.printed, x.metrics.peak_time).within_rounding)
+        out.push_back({where, fmt::format("The printed rise time {} s of {} is its peak time ({:.3g} s, the "
+                                          "time from 0 to the peak); its 10-90 % rise time is {:.3g} s.",
+                                          cmp.printed.text, x.name, x.metrics.peak_time, cmp.computed)});
+    }
+  }
+  return out;
+}
+
+// Tables 4.2-5.3, "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not
+// stay.
+std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
+  if (d.stability == analysis::Stability::kStable) return {};
+  std::string settled;
+  for (const Comparison& cmp : d.comparisons)
+    if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
+      settled += (settled.empty() ? "" : ", ") + cmp.quantity.substr(0, cmp.quantity.find(" final value"));
+  if (settled.empty()) return {};
+  return {{where, fmt::format("{} end within the 2 % band about 0 at the end of the {:g} s window, as the "
+                              "thesis's \"stability at 0\" says, but the loop is {}: the window hides it.",
+                              settled, d.spec.window, analysis::to_string(d.stability))}};
 }
 
 }  // namespace
@@ -132,6 +290,10 @@ std::vector<Finding> design_findings(const Reproduction& r) {
                               std::isfinite(worst->computed) ? fmt::format("{:.6g}", worst->computed)
                                                              : std::string("none (does not settle)"))});
     }
+    for (Finding& f : printed_poles_findings(r, d, where)) out.push_back(std::move(f));
+    for (Finding& f : degree_cell_findings(d, where)) out.push_back(std::move(f));
+    for (Finding& f : final_value_findings(d, where)) out.push_back(std::move(f));
+    for (Finding& f : rise_time_findings(d, where)) out.push_back(std::move(f));
     const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
     if (lqr != nullptr && lqr->bryson_x_max.size() > 0 && lqr->bryson_u_max.size() == 0) {
       // Bryson's Q with a hand-chosen R: only Q comes from the rule.

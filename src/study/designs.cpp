@@ -20,6 +20,7 @@
 #include "motobalance/design/pidtune.hpp"
 #include "motobalance/design/place.hpp"
 #include "motobalance/lti/conversions.hpp"
+#include "motobalance/sim/metrics.hpp"
 #include "motobalance/sim/response.hpp"
 #include "motobalance/study/digital.hpp"
 #include "toml_util.hpp"
@@ -73,7 +74,7 @@ DesignKind kind_of(const std::string& s) {
 
 // The keys a [[design]] of each kind may hold (besides id, kind, thesis, window, printed).
 std::vector<std::string> keys_for(DesignKind k) {
-  std::vector<std::string> keys{"id", "kind", "thesis", "window", "printed"};
+  std::vector<std::string> keys{"id", "kind", "thesis", "window", "printed", "inferred"};
   const auto add = [&](std::initializer_list<const char*> more) {
     keys.insert(keys.end(), more.begin(), more.end());
   };
@@ -88,7 +89,7 @@ std::vector<std::string> keys_for(DesignKind k) {
       add({"Q", "R", "bryson"});
       break;
     case DesignKind::kCompensator:
-      add({"controller", "observer_factor"});
+      add({"controller", "observer_factor", "from_printed_poles"});
       break;
     case DesignKind::kLqg:
       add({"controller", "Qn", "Rn", "x0", "e0"});
@@ -117,7 +118,8 @@ std::vector<std::string> responses_of(DesignKind k) {
 }
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> m{"min", "max", "peak", "peak_abs", "peak_time", "settling_time"};
+  static const std::vector<std::string> m{"min",       "max",           "peak",  "peak_abs",
+                                          "peak_time", "settling_time", "final", "rise_time"};
   return m;
 }
 
@@ -135,7 +137,7 @@ std::vector<std::string> printed_keys_for(DesignKind k) {
       break;
     case DesignKind::kCompensator:
     case DesignKind::kLqg:
-      keys.insert(keys.end(), {"K", "L", "observer_poles"});
+      keys.insert(keys.end(), {"K", "L", "observer_poles", "controller_poles"});
       break;
   }
   for (const auto& r : responses_of(k)) {
@@ -259,6 +261,10 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       c.observer_factor = detail::number(
           detail::required(t, "observer_factor", "observer poles / controller poles"), "observer_factor");
       check::positive("observer_factor", c.observer_factor);
+      if (const toml::node* f = t.get("from_printed_poles")) {
+        if (!f->is_boolean()) throw ParseError("from_printed_poles must be true or false");
+        c.from_printed_poles = f->value<bool>().value();
+      }
       d.parameters = std::move(c);
       break;
     }
@@ -284,6 +290,25 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       const std::string key(k.str());
       d.printed[key] = detail::printed(v, "printed." + key);
     }
+  }
+  if (t.get("inferred")) {
+    // The inputs a study took without the thesis stating them: input keys of this kind only.
+    const toml::table& inf = detail::table(t, "inferred", "{ KEY = \"why this value\" } for unstated inputs");
+    std::vector<std::string> inputs;
+    for (const auto& k : keys_for(kind))
+      if (k != "id" && k != "kind" && k != "thesis" && k != "printed" && k != "inferred") inputs.push_back(k);
+    keys::require_known("inferred", inf, inputs);
+    for (const auto& [k, v] : inf) {
+      const std::string key(k.str());
+      const std::string why = detail::string(v, "inferred." + key);
+      if (why.empty()) throw ParseError(fmt::format("inferred.{} must say why (a non-empty string)", key));
+      if (!t.get(key)) throw ParseError(fmt::format("inferred.{}: the design does not give {}", key, key));
+      d.inferred[key] = why;
+    }
+  }
+  if (const auto* c = std::get_if<CompensatorSpec>(&d.parameters);
+      c != nullptr && c->from_printed_poles && !d.printed.count("observer_poles")) {
+    throw ParseError("from_printed_poles = true needs printed.observer_poles (the poles the thesis placed)");
   }
 }
 
@@ -358,14 +383,32 @@ double metric_value(const ResponseResult& resp, const std::string& metric) {
   if (metric == "max") return m.max;
   if (metric == "peak_time") return m.peak_time;
   if (metric == "settling_time") return m.settling_time.value_or(std::nan(""));
+  if (metric == "final") return resp.y(resp.y.size() - 1);  // "Stability at:" of Tables 4.2-5.3
   Eigen::Index k = 0;
   resp.y.cwiseAbs().maxCoeff(&k);
   if (metric == "peak") return resp.y(k);
   if (metric == "peak_abs") return std::abs(resp.y(k));
+  if (metric == "rise_time") {
+    // §3.1.2.2's rise time of an impulse response: 10-90 % of the way from y(0) to its peak.
+    if (k == 0) return std::nan("");
+    return sim::step_metrics(resp.t.head(k + 1), resp.y.head(k + 1), resp.y(k))
+        .rise_time.value_or(std::nan(""));
+  }
   throw InvalidArgument(fmt::format("unknown response metric '{}'", metric));
 }
 
+// Printed roots (Tables 4.12, 4.14: observer poles) as complex numbers, rows [re] or [re, im].
+CVector printed_roots(const PrintedMatrix& printed) {
+  CVector v(static_cast<Eigen::Index>(printed.size()));
+  for (size_t i = 0; i < printed.size(); ++i)
+    v(static_cast<Eigen::Index>(i)) =
+        Complex(printed[i][0].value, printed[i].size() == 2 ? printed[i][1].value : 0.0);
+  return v;
+}
+
 void compare_printed(DesignResult& r) {
+  const auto* typed = std::get_if<CompensatorDesign>(&r.design);
+  const ExactObserver* exact = typed != nullptr && typed->exact ? &*typed->exact : nullptr;
   for (const auto& [key, printed] : r.spec.printed) {
     std::vector<Comparison> rows;
     if (key == "K") {
@@ -374,8 +417,12 @@ void compare_printed(DesignResult& r) {
       rows = compare("L", printed, r.L);
     } else if (key == "closed_loop_poles") {
       rows = compare_roots("closed-loop pole", printed, r.closed_loop_poles);
+    } else if (key == "controller_poles") {
+      rows = compare_roots("controller pole", printed, r.controller_poles);
     } else if (key == "observer_poles") {
-      rows = compare_roots("observer pole", printed, r.observer_poles);
+      // Observer placed at the printed poles: they are set beside N x the computed controller poles.
+      rows = exact != nullptr ? compare_roots("observer pole (N x computed)", printed, exact->poles)
+                              : compare_roots("observer pole", printed, r.observer_poles);
     } else if (key == "crossover" && r.margins && r.margins->phase_margin) {
       rows.push_back(compare("crossover (rad/s)", printed[0][0], r.margins->phase_margin->frequency));
     } else if (key == "phase_margin_deg" && r.margins && r.margins->phase_margin) {
@@ -393,8 +440,19 @@ void compare_printed(DesignResult& r) {
         throw InvalidArgument(fmt::format("printed.{}: refers to no computed response", key));
       }
       const double v = metric_value(*resp, metric) * (degrees ? 180.0 / M_PI : 1.0);
-      rows.push_back(
-          compare(fmt::format("{} {}{}", response, metric, degrees ? " (deg)" : ""), printed[0][0], v));
+      if (metric == "final") {
+        // "Stability at: 0", "Error goes to 0: yes": the window ends within the 2 % settling band
+        // about the printed value (the rounding of a printed "0" would accept anything below 0.5).
+        const double band = sim::kSettlingBand * (resp->y.array() - printed[0][0].value).abs().maxCoeff() *
+                            (degrees ? 180.0 / M_PI : 1.0);
+        Comparison c = compare(fmt::format("{} final value (2 % band)", response), printed[0][0], v);
+        c.within_rounding = std::abs(c.deviation) <= band;
+        c.truncated = false;
+        rows.push_back(c);
+      } else {
+        rows.push_back(
+            compare(fmt::format("{} {}{}", response, metric, degrees ? " (deg)" : ""), printed[0][0], v));
+      }
     }
     r.comparisons.insert(r.comparisons.end(), rows.begin(), rows.end());
   }
@@ -479,13 +537,28 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       break;
     }
     case DesignKind::kCompensator: {
-      const DesignResult& ctrl = earlier.at(spec.controller());
+      const CompensatorSpec& cs = spec.get<CompensatorSpec>();
+      const DesignResult& ctrl = earlier.at(cs.controller);
       r.K = ctrl.K;
       r.controller_poles = ctrl.controller_poles;
-      r.observer_poles =
-          design::faster_poles(ctrl.controller_poles, spec.get<CompensatorSpec>().observer_factor);
+      const CVector faster = design::faster_poles(ctrl.controller_poles, cs.observer_factor);  // §4.7
+      r.observer_poles = faster;
+      if (cs.from_printed_poles) {
+        // Tables 4.12, 4.14: the thesis placed N x its printed, rounded controller poles.
+        r.observer_poles = printed_roots(spec.printed.at("observer_poles"));
+        require_length("printed.observer_poles", r.observer_poles.size(), n, "one per state");
+      }
       const design::ObserverResult obs = design::observer_gain(A, C, r.observer_poles);  // §4.6
-      r.design = CompensatorDesign{r.K, obs};
+      CompensatorDesign typed{r.K, obs};
+      if (cs.from_printed_poles) {
+        // The exact variant: N x the computed controller poles, and its closed loop's impulse θ.
+        ExactObserver e{faster, design::observer_gain(A, C, faster), {}};
+        const lti::StateSpace exact_loop = design::compensator_closed_loop(sys, r.K, e.observer.L).system;
+        const sim::Response er = sim::impulse(exact_loop, spec.window, dt);
+        e.theta = response_result("impulse.theta", er.t, er.output(0));
+        typed.exact = std::move(e);
+      }
+      r.design = std::move(typed);
       r.L = obs.L;
       r.design_error = obs.max_relative_error;
       // The closed loop of appendix .5 in [x; e] coordinates, eq. (4.39); impulse at the plant input.

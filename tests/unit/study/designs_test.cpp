@@ -27,18 +27,29 @@ TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
     const std::string& id = d.spec.id;
     const std::string short_id = id.substr(id.find('.') + 1);  // "case1", "place.case4.x5", ...
     nlohmann::json ref;
-    if (d.spec.kind() == DesignKind::kPlace) ref = design["place"][short_id];
-    if (d.spec.kind() == DesignKind::kLqr) ref = design["lqr"][short_id];
-    if (d.spec.kind() == DesignKind::kCompensator) ref = design["observers"][short_id];
-    if (d.spec.kind() == DesignKind::kLqg) ref = design["kalman"][id];
+    // The designs the oracle has (not the 2x and 1x observers of the text).
+    const auto at = [&](const char* group, const std::string& key) {
+      return design[group].contains(key) ? design[group][key] : nlohmann::json();
+    };
+    if (d.spec.kind() == DesignKind::kPlace) ref = at("place", short_id);
+    if (d.spec.kind() == DesignKind::kLqr) ref = at("lqr", short_id);
+    if (d.spec.kind() == DesignKind::kCompensator) ref = at("observers", short_id);
+    if (d.spec.kind() == DesignKind::kLqg) ref = at("kalman", id);
     if (ref.is_null()) continue;
     EXPECT_LT(rel_diff(d.K, matrix_of(ref["K"])), 1e-9) << id;
-    if (d.L.size() > 0) {
+    // The oracle places observers at N x the computed controller poles: for an observer at the
+    // thesis's printed poles that is the exact variant (its impulse θ alone is kept).
+    const auto* typed = std::get_if<CompensatorDesign>(&d.design);
+    const bool exact_variant = typed != nullptr && typed->exact.has_value();
+    const Matrix& L = exact_variant ? typed->exact->observer.L : d.L;
+    if (L.size() > 0) {
       // The fastest observers have gains ~1e9; placement there agrees to ~1e-10 relative.
-      EXPECT_LT(rel_diff(d.L, matrix_of(ref["L"])), 1e-8) << id;
+      EXPECT_LT(rel_diff(L, matrix_of(ref["L"])), 1e-8) << id;
     }
+    const std::vector<ResponseResult> responses =
+        exact_variant ? std::vector<ResponseResult>{typed->exact->theta} : d.responses;
     if (response["metrics"].contains(id)) {
-      for (const auto& x : d.responses) {
+      for (const auto& x : responses) {
         const auto& m = response["metrics"][id];
         if (!m.contains(x.name)) continue;
         const auto& mm = m[x.name];
@@ -108,6 +119,210 @@ TEST(StudyDesigns, ExactKitModelHasAMarginalPidAndNoStabilizingProportionalGain)
   }
 }
 
+// The observer gain of C = [1 0 0] in closed form: det(sI - A + LC) = s^3 + (l1 - a33) s^2 +
+// (l2 - a21 - a33 l1) s + a33 (a21 - l2) - a23 (a31 - l3), matched to prod(s - p) (independent of
+// place()).
+Matrix observer_gain_by_coefficients(const Matrix& A, const CVector& p) {
+  const Complex c2 = -(p(0) + p(1) + p(2));
+  const Complex c1 = p(0) * p(1) + p(0) * p(2) + p(1) * p(2);
+  const Complex c0 = -p(0) * p(1) * p(2);
+  const double a21 = A(1, 0), a23 = A(1, 2), a31 = A(2, 0), a33 = A(2, 2);
+  Matrix L(3, 1);
+  L(0) = c2.real() + a33;
+  L(1) = c1.real() + a21 + a33 * L(0);
+  L(2) = a31 - (a33 * (a21 - L(1)) - c0.real()) / a23;
+  return L;
+}
+
+// Tables 4.12 and 4.14: the observer at the thesis's printed poles (N x its rounded controller
+// poles) reproduces the printed L digits; the exact variant (N x the computed poles) is 0.2-0.4 %
+// larger.
+TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  const Matrix& A = r.model.sys.A();
+  // Printed L of Tables 4.12 (5x) and 4.14 (5x) with half a unit of the last printed digit.
+  const struct {
+    const char* id;
+    double L[3], half[3];
+  } cases[] = {{"compensator.lqr.case1.x5", {1831, 168990, 203310000}, {0.5, 5, 5000}},
+               {"compensator.lqr.case3.x5", {411, 32743, 6763300}, {0.5, 0.5, 50}}};
+  for (const auto& k : cases) {
+    const DesignResult* d = nullptr;
+    for (const auto& x : r.designs)
+      if (x.spec.id == k.id) d = &x;
+    ASSERT_NE(d, nullptr) << k.id;
+    ASSERT_TRUE(d->spec.get<CompensatorSpec>().from_printed_poles);
+    const Matrix by_hand = observer_gain_by_coefficients(A, d->observer_poles);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(d->L(i), by_hand(i), 1e-9 * std::abs(by_hand(i))) << k.id << " L(" << i + 1 << ")";
+      EXPECT_NEAR(d->L(i), k.L[i], k.half[i]) << k.id << " L(" << i + 1 << ")";
+    }
+    for (const Comparison& c : d->comparisons) {
+      if (c.quantity.rfind("L(", 0) == 0) {
+        EXPECT_TRUE(c.within_rounding) << k.id << " " << c.quantity;
+      }
+    }
+    const auto& typed = std::get<CompensatorDesign>(d->design);
+    ASSERT_TRUE(typed.exact);
+    const Matrix exact_by_hand = observer_gain_by_coefficients(A, 5.0 * d->controller_poles);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(typed.exact->observer.L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
+      const double rel = typed.exact->observer.L(i) / d->L(i) - 1.0;
+      EXPECT_GT(rel, 0.001) << k.id;  // the exact poles are faster: the exact L is larger
+      EXPECT_LT(rel, 0.02) << k.id;
+      EXPECT_GT(std::abs(typed.exact->observer.L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
+    }
+  }
+  // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
+  bool said = false, said_101 = false;
+  for (const Finding& f : r.findings) {
+    if (f.where.rfind("compensator.lqr.case1.x5", 0) == 0 &&
+        f.text.find("reproduces the printed L") != std::string::npos)
+      said = true;
+    if (f.where.rfind("compensator.lqr.case3.x5", 0) == 0 && f.text.find("-101.5") != std::string::npos)
+      said_101 = true;  // Table 4.14 prints -101 for 5 x -20.3
+  }
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(said_101);
+}
+
+// §4.7.1-§4.7.2 and appendix .5: the slower observers the thesis also ran, with the angles it
+// printed in the text (degrees).
+TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  const auto find = [&](const std::string& id) -> const DesignResult& {
+    for (const auto& d : r.designs)
+      if (d.spec.id == id) return d;
+    throw std::runtime_error("no design " + id);
+  };
+  const auto deg = [&](const DesignResult& d, bool max) {
+    return (max ? d.responses[0].metrics.max : d.responses[0].metrics.min) * 180.0 / M_PI;
+  };
+  // The printed angles: rounded or cut off after the printed digits, except two minima.
+  EXPECT_EQ(std::trunc(deg(find("compensator.place.case4.x2"), true)), 105);       // 105.68
+  EXPECT_EQ(std::trunc(10 * deg(find("compensator.place.case3.x2"), true)), 218);  // 21.858
+  EXPECT_NEAR(deg(find("compensator.place.case3.x2"), false), -8.84, 0.01);        // printed -8.7
+  EXPECT_EQ(std::round(deg(find("compensator.place.case3.x1"), true)), 12);        // 12.1
+  EXPECT_NEAR(deg(find("compensator.place.case3.x1"), false), -5.21, 0.01);        // printed -5.16
+  const DesignResult& lqr = find("compensator.lqr.case1.x2");
+  EXPECT_NEAR(deg(lqr, true), 21.4, 0.05);
+  EXPECT_EQ(std::trunc(10 * deg(lqr, false)), -85);  // -8.599
+  // Appendix .5: the observer at -694, -19.34 +- 0.28i (2 x the printed -347, -9.67 +- 0.14i).
+  CVector appendix(3);
+  appendix << Complex(-694, 0), Complex(-19.34, 0.28), Complex(-19.34, -0.28);
+  const Matrix by_hand = observer_gain_by_coefficients(r.model.sys.A(), appendix);
+  EXPECT_LT((lqr.L - by_hand).norm(), 1e-9 * by_hand.norm());
+  // Observers 1x and 2x as fast as the controller: N x the controller poles.
+  const DesignResult& x1 = find("compensator.place.case3.x1");
+  for (Eigen::Index i = 0; i < 3; ++i)
+    EXPECT_NEAR(std::abs(x1.observer_poles(i) - x1.controller_poles(i)), 0, 1e-12);
+  for (const char* id : {"compensator.place.case4.x2", "compensator.place.case3.x2",
+                         "compensator.place.case3.x1", "compensator.lqr.case1.x2"}) {
+    EXPECT_EQ(find(id).stability, analysis::Stability::kStable) << id;
+    EXPECT_FALSE(find(id).comparisons.empty()) << id;
+  }
+}
+
+// Tables 4.2-5.3 and §3.1: the degree rows against their radian cells, "Stability at: 0" and
+// "Error goes to 0" against the final values, θ̇'s peak time "≈ 0", pd.zn's rise time.
+TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  std::vector<std::string> contradictions;
+  bool rise = false;
+  for (const Finding& f : r.findings) {
+    if (f.text.find("contradicts its own radian cell") != std::string::npos)
+      contradictions.push_back(f.text.substr(f.text.find("printed ")));
+    if (f.where.rfind("pd.zn", 0) == 0 && f.text.find("is its peak time (0.02 s") != std::string::npos)
+      rise = true;
+  }
+  // 2.95 rad = 169.0°, -0.0299 rad = -1.713°, 0.801 rad = 45.89°; every other degree cell agrees.
+  ASSERT_EQ(contradictions.size(), 3u);
+  EXPECT_EQ(contradictions[0].rfind("printed -1.65° beside -0.0299 rad", 0), 0u) << contradictions[0];
+  EXPECT_EQ(contradictions[1].rfind("printed 160° beside 2.95 rad", 0), 0u) << contradictions[1];
+  EXPECT_EQ(contradictions[2].rfind("printed 45.3° beside 0.801 rad", 0), 0u) << contradictions[2];
+  EXPECT_TRUE(rise);
+  size_t finals = 0, degrees = 0, settled = 0;
+  for (const DesignResult& d : r.designs) {
+    for (const Comparison& c : d.comparisons) {
+      if (c.quantity.find("(deg)") != std::string::npos) ++degrees;
+      if (c.quantity.find("final value") == std::string::npos) continue;
+      ++finals;
+      settled += c.within_rounding ? 1 : 0;
+      // The value at the end of the window, judged against 2 % of the largest |y|.
+      const std::string name = c.quantity.substr(0, c.quantity.find(" final value"));
+      for (const auto& x : d.responses) {
+        if (x.name != name) continue;
+        EXPECT_EQ(c.computed, x.y(x.y.size() - 1)) << d.spec.id << " " << name;
+        EXPECT_EQ(c.within_rounding, std::abs(x.y(x.y.size() - 1)) <= 0.02 * x.y.cwiseAbs().maxCoeff());
+      }
+    }
+    if (d.spec.id == "pd.zn") {
+      // 10-90 % of the rise to the peak -0.0078 at 0.02 s, interpolated between grid points.
+      const ResponseResult& th = d.responses[0];
+      const double p = th.y(2), t10 = (0.1 * p - th.y(0)) / (th.y(1) - th.y(0)) * 0.01;
+      const double t90 = th.y(1) / p >= 0.9 ? (0.9 * p - th.y(0)) / (th.y(1) - th.y(0)) * 0.01
+                                            : 0.01 + (0.9 * p - th.y(1)) / (th.y(2) - th.y(1)) * 0.01;
+      ASSERT_EQ(th.metrics.peak_time, 0.02);
+      for (const Comparison& c : d.comparisons) {
+        if (c.quantity == "impulse.theta rise_time") {
+          EXPECT_NEAR(c.computed, t90 - t10, 1e-12);
+        }
+      }
+    }
+    if (d.spec.kind() == DesignKind::kPlace || d.spec.kind() == DesignKind::kLqr) {
+      for (const Comparison& c : d.comparisons) {
+        if (c.quantity == "impulse.theta_dot peak_time") {
+          EXPECT_EQ(c.computed, 0.0) << d.spec.id;
+        }
+      }
+    }
+  }
+  // 37 "Stability at: 0" cells and 6 "Error goes to 0: yes"; only LQG's ω error is still outside
+  // the band at 4 s (it decays with the estimator's slowest pole).
+  EXPECT_EQ(finals, 43u);
+  EXPECT_EQ(settled, 41u);
+  // 46 table cells, 0.6° and -1.74° of the text, the 7 angles of the slower observers, LQG's θ
+  // extremes in degrees (Tables 5.2-5.3) and pid.pidtune's phase margin.
+  EXPECT_EQ(degrees, 46u + 2u + 7u + 4u + 1u);
+}
+
+// A response that ends at 0 in the window of a loop that is not stable is said to be so.
+TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
+  // On the exact kit model the PID's integrator meets the plant's zero at s = 0 (marginal).
+  const Reproduction r =
+      reproduce(plant::builtin_robot(),
+                "[[design]]\nid = \"p\"\nkind = \"pid\"\nKp = -4657\nKi = -130000\n"
+                "Kd = -41.3\nwindow = 3.0\n[design.printed]\n\"impulse.theta.final\" = \"0\"\n",
+                "s.toml");
+  ASSERT_EQ(r.designs[0].stability, analysis::Stability::kMarginal);
+  ASSERT_TRUE(r.designs[0].comparisons[0].within_rounding);
+  bool said = false;
+  for (const Finding& f : r.findings)
+    said = said || f.text.find("but the loop is marginal") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+// Inputs the thesis does not state are marked as inferred, with the reason: pidtune's targets and
+// the 5 s windows of the placement and compensator cases (appendix: t = 0:Ts:5 for LQR only).
+TEST(StudyDesigns, InferredInputsAreMarked) {
+  const std::vector<DesignSpec> specs = parse_designs(std::string(builtin_thesis_study()), "built-in");
+  size_t windows = 0;
+  for (const DesignSpec& d : specs) {
+    const bool unstated_window = d.kind() == DesignKind::kPlace || d.kind() == DesignKind::kCompensator;
+    EXPECT_EQ(d.inferred.count("window"), unstated_window ? 1u : 0u) << d.id;
+    windows += d.inferred.count("window");
+    EXPECT_EQ(d.inferred.count("pidtune"), d.id == "pid.pidtune" ? 1u : 0u) << d.id;
+    for (const auto& [key, why] : d.inferred) EXPECT_FALSE(why.empty()) << d.id << " " << key;
+  }
+  EXPECT_EQ(windows, 5u + 19u);
+}
+
 TEST(StudyDesigns, BadDesignsAreNamed) {
   const auto msg = [](const std::string& text) {
     try {
@@ -127,6 +342,21 @@ TEST(StudyDesigns, BadDesignsAreNamed) {
                 .find("duplicate"),
             std::string::npos);
   EXPECT_NE(msg("[[design]]\nid = \"a\"\nkind = \"pid\"\nwindow = -1\n").find("window"), std::string::npos);
+  const std::string place = "[[design]]\nid = \"p\"\nkind = \"place\"\npoles = [-1, -2, -3]\n";
+  EXPECT_NE(msg(place + "inferred = { Q = \"guess\" }\n").find("inferred: unknown key 'Q'"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "inferred = { poles = \"\" }\n").find("inferred.poles must say why"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "inferred = { window = \"a guess\" }\n").find("the design does not give window"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
+                        "observer_factor = 5\nfrom_printed_poles = true\n")
+                .find("needs printed.observer_poles"),
+            std::string::npos);
+  EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
+                        "observer_factor = 5\nfrom_printed_poles = 1\n")
+                .find("from_printed_poles must be true or false"),
+            std::string::npos);
 }
 
 // A spec's kind is the alternative of its parameters; a gain given as it is runs as the same
