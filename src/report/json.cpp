@@ -146,11 +146,11 @@ struct InputsJson {
     j["controller"] = s.controller;
     j["observer_factor"] = s.observer_factor;
     j["observer_poles"] = to_json(d.observer_poles);
-    j["from_printed_poles"] = s.from_printed_poles;
-    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->exact) {
-      j["exact_observer"] = {{"observer_poles", to_json(c->exact->poles)},
-                             {"L", to_json(c->exact->observer.L)},
-                             {"responses", responses_json({c->exact->theta})}};
+    j["printed_poles_variant"] = s.printed_poles_variant;
+    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
+      j["printed_poles_observer"] = {{"observer_poles", to_json(c->printed_poles->poles)},
+                                     {"L", to_json(c->printed_poles->observer.L)},
+                                     {"responses", responses_json({c->printed_poles->theta})}};
     }
   }
   void operator()(const study::LqgSpec& s) const {

@@ -92,10 +92,10 @@ struct Inputs {
     return fmt::format("LQR with Q = {}, R = {}", matrix(d.Q, 4), matrix(d.R, 4));
   }
   std::string operator()(const study::CompensatorSpec& s) const {
-    if (s.from_printed_poles)
+    if (s.printed_poles_variant)
       return fmt::format(
-          "controller {} with a Luenberger observer {}x faster, placed at the observer poles the thesis "
-          "printed ({} x its rounded controller poles)",
+          "controller {} with a Luenberger observer {}x faster (beside it, the thesis's computation at the "
+          "observer poles it printed, {} x its rounded controller poles)",
           s.controller, num(s.observer_factor), num(s.observer_factor));
     return fmt::format(
         "controller {} with a Luenberger observer {}x faster (observer poles = {} x controller poles)",
@@ -156,9 +156,10 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
     if (d.L.size() > 0) md += fmt::format("- L = {}\n", matrix(d.L.transpose(), 6));
     if (d.observer_poles.size() > 0)
       md += fmt::format("- observer poles: {}\n", roots_list(d.observer_poles));
-    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->exact) {
-      md += fmt::format("- exact variant (observer at N x the computed controller poles {}): L = {}\n",
-                        roots_list(c->exact->poles), matrix(c->exact->observer.L.transpose(), 6));
+    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
+      md += fmt::format("- the thesis's computation (observer at its printed poles {}): L = {}\n",
+                        roots_list(c->printed_poles->poles),
+                        matrix(c->printed_poles->observer.L.transpose(), 6));
     }
     md += fmt::format("- closed-loop poles: {}\n", roots_list(d.closed_loop_poles));
     md += fmt::format("- stability: **{}**\n", analysis::to_string(d.stability));

@@ -85,18 +85,19 @@ std::string printed_list(const PrintedMatrix& p) {
   return out;
 }
 
-// Tables 4.12, 4.14: an observer placed at the printed poles (N x the printed, rounded controller
-// poles) beside the exact one (N x the computed poles), and printed poles that are not N x printed.
+// Tables 4.12, 4.14: the design's observer (N x the computed controller poles) beside the thesis's
+// (at its printed poles, N x its printed, rounded controller poles), and printed poles that are not
+// N x printed.
 std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignResult& d,
                                             const std::string& where) {
   const auto* typed = std::get_if<CompensatorDesign>(&d.design);
-  if (typed == nullptr || !typed->exact) return {};
-  const ExactObserver& e = *typed->exact;
+  if (typed == nullptr || !typed->printed_poles) return {};
+  const PrintedPolesObserver& v = *typed->printed_poles;
   const auto& spec = d.spec.get<CompensatorSpec>();
   const double N = spec.observer_factor;
   std::string rel;
   for (Eigen::Index i = 0; i < d.L.size(); ++i)
-    rel += fmt::format("{}{:+.2g} %", i ? ", " : "", 100.0 * (e.observer.L(i) / d.L(i) - 1.0));
+    rel += fmt::format("{}{:+.2g} %", i ? ", " : "", 100.0 * (d.L(i) / v.observer.L(i) - 1.0));
   bool L_reproduced = d.spec.printed.count("L") > 0;
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.rfind("L(", 0) == 0)
@@ -108,20 +109,21 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   out.push_back(
       {where,
        fmt::format(
-           "The observer is placed at the printed poles {} ({:g} x the thesis's printed, rounded controller "
-           "poles), not at {:g} x the computed ones ({}). With the printed poles L = [{}]{}; with the exact "
-           "poles L = [{}] ({} relative to the printed-poles L){}.",
-           printed_list(d.spec.printed.at("observer_poles")), N, N, list(e.poles), matrix_list(d.L),
-           L_reproduced ? ", which reproduces the printed L: the thesis computed its L this way, and so does "
-                          "this study"
+           "The thesis placed this observer at its printed poles {} ({:g} x its printed, rounded controller "
+           "poles); this design places it at {:g} x the computed controller poles ({}). At the printed "
+           "poles L = [{}]{}; at the computed poles L = [{}] ({} relative to the printed-poles L){}.",
+           printed_list(d.spec.printed.at("observer_poles")), N, N, list(d.observer_poles),
+           matrix_list(v.observer.L),
+           L_reproduced ? ", which reproduces the printed L: the thesis computed its L this way (the "
+                          "table's L rows compare that computation)"
                         : "",
-           matrix_list(e.observer.L), rel,
+           matrix_list(d.L), rel,
            theta == nullptr
                ? std::string()
                : fmt::format(", and the impulse response of θ spans [{:.4g}, {:.4g}] rad instead of "
-                             "[{:.4g}, {:.4g}] rad",
-                             e.theta.metrics.min, e.theta.metrics.max, theta->metrics.min,
-                             theta->metrics.max))});
+                             "[{:.4g}, {:.4g}] rad at the printed poles",
+                             theta->metrics.min, theta->metrics.max, v.theta.metrics.min,
+                             v.theta.metrics.max))});
   // Printed observer poles that are not N x the controller's printed poles.
   const DesignResult* ctrl = nullptr;
   for (const DesignResult& x : r.designs)
@@ -137,9 +139,9 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   // N x a printed pole is exact arithmetic: a printed observer pole that differs from it at all was
   // not computed as N x the printed controller pole.
   std::string off;
-  CVector scaled = d.observer_poles;
-  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) {
-    const Complex p = d.observer_poles(i);
+  CVector scaled = v.poles;
+  for (Eigen::Index i = 0; i < v.poles.size(); ++i) {
+    const Complex p = v.poles(i);
     Eigen::Index best = 0;
     for (Eigen::Index j = 1; j < printed_ctrl.size(); ++j)
       if (std::abs(printed_ctrl(j) - p) < std::abs(printed_ctrl(best) - p)) best = j;

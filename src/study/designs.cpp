@@ -89,7 +89,7 @@ std::vector<std::string> keys_for(DesignKind k) {
       add({"Q", "R", "bryson"});
       break;
     case DesignKind::kCompensator:
-      add({"controller", "observer_factor", "from_printed_poles"});
+      add({"controller", "observer_factor", "printed_poles_variant"});
       break;
     case DesignKind::kLqg:
       add({"controller", "Qn", "Rn", "x0", "e0"});
@@ -261,9 +261,9 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       c.observer_factor = detail::number(
           detail::required(t, "observer_factor", "observer poles / controller poles"), "observer_factor");
       check::positive("observer_factor", c.observer_factor);
-      if (const toml::node* f = t.get("from_printed_poles")) {
-        if (!f->is_boolean()) throw ParseError("from_printed_poles must be true or false");
-        c.from_printed_poles = f->value<bool>().value();
+      if (const toml::node* f = t.get("printed_poles_variant")) {
+        if (!f->is_boolean()) throw ParseError("printed_poles_variant must be true or false");
+        c.printed_poles_variant = f->value<bool>().value();
       }
       d.parameters = std::move(c);
       break;
@@ -305,10 +305,6 @@ void parse_design(const toml::table& t, DesignSpec& d, std::set<std::string>& st
       if (!t.get(key)) throw ParseError(fmt::format("inferred.{}: the design does not give {}", key, key));
       d.inferred[key] = why;
     }
-  }
-  if (const auto* c = std::get_if<CompensatorSpec>(&d.parameters);
-      c != nullptr && c->from_printed_poles && !d.printed.count("observer_poles")) {
-    throw ParseError("from_printed_poles = true needs printed.observer_poles (the poles the thesis placed)");
   }
 }
 
@@ -408,21 +404,24 @@ CVector printed_roots(const PrintedMatrix& printed) {
 
 void compare_printed(DesignResult& r) {
   const auto* typed = std::get_if<CompensatorDesign>(&r.design);
-  const ExactObserver* exact = typed != nullptr && typed->exact ? &*typed->exact : nullptr;
+  const PrintedPolesObserver* variant =
+      typed != nullptr && typed->printed_poles ? &*typed->printed_poles : nullptr;
   for (const auto& [key, printed] : r.spec.printed) {
     std::vector<Comparison> rows;
     if (key == "K") {
       rows = compare("K", printed, r.K);
     } else if (key == "L") {
-      rows = compare("L", printed, r.L);
+      // The thesis's L was computed at its printed observer poles: set beside that computation when
+      // the study asks for it (the design's own L, at N x the computed poles, is in the finding).
+      rows = compare("L", printed, variant != nullptr ? variant->observer.L : r.L);
+      if (variant != nullptr)
+        for (Comparison& c : rows) c.quantity += " at the printed poles";
     } else if (key == "closed_loop_poles") {
       rows = compare_roots("closed-loop pole", printed, r.closed_loop_poles);
     } else if (key == "controller_poles") {
       rows = compare_roots("controller pole", printed, r.controller_poles);
     } else if (key == "observer_poles") {
-      // Observer placed at the printed poles: they are set beside N x the computed controller poles.
-      rows = exact != nullptr ? compare_roots("observer pole (N x computed)", printed, exact->poles)
-                              : compare_roots("observer pole", printed, r.observer_poles);
+      rows = compare_roots("observer pole", printed, r.observer_poles);
     } else if (key == "crossover" && r.margins && r.margins->phase_margin) {
       rows.push_back(compare("crossover (rad/s)", printed[0][0], r.margins->phase_margin->frequency));
     } else if (key == "phase_margin_deg" && r.margins && r.margins->phase_margin) {
@@ -543,20 +542,18 @@ DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,
       r.controller_poles = ctrl.controller_poles;
       const CVector faster = design::faster_poles(ctrl.controller_poles, cs.observer_factor);  // §4.7
       r.observer_poles = faster;
-      if (cs.from_printed_poles) {
-        // Tables 4.12, 4.14: the thesis placed N x its printed, rounded controller poles.
-        r.observer_poles = printed_roots(spec.printed.at("observer_poles"));
-        require_length("printed.observer_poles", r.observer_poles.size(), n, "one per state");
-      }
       const design::ObserverResult obs = design::observer_gain(A, C, r.observer_poles);  // §4.6
       CompensatorDesign typed{r.K, obs};
-      if (cs.from_printed_poles) {
-        // The exact variant: N x the computed controller poles, and its closed loop's impulse θ.
-        ExactObserver e{faster, design::observer_gain(A, C, faster), {}};
-        const lti::StateSpace exact_loop = design::compensator_closed_loop(sys, r.K, e.observer.L).system;
-        const sim::Response er = sim::impulse(exact_loop, spec.window, dt);
-        e.theta = response_result("impulse.theta", er.t, er.output(0));
-        typed.exact = std::move(e);
+      if (cs.printed_poles_variant && spec.printed.count("observer_poles")) {
+        // Tables 4.12, 4.14: the thesis placed its observer at N x its printed, rounded controller
+        // poles; that computation, and its closed loop's impulse θ, beside the design.
+        const CVector printed = printed_roots(spec.printed.at("observer_poles"));
+        require_length("printed.observer_poles", printed.size(), n, "one per state");
+        PrintedPolesObserver v{printed, design::observer_gain(A, C, printed), {}};
+        const lti::StateSpace loop = design::compensator_closed_loop(sys, r.K, v.observer.L).system;
+        const sim::Response vr = sim::impulse(loop, spec.window, dt);
+        v.theta = response_result("impulse.theta", vr.t, vr.output(0));
+        typed.printed_poles = std::move(v);
       }
       r.design = std::move(typed);
       r.L = obs.L;

@@ -53,10 +53,11 @@ struct LqrSpec {
 struct CompensatorSpec {
   std::string controller{};  ///< id of the state-feedback design whose K is used
   double observer_factor = 0;
-  /// Place the observer at the design's printed `observer_poles` (what the thesis computed its L
-  /// with: observer_factor x its printed, rounded controller poles, Tables 4.12 and 4.14) instead
-  /// of observer_factor x the computed controller poles; the exact variant is computed beside it.
-  bool from_printed_poles = false;
+  /// The thesis computed this observer's L at its printed `observer_poles` (observer_factor x its
+  /// printed, rounded controller poles, Tables 4.12 and 4.14): compute that variant beside the
+  /// design (which places the observer at observer_factor x the computed controller poles) and
+  /// set the printed L beside it. Without printed observer poles there is no variant.
+  bool printed_poles_variant = false;
 };
 struct LqgSpec {
   std::string controller{};  ///< id of the state-feedback design whose K is used
@@ -113,17 +114,17 @@ struct LqrDesign {
   Matrix Q, R;  ///< the weights used (explicit, or Bryson's rule)
   design::LqrResult lqr;
 };
-/// The observer at observer_factor x the computed controller poles, beside a compensator whose
-/// observer is placed at the thesis's printed poles (CompensatorSpec::from_printed_poles).
-struct ExactObserver {
-  CVector poles;                    ///< observer_factor x eig(A - BK)
+/// The thesis's computation of a compensator's observer (CompensatorSpec::printed_poles_variant):
+/// the observer at the printed observer poles, beside the design's own at N x the computed ones.
+struct PrintedPolesObserver {
+  CVector poles;                    ///< the printed observer poles
   design::ObserverResult observer;  ///< L = place(A', C', poles)'
   ResponseResult theta;             ///< impulse.theta of the closed loop (4.39) with this L
 };
 struct CompensatorDesign {
   Matrix K;  ///< the controller design's gain
   design::ObserverResult observer;
-  std::optional<ExactObserver> exact{};  ///< when the observer is placed at the printed poles
+  std::optional<PrintedPolesObserver> printed_poles{};  ///< the thesis's variant, when asked for
 };
 struct LqgDesign {
   Matrix K;  ///< the controller design's gain
@@ -146,8 +147,7 @@ struct DesignResult {
   Matrix L;                   ///< n x 1 (observers, Kalman filters)
   Matrix Q, R;                ///< the weights used (lqr)
   CVector controller_poles;   ///< eig(A - BK)
-  CVector observer_poles;     ///< the poles asked of the observer (N x controller poles, or the
-                              ///< printed ones: CompensatorSpec::from_printed_poles)
+  CVector observer_poles;     ///< the poles asked of the observer (N x the controller poles)
   CVector closed_loop_poles;  ///< every pole of the interconnection, none cancelled
   analysis::Stability stability = analysis::Stability::kUnstable;
   double design_error = 0;                   ///< placement error or Riccati residual of the design step

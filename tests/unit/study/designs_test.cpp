@@ -37,17 +37,13 @@ TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
     if (d.spec.kind() == DesignKind::kLqg) ref = at("kalman", id);
     if (ref.is_null()) continue;
     EXPECT_LT(rel_diff(d.K, matrix_of(ref["K"])), 1e-9) << id;
-    // The oracle places observers at N x the computed controller poles: for an observer at the
-    // thesis's printed poles that is the exact variant (its impulse θ alone is kept).
-    const auto* typed = std::get_if<CompensatorDesign>(&d.design);
-    const bool exact_variant = typed != nullptr && typed->exact.has_value();
-    const Matrix& L = exact_variant ? typed->exact->observer.L : d.L;
+    // The oracle places observers at N x the computed controller poles, as the designs do.
+    const Matrix& L = d.L;
     if (L.size() > 0) {
       // The fastest observers have gains ~1e9; placement there agrees to ~1e-10 relative.
       EXPECT_LT(rel_diff(L, matrix_of(ref["L"])), 1e-8) << id;
     }
-    const std::vector<ResponseResult> responses =
-        exact_variant ? std::vector<ResponseResult>{typed->exact->theta} : d.responses;
+    const std::vector<ResponseResult>& responses = d.responses;
     if (response["metrics"].contains(id)) {
       for (const auto& x : responses) {
         const auto& m = response["metrics"][id];
@@ -134,9 +130,9 @@ Matrix observer_gain_by_coefficients(const Matrix& A, const CVector& p) {
   return L;
 }
 
-// Tables 4.12 and 4.14: the observer at the thesis's printed poles (N x its rounded controller
-// poles) reproduces the printed L digits; the exact variant (N x the computed poles) is 0.2-0.4 %
-// larger.
+// Tables 4.12 and 4.14: the thesis's computation, the observer at its printed poles (N x its
+// rounded controller poles), reproduces the printed L digits and is what the L rows compare; the
+// design itself (N x the computed poles) has an L 0.1-2 % larger.
 TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
   const Reproduction r =
       reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
@@ -153,26 +149,32 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
     for (const auto& x : r.designs)
       if (x.spec.id == k.id) d = &x;
     ASSERT_NE(d, nullptr) << k.id;
-    ASSERT_TRUE(d->spec.get<CompensatorSpec>().from_printed_poles);
-    const Matrix by_hand = observer_gain_by_coefficients(A, d->observer_poles);
+    ASSERT_TRUE(d->spec.get<CompensatorSpec>().printed_poles_variant);
+    const auto& typed = std::get<CompensatorDesign>(d->design);
+    ASSERT_TRUE(typed.printed_poles);
+    const Matrix& Lp = typed.printed_poles->observer.L;
+    const Matrix by_hand = observer_gain_by_coefficients(A, typed.printed_poles->poles);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(d->L(i), by_hand(i), 1e-9 * std::abs(by_hand(i))) << k.id << " L(" << i + 1 << ")";
-      EXPECT_NEAR(d->L(i), k.L[i], k.half[i]) << k.id << " L(" << i + 1 << ")";
+      EXPECT_NEAR(Lp(i), by_hand(i), 1e-9 * std::abs(by_hand(i))) << k.id << " L(" << i + 1 << ")";
+      EXPECT_NEAR(Lp(i), k.L[i], k.half[i]) << k.id << " L(" << i + 1 << ")";
     }
+    int rows = 0;
     for (const Comparison& c : d->comparisons) {
       if (c.quantity.rfind("L(", 0) == 0) {
+        EXPECT_NE(c.quantity.find("at the printed poles"), std::string::npos) << c.quantity;
         EXPECT_TRUE(c.within_rounding) << k.id << " " << c.quantity;
+        ++rows;
       }
     }
-    const auto& typed = std::get<CompensatorDesign>(d->design);
-    ASSERT_TRUE(typed.exact);
+    EXPECT_EQ(rows, 3) << k.id;
+    // The design: N x the computed controller poles.
     const Matrix exact_by_hand = observer_gain_by_coefficients(A, 5.0 * d->controller_poles);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(typed.exact->observer.L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
-      const double rel = typed.exact->observer.L(i) / d->L(i) - 1.0;
-      EXPECT_GT(rel, 0.001) << k.id;  // the exact poles are faster: the exact L is larger
+      EXPECT_NEAR(d->L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
+      const double rel = d->L(i) / Lp(i) - 1.0;
+      EXPECT_GT(rel, 0.001) << k.id;  // the computed poles are faster: the design's L is larger
       EXPECT_LT(rel, 0.02) << k.id;
-      EXPECT_GT(std::abs(typed.exact->observer.L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
+      EXPECT_GT(std::abs(d->L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
     }
   }
   // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
@@ -208,14 +210,21 @@ TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
   EXPECT_NEAR(deg(find("compensator.place.case3.x2"), false), -8.84, 0.01);        // printed -8.7
   EXPECT_EQ(std::round(deg(find("compensator.place.case3.x1"), true)), 12);        // 12.1
   EXPECT_NEAR(deg(find("compensator.place.case3.x1"), false), -5.21, 0.01);        // printed -5.16
+  // Appendix .5: the thesis's observer at -694, -19.34 +- 0.28i (2 x the printed -347,
+  // -9.67 +- 0.14i), its angles 21.4° and -8.5°; the design at 2 x the computed poles.
   const DesignResult& lqr = find("compensator.lqr.case1.x2");
-  EXPECT_NEAR(deg(lqr, true), 21.4, 0.05);
-  EXPECT_EQ(std::trunc(10 * deg(lqr, false)), -85);  // -8.599
-  // Appendix .5: the observer at -694, -19.34 +- 0.28i (2 x the printed -347, -9.67 +- 0.14i).
+  const auto& variant = std::get<CompensatorDesign>(lqr.design).printed_poles;
+  ASSERT_TRUE(variant);
+  const double to_deg = 180.0 / M_PI;
+  EXPECT_NEAR(variant->theta.metrics.max * to_deg, 21.4, 0.05);
+  EXPECT_EQ(std::trunc(10 * variant->theta.metrics.min * to_deg), -85);  // -8.599
+  EXPECT_NEAR(deg(lqr, true), 21.45, 0.01);                              // the design's: 21.451
   CVector appendix(3);
   appendix << Complex(-694, 0), Complex(-19.34, 0.28), Complex(-19.34, -0.28);
   const Matrix by_hand = observer_gain_by_coefficients(r.model.sys.A(), appendix);
-  EXPECT_LT((lqr.L - by_hand).norm(), 1e-9 * by_hand.norm());
+  EXPECT_LT((variant->observer.L - by_hand).norm(), 1e-9 * by_hand.norm());
+  const Matrix design_by_hand = observer_gain_by_coefficients(r.model.sys.A(), 2.0 * lqr.controller_poles);
+  EXPECT_LT((lqr.L - design_by_hand).norm(), 1e-9 * design_by_hand.norm());
   // Observers 1x and 2x as fast as the controller: N x the controller poles.
   const DesignResult& x1 = find("compensator.place.case3.x1");
   for (Eigen::Index i = 0; i < 3; ++i)
@@ -350,12 +359,8 @@ TEST(StudyDesigns, BadDesignsAreNamed) {
   EXPECT_NE(msg(place + "inferred = { window = \"a guess\" }\n").find("the design does not give window"),
             std::string::npos);
   EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
-                        "observer_factor = 5\nfrom_printed_poles = true\n")
-                .find("needs printed.observer_poles"),
-            std::string::npos);
-  EXPECT_NE(msg(place + "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\n"
-                        "observer_factor = 5\nfrom_printed_poles = 1\n")
-                .find("from_printed_poles must be true or false"),
+                        "observer_factor = 5\nprinted_poles_variant = 1\n")
+                .find("printed_poles_variant must be true or false"),
             std::string::npos);
 }
 
