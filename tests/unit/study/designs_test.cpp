@@ -190,6 +190,21 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
   EXPECT_TRUE(said_101);
 }
 
+// Printed values are optional: a compensator that asks for the thesis's printed-poles variant but
+// gives no printed observer poles is designed as usual, without the variant.
+TEST(StudyDesigns, PrintedPolesVariantWithoutPrintedPolesIsLeftOut) {
+  const std::string text =
+      "[study]\nname = \"s\"\ngrid = 0.01\nts = 0.01\n"
+      "[[design]]\nid = \"p\"\nkind = \"place\"\npoles = [-10, -20, -30]\nwindow = 1.0\n"
+      "[[design]]\nid = \"c\"\nkind = \"compensator\"\ncontroller = \"p\"\nobserver_factor = 5\n"
+      "printed_poles_variant = true\nwindow = 1.0\n";
+  const Reproduction r = reproduce(plant::builtin_robot(), text, "s.toml");
+  ASSERT_EQ(r.designs.size(), 2u);
+  const auto& typed = std::get<CompensatorDesign>(r.designs[1].design);
+  EXPECT_FALSE(typed.printed_poles.has_value());
+  EXPECT_LT((r.designs[1].observer_poles - 5.0 * r.designs[1].controller_poles).norm(), 1e-9);
+}
+
 // §4.7.1-§4.7.2 and appendix .5: the slower observers the thesis also ran, with the angles it
 // printed in the text (degrees).
 TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
