@@ -17,17 +17,18 @@ using study::FindingValues;
 namespace {
 
 // "a" for a real number (imaginary part below 1e-12 relative), "a + bi" / "a - bi" otherwise, 5
-// significant digits (the findings' own form, as design_findings.cpp writes it).
+// significant digits (the findings' own form; study/text.hpp has the same for the printed-poles
+// findings, which are still sentences).
 std::string c(Complex z) {
   if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
   return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
 }
 
-// "<list>; <entry>" (entries joined by "; ").
+// The entries of `items` joined by `separator`.
 template <class F>
-std::string joined(const std::vector<study::FindingItem>& items, F&& entry) {
+std::string joined(const std::vector<study::FindingItem>& items, F&& entry, const char* separator = "; ") {
   std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : "; ") + entry(item);
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + entry(item);
   return out;
 }
 
@@ -176,6 +177,123 @@ std::string delay_aware(const Finding& f) {
       f.values.number("Ts"), list);
 }
 
+// The items of `f` whose id starts with `prefix` ("crossing." for crossing.1, crossing.2...).
+std::vector<study::FindingItem> items_of(const Finding& f, const std::string& prefix) {
+  std::vector<study::FindingItem> out;
+  for (const auto& item : f.items)
+    if (item.id.rfind(prefix, 0) == 0) out.push_back(item);
+  return out;
+}
+
+// The complex values `name` of `items`, "a, b + ci, b - ci".
+std::string poles(const std::vector<study::FindingItem>& items, const char* name) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + c(item.values.complex(name));
+  return out;
+}
+
+// A sentence of the design layer, starting with a capital letter and ending with a period.
+std::string capitalized(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  if (!s.empty() && s.back() != '.') s += '.';
+  return s;
+}
+
+std::string ziegler_nichols(const Finding& f) {
+  const FindingValues& v = f.values;
+  std::string reported;
+  for (const char* key : {"Ku", "Pu"}) {
+    const std::string name = std::string("printed_") + key;
+    if (v.has(name))
+      reported += fmt::format("{}{} = {}{}", reported.empty() ? "" : " and ", key, v.text(name),
+                              std::string(key) == "Pu" ? " s" : "");
+  }
+  std::string crossings;
+  for (const auto& x : items_of(f, "crossing.")) {
+    crossings += fmt::format("{}K = {:.6g} at w = {:.5g} rad/s", crossings.empty() ? "" : "; ",
+                             x.values.number("gain"), x.values.number("frequency"));
+  }
+  std::string stabilizing;
+  for (const auto& g : items_of(f, "stabilizing.")) {
+    stabilizing += fmt::format("{}({:.6g}, {:.6g})", stabilizing.empty() ? "" : ", ",
+                               g.values.number("lower"), g.values.number("upper"));
+  }
+  std::string text = fmt::format(
+      "{}Computed exactly on this model (u = -K y): the roots of the proportional loop cross the imaginary "
+      "axis at {}; proportional gains that stabilize the loop: {}. {}",
+      reported.empty() ? "" : fmt::format("The thesis reports {}. ", reported),
+      crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing,
+      capitalized(v.text("reason")));
+  const auto boundary = items_of(f, "boundary_pole.");
+  if (!boundary.empty()) {
+    text += fmt::format(" Closed-loop poles at the boundary gain: {}", poles(boundary, "s"));
+    if (v.has("boundary_period")) {
+      text += fmt::format(
+          "; the lightly damped pair has period {:.5g} s, which is what the thesis measured as Pu "
+          "from the peaks of an impulse response",
+          v.number("boundary_period"));
+    }
+    text += ".";
+  }
+  return text;
+}
+
+std::string not_stable(const Finding& f) {
+  const FindingValues& v = f.values;
+  return fmt::format(
+      "The closed loop is {}, not stable as the thesis concludes: its rightmost pole is {} (every pole: "
+      "{}).{}",
+      v.text("stability"), c(v.complex("rightmost")), poles(f.items, "s"),
+      v.flag("integrator_meets_zero")
+          ? " The pole at s = 0 is the PID's integrator meeting the plant's zero at s = 0 (chapter 2): it "
+            "cancels in θ(s), so the angle's impulse response looks settled, but the integrator state and "
+            "the wheel speed never return to zero."
+          : "");
+}
+
+std::string slow_pole(const FindingValues& v) {
+  return fmt::format(
+      "Stable, but with a slow pole {} (time constant {:.3g} s): the {:g} s window shows a settled "
+      "response while this mode has barely started to decay; the robot must stand for minutes.",
+      c(v.complex("pole")), v.number("time_constant"), v.number("window"));
+}
+
+std::string not_reproduced(const FindingValues& v) {
+  const double computed = v.number("worst.computed");
+  return fmt::format(
+      "{} of {} printed values are not reproduced within rounding; the largest difference is {}: printed "
+      "{}, computed {}.",
+      v.count("off"), v.count("count"), v.text("worst.quantity"), v.text("worst.printed"),
+      std::isfinite(computed) ? fmt::format("{:.6g}", computed) : std::string("none (does not settle)"));
+}
+
+std::string final_value_hides_loop(const Finding& f) {
+  return fmt::format(
+      "{} end within the 2 % band about 0 at the end of the {:g} s window, as the thesis's \"stability at "
+      "0\" says, but the loop is {}: the window hides it.",
+      joined(
+          f.items, [](const study::FindingItem& item) { return item.id; }, ", "),
+      f.values.number("window"), f.values.text("stability"));
+}
+
+std::string bryson(const Finding& f) {
+  const FindingValues& v = f.values;
+  if (f.kind == study::FindingKind::kBrysonHandR) {
+    return fmt::format(
+        "Bryson's rule with these maxima gives Q = diag({:.6g}, {:.6g}, {:.6g}); the thesis computes with "
+        "Q = diag({:g}, {:g}, {:g}) (eq. (4.28) rounds it) and an R = {:g} chosen by hand, not by the rule "
+        "(§4.5: r is \"reduced\" while Q stays), and so does this study to reproduce it.",
+        v.number("rule.Q11"), v.number("rule.Q22"), v.number("rule.Q33"), v.number("Q11"), v.number("Q22"),
+        v.number("Q33"), v.number("R"));
+  }
+  return fmt::format(
+      "Bryson's rule with these maxima gives Q = diag({:.6g}, {:.6g}, {:.6g}) and R = {:.6g}; the thesis "
+      "computes with Q = diag({:g}, {:g}, {:g}), R = {:g} (eqs. (4.26)-(4.28) round them), and so does this "
+      "study to reproduce it.",
+      v.number("rule.Q11"), v.number("rule.Q22"), v.number("rule.Q33"), v.number("rule.R"), v.number("Q11"),
+      v.number("Q22"), v.number("Q33"), v.number("R"));
+}
+
 json value_json(const study::FindingValue& value) {
   return std::visit(
       [](const auto& x) -> json {
@@ -246,6 +364,37 @@ std::string finding_text(const Finding& f) {
       return redesigns(f);
     case K::kDelayAwareRedesigns:
       return delay_aware(f);
+    case K::kZieglerNichols:
+      return ziegler_nichols(f);
+    case K::kNotStable:
+      return not_stable(f);
+    case K::kSlowPole:
+      return slow_pole(f.values);
+    case K::kFactorOfTen:
+      return fmt::format(
+          "{}: printed {}, computed {:.4g}: a factor of ten, most likely a misplaced decimal point in the "
+          "thesis.",
+          f.values.text("quantity"), f.values.text("printed"), f.values.number("computed"));
+    case K::kNotReproduced:
+      return not_reproduced(f.values);
+    case K::kDegreeCell:
+      return fmt::format(
+          "The degree cell of {} contradicts its own radian cell: printed {}° beside {} rad = {:.4g}° "
+          "({:.4g}° "
+          "to {:.4g}° within the radian cell's rounding).",
+          f.values.text("quantity"), f.values.text("printed_deg"), f.values.text("printed_rad"),
+          f.values.number("rad_in_deg"), f.values.number("deg_lo"), f.values.number("deg_hi"));
+    case K::kFinalValueHidesLoop:
+      return final_value_hides_loop(f);
+    case K::kRiseTimeIsPeakTime:
+      return fmt::format(
+          "The printed rise time {} s of {} is its peak time ({:.3g} s, the time from 0 to the peak); its "
+          "10-90 % rise time is {:.3g} s.",
+          f.values.text("printed"), f.values.text("response"), f.values.number("peak_time"),
+          f.values.number("rise_time"));
+    case K::kBrysonHandR:
+    case K::kBrysonRounded:
+      return bryson(f);
   }
   throw InvalidArgument(fmt::format("finding '{}': unknown kind", f.where));
 }

@@ -1,4 +1,5 @@
-// Findings of chapters 3-5: computed from the design results, each with its numbers.
+// Findings of chapters 3-5, as data computed from the design results (report::finding_text phrases
+// them); the printed-poles observers' findings are still sentences (kind text).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -20,49 +21,48 @@ std::string list(const CVector& v) {
   return out;
 }
 
-std::string capitalized(std::string s) {
-  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
-  if (!s.empty() && s.back() != '.') s += '.';
-  return s;
+std::int64_t count(size_t n) { return static_cast<std::int64_t>(n); }
+
+// A finding about design `d`, at `where`, referring to where the thesis has the design.
+Finding about(const DesignResult& d, const std::string& where, FindingKind kind) {
+  Finding f{where};
+  f.kind = kind;
+  if (!d.spec.thesis.empty()) f.refs.push_back(d.spec.thesis);
+  return f;
 }
 
+// §3.1.2. Values: printed_Ku, printed_Pu (as printed, when the study gives them), reason (the
+// design layer's words on Ku and Pu), boundary_period (the lightly damped pair's period at the
+// boundary gain, when there is one). Items: crossing.<n> (gain, frequency: where the roots of
+// the proportional loop cross the imaginary axis), stabilizing.<n> (lower, upper: a stabilizing
+// gain interval, +-inf at its open ends, null in JSON), boundary_pole.<n> (s: the closed-loop poles at Ku).
 Finding ziegler_nichols_finding(const Reproduction& r) {
   const auto& zn = r.ziegler_nichols;
-  std::string crossings;
-  for (const auto& x : zn.crossings) {
-    crossings +=
-        fmt::format("{}K = {:.6g} at w = {:.5g} rad/s", crossings.empty() ? "" : "; ", x.gain, x.frequency);
-  }
-  std::string stabilizing;
-  for (const auto& g : zn.stabilizing) {
-    stabilizing += fmt::format("{}({:.6g}, {:.6g})", stabilizing.empty() ? "" : ", ", g.lower, g.upper);
-  }
-  // What the study printed (zn.Ku, zn.Pu), when it gives them.
-  std::string reported;
+  Finding f{"§3.1.2, Ziegler-Nichols"};
+  f.kind = FindingKind::kZieglerNichols;
+  f.refs = {"§3.1.2"};
   for (const char* key : {"Ku", "Pu"}) {
     const std::string k = std::string("zn.") + key;
-    if (r.printed.contains(k)) {
-      reported += fmt::format("{}{} = {}{}", reported.empty() ? "" : " and ", key, r.printed.at(k)[0][0].text,
-                              std::string(key) == "Pu" ? " s" : "");
-    }
+    if (r.printed.contains(k)) f.values.add(std::string("printed_") + key, r.printed.at(k)[0][0].text);
   }
-  std::string text = fmt::format(
-      "{}Computed exactly on this model (u = -K y): the roots of the proportional loop cross the imaginary "
-      "axis at {}; proportional gains that stabilize the loop: {}. {}",
-      reported.empty() ? "" : fmt::format("The thesis reports {}. ", reported),
-      crossings.empty() ? "no gain" : crossings, stabilizing.empty() ? "none" : stabilizing,
-      capitalized(zn.reason));
-  if (zn.boundary_poles.size() > 0) {
-    text += fmt::format(" Closed-loop poles at the boundary gain: {}", list(zn.boundary_poles));
-    if (zn.boundary_oscillation_period) {
-      text += fmt::format(
-          "; the lightly damped pair has period {:.5g} s, which is what the thesis measured as Pu "
-          "from the peaks of an impulse response",
-          *zn.boundary_oscillation_period);
-    }
-    text += ".";
+  f.values.add("reason", zn.reason);
+  if (zn.boundary_oscillation_period) f.values.add("boundary_period", *zn.boundary_oscillation_period);
+  for (size_t i = 0; i < zn.crossings.size(); ++i) {
+    FindingItem item{fmt::format("crossing.{}", i + 1)};
+    item.values.add("gain", zn.crossings[i].gain).add("frequency", zn.crossings[i].frequency);
+    f.items.push_back(std::move(item));
   }
-  return Finding{"§3.1.2, Ziegler-Nichols", text};
+  for (size_t i = 0; i < zn.stabilizing.size(); ++i) {
+    FindingItem item{fmt::format("stabilizing.{}", i + 1)};
+    item.values.add("lower", zn.stabilizing[i].lower).add("upper", zn.stabilizing[i].upper);
+    f.items.push_back(std::move(item));
+  }
+  for (Eigen::Index i = 0; i < zn.boundary_poles.size(); ++i) {
+    FindingItem item{fmt::format("boundary_pole.{}", i + 1)};
+    item.values.add("s", zn.boundary_poles(i));
+    f.items.push_back(std::move(item));
+  }
+  return f;
 }
 
 // A gain (Tables 4.6-4.14: L) as "a, b, c" for the findings.
@@ -165,6 +165,8 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
 
 // Tables 4.2-4.15: a degree cell against the radian cell of the same metric. Consistent when some
 // value within the radian cell's rounding, in degrees, rounds or truncates to the degree cell.
+// Values: quantity (the radian cell's key), printed_deg, printed_rad (as printed), rad_in_deg (the
+// radian cell in degrees), deg_lo, deg_hi (its rounding interval in degrees).
 std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::string& where) {
   constexpr double kDeg = 180.0 / M_PI;
   std::vector<Finding> out;
@@ -182,16 +184,20 @@ std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::stri
     const bool truncated = deg.decimals >= 0 && (deg.value >= 0 ? overlaps(deg.value, deg.value + unit)
                                                                 : overlaps(deg.value - unit, deg.value));
     if (rounded || truncated) continue;
-    out.push_back(
-        {where, fmt::format("The degree cell of {} contradicts its own radian cell: printed {}° beside "
-                            "{} rad = {:.4g}° ({:.4g}° to {:.4g}° within the radian cell's "
-                            "rounding).",
-                            rad_it->first, deg.text, rad.text, rad.value * kDeg, lo, hi)});
+    Finding f = about(d, where, FindingKind::kDegreeCell);
+    f.values.add("quantity", rad_it->first)
+        .add("printed_deg", deg.text)
+        .add("printed_rad", rad.text)
+        .add("rad_in_deg", rad.value * kDeg)
+        .add("deg_lo", lo)
+        .add("deg_hi", hi);
+    out.push_back(std::move(f));
   }
   return out;
 }
 
-// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time.
+// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time. Values:
+// response, printed (as printed), peak_time, rise_time (the 10-90 % one).
 std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string& where) {
   std::vector<Finding> out;
   for (const Comparison& cmp : d.comparisons) {
@@ -199,122 +205,143 @@ std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string
     if (at == std::string::npos || cmp.within_rounding || cmp.truncated) continue;
     for (const auto& x : d.responses) {
       if (x.name != cmp.quantity.substr(0, at)) continue;
-      if (compare("", cmp.printed, x.metrics.peak_time).within_rounding)
-        out.push_back({where, fmt::format("The printed rise time {} s of {} is its peak time ({:.3g} s, the "
-                                          "time from 0 to the peak); its 10-90 % rise time is {:.3g} s.",
-                                          cmp.printed.text, x.name, x.metrics.peak_time, cmp.computed)});
+      if (!compare("", cmp.printed, x.metrics.peak_time).within_rounding) continue;
+      Finding f = about(d, where, FindingKind::kRiseTimeIsPeakTime);
+      f.values.add("response", x.name)
+          .add("printed", cmp.printed.text)
+          .add("peak_time", x.metrics.peak_time)
+          .add("rise_time", cmp.computed);
+      out.push_back(std::move(f));
     }
   }
   return out;
 }
 
 // Tables 4.2-5.3, "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not
-// stay.
+// stay. Values: window (s), stability (the loop's verdict). Items: the responses that end within
+// the 2 % band (by name, no values).
 std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
   if (d.stability == analysis::Stability::kStable) return {};
-  std::string settled;
+  Finding f = about(d, where, FindingKind::kFinalValueHidesLoop);
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
-      settled += (settled.empty() ? "" : ", ") + cmp.quantity.substr(0, cmp.quantity.find(" final value"));
-  if (settled.empty()) return {};
-  return {{where, fmt::format("{} end within the 2 % band about 0 at the end of the {:g} s window, as the "
-                              "thesis's \"stability at 0\" says, but the loop is {}: the window hides it.",
-                              settled, d.spec.window, analysis::to_string(d.stability))}};
+      f.items.push_back(FindingItem{cmp.quantity.substr(0, cmp.quantity.find(" final value"))});
+  if (f.items.empty()) return {};
+  f.values.add("window", d.spec.window).add("stability", std::string(analysis::to_string(d.stability)));
+  return {f};
+}
+
+// A closed loop that is not stable. Values: stability, rightmost (the pole with the largest real
+// part), integrator_meets_zero (a PID's integrator pole at s = 0 on the plant's zero at s = 0).
+// Items: p<n> (s: every closed-loop pole).
+Finding not_stable_finding(const Reproduction& r, const DesignResult& d, const std::string& where) {
+  Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
+  for (auto p : d.closed_loop_poles)
+    if (p.real() > worst.real()) worst = p;
+  double scale = 1.0;
+  for (auto p : d.closed_loop_poles) scale = std::max(scale, std::abs(p));
+  bool origin = false;
+  for (auto p : d.closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
+  bool plant_zero_at_origin = false;
+  for (auto z : r.model.zeros) plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
+  const bool integrator = origin && plant_zero_at_origin && d.spec.kind() == DesignKind::kPid &&
+                          d.spec.get<PidSpec>().pid.Ki != 0;
+  Finding f = about(d, where, FindingKind::kNotStable);
+  if (integrator) f.refs.push_back("chapter 2");
+  f.values.add("stability", std::string(analysis::to_string(d.stability)))
+      .add("rightmost", worst)
+      .add("integrator_meets_zero", integrator);
+  for (Eigen::Index i = 0; i < d.closed_loop_poles.size(); ++i) {
+    FindingItem item{fmt::format("p{}", i + 1)};
+    item.values.add("s", d.closed_loop_poles(i));
+    f.items.push_back(std::move(item));
+  }
+  return f;
+}
+
+// The printed values of `d` beyond rounding: a factor-of-ten finding for each (values quantity,
+// printed, computed, ratio = computed / printed) and their count (values off, count, worst.quantity,
+// worst.printed, worst.computed: NaN when the metric does not exist, a response that does not settle).
+std::vector<Finding> comparison_findings(const DesignResult& d, const std::string& where) {
+  std::vector<Finding> out;
+  size_t off = 0;
+  const Comparison* worst = nullptr;
+  double worst_rel = -1;
+  for (const Comparison& cmp : d.comparisons) {
+    if (cmp.within_rounding || cmp.truncated) continue;
+    ++off;
+    const double rel = std::abs(cmp.deviation) / std::max(std::abs(cmp.printed.value), 1e-300);
+    if (!std::isfinite(cmp.computed) || rel > worst_rel) {
+      worst_rel = std::isfinite(cmp.computed) ? rel : 1e300;
+      worst = &cmp;
+    }
+    const double ratio = cmp.computed / cmp.printed.value;
+    if (std::isfinite(ratio) && (std::abs(ratio / 10 - 1) < 0.03 || std::abs(ratio * 10 - 1) < 0.03)) {
+      Finding f = about(d, where, FindingKind::kFactorOfTen);
+      f.values.add("quantity", cmp.quantity)
+          .add("printed", cmp.printed.text)
+          .add("computed", cmp.computed)
+          .add("ratio", ratio);
+      out.push_back(std::move(f));
+    }
+  }
+  if (off > 0 && worst != nullptr) {
+    Finding f = about(d, where, FindingKind::kNotReproduced);
+    f.values.add("off", count(off))
+        .add("count", count(d.comparisons.size()))
+        .add("worst.quantity", worst->quantity)
+        .add("worst.printed", worst->printed.text)
+        .add("worst.computed", std::isfinite(worst->computed) ? worst->computed : std::nan(""));
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+// §4.5: Bryson's rule against the weights the design computes with. Values: rule.Q11, rule.Q22,
+// rule.Q33 (and rule.R when the maxima give u_max) from the rule, Q11, Q22, Q33 and R used.
+std::vector<Finding> bryson_findings(const DesignResult& d, const std::string& where) {
+  const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
+  if (lqr == nullptr || lqr->bryson_x_max.size() == 0) return {};
+  const bool hand_r = lqr->bryson_u_max.size() == 0;
+  // Bryson's Q with a hand-chosen R: only Q comes from the rule.
+  const design::BrysonWeights w =
+      design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.R.rows()) : lqr->bryson_u_max);
+  if (!hand_r && (w.Q - d.Q).norm() <= 1e-12 * w.Q.norm() && (w.R - d.R).norm() <= 1e-12 * w.R.norm())
+    return {};
+  Finding f = about(d, where, hand_r ? FindingKind::kBrysonHandR : FindingKind::kBrysonRounded);
+  f.refs.push_back(hand_r ? "eq. (4.28)" : "eqs. (4.26)-(4.28)");
+  f.values.add("rule.Q11", w.Q(0, 0)).add("rule.Q22", w.Q(1, 1)).add("rule.Q33", w.Q(2, 2));
+  if (!hand_r) f.values.add("rule.R", w.R(0, 0));
+  f.values.add("Q11", d.Q(0, 0)).add("Q22", d.Q(1, 1)).add("Q33", d.Q(2, 2)).add("R", d.R(0, 0));
+  return {f};
 }
 
 }  // namespace
 
 std::vector<Finding> design_findings(const Reproduction& r) {
   std::vector<Finding> out{ziegler_nichols_finding(r)};
+  const auto append = [&](std::vector<Finding> fs) {
+    for (Finding& f : fs) out.push_back(std::move(f));
+  };
   for (const DesignResult& d : r.designs) {
     const std::string where = fmt::format("{} ({})", d.spec.id, d.spec.thesis);
     if (d.stability != analysis::Stability::kStable) {
-      Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
-      for (auto p : d.closed_loop_poles)
-        if (p.real() > worst.real()) worst = p;
-      std::string why;
-      double scale = 1.0;
-      for (auto p : d.closed_loop_poles) scale = std::max(scale, std::abs(p));
-      bool origin = false;
-      for (auto p : d.closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
-      bool plant_zero_at_origin = false;
-      for (auto z : r.model.zeros)
-        plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
-      if (origin && plant_zero_at_origin && d.spec.kind() == DesignKind::kPid &&
-          d.spec.get<PidSpec>().pid.Ki != 0) {
-        why =
-            " The pole at s = 0 is the PID's integrator meeting the plant's zero at s = 0 (chapter 2): it "
-            "cancels "
-            "in θ(s), so the angle's impulse response looks settled, but the integrator state and the wheel "
-            "speed "
-            "never return to zero.";
-      }
-      out.push_back(
-          {where, fmt::format("The closed loop is {}, not stable as the thesis concludes: its rightmost "
-                              "pole is {} (every pole: {}).{}",
-                              analysis::to_string(d.stability), c(worst), list(d.closed_loop_poles), why)});
+      out.push_back(not_stable_finding(r, d, where));
     } else {
+      // Values: pole, time_constant (1 / |Re|), window.
       for (auto p : d.closed_loop_poles) {
         if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
-        out.push_back(
-            {where, fmt::format("Stable, but with a slow pole {} (time constant {:.3g} s): the {:g} s "
-                                "window shows a settled response while this mode has barely started to "
-                                "decay; the robot must stand for minutes.",
-                                c(p), 1.0 / std::abs(p.real()), d.spec.window)});
+        Finding f = about(d, where, FindingKind::kSlowPole);
+        f.values.add("pole", p).add("time_constant", 1.0 / std::abs(p.real())).add("window", d.spec.window);
+        out.push_back(std::move(f));
       }
     }
-    size_t off = 0;
-    const Comparison* worst = nullptr;
-    double worst_rel = -1;
-    for (const Comparison& cmp : d.comparisons) {
-      if (cmp.within_rounding || cmp.truncated) continue;
-      ++off;
-      const double rel = std::abs(cmp.deviation) / std::max(std::abs(cmp.printed.value), 1e-300);
-      if (!std::isfinite(cmp.computed) || rel > worst_rel) {
-        worst_rel = std::isfinite(cmp.computed) ? rel : 1e300;
-        worst = &cmp;
-      }
-      const double ratio = cmp.computed / cmp.printed.value;
-      if (std::isfinite(ratio) && (std::abs(ratio / 10 - 1) < 0.03 || std::abs(ratio * 10 - 1) < 0.03)) {
-        out.push_back(
-            {where, fmt::format("{}: printed {}, computed {:.4g}: a factor of ten, most likely a misplaced "
-                                "decimal point in the thesis.",
-                                cmp.quantity, cmp.printed.text, cmp.computed)});
-      }
-    }
-    if (off > 0 && worst != nullptr) {
-      out.push_back(
-          {where, fmt::format("{} of {} printed values are not reproduced within rounding; the largest "
-                              "difference is {}: printed {}, computed {}.",
-                              off, d.comparisons.size(), worst->quantity, worst->printed.text,
-                              std::isfinite(worst->computed) ? fmt::format("{:.6g}", worst->computed)
-                                                             : std::string("none (does not settle)"))});
-    }
-    for (Finding& f : printed_poles_findings(r, d, where)) out.push_back(std::move(f));
-    for (Finding& f : degree_cell_findings(d, where)) out.push_back(std::move(f));
-    for (Finding& f : final_value_findings(d, where)) out.push_back(std::move(f));
-    for (Finding& f : rise_time_findings(d, where)) out.push_back(std::move(f));
-    const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
-    if (lqr != nullptr && lqr->bryson_x_max.size() > 0 && lqr->bryson_u_max.size() == 0) {
-      // Bryson's Q with a hand-chosen R: only Q comes from the rule.
-      const design::BrysonWeights w = design::bryson(lqr->bryson_x_max, Vector::Ones(d.R.rows()));
-      out.push_back(
-          {where, fmt::format("Bryson's rule with these maxima gives Q = diag({:.6g}, {:.6g}, {:.6g}); the "
-                              "thesis computes with Q = diag({:g}, {:g}, {:g}) (eq. (4.28) rounds it) "
-                              "and an R = {:g} chosen by hand, not by the rule (§4.5: r is \"reduced\" "
-                              "while Q stays), and so does this study to reproduce it.",
-                              w.Q(0, 0), w.Q(1, 1), w.Q(2, 2), d.Q(0, 0), d.Q(1, 1), d.Q(2, 2), d.R(0, 0))});
-    } else if (lqr != nullptr && lqr->bryson_x_max.size() > 0) {
-      const design::BrysonWeights w = design::bryson(lqr->bryson_x_max, lqr->bryson_u_max);
-      if ((w.Q - d.Q).norm() > 1e-12 * w.Q.norm() || (w.R - d.R).norm() > 1e-12 * w.R.norm()) {
-        out.push_back(
-            {where, fmt::format("Bryson's rule with these maxima gives Q = diag({:.6g}, {:.6g}, {:.6g}) and "
-                                "R = {:.6g}; the thesis computes with Q = diag({:g}, {:g}, {:g}), R = {:g} "
-                                "(eqs. (4.26)-(4.28) round them), and so does this study to reproduce it.",
-                                w.Q(0, 0), w.Q(1, 1), w.Q(2, 2), w.R(0, 0), d.Q(0, 0), d.Q(1, 1), d.Q(2, 2),
-                                d.R(0, 0))});
-      }
-    }
+    append(comparison_findings(d, where));
+    append(printed_poles_findings(r, d, where));
+    append(degree_cell_findings(d, where));
+    append(final_value_findings(d, where));
+    append(rise_time_findings(d, where));
+    append(bryson_findings(d, where));
   }
   return out;
 }

@@ -37,6 +37,26 @@ std::string_view to_string(FindingKind kind) {
       return "digital.redesigns";
     case FindingKind::kDelayAwareRedesigns:
       return "digital.delay_aware_redesigns";
+    case FindingKind::kZieglerNichols:
+      return "design.ziegler_nichols";
+    case FindingKind::kNotStable:
+      return "design.not_stable";
+    case FindingKind::kSlowPole:
+      return "design.slow_pole";
+    case FindingKind::kFactorOfTen:
+      return "design.factor_of_ten";
+    case FindingKind::kNotReproduced:
+      return "design.not_reproduced";
+    case FindingKind::kDegreeCell:
+      return "design.degree_cell";
+    case FindingKind::kFinalValueHidesLoop:
+      return "design.final_value_hides_loop";
+    case FindingKind::kRiseTimeIsPeakTime:
+      return "design.rise_time_is_peak_time";
+    case FindingKind::kBrysonHandR:
+      return "design.bryson_hand_r";
+    case FindingKind::kBrysonRounded:
+      return "design.bryson_rounded";
   }
   return "unknown";
 }

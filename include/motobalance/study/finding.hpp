@@ -16,7 +16,8 @@
 namespace motobalance::study {
 
 /// The kinds of finding. Each has a stable id (to_string) and a fixed set of values and items,
-/// listed with the function that makes it (src/study/chapter2.cpp, src/study/digital_findings.cpp).
+/// listed with the function that makes it (src/study/chapter2.cpp, src/study/digital_findings.cpp,
+/// src/study/design_findings.cpp).
 enum class FindingKind {
   kText,                  ///< a sentence written by the study, carried as it is (Finding::text)
   kPrintedProvenance,     ///< which parameters the printed appendix .2 matrices come from
@@ -31,6 +32,16 @@ enum class FindingKind {
   kBeyondNyquist,         ///< designs with poles beyond pi / Ts
   kRedesigns,             ///< the discrete redesigns at Ts
   kDelayAwareRedesigns,   ///< LQR redesigns ignoring and knowing one sample of delay
+  kZieglerNichols,        ///< §3.1.2's Ku and Pu against the exact crossings of the proportional loop
+  kNotStable,             ///< a design the thesis calls stable whose closed loop is not
+  kSlowPole,              ///< a stable design with a pole slower than its response window shows
+  kFactorOfTen,           ///< a printed value ten times (or a tenth of) the computed one
+  kNotReproduced,         ///< how many printed values of a design are beyond rounding, the worst
+  kDegreeCell,            ///< a degree cell that contradicts the radian cell of the same metric
+  kFinalValueHidesLoop,   ///< responses ending near 0 in the window of a loop that is not stable
+  kRiseTimeIsPeakTime,    ///< a printed rise time that is the response's peak time
+  kBrysonHandR,           ///< Bryson's Q with an R chosen by hand (§4.5)
+  kBrysonRounded,         ///< Bryson's Q and R against the rounded weights the thesis uses
 };
 
 /// The stable id of a kind ("text", "chapter2.provenance", "digital.summary"...), as JSON writes it.

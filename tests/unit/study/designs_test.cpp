@@ -2,7 +2,10 @@
 // gains, observer and Kalman gains, and response metrics, on every shipped robot.
 #include "motobalance/study/designs.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/study/reproduction.hpp"
@@ -13,6 +16,14 @@ namespace {
 
 using testing::matrix_of;
 using testing::rel_diff;
+
+// The findings of `r` (chapters 3-5) of one kind, in order.
+std::vector<const Finding*> of_kind(const Reproduction& r, FindingKind kind) {
+  std::vector<const Finding*> out;
+  for (const Finding& f : r.findings)
+    if (f.kind == kind) out.push_back(&f);
+  return out;
+}
 
 class DesignOracle : public ::testing::TestWithParam<std::string> {};
 
@@ -105,6 +116,109 @@ TEST(StudyDesigns, PdLoopsAreUnstableAndPidHasThePrintedPoles) {
   // Ku is the gain of the real root's crossing at s = 0 (printed -7760).
   ASSERT_TRUE(r.ziegler_nichols.Ku);
   EXPECT_NEAR(*r.ziegler_nichols.Ku, -7762.116, 1e-3);
+}
+
+// The findings of chapters 3-5 as data, against numbers computed here: 1 + K G(0) = 0 for the
+// crossing at s = 0, Bryson's 1 / max^2, the pole the PD test above pins, counts of the comparisons.
+TEST(StudyDesigns, DesignFindingsCarryTheirNumbers) {
+  const Reproduction r =
+      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                builtin_thesis_study(), "built-in");
+  const auto zn = of_kind(r, FindingKind::kZieglerNichols);
+  ASSERT_EQ(zn.size(), 1u);
+  const Finding& z = *zn[0];
+  EXPECT_EQ(z.values.text("printed_Ku"), "-7760");
+  EXPECT_EQ(z.values.text("printed_Pu"), "0.07");
+  const Matrix& A = r.model.sys.A();
+  const double G0 = (-r.model.sys.C() * A.inverse() * r.model.sys.B())(0, 0);
+  ASSERT_GE(z.items.size(), 2u);
+  EXPECT_EQ(z.items[0].id, "crossing.1");
+  EXPECT_NEAR(z.items[0].values.number("gain"), -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
+  EXPECT_EQ(z.items[0].values.number("frequency"), 0.0);
+  size_t boundary = 0;
+  for (const FindingItem& item : z.items) {
+    if (item.id.rfind("stabilizing.", 0) == 0) {  // (-inf, Ku)
+      EXPECT_EQ(item.values.number("lower"), -INFINITY);
+      EXPECT_NEAR(item.values.number("upper"), -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
+    }
+    if (item.id.rfind("boundary_pole.", 0) != 0) continue;
+    ++boundary;
+    const Complex s = item.values.complex("s");
+    if (s.imag() > 1) {
+      EXPECT_NEAR(z.values.number("boundary_period"), 2 * M_PI / s.imag(), 1e-12);
+    }
+  }
+  EXPECT_EQ(boundary, 3u);
+  EXPECT_NEAR(z.values.number("boundary_period"), 0.0709, 1e-4);  // the thesis measured 0.07
+  // pd.tuned: the s = 0 pole of the print moved right (the PD test above), not stable.
+  bool pd_tuned = false;
+  for (const Finding* f : of_kind(r, FindingKind::kNotStable)) {
+    if (f->where.rfind("pd.tuned (", 0) != 0) continue;
+    pd_tuned = true;
+    EXPECT_EQ(f->values.text("stability"), "unstable");
+    EXPECT_NEAR(f->values.complex("rightmost").real(), 0.020642, 1e-6);
+    EXPECT_FALSE(f->values.flag("integrator_meets_zero"));
+    EXPECT_EQ(f->items.size(), 3u);
+    EXPECT_EQ(f->refs, std::vector<std::string>{"§3.1.2.2, Figure 3.4"});
+  }
+  EXPECT_TRUE(pd_tuned);
+  // The slow poles: time constant 1 / |Re p| of a closed-loop pole slower than 0.05 1/s.
+  const auto slow = of_kind(r, FindingKind::kSlowPole);
+  EXPECT_EQ(slow.size(), 3u);
+  for (const Finding* f : slow) {
+    const Complex p = f->values.complex("pole");
+    EXPECT_LT(std::abs(p.real()), 0.05);
+    EXPECT_NEAR(f->values.number("time_constant") * std::abs(p.real()), 1.0, 1e-12);
+  }
+  // Each design with values beyond rounding has its count, which is counted here again.
+  size_t designs_off = 0;
+  for (const DesignResult& d : r.designs) {
+    int off = 0;
+    for (const Comparison& c : d.comparisons) off += !c.within_rounding && !c.truncated;
+    if (off == 0) continue;
+    ++designs_off;
+    const std::string where = d.spec.id + " (";
+    for (const Finding* f : of_kind(r, FindingKind::kNotReproduced)) {
+      if (f->where.rfind(where, 0) != 0) continue;
+      EXPECT_EQ(f->values.count("off"), off) << d.spec.id;
+      EXPECT_EQ(f->values.count("count"), static_cast<std::int64_t>(d.comparisons.size())) << d.spec.id;
+    }
+  }
+  EXPECT_EQ(of_kind(r, FindingKind::kNotReproduced).size(), designs_off);
+  // Bryson (4.24)-(4.27): Q = diag(1 / 0.1^2, 1 / 2^2, 1 / 300^2), R = 1 / 12^2; used as printed.
+  const auto rounded = of_kind(r, FindingKind::kBrysonRounded);
+  const auto hand = of_kind(r, FindingKind::kBrysonHandR);
+  ASSERT_EQ(rounded.size(), 1u);
+  ASSERT_EQ(hand.size(), 1u);
+  for (const Finding* f : {rounded[0], hand[0]}) {
+    EXPECT_DOUBLE_EQ(f->values.number("rule.Q11"), 100.0);
+    EXPECT_DOUBLE_EQ(f->values.number("rule.Q22"), 0.25);
+    EXPECT_DOUBLE_EQ(f->values.number("rule.Q33"), 1.0 / 90000.0);
+    EXPECT_EQ(f->values.number("Q33"), 1e-5);
+  }
+  EXPECT_DOUBLE_EQ(rounded[0]->values.number("rule.R"), 1.0 / 144.0);
+  EXPECT_EQ(rounded[0]->values.number("R"), 0.0069);
+  EXPECT_FALSE(hand[0]->values.has("rule.R"));
+  EXPECT_EQ(hand[0]->values.number("R"), 0.000069);
+  EXPECT_EQ(hand[0]->where.rfind("lqr.case3 (", 0), 0u);
+  EXPECT_EQ(of_kind(r, FindingKind::kFactorOfTen).size(), 0u);
+}
+
+// A printed value ten times the computed one is named as a misplaced decimal point.
+TEST(StudyDesigns, AFactorOfTenIsAFinding) {
+  const std::string pid = "[[design]]\nid = \"p\"\nkind = \"pid\"\nKp = -4657\nKi = -130000\nKd = -41.3\n";
+  const Reproduction plain = reproduce(plant::builtin_robot(), pid, "s.toml");
+  const double peak = plain.designs[0].responses[0].metrics.max;
+  const std::string printed = fmt::format("{:.4g}", 10 * peak);
+  const Reproduction r =
+      reproduce(plant::builtin_robot(),
+                pid + "[design.printed]\n\"impulse.theta.max\" = \"" + printed + "\"\n", "s.toml");
+  const auto tens = of_kind(r, FindingKind::kFactorOfTen);
+  ASSERT_EQ(tens.size(), 1u);
+  EXPECT_EQ(tens[0]->values.text("printed"), printed);
+  EXPECT_EQ(tens[0]->values.number("computed"), peak);
+  EXPECT_NEAR(tens[0]->values.number("ratio"), 0.1, 1e-4);
+  EXPECT_TRUE(tens[0]->refs.empty());  // the design names no place in the thesis
 }
 
 TEST(StudyDesigns, ExactKitModelHasAMarginalPidAndNoStabilizingProportionalGain) {
@@ -233,20 +347,36 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
   const Reproduction r =
       reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
                 builtin_thesis_study(), "built-in");
-  std::vector<std::string> contradictions;
-  bool rise = false;
-  for (const Finding& f : r.findings) {
-    if (f.text.find("contradicts its own radian cell") != std::string::npos)
-      contradictions.push_back(f.text.substr(f.text.find("printed ")));
-    if (f.where.rfind("pd.zn", 0) == 0 && f.text.find("is its peak time (0.02 s") != std::string::npos)
-      rise = true;
-  }
   // 2.95 rad = 169.0°, -0.0299 rad = -1.713°, 0.801 rad = 45.89°; every other degree cell agrees.
+  const auto contradictions = of_kind(r, FindingKind::kDegreeCell);
   ASSERT_EQ(contradictions.size(), 3u);
-  EXPECT_EQ(contradictions[0].rfind("printed -1.65° beside -0.0299 rad", 0), 0u) << contradictions[0];
-  EXPECT_EQ(contradictions[1].rfind("printed 160° beside 2.95 rad", 0), 0u) << contradictions[1];
-  EXPECT_EQ(contradictions[2].rfind("printed 45.3° beside 0.801 rad", 0), 0u) << contradictions[2];
-  EXPECT_TRUE(rise);
+  const struct {
+    const char* where;
+    const char* quantity;
+    const char* deg;
+    const char* rad;
+    double rad_value, half_unit;
+  } expected[] = {{"lqr.case2", "impulse.theta.min", "-1.65", "-0.0299", -0.0299, 0.00005},
+                  {"compensator.place.case4.x5", "impulse.theta.max", "160", "2.95", 2.95, 0.005},
+                  {"compensator.place.case3.x8", "impulse.theta.max", "45.3", "0.801", 0.801, 0.0005}};
+  for (size_t i = 0; i < 3; ++i) {
+    const Finding& f = *contradictions[i];
+    const auto& e = expected[i];
+    EXPECT_EQ(f.where.rfind(std::string(e.where) + " (", 0), 0u) << f.where;
+    EXPECT_EQ(f.values.text("quantity"), e.quantity);
+    EXPECT_EQ(f.values.text("printed_deg"), e.deg);
+    EXPECT_EQ(f.values.text("printed_rad"), e.rad);
+    EXPECT_NEAR(f.values.number("rad_in_deg"), e.rad_value * 180 / M_PI, 1e-12);
+    EXPECT_NEAR(f.values.number("deg_lo"), (e.rad_value - e.half_unit) * 180 / M_PI, 1e-12);
+    EXPECT_NEAR(f.values.number("deg_hi"), (e.rad_value + e.half_unit) * 180 / M_PI, 1e-12);
+    EXPECT_FALSE(f.refs.empty());
+  }
+  const auto rise = of_kind(r, FindingKind::kRiseTimeIsPeakTime);
+  ASSERT_EQ(rise.size(), 1u);
+  EXPECT_EQ(rise[0]->where.rfind("pd.zn (", 0), 0u);
+  EXPECT_EQ(rise[0]->values.text("response"), "impulse.theta");
+  EXPECT_EQ(rise[0]->values.text("printed"), "0.02");
+  EXPECT_EQ(rise[0]->values.number("peak_time"), 0.02);
   size_t finals = 0, degrees = 0, settled = 0;
   for (const DesignResult& d : r.designs) {
     for (const Comparison& c : d.comparisons) {
@@ -274,6 +404,7 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
           EXPECT_NEAR(c.computed, t90 - t10, 1e-12);
         }
       }
+      EXPECT_NEAR(rise[0]->values.number("rise_time"), t90 - t10, 1e-12);
     }
     if (d.spec.kind() == DesignKind::kPlace || d.spec.kind() == DesignKind::kLqr) {
       for (const Comparison& c : d.comparisons) {
@@ -302,10 +433,17 @@ TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
                 "s.toml");
   ASSERT_EQ(r.designs[0].stability, analysis::Stability::kMarginal);
   ASSERT_TRUE(r.designs[0].comparisons[0].within_rounding);
-  bool said = false;
-  for (const Finding& f : r.findings)
-    said = said || f.text.find("but the loop is marginal") != std::string::npos;
-  EXPECT_TRUE(said);
+  const auto hidden = of_kind(r, FindingKind::kFinalValueHidesLoop);
+  ASSERT_EQ(hidden.size(), 1u);
+  EXPECT_EQ(hidden[0]->values.text("stability"), "marginal");
+  EXPECT_EQ(hidden[0]->values.number("window"), 3.0);
+  ASSERT_EQ(hidden[0]->items.size(), 1u);
+  EXPECT_EQ(hidden[0]->items[0].id, "impulse.theta");
+  // The marginal pole is the integrator on the plant's zero at s = 0, and it is said so.
+  const auto not_stable = of_kind(r, FindingKind::kNotStable);
+  ASSERT_EQ(not_stable.size(), 1u);
+  EXPECT_TRUE(not_stable[0]->values.flag("integrator_meets_zero"));
+  EXPECT_LT(std::abs(not_stable[0]->values.complex("rightmost")), 1e-9);
 }
 
 // Inputs the thesis does not state are marked as inferred, with the reason: pidtune's targets and
