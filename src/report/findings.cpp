@@ -17,8 +17,7 @@ using study::FindingValues;
 namespace {
 
 // "a" for a real number (imaginary part below 1e-12 relative), "a + bi" / "a - bi" otherwise, 5
-// significant digits (the findings' own form; study/text.hpp has the same for the printed-poles
-// findings, which are still sentences).
+// significant digits.
 std::string c(Complex z) {
   if (std::abs(z.imag()) < 1e-12 * std::max(1.0, std::abs(z))) return fmt::format("{:.5g}", z.real());
   return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? "-" : "+", std::abs(z.imag()));
@@ -294,6 +293,64 @@ std::string bryson(const Finding& f) {
       v.number("Q22"), v.number("Q33"), v.number("R"));
 }
 
+// The items whose id starts with `prefix` ("L." ...), their values.
+std::vector<const FindingValues*> values_of(const Finding& f, const std::string& prefix) {
+  std::vector<const FindingValues*> out;
+  for (const auto& item : f.items)
+    if (item.id.rfind(prefix, 0) == 0) out.push_back(&item.values);
+  return out;
+}
+
+std::string numbers(const std::vector<const FindingValues*>& items, const char* name) {
+  std::string out;
+  for (const FindingValues* v : items)
+    out += fmt::format("{}{:.6g}", out.empty() ? "" : ", ", v->number(name));
+  return out;
+}
+
+std::string printed_poles_observer(const Finding& f) {
+  const FindingValues& v = f.values;
+  std::string poles, rel;
+  for (const FindingValues* p : values_of(f, "pole."))
+    poles += (poles.empty() ? "" : ", ") + c(p->complex("design"));
+  const auto L = values_of(f, "L.");
+  for (const FindingValues* x : L)
+    rel += fmt::format("{}{:+.2g} %", rel.empty() ? "" : ", ", 100.0 * x->number("relative"));
+  const double N = v.number("factor");
+  return fmt::format(
+      "The thesis placed this observer at its printed poles {} ({:g} x its printed, rounded controller "
+      "poles); this design places it at {:g} x the computed controller poles ({}). At the printed "
+      "poles L = [{}]{}; at the computed poles L = [{}] ({} relative to the printed-poles L){}.",
+      v.text("printed_poles"), N, N, poles, numbers(L, "printed_poles"),
+      v.flag("L_reproduced") ? ", which reproduces the printed L: the thesis computed its L this way (the "
+                               "table's L rows compare that computation)"
+                             : "",
+      numbers(L, "design"), rel,
+      v.has("theta_min")
+          ? fmt::format(", and the impulse response of θ spans [{:.4g}, {:.4g}] rad instead of "
+                        "[{:.4g}, {:.4g}] rad at the printed poles",
+                        v.number("theta_min"), v.number("theta_max"), v.number("variant_theta_min"),
+                        v.number("variant_theta_max"))
+          : std::string());
+}
+
+std::string printed_poles_not_n_times(const Finding& f) {
+  const FindingValues& v = f.values;
+  const double N = v.number("factor");
+  std::string off;
+  for (const FindingValues* x : values_of(f, "off.")) {
+    off += fmt::format("{}{} (not {:g} x {} = {})", off.empty() ? "" : "; ", c(x->complex("printed")), N,
+                       c(x->complex("controller_pole")), c(x->complex("n_times")));
+  }
+  return fmt::format(
+      "Printed observer poles that are not {:g} x the printed controller poles of {}: {}. With {:g} x the "
+      "printed controller poles L would be [{}]{}.",
+      N, v.text("controller"), off, N, numbers(values_of(f, "L."), "at_n_times"),
+      v.flag("L_reproduced") ? ": the printed L is reproduced with the printed observer poles, so the thesis "
+                               "computed with those"
+                             : "");
+}
+
 json value_json(const study::FindingValue& value) {
   return std::visit(
       [](const auto& x) -> json {
@@ -395,6 +452,10 @@ std::string finding_text(const Finding& f) {
     case K::kBrysonHandR:
     case K::kBrysonRounded:
       return bryson(f);
+    case K::kPrintedPolesObserver:
+      return printed_poles_observer(f);
+    case K::kPrintedPolesNotNTimes:
+      return printed_poles_not_n_times(f);
   }
   throw InvalidArgument(fmt::format("finding '{}': unknown kind", f.where));
 }

@@ -1,5 +1,5 @@
 // Findings of chapters 3-5, as data computed from the design results (report::finding_text phrases
-// them); the printed-poles observers' findings are still sentences (kind text).
+// them).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -7,19 +7,10 @@
 #include "motobalance/design/bryson.hpp"
 #include "motobalance/design/observer.hpp"
 #include "motobalance/study/reproduction.hpp"
-#include "text.hpp"
 
 namespace motobalance::study {
 
 namespace {
-
-std::string c(Complex z) { return detail::complex_text(z); }
-
-std::string list(const CVector& v) {
-  std::string out;
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + c(v(i));
-  return out;
-}
 
 std::int64_t count(size_t n) { return static_cast<std::int64_t>(n); }
 
@@ -65,13 +56,6 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
   return f;
 }
 
-// A gain (Tables 4.6-4.14: L) as "a, b, c" for the findings.
-std::string matrix_list(const Matrix& m) {
-  std::string out;
-  for (Eigen::Index i = 0; i < m.size(); ++i) out += fmt::format("{}{:.6g}", i ? ", " : "", m(i));
-  return out;
-}
-
 // Printed poles (Tables 4.12, 4.14) as printed: "-1735, -48.35 + 0.7i".
 std::string printed_list(const PrintedMatrix& p) {
   std::string out;
@@ -86,8 +70,14 @@ std::string printed_list(const PrintedMatrix& p) {
 }
 
 // Tables 4.12, 4.14: the design's observer (N x the computed controller poles) beside the thesis's
-// (at its printed poles, N x its printed, rounded controller poles), and printed poles that are not
-// N x printed.
+// (at its printed poles, N x its printed, rounded controller poles). Values: factor, printed_poles
+// (as printed), L_reproduced (the L rows, at the printed poles, within rounding), and with an
+// impulse θ: theta_min, theta_max (the design's), variant_theta_min, variant_theta_max. Items:
+// pole.<i> (design: the design's observer pole), L.<i> (printed_poles: L at the printed poles,
+// design: the design's L, relative: design / printed_poles - 1).
+// Then printed observer poles that are not N x the controller's printed poles (Table 4.14's -101):
+// values factor, controller, L_reproduced; items off.<i> (printed, controller_pole: the printed
+// controller pole, n_times: N x it), L.<i> (at_n_times: L with N x the printed controller poles).
 std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignResult& d,
                                             const std::string& where) {
   const auto* typed = std::get_if<CompensatorDesign>(&d.design);
@@ -95,9 +85,6 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   const PrintedPolesObserver& v = *typed->printed_poles;
   const auto& spec = d.spec.get<CompensatorSpec>();
   const double N = spec.observer_factor;
-  std::string rel;
-  for (Eigen::Index i = 0; i < d.L.size(); ++i)
-    rel += fmt::format("{}{:+.2g} %", i ? ", " : "", 100.0 * (d.L(i) / v.observer.L(i) - 1.0));
   bool L_reproduced = d.spec.printed.count("L") > 0;
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.rfind("L(", 0) == 0)
@@ -106,39 +93,42 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   for (const auto& x : d.responses)
     if (x.name == "impulse.theta") theta = &x;
   std::vector<Finding> out;
-  out.push_back(
-      {where,
-       fmt::format(
-           "The thesis placed this observer at its printed poles {} ({:g} x its printed, rounded controller "
-           "poles); this design places it at {:g} x the computed controller poles ({}). At the printed "
-           "poles L = [{}]{}; at the computed poles L = [{}] ({} relative to the printed-poles L){}.",
-           printed_list(d.spec.printed.at("observer_poles")), N, N, list(d.observer_poles),
-           matrix_list(v.observer.L),
-           L_reproduced ? ", which reproduces the printed L: the thesis computed its L this way (the "
-                          "table's L rows compare that computation)"
-                        : "",
-           matrix_list(d.L), rel,
-           theta == nullptr
-               ? std::string()
-               : fmt::format(", and the impulse response of θ spans [{:.4g}, {:.4g}] rad instead of "
-                             "[{:.4g}, {:.4g}] rad at the printed poles",
-                             theta->metrics.min, theta->metrics.max, v.theta.metrics.min,
-                             v.theta.metrics.max))});
-  // Printed observer poles that are not N x the controller's printed poles.
+  Finding f = about(d, where, FindingKind::kPrintedPolesObserver);
+  f.refs.push_back("Tables 4.12, 4.14");
+  f.values.add("factor", N)
+      .add("printed_poles", printed_list(d.spec.printed.at("observer_poles")))
+      .add("L_reproduced", L_reproduced);
+  if (theta != nullptr) {
+    f.values.add("theta_min", theta->metrics.min)
+        .add("theta_max", theta->metrics.max)
+        .add("variant_theta_min", v.theta.metrics.min)
+        .add("variant_theta_max", v.theta.metrics.max);
+  }
+  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i)
+    f.items.push_back({fmt::format("pole.{}", i + 1), FindingValues().add("design", d.observer_poles(i))});
+  for (Eigen::Index i = 0; i < d.L.size(); ++i) {
+    f.items.push_back({fmt::format("L.{}", i + 1), FindingValues()
+                                                       .add("printed_poles", v.observer.L(i))
+                                                       .add("design", d.L(i))
+                                                       .add("relative", d.L(i) / v.observer.L(i) - 1.0)});
+  }
+  out.push_back(std::move(f));
   const DesignResult* ctrl = nullptr;
   for (const DesignResult& x : r.designs)
     if (x.spec.id == spec.controller) ctrl = &x;
   if (ctrl == nullptr || !ctrl->spec.printed.count("closed_loop_poles")) return out;
   const CVector printed_ctrl = N * [&] {
     const PrintedMatrix& p = ctrl->spec.printed.at("closed_loop_poles");
-    CVector v(static_cast<Eigen::Index>(p.size()));
+    CVector w(static_cast<Eigen::Index>(p.size()));
     for (size_t i = 0; i < p.size(); ++i)
-      v(static_cast<Eigen::Index>(i)) = Complex(p[i][0].value, p[i].size() == 2 ? p[i][1].value : 0.0);
-    return v;
+      w(static_cast<Eigen::Index>(i)) = Complex(p[i][0].value, p[i].size() == 2 ? p[i][1].value : 0.0);
+    return w;
   }();
   // N x a printed pole is exact arithmetic: a printed observer pole that differs from it at all was
   // not computed as N x the printed controller pole.
-  std::string off;
+  Finding g = about(d, where, FindingKind::kPrintedPolesNotNTimes);
+  g.refs.push_back("Table 4.14");
+  g.values.add("factor", N).add("controller", spec.controller).add("L_reproduced", L_reproduced);
   CVector scaled = v.poles;
   for (Eigen::Index i = 0; i < v.poles.size(); ++i) {
     const Complex p = v.poles(i);
@@ -146,22 +136,18 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
     for (Eigen::Index j = 1; j < printed_ctrl.size(); ++j)
       if (std::abs(printed_ctrl(j) - p) < std::abs(printed_ctrl(best) - p)) best = j;
     if (std::abs(printed_ctrl(best) - p) > 1e-9 * std::abs(p)) {
-      off += fmt::format("{}{} (not {:g} x {} = {})", off.empty() ? "" : "; ", c(p), N,
-                         c(printed_ctrl(best) / N), c(printed_ctrl(best)));
+      g.items.push_back({fmt::format("off.{}", i + 1), FindingValues()
+                                                           .add("printed", p)
+                                                           .add("controller_pole", printed_ctrl(best) / N)
+                                                           .add("n_times", printed_ctrl(best))});
       scaled(i) = printed_ctrl(best);
     }
   }
-  if (!off.empty()) {
-    const design::ObserverResult o = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
-    out.push_back(
-        {where,
-         fmt::format("Printed observer poles that are not {:g} x the printed controller poles of {}: "
-                     "{}. With {:g} x the printed controller poles L would be [{}]{}.",
-                     N, spec.controller, off, N, matrix_list(o.L),
-                     L_reproduced ? ": the printed L is reproduced with the printed observer poles, so "
-                                    "the thesis computed with those"
-                                  : "")});
-  }
+  if (g.items.empty()) return out;
+  const design::ObserverResult o = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
+  for (Eigen::Index i = 0; i < o.L.size(); ++i)
+    g.items.push_back({fmt::format("L.{}", i + 1), FindingValues().add("at_n_times", o.L(i))});
+  out.push_back(std::move(g));
   return out;
 }
 

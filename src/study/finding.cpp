@@ -57,6 +57,10 @@ std::string_view to_string(FindingKind kind) {
       return "design.bryson_hand_r";
     case FindingKind::kBrysonRounded:
       return "design.bryson_rounded";
+    case FindingKind::kPrintedPolesObserver:
+      return "design.printed_poles_observer";
+    case FindingKind::kPrintedPolesNotNTimes:
+      return "design.printed_poles_not_n_times";
   }
   return "unknown";
 }

@@ -19,29 +19,31 @@ namespace motobalance::study {
 /// listed with the function that makes it (src/study/chapter2.cpp, src/study/digital_findings.cpp,
 /// src/study/design_findings.cpp).
 enum class FindingKind {
-  kText,                  ///< a sentence written by the study, carried as it is (Finding::text)
-  kPrintedProvenance,     ///< which parameters the printed appendix .2 matrices come from
-  kA33Inconsistent,       ///< the printed A(3,3) against the printed B and A(2,3)
-  kZeroAtOrigin,          ///< the printed zero -0.0078 against the structural zero at s = 0
-  kPrintedDeviations,     ///< a printed group with values beyond rounding
-  kKineticEnergyPairing,  ///< the mass pairing of (2.1) against (2.2)
-  kThesisC2d,             ///< §3.2's c2d(feedback(G, C)) against the sampled-data loop
-  kDigitalSummary,        ///< how many designs are stable continuous, sampled, with delay
-  kLostBySampling,        ///< stable continuous designs unstable as digital controllers
-  kLostByDelay,           ///< stable at Ts without delay, unstable with one sample
-  kBeyondNyquist,         ///< designs with poles beyond pi / Ts
-  kRedesigns,             ///< the discrete redesigns at Ts
-  kDelayAwareRedesigns,   ///< LQR redesigns ignoring and knowing one sample of delay
-  kZieglerNichols,        ///< §3.1.2's Ku and Pu against the exact crossings of the proportional loop
-  kNotStable,             ///< a design the thesis calls stable whose closed loop is not
-  kSlowPole,              ///< a stable design with a pole slower than its response window shows
-  kFactorOfTen,           ///< a printed value ten times (or a tenth of) the computed one
-  kNotReproduced,         ///< how many printed values of a design are beyond rounding, the worst
-  kDegreeCell,            ///< a degree cell that contradicts the radian cell of the same metric
-  kFinalValueHidesLoop,   ///< responses ending near 0 in the window of a loop that is not stable
-  kRiseTimeIsPeakTime,    ///< a printed rise time that is the response's peak time
-  kBrysonHandR,           ///< Bryson's Q with an R chosen by hand (§4.5)
-  kBrysonRounded,         ///< Bryson's Q and R against the rounded weights the thesis uses
+  kText,                   ///< a sentence written by the study, carried as it is (Finding::text)
+  kPrintedProvenance,      ///< which parameters the printed appendix .2 matrices come from
+  kA33Inconsistent,        ///< the printed A(3,3) against the printed B and A(2,3)
+  kZeroAtOrigin,           ///< the printed zero -0.0078 against the structural zero at s = 0
+  kPrintedDeviations,      ///< a printed group with values beyond rounding
+  kKineticEnergyPairing,   ///< the mass pairing of (2.1) against (2.2)
+  kThesisC2d,              ///< §3.2's c2d(feedback(G, C)) against the sampled-data loop
+  kDigitalSummary,         ///< how many designs are stable continuous, sampled, with delay
+  kLostBySampling,         ///< stable continuous designs unstable as digital controllers
+  kLostByDelay,            ///< stable at Ts without delay, unstable with one sample
+  kBeyondNyquist,          ///< designs with poles beyond pi / Ts
+  kRedesigns,              ///< the discrete redesigns at Ts
+  kDelayAwareRedesigns,    ///< LQR redesigns ignoring and knowing one sample of delay
+  kZieglerNichols,         ///< §3.1.2's Ku and Pu against the exact crossings of the proportional loop
+  kNotStable,              ///< a design the thesis calls stable whose closed loop is not
+  kSlowPole,               ///< a stable design with a pole slower than its response window shows
+  kFactorOfTen,            ///< a printed value ten times (or a tenth of) the computed one
+  kNotReproduced,          ///< how many printed values of a design are beyond rounding, the worst
+  kDegreeCell,             ///< a degree cell that contradicts the radian cell of the same metric
+  kFinalValueHidesLoop,    ///< responses ending near 0 in the window of a loop that is not stable
+  kRiseTimeIsPeakTime,     ///< a printed rise time that is the response's peak time
+  kBrysonHandR,            ///< Bryson's Q with an R chosen by hand (§4.5)
+  kBrysonRounded,          ///< Bryson's Q and R against the rounded weights the thesis uses
+  kPrintedPolesObserver,   ///< the design's observer beside the thesis's, at its printed poles
+  kPrintedPolesNotNTimes,  ///< printed observer poles that are not N x the printed controller poles
 };
 
 /// The stable id of a kind ("text", "chapter2.provenance", "digital.summary"...), as JSON writes it.

@@ -26,6 +26,46 @@ LoopVerdict loop(double rho, analysis::Stability s, std::optional<double> ts_max
   return v;
 }
 
+// Tables 4.12, 4.14: the design's observer beside the thesis's at its printed poles, and printed
+// observer poles that are not N x the printed controller poles.
+TEST(ReportFindings, PrintedPolesObserversFromTheirItems) {
+  Finding f{"compensator.x (Table 4.12)"};
+  f.kind = FindingKind::kPrintedPolesObserver;
+  f.values.add("factor", 5.0).add("printed_poles", "-1735, -48.35 + 0.7i").add("L_reproduced", true);
+  f.values.add("theta_min", -0.1)
+      .add("theta_max", 0.5)
+      .add("variant_theta_min", -0.2)
+      .add("variant_theta_max", 0.6);
+  f.items.push_back({"pole.1", study::FindingValues().add("design", Complex(-1739.5, 0))});
+  f.items.push_back({"pole.2", study::FindingValues().add("design", Complex(-48.38, 0.71))});
+  f.items.push_back(
+      {"L.1",
+       study::FindingValues().add("printed_poles", 1831.03).add("design", 1835.6).add("relative", 0.0025)});
+  EXPECT_EQ(
+      finding_text(f),
+      "The thesis placed this observer at its printed poles -1735, -48.35 + 0.7i (5 x its printed, rounded "
+      "controller poles); this design places it at 5 x the computed controller poles (-1739.5, -48.38 + "
+      "0.71i). At the printed poles L = [1831.03], which reproduces the printed L: the thesis computed its L "
+      "this way (the table's L rows compare that computation); at the computed poles L = [1835.6] (+0.25 % "
+      "relative to the printed-poles L), and the impulse response of θ spans [-0.1, 0.5] rad instead of "
+      "[-0.2, 0.6] rad at the printed poles.");
+  Finding g{"compensator.y (Table 4.14)"};
+  g.kind = FindingKind::kPrintedPolesNotNTimes;
+  g.values.add("factor", 5.0).add("controller", "lqr.case3").add("L_reproduced", false);
+  g.items.push_back({"off.3", study::FindingValues()
+                                  .add("printed", Complex(-101, 0))
+                                  .add("controller_pole", Complex(-20.3, 0))
+                                  .add("n_times", Complex(-101.5, 0))});
+  g.items.push_back({"L.1", study::FindingValues().add("at_n_times", 411.78)});
+  EXPECT_EQ(
+      finding_text(g),
+      "Printed observer poles that are not 5 x the printed controller poles of lqr.case3: -101 (not 5 x "
+      "-20.3 = -101.5). With 5 x the printed controller poles L would be [411.78].");
+  EXPECT_EQ(finding_json(g)["kind"], "design.printed_poles_not_n_times");
+  g.values = study::FindingValues();
+  EXPECT_THROW(finding_text(g), InvalidArgument);  // its values are missing
+}
+
 TEST(ReportFindings, TextKindIsCarriedAsItIs) {
   const Finding f{"§3.1.2, Ziegler-Nichols", "Any sentence."};
   EXPECT_EQ(f.kind, FindingKind::kText);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
@@ -294,11 +295,32 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
   // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
   bool said = false, said_101 = false;
   for (const Finding& f : r.findings) {
-    if (f.where.rfind("compensator.lqr.case1.x5", 0) == 0 &&
-        f.text.find("reproduces the printed L") != std::string::npos)
-      said = true;
-    if (f.where.rfind("compensator.lqr.case3.x5", 0) == 0 && f.text.find("-101.5") != std::string::npos)
-      said_101 = true;  // Table 4.14 prints -101 for 5 x -20.3
+    if (f.where.rfind("compensator.lqr.case1.x5", 0) == 0 && f.kind == FindingKind::kPrintedPolesObserver) {
+      said = f.values.flag("L_reproduced");
+      EXPECT_EQ(f.values.number("factor"), 5.0);
+      // L.i: the variant's L, the design's, and their ratio, as computed here.
+      const auto& typed = std::get<CompensatorDesign>(
+          std::find_if(r.designs.begin(), r.designs.end(), [](const DesignResult& x) {
+            return x.spec.id == "compensator.lqr.case1.x5";
+          })->design);
+      int n = 0;
+      for (const FindingItem& item : f.items) {
+        if (item.id.rfind("L.", 0) != 0) continue;
+        const double a = item.values.number("printed_poles"), b = item.values.number("design");
+        EXPECT_EQ(a, typed.printed_poles->observer.L(n));
+        EXPECT_NEAR(item.values.number("relative"), b / a - 1.0, 1e-15);
+        ++n;
+      }
+      EXPECT_EQ(n, 3);
+    }
+    if (f.where.rfind("compensator.lqr.case3.x5", 0) == 0 && f.kind == FindingKind::kPrintedPolesNotNTimes) {
+      for (const FindingItem& item : f.items) {  // Table 4.14 prints -101 for 5 x -20.3
+        if (item.id.rfind("off.", 0) == 0 &&
+            std::abs(item.values.complex("n_times") - Complex(-101.5, 0)) < 1e-9 &&
+            std::abs(item.values.complex("printed") - Complex(-101, 0)) < 1e-12)
+          said_101 = true;
+      }
+    }
   }
   EXPECT_TRUE(said);
   EXPECT_TRUE(said_101);
