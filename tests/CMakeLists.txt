@@ -8,7 +8,31 @@ target_compile_definitions(motobalance_tests PRIVATE
   MOTOBALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MOTOBALANCE_CLI="$<TARGET_FILE:motobalance_cli>")
 add_dependencies(motobalance_tests motobalance_cli)
+# The expected BLAS/LAPACK of a run (core/lapack_library): the configured one, or the one a
+# test's environment chose.
+string(REPLACE ";" ":" lapack_folders "${MOTOBALANCE_LAPACK_FOLDERS}")
+target_compile_definitions(motobalance_tests PRIVATE MOTOBALANCE_LAPACK_FOLDERS="${lapack_folders}")
 gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60)
+
+# The same tests under the other BLAS/LAPACK implementation(s), chosen for the run by
+# LD_LIBRARY_PATH (which overrides the programs' RUNPATH, and reaches the CLI the integration tests
+# start): a result that only one implementation's rounding gives fails here, not on a user's
+# machine. Tests named lapack-<kind>/<suite>.<test>; LapackInUse checks the choice took effect.
+if(MOTOBALANCE_LAPACK STREQUAL "reference")
+  set(other_lapacks openblas)
+elseif(MOTOBALANCE_LAPACK STREQUAL "openblas")
+  set(other_lapacks reference)
+else()
+  set(other_lapacks reference openblas)
+endif()
+foreach(kind IN LISTS other_lapacks)
+  motobalance_lapack_folders(${kind} folders)
+  string(REPLACE ";" ":" folders "${folders}")
+  gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "lapack-${kind}/"
+                       TEST_LIST motobalance_tests_${kind}
+                       PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders};MOTOBALANCE_EXPECT_LAPACK=${folders}"
+                                  LABELS lapack-${kind})
+endforeach()
 
 # The layer table of CMakeLists.txt, enforced on the includes.
 get_property(layers GLOBAL PROPERTY MOTOBALANCE_LAYERS)

@@ -12,6 +12,7 @@
 #include "commands/commands.hpp"
 #include "motobalance/core/blas_threads.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/core/lapack_library.hpp"
 #include "motobalance/io/output.hpp"
 
 namespace {
@@ -57,7 +58,12 @@ int main(int argc, char** argv) {
   CLI::App app{"motobalance: model, design and verify the controllers of a self-balancing motorcycle"};
   app.footer("Run 'motobalance <command> --help' for a command's options and examples.");
   app.require_subcommand(1);
-  app.set_version_flag("--version", "motobalance 0.1.0");
+  // The version and the BLAS/LAPACK this run has loaded (results may differ in their last bits
+  // between implementations: docs/conventions.md "Floating point").
+  app.set_version_flag("--version", [] {
+    return "motobalance 0.1.0\nLAPACK: " + motobalance::lapack_library() +
+           "\nBLAS:   " + motobalance::blas_library();
+  });
   motobalance::cli::add_model_command(app);
   motobalance::cli::add_reproduce_command(app);
   motobalance::cli::add_design_command(app);

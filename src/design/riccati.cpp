@@ -305,21 +305,27 @@ Matrix solution_from_basis(const Matrix& V, std::string_view what, const std::st
 }
 
 // Newton refinement: each step solves the Lyapunov (continuous, Kleinman 1968) or Stein
-// (discrete, Hewer 1971) equation of the current closed loop for the correction, as long as the
-// residual halves.
+// (discrete, Hewer 1971) equation of the current closed loop for the correction. A small relative
+// residual does not mean an accurate S when the equation is ill conditioned (closed-loop poles near
+// the boundary): an error along a direction the residual hardly sees (e.g. a multiple of I for a
+// rotation A, where A'E + EA = 0) leaves the residual at roundoff. So the steps go on while they
+// still change S (beyond eps ||S||) and keep the residual at or below max(its value, roundoff);
+// each step against the exact data (the residual of A, B, Q, R, N, not of the Hamiltonian's
+// rounded basis) removes what the subspace computation lost.
 template <typename ResidualFn, typename StepFn>
 Matrix refine(Matrix S, ResidualFn residual, StepFn step) {
   Residual res = residual(S);
-  for (int k = 0; k < kMaxNewtonSteps && res.relative() > 4.0 * kEps; ++k) {
+  for (int k = 0; k < kMaxNewtonSteps; ++k) {
     Matrix dS;
     try {
       dS = step(S, res.res);
     } catch (const NoSolution&) {
       break;
     }
+    if (!dS.allFinite() || dS.norm() <= kEps * S.norm()) break;
     const Matrix S1 = detail::symmetrize(S + dS);
     const Residual r1 = residual(S1);
-    if (!(r1.relative() < 0.5 * res.relative())) break;
+    if (!(r1.relative() <= std::max(res.relative(), 4.0 * kEps))) break;
     S = S1;
     res = r1;
   }

@@ -23,8 +23,12 @@ std::string num(double v, int digits) {
 }
 
 std::string complex(Complex c, int digits) {
-  const double scale = std::max(std::abs(c.real()), std::abs(c.imag()));
-  if (std::abs(c.imag()) <= 1e-12 * scale) return num(c.real(), digits);
+  // An imaginary part below half a unit of the last digit printed for |c| prints as a real number:
+  // at 4 digits 0.9065 + 5.5e-05i cannot be told from 0.9065 - 5.5e-05i or from two real poles
+  // 0.90652 and 0.90648, and a double pole that rounding splits one way or the other (a pair of
+  // reals, a complex pair) prints alike.
+  const double half_unit = 0.5 * std::abs(c) * std::pow(10.0, 1 - digits);
+  if (std::abs(c.imag()) < half_unit) return num(c.real(), digits);
   return fmt::format("{} {} {}i", num(c.real(), digits), c.imag() < 0 ? "-" : "+",
                      num(std::abs(c.imag()), digits));
 }

@@ -16,7 +16,8 @@ CVector chop(const CVector& v, double scale);
 
 /// Shortest form with `digits` significant digits ("96.513", "-1.0230", "8.68e-05").
 std::string num(double v, int digits = 5);
-/// "a + bi" / "a - bi" / "a".
+/// "a + bi" / "a - bi" / "a", each part with `digits` significant digits; "a" when |b| is below
+/// half a unit in the last digit printed for |c| (it would not be seen at that precision).
 std::string complex(Complex c, int digits = 5);
 /// "-1.023 s - 0.007996" (highest power first, in variable `var`); coefficients below 1e-12 of the
 /// largest one are shown as exact zeros.

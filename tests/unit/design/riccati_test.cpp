@@ -259,21 +259,36 @@ TEST(RiccatiCare, PolesVeryCloseToTheAxisAnalytic) {
 // CAREX Example 14: two oscillators at -d +- i and d +- i driven by one input; for small d the
 // Hamiltonian has four eigenvalues within d of +-i. No closed form: residual and closed loop.
 // (Refused before for d = 1e-6: "-5e-13+1i on the imaginary axis".) At d = 1e-13 the problem is
-// within rounding of d = 0, which has no stabilizing solution: refused, naming the eigenvalue.
+// within rounding of d = 0, which has no stabilizing solution: the Hamiltonian's double eigenvalues
+// d +- i move by about sqrt(eps ||H||) ~ 1e-8 under rounding, so which side of the axis they fall
+// on is not determined by the data. Both answers are then right, and which one comes depends on
+// the LAPACK's rounding: a refusal, or a result that verifies (roundoff residual, S >= 0, no
+// closed-loop pole in the open right half-plane).
+void expect_verified(const Matrix& A, const RiccatiResult& r, const std::string& what) {
+  const Matrix B = Matrix::Ones(4, 1), Q = Matrix::Ones(4, 4), R = Matrix::Identity(1, 1);
+  EXPECT_LT(r.residual, 1e-14) << what;
+  EXPECT_LT(care_residual(A, B, Q, R, Matrix::Zero(4, 1), r.S), 1e-14) << what;
+  EXPECT_TRUE(is_psd(r.S)) << what;
+  for (Eigen::Index i = 0; i < 4; ++i) EXPECT_LT(r.closed_loop_poles(i).real(), 0.0) << what;
+}
+
+Matrix carex14(double d) {
+  return Matrix{{-d, 1.0, 0.0, 0.0}, {-1.0, -d, 0.0, 0.0}, {0.0, 0.0, d, 1.0}, {0.0, 0.0, -1.0, d}};
+}
+
 TEST(RiccatiCare, CarexNearAxisOscillators) {
-  for (const double d : {1e-6}) {
-    const Matrix A{{-d, 1.0, 0.0, 0.0}, {-1.0, -d, 0.0, 0.0}, {0.0, 0.0, d, 1.0}, {0.0, 0.0, -1.0, d}};
-    const RiccatiResult r = care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1));
-    EXPECT_LT(r.residual, 1e-14) << "d = " << d;
-    EXPECT_LT(care_residual(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1),
-                            Matrix::Zero(4, 1), r.S),
-              1e-14);
-    EXPECT_TRUE(is_psd(r.S));
-    for (Eigen::Index i = 0; i < 4; ++i) EXPECT_LT(r.closed_loop_poles(i).real(), 0.0) << "d = " << d;
+  const Matrix A = carex14(1e-6);
+  expect_verified(A, care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1)), "d = 1e-6");
+}
+
+TEST(RiccatiCare, CarexOscillatorsWithinRoundingOfTheAxis) {
+  const Matrix A = carex14(1e-13);
+  try {
+    expect_verified(A, care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1)), "d = 1e-13");
+  } catch (const NoSolution& e) {
+    // The refusal names what it found: an eigenvalue within rounding of the axis.
+    EXPECT_NE(std::string(e.what()).find("imaginary axis"), std::string::npos) << e.what();
   }
-  const double d = 1e-13;
-  const Matrix A{{-d, 1.0, 0.0, 0.0}, {-1.0, -d, 0.0, 0.0}, {0.0, 0.0, d, 1.0}, {0.0, 0.0, -1.0, d}};
-  EXPECT_THROW(care(A, Matrix::Ones(4, 1), Matrix::Ones(4, 4), Matrix::Identity(1, 1)), NoSolution);
 }
 
 // The discrete analogue: A a rotation by 1 rad shrunk by 1 - e, Q = 0: S = 0, poles at |z| = 1 - e.
