@@ -30,7 +30,7 @@ foreach(kind IN LISTS other_lapacks)
   string(REPLACE ";" ":" folders "${folders}")
   gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "lapack-${kind}/"
                        TEST_LIST motobalance_tests_${kind}
-                       PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders};MOTOBALANCE_EXPECT_LAPACK=${folders}"
+                       PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders}"
                                   LABELS lapack-${kind})
 endforeach()
 
