@@ -6,6 +6,8 @@ need=(cmake g++ make pkg-config libeigen3-dev liblapacke-dev liblapack-dev libcl
       libtomlplusplus-dev nlohmann-json3-dev libfmt-dev gnuplot-nox ccache)
 if [[ "${1:-build}" == test ]]; then
   need+=(libgtest-dev libbenchmark-dev clang-format)
+  # The JSON Schema validator of the JsonSchemas test (run by /usr/bin/python3).
+  need+=(python3 python3-jsonschema)
   # The Cortex-M0+ checks (tests/target): the cross compiler, newlib's headers (the images link
   # only libgcc, so not libnewlib-arm-none-eabi's 370 MB of libraries), libstdc++'s headers (not the
   # 1.5 GB libstdc++-arm-none-eabi-newlib) and the emulator.

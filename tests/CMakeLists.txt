@@ -86,6 +86,15 @@ gtest_discover_tests(motobalance_firmware_sil DISCOVERY_TIMEOUT 60)
 # The board-independent part's unit tests (tests/unit/firmware/) include it from the library.
 target_include_directories(motobalance_tests PRIVATE ${firmware_dir}/src)
 
+# Every JSON document the program writes against its schema (docs/contract.md, docs/schemas/).
+# Debian's interpreter, not the first python3 on PATH: python3-jsonschema is installed for it.
+set(MOTOBALANCE_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with the jsonschema module (python3-jsonschema)")
+add_test(NAME JsonSchemas
+         COMMAND ${CMAKE_COMMAND} -DPYTHON=${MOTOBALANCE_PYTHON}
+                 -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/schemas/check_json_outputs.py
+                 -DCLI=$<TARGET_FILE:motobalance_cli> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/json_schemas -P ${CMAKE_CURRENT_SOURCE_DIR}/schemas/run.cmake)
+
 # The committed gains header of the Balance example is what `motobalance export` writes today.
 add_test(NAME FirmwareGainsUpToDate
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:motobalance_cli>

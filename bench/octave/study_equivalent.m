@@ -3,7 +3,7 @@
 ## Computes, for the kit robot, what the study computes except the Ts_max searches and the
 ## discrete redesigns: the model, every design of the thesis study (PID/PD closed loops and
 ## margins, placements, LQR, the 19 observer-based compensators, the two LQG regulators), their
-## responses on the 0.01 s grid with the CONTRACT.md metrics, and every continuous design run
+## responses on the 0.01 s grid with the docs/contract.md metrics, and every continuous design run
 ## digitally at Ts = 0.01 s (ZOH plant, Tustin controller) with its poles and response metrics.
 ## Run from the repository root:  octave --no-gui --norc bench/octave/study_equivalent.m
 root = pwd ();

@@ -1,4 +1,4 @@
-// Robot parameters, their validation and the TOML robot-file format (CONTRACT.md).
+// Robot parameters, their validation and the TOML robot-file format (docs/robot-files.md).
 #include "motobalance/plant/robot.hpp"
 
 #include <fmt/format.h>

@@ -14,7 +14,8 @@ namespace motobalance::report {
 
 namespace {
 
-// The unit of a response from the state it shows (CONTRACT.md names: "<kind>.<state>").
+// The unit of a response from the state it shows (docs/contract.md, "Response names and metrics":
+// "<excitation>.<state>").
 std::string unit_of(const std::string& name) {
   const auto dot = name.rfind('.');
   const std::string state = dot == std::string::npos ? name : name.substr(dot + 1);

@@ -1,4 +1,4 @@
-// JSON output of results, in the shapes of CONTRACT.md.
+// JSON output of results, in the shapes of docs/contract.md (schemas: docs/schemas/).
 #include "motobalance/report/json.hpp"
 
 #include <cmath>

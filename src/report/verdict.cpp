@@ -271,7 +271,7 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
       "Every design of the study ({}), its continuous gains run digitally and its discrete redesign, run by "
       "its embedded controller (float) on the nonlinear robot (eqs. (2.6)-(2.12), RK4 with {} steps per "
       "sample) at Ts = {} s under the **{}** profile, {} s per run. A run **recovers** when |θ| stays below "
-      "{:.0f}° and ends with |θ| < 0.1° and |θ̇| < 1°/s (CONTRACT.md \"verdict\").\n\n",
+      "{:.0f}° and ends with |θ| < 0.1° and |θ̇| < 1°/s (docs/contract.md, \"Verdict\").\n\n",
       v.study_origin, v.options.substeps, v.options.ts, v.options.profile, v.options.horizon,
       v.limits.fall / kDeg);
   md += fmt::format("- Static limit (stall torque K_t V_max / R_m against g B_1 sin θ): **{:.3f}°**\n",

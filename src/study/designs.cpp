@@ -100,7 +100,7 @@ std::vector<std::string> keys_for(DesignKind k) {
   return keys;
 }
 
-// The responses run_design computes for each kind (CONTRACT.md names).
+// The responses run_design computes for each kind (docs/contract.md, "Response names and metrics").
 std::vector<std::string> responses_of(DesignKind k) {
   switch (k) {
     case DesignKind::kPid:

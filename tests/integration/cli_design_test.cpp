@@ -70,7 +70,7 @@ void expect_printed(double value, const std::string& printed, const std::string&
   EXPECT_NEAR(value, std::stod(printed), std::pow(10.0, -decimals)) << what << " printed " << printed;
 }
 
-// Metrics of a response against the Octave reference (CONTRACT.md definitions).
+// Metrics of a response against the Octave reference (docs/contract.md, "Response names and metrics").
 void expect_metrics(const json& got, const json& ref, const std::string& what) {
   for (const char* key : {"min", "max", "peak_time"}) {
     EXPECT_NEAR(got[key].get<double>(), ref[key].get<double>(),

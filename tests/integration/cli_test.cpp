@@ -75,8 +75,9 @@ TEST(Cli, ReproduceWritesTheReportAndNothingOnFailure) {
     EXPECT_EQ(e.path().filename().string().find(".rep"), std::string::npos);
 }
 
-// The digital chapter: CONTRACT.md's `discrete` object on every design, the redesign, §3.2's
-// thesis_c2d on pd.tuned and pid.trial, and --ts as a parameter (a bad one: exit 2, nothing written).
+// The digital chapter: the `discrete` object (docs/contract.md, "Digital implementation") on every design,
+// the redesign, §3.2's thesis_c2d on pd.tuned and pid.trial, and --ts as a parameter (a bad one: exit 2,
+// nothing written).
 TEST(Cli, ReproduceDigitalJsonAndTsOption) {
   const fs::path d = temp_dir("digital");
   const CliRun ok = run("reproduce --no-figures --ts 0.005 --out " + (d / "rep").string() + " --json " +

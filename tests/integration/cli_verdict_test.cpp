@@ -99,7 +99,7 @@ TEST(Verdict, MonteCarloPerVariantIsRepeatable) {
   }
 }
 
-// CONTRACT.md: the integration step is fine enough when halving it moves the ROA by < 0.005°.
+// docs/contract.md, "Verdict": the integration step is fine enough when halving it moves the ROA by < 0.005°.
 TEST(Verdict, HalvingTheStepMovesTheRegionOfAttractionByLessThanTheContractAllows) {
   study::VerdictOptions coarse = quick(), fine = quick();
   fine.substeps = 2 * coarse.substeps;

@@ -1,6 +1,6 @@
 ## -*- texinfo -*-
 ## r = read_robot (path)
-## Read a motobalance robot file (the small TOML subset of CONTRACT.md) with plain regexp.
+## Read a motobalance robot file (the small TOML subset of docs/robot-files.md) with plain regexp.
 ##
 ## Understood: comments (# to end of line, outside strings), [table] headers,
 ## key = value with value a "string", true/false, a number, or an array of numbers

@@ -1,6 +1,6 @@
 ## -*- texinfo -*-
 ## m = response_metrics (t, y, yf)
-## The response metrics of CONTRACT.md for samples y on the grid t (yf = 0 by default,
+## The response metrics of docs/contract.md for samples y on the grid t (yf = 0 by default,
 ## the final value: 0 for impulse and initial-condition responses).
 ##   min, max        extreme sample values
 ##   peak_time       t of the sample with the largest |y| (the first such sample on ties)

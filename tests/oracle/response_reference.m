@@ -4,7 +4,7 @@
 ##  - samples of the impulse response (at the input u) of theta and theta_dot for the
 ##    closed loops (A - BK, B, C, D) of lqr.case1 and place.case4, t = 0:0.01:5,
 ##    from Octave's impulse() (checked against C expm(A t) B sample by sample);
-##  - the metrics of CONTRACT.md (response_metrics.m) for those, for every place and lqr
+##  - the metrics of docs/contract.md (response_metrics.m) for those, for every place and lqr
 ##    case, for the 15 compensators of §4.7 and for the two LQG initial responses of §5.3.
 ## Writes data/response_<robot>.json; see README.md for the keys.
 function response_reference ()

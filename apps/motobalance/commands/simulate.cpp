@@ -28,7 +28,7 @@ struct Options {
   bool impulse = false, initial = false;
 };
 
-// The response names of CONTRACT.md for the states, x<i> beyond the motorcycle's three.
+// The response names of docs/contract.md for the states, x<i> beyond the motorcycle's three.
 std::string state_name(Eigen::Index i) {
   static const char* names[] = {"theta", "theta_dot", "omega"};
   return i < 3 ? names[i] : fmt::format("x{}", i + 1);

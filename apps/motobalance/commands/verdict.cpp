@@ -1,4 +1,4 @@
-// `motobalance verdict`: every design of a study on the simulated robot (CONTRACT.md "verdict").
+// `motobalance verdict`: every design of a study on the simulated robot (docs/contract.md, "Verdict").
 #include "motobalance/report/verdict.hpp"
 
 #include <fmt/format.h>
@@ -45,7 +45,9 @@ void add_verdict_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--ts", o->ts, "sampling period of the controllers, s, in [1e-6, 1]")
       ->capture_default_str();
-  cmd->add_option("--profile", o->profile, "ideal (CONTRACT.md) or kit (sensors, duty steps, delay, battery)")
+  cmd->add_option(
+         "--profile", o->profile,
+         "ideal (exact state, no delay: docs/contract.md) or kit (sensors, duty steps, delay, battery)")
       ->capture_default_str();
   cmd->add_option("--horizon", o->horizon, "length of every run, s, in (0, 600]")->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the kit profile's sensor noise")->capture_default_str();

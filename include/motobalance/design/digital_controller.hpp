@@ -43,7 +43,7 @@ enum class DigitalForm {
 /// A discrete controller from the measurement to v, closed as u = r - v (negative feedback, as
 /// lti::feedback(plant, controller)).
 ///
-/// - `form`, `method`: the structure and its name in the study's results (CONTRACT.md
+/// - `form`, `method`: the structure and its name in the study's results (docs/contract.md
 ///   "discrete": "state_feedback_zoh", "pid_backward_euler", "compensator_tustin", "dlqr", ...).
 /// - `delay`: the computation delay it runs with (kOneSample for kDelayAwareStateFeedback).
 /// - `full_state`: the measurement is the plant state x (state-feedback forms), otherwise the

@@ -38,7 +38,7 @@ struct ParameterInfo {
   const char* description;
   double RobotParameters::*member;
 };
-/// The eleven parameters of the [robot] table, in the order of CONTRACT.md.
+/// The eleven parameters of the [robot] table, in the order of docs/robot-files.md.
 const std::vector<ParameterInfo>& parameter_table();
 
 /// The kit's robot, Table 2.1 of the thesis (the built-in default).
@@ -68,7 +68,7 @@ struct RobotSource {
   RobotHardware hardware{};
 };
 
-/// Parses the TOML text of a robot file (see CONTRACT.md and docs/robot-files.md): one of [robot]
+/// Parses the TOML text of a robot file (see docs/robot-files.md): one of [robot]
 /// or [model], then optionally [sensors], [actuator] and [timing] (plant::hardware_keys()).
 /// `origin` names the file in messages. Throws ParseError for TOML syntax errors, missing,
 /// unknown or mistyped keys and for values outside their rule (naming the file, table and key).

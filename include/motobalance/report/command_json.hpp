@@ -1,5 +1,5 @@
 // The JSON documents `motobalance design --json` and `motobalance simulate --json` print
-// (CONTRACT.md): a design object with the robot, the grid and, with --ts, the digital keys.
+// (docs/contract.md): a design object with the robot, the grid and, with --ts, the digital keys.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -13,7 +13,7 @@
 
 namespace motobalance::report {
 
-/// Schema tags of the two commands' documents (a design is the CONTRACT.md design object).
+/// Schema tags of the two commands' documents (a design is the design object of docs/contract.md).
 inline constexpr const char* kDesignSchema = "motobalance.design/1";
 inline constexpr const char* kSimulationSchema = "motobalance.simulation/1";
 

@@ -10,7 +10,7 @@
 
 namespace motobalance::report {
 
-/// CONTRACT.md `discrete`: {Ts, spectral_radius, stability, Ts_max (null when none or not
+/// docs/contract.md `discrete`: {Ts, spectral_radius, stability, Ts_max (null when none or not
 /// searched), method, poles}.
 nlohmann::json sampled_json(const study::SampledResult& s);
 

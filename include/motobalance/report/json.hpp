@@ -1,4 +1,4 @@
-// JSON renderings of results (CONTRACT.md shapes). Pure conversion: nothing is computed here.
+// JSON renderings of results (the shapes of docs/contract.md). Pure conversion: nothing is computed here.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -14,7 +14,8 @@ namespace motobalance::report {
 nlohmann::json to_json(const Matrix& m);
 /// Complex vector as an array of [re, im].
 nlohmann::json to_json(const CVector& v);
-/// Robot parameters (keys of the [robot] table), or null for a [model] source.
+/// The robot: name, origin and the parameters of the [robot] table, or name, origin and V_max for
+/// a [model] source.
 nlohmann::json robot_json(const plant::RobotSource& source);
 /// The keys of `motobalance model --json` without `schema`/`robot` (A, B, C, D, F, tf, zpk, ctrb...).
 nlohmann::json model_body_json(const study::ModelAnalysis& model);
@@ -25,9 +26,9 @@ nlohmann::json chapter2_json(const study::Chapter2& ch2);
 /// A closed loop's facts: id, kind ("state_feedback" for a given gain), window, inputs, K/L,
 /// poles, stability, responses (what `simulate --json` shows).
 nlohmann::json loop_json(const study::DesignResult& d);
-/// One design of CONTRACT.md: loop_json plus thesis, design_error and comparisons.
+/// One design object of docs/contract.md: loop_json plus thesis, design_error and comparisons.
 nlohmann::json design_json(const study::DesignResult& d);
-/// CONTRACT.md responses: {name: {min, max, peak_time, settling_time (null: not settled)}}.
+/// The responses of docs/contract.md: {name: {min, max, peak_time, settling_time (null: not settled)}}.
 nlohmann::json responses_json(const std::vector<study::ResponseResult>& responses);
 /// `ziegler_nichols`: {Ku, Pu (or null), reason, crossings, stabilizing gain intervals}.
 nlohmann::json ziegler_nichols_json(const design::ZieglerNicholsResult& zn);

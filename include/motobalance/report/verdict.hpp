@@ -1,4 +1,4 @@
-// The verdict's renderings: JSON (CONTRACT.md "verdict", schema motobalance.verdict/1) and the
+// The verdict's renderings: JSON (docs/contract.md, "Verdict", schema motobalance.verdict/1) and the
 // ranking as text. Pure conversion: nothing is computed here.
 #pragma once
 

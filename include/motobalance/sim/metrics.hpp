@@ -1,4 +1,4 @@
-// Metrics of one sampled response signal (CONTRACT.md, "Response names and metrics"), and the
+// Metrics of one sampled response signal (docs/contract.md, "Response names and metrics"), and the
 // classical step-response figures (rise time, overshoot, steady-state error).
 #pragma once
 
@@ -12,7 +12,7 @@ namespace motobalance::sim {
 /// The default settling band: 2 % of the largest deviation from the final value.
 inline constexpr double kSettlingBand = 0.02;
 
-/// Metrics of a signal y(t) sampled on a grid t (CONTRACT.md).
+/// Metrics of a signal y(t) sampled on a grid t (docs/contract.md).
 struct ResponseMetrics {
   /// Smallest and largest sample.
   double min;

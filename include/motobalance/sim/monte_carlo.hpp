@@ -17,7 +17,7 @@
 
 namespace motobalance::sim {
 
-/// The Monte Carlo's inputs (CONTRACT.md "verdict", `monte_carlo`).
+/// The Monte Carlo's inputs (docs/contract.md, "Verdict", `monte_carlo`).
 /// - `robots` N >= 1.
 /// - `spread` in [0, 1): every physical parameter of plant::RobotParameters (m_r, m_w, l_AB, l_AC,
 ///   I_r_B, I_w_C, K_e = K_t, R_m) is drawn independently and uniformly in nominal (1 ± spread);

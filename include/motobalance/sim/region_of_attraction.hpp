@@ -1,5 +1,5 @@
 // The region of attraction of a loop on the simulated robot: the largest initial lean from rest
-// from which it recovers (CONTRACT.md "verdict", roa_deg), and the islands beyond it.
+// from which it recovers (docs/contract.md, "Verdict", roa_deg), and the islands beyond it.
 #pragma once
 
 #include <functional>

@@ -1,6 +1,6 @@
 // The metrics of a long discrete free response without storing it: a sampled-data loop run for a
 // 5 s window at Ts = 1e-6 has 5e6 samples per signal, of which a report needs the metrics
-// (CONTRACT.md) and a trace thin enough to draw.
+// (docs/contract.md) and a trace thin enough to draw.
 #pragma once
 
 #include <vector>
@@ -33,7 +33,7 @@ struct ResponseSummary {
 ///
 /// Each output is taken up to, not including, its first sample that is not finite or whose
 /// magnitude reaches `overflow_limit` (a diverging loop overflows within long windows; at least
-/// sample 0 is kept); its metrics are those of the CONTRACT.md definitions over exactly those
+/// sample 0 is kept); its metrics are those of the docs/contract.md definitions over exactly those
 /// samples. The trace keeps every `stride`-th of them, stride = ceil((N - 1) / (max_trace_points
 /// - 1)), so every sample when N <= max_trace_points.
 ///

@@ -43,7 +43,7 @@ inline double batch_sin(double x) {
 }
 
 /// Up to kWidth robots (different physical parameters, the same profile and controller gains)
-/// run together under a profile that RobotBatch::supports: the ideal profile of CONTRACT.md
+/// run together under a profile that RobotBatch::supports: the ideal profile of docs/contract.md
 /// "verdict" (exact state at t_k, no delay, no quantization, u_k held over [t_k, t_(k+1))), motor
 /// connected, no friction. Each robot's run is the one simulate_robot gives with
 /// embedded::StateFeedback, step for step: the same RK4 steps of ts / substeps, the same control

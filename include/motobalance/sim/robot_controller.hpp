@@ -18,7 +18,7 @@ namespace motobalance::sim {
 /// - kEmulation: embedded::StateSpaceLaw on θ (a compensator of up to 3 states emulated by Tustin
 ///   or ZOH).
 /// The shape simulate_robot expects: reset(x̂_0) then step(y) -> u, u already saturated to
-/// ±v_max. reset takes the plant-state estimate x̂_0 = [θ_0, 0, 0] (CONTRACT.md "verdict"):
+/// ±v_max. reset takes the plant-state estimate x̂_0 = [θ_0, 0, 0] (docs/contract.md, "Verdict"):
 /// observers start from it, a PID from zero states with θ_0 as the previous measurement (no
 /// derivative kick), an emulated compensator from the law's state that corresponds to x̂_0 (for
 /// Tustin z_0 = ((I - αA) x̂_0 - α B θ_0) / √(2α), α = Ts/2; for ZOH z_0 = x̂_0). Copies are

@@ -1,6 +1,6 @@
 // The robot's physical limits, whatever the controller: the static limit (the stall torque against
 // gravity) and the largest lean at rest from which some admissible voltage history brings the
-// nonlinear robot upright (CONTRACT.md "verdict", `limits`). The reasoning that makes the search
+// nonlinear robot upright (docs/contract.md, "Verdict", `limits`). The reasoning that makes the search
 // below exact is in docs/robot-simulation.md, "Physical limits".
 #pragma once
 

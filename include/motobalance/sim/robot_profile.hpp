@@ -1,5 +1,5 @@
 // What the simulated robot's controller sees and what its motor receives: the `ideal` profile of
-// CONTRACT.md "verdict" and the `kit` profile (sensors, actuator and timing of the real robot).
+// docs/contract.md ("Verdict") and the `kit` profile (sensors, actuator and timing of the real robot).
 #pragma once
 
 #include <cstdint>
@@ -52,7 +52,7 @@ struct RobotProfile {
   double v_limit() const;
 };
 
-/// CONTRACT.md "verdict", ideal profile: exact state at t_k, no delay, no noise, no quantization,
+/// docs/contract.md, "Verdict", ideal profile: exact state at t_k, no delay, no noise, no quantization,
 /// u_k held over [t_k, t_k + ts), limit ±v_max; `substeps` RK4 steps per sample.
 /// Throws InvalidArgument for ts or v_max not finite and > 0, substeps < 1.
 RobotProfile ideal_profile(double v_max, double ts, int substeps = 20);

@@ -1,6 +1,6 @@
 // The simulated robot: the nonlinear plant (sim::RobotPlant, double) in a sampled-data loop with a
 // controller object (float on the robot), under a profile (sim::RobotProfile: ideal or kit), and
-// the outcome of a run in the terms of CONTRACT.md "verdict" ("from_2deg" and the recovery rule).
+// the outcome of a run in the terms of docs/contract.md, "Verdict" ("from_2deg" and the recovery rule).
 #pragma once
 
 #include <cstdint>
@@ -12,7 +12,7 @@
 
 namespace motobalance::sim {
 
-/// The thresholds of a run (CONTRACT.md "verdict"), radians.
+/// The thresholds of a run (docs/contract.md, "Verdict"), radians.
 /// - `fall_angle`: the robot has fallen when |θ| reaches it (12°: the kit's example switches the
 ///   motor off beyond 12° of lean); the run stops there.
 /// - `settled_angle`, `settled_rate`: the run recovers when it never fell and ends with
@@ -25,7 +25,7 @@ struct RobotRunOptions {
   bool record_trajectory = false;
 };
 
-/// How a run ended (CONTRACT.md "from_2deg" outcome).
+/// How a run ended (docs/contract.md, "Verdict": the outcome of `from_2deg`).
 enum class RobotOutcome {
   kBalanced,  ///< never fell, ended settled (the contract's "recovers")
   kFell,      ///< |θ| reached fall_angle
@@ -124,7 +124,7 @@ class RobotSimulator {
 };
 
 /// Runs `controller` on the simulated robot for `horizon` seconds from x0 = [θ, θ̇, ω]:
-/// controller.reset(x̂_0) with x̂_0 = [θ_0, 0, 0] (CONTRACT.md: observer-based designs start from
+/// controller.reset(x̂_0) with x̂_0 = [θ_0, 0, 0] (docs/contract.md: observer-based designs start from
 /// it; state feedback ignores it), then every sample u = controller.step(y) with y the measured
 /// [θ, θ̇, ω] (a controller on the tilt alone reads y[0]), u the plant input in volts, already
 /// saturated by the controller (u = sat(−v)); the actuator clips again at its own limit.

@@ -95,7 +95,7 @@ struct DesignSpec {
   const std::string& controller() const;
 };
 
-/// A response on the study's grid and its metrics (CONTRACT.md).
+/// A response on the study's grid and its metrics (docs/contract.md).
 struct ResponseResult {
   std::string name;  ///< e.g. "impulse.theta"
   Vector t, y;

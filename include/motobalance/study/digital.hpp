@@ -19,7 +19,7 @@
 
 namespace motobalance::study {
 
-/// One sampled-data closed loop at Ts (CONTRACT.md `discrete`): plant behind a ZOH, the
+/// One sampled-data closed loop at Ts (docs/contract.md `discrete`): plant behind a ZOH, the
 /// controller as the microcontroller runs it.
 struct SampledResult {
   double Ts = 0;

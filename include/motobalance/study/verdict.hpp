@@ -1,4 +1,4 @@
-// The real-robot verdict (CONTRACT.md "verdict"): every design of a study run by its embedded
+// The real-robot verdict (docs/contract.md, "Verdict"): every design of a study run by its embedded
 // controller on the nonlinear, sampled, saturated robot, with the robot's physical limits.
 #pragma once
 
@@ -20,7 +20,7 @@ namespace motobalance::study {
 
 /// The options of `motobalance verdict`.
 /// - `ts`: the sampling period (s) the designs run at (their digital controllers and redesigns).
-/// - `profile`: "ideal" (CONTRACT.md) or "kit" (the robot file's [sensors], [actuator], [timing]).
+/// - `profile`: "ideal" (docs/contract.md) or "kit" (the robot file's [sensors], [actuator], [timing]).
 /// - `horizon`: the length of every run (s).
 /// - `substeps`: RK4 steps per sample (the contract asks for a step fine enough that the ROA
 ///   moves by < 0.005° when it is halved; see tests).

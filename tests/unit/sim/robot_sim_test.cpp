@@ -1,6 +1,6 @@
 // The simulated robot: RK4 order, energy without motor, agreement with the linear sampled loop for
-// small leans, the ideal profile as CONTRACT.md defines it, delay, actuator and sensor models, and
-// the run's outcome and summary.
+// small leans, the ideal profile as docs/contract.md ("Verdict") defines it, delay, actuator and sensor
+// models, and the run's outcome and summary.
 #include "motobalance/sim/robot_sim.hpp"
 
 #include <gtest/gtest.h>

@@ -96,7 +96,7 @@ Matrix json_matrix(const nlohmann::json& rows) {
 }
 
 // Octave reference (tests/oracle/response_reference.m): impulse samples of theta and theta_dot
-// of the closed loops (A - BK, B) on t = 0:0.01:5, with their CONTRACT.md metrics.
+// of the closed loops (A - BK, B) on t = 0:0.01:5, with the metrics of docs/contract.md.
 TEST(OracleImpulse, SamplesAndMetricsMatchOctave) {
   const std::filesystem::path dir = std::filesystem::path(MOTOBALANCE_SOURCE_DIR) / "tests/oracle/data";
   int checked = 0;
