@@ -87,12 +87,13 @@ def run_commands(cli, source, work):
                             "--json", str(file), "--no-figures"], None,
                      [(file, "motobalance.reproduction/1"), (folder / "reproduction.json",
                                                              "motobalance.reproduction/1")]))
-    # The verdict under both profiles, small enough to be quick: the kit profile with a Monte
-    # Carlo and the report folder, the ideal one on a [robot] file.
+    # The verdict under both profiles, on short runs: the ideal profile on the whole thesis study
+    # and a robot file, the kit profile on a small study with a Monte Carlo and the report folder.
+    small_study = str((pathlib.Path(__file__).parent / "verdict_study.toml").resolve())
     for name, extra in [
         ("verdict-ideal", ["--robot", "robots/heavy-wheel.toml", "--horizon", "3"]),
-        ("verdict-kit", ["--profile", "kit", "--horizon", "3", "--seeds", "2", "--monte-carlo", "8",
-                         "--out", str(work / "verdict-kit"), "--no-figures"]),
+        ("verdict-kit", ["--study", small_study, "--profile", "kit", "--horizon", "3", "--seeds", "2",
+                         "--monte-carlo", "8", "--out", str(work / "verdict-kit"), "--no-figures"]),
     ]:
         file = work / f"{name}.json"
         docs = [(file, "motobalance.verdict/1")]
