@@ -254,7 +254,8 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
     s.peak_wheel_speed = w.max_omega[j];
     s.peak_voltage = w.peak_u[j];
     s.rms_voltage = s.duration > 0 ? std::sqrt(w.u2[j] / s.duration) : 0.0;
-    s.saturated_fraction = s.duration > 0 ? w.saturated_time[j] / s.duration : 0.0;
+    // Capped at 1 as in RobotSimulator::finish (the summed step lengths may round past the duration).
+    s.saturated_fraction = s.duration > 0 ? std::min(1.0, w.saturated_time[j] / s.duration) : 0.0;
   }
   return out;
 }

@@ -209,7 +209,8 @@ RobotRun RobotSimulator::finish() {
   s.peak_wheel_speed = max_omega_;
   s.peak_voltage = peak_u_;
   s.rms_voltage = s.duration > 0 ? std::sqrt(u2_integral_ / s.duration) : 0.0;
-  s.saturated_fraction = s.duration > 0 ? saturated_time_ / s.duration : 0.0;
+  // The summed step lengths can exceed the duration by a rounding; a fraction stays <= 1.
+  s.saturated_fraction = s.duration > 0 ? std::min(1.0, saturated_time_ / s.duration) : 0.0;
   s.final_state = x_;
   run.trajectory = std::move(traj_);
   traj_.reset();

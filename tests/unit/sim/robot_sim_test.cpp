@@ -3,6 +3,7 @@
 // models, and the run's outcome and summary.
 #include "motobalance/sim/robot_sim.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -240,6 +241,16 @@ TEST(RobotSim, OutcomesAndSummary) {
   EXPECT_NEAR(sat.summary.rms_voltage, 12.0, 1e-12);
   EXPECT_NEAR(sat.summary.saturated_fraction, 1.0, 1e-12);
   EXPECT_GE(sat.summary.peak_wheel_speed, std::abs(sat.summary.final_state.omega));
+  // A fraction of the run, whatever the rounding of the summed step lengths against the duration
+  // (the fall cuts the last step): never above 1 (verdict.json's from_2deg.saturated_fraction).
+  for (int i = 1; i <= 60; ++i) {
+    const RobotRun r =
+        simulate_robot<double>(kit(), ideal_profile(12, 0.01), push, {0.1 * i * kDeg, 0, 0}, 5, 1);
+    ASSERT_EQ(r.summary.outcome, RobotOutcome::kFell) << i;
+    EXPECT_LE(r.summary.saturated_fraction, 1.0)
+        << i << ": " << fmt::format("{:.17g}", r.summary.saturated_fraction);
+    EXPECT_NEAR(r.summary.saturated_fraction, 1.0, 1e-12) << i;
+  }
 
   // LQR from 2°: balanced; on a horizon too short to settle: drifting.
   auto c = lqr_controller<float>();
