@@ -117,17 +117,31 @@ def run_commands(cli, source, work):
 
 
 def make_validators(schema_dir):
-    """One validator per schema tag; the schemas' relative $refs resolve inside schema_dir."""
+    """One validator per schema tag; the schemas' relative $refs name the files of schema_dir."""
+    files = {p.name: json.loads(p.read_text()) for p in sorted(schema_dir.glob("*.schema.json"))}
+    for schema in files.values():
+        jsonschema.Draft202012Validator.check_schema(schema)
+    try:
+        # jsonschema >= 4.18: the schemas by file name in a registry (a schema without $id has
+        # the empty base URI, so "common.schema.json#/..." resolves to the registered name).
+        import referencing
+        import referencing.jsonschema
+
+        registry = referencing.Registry().with_resources(
+            (name, referencing.Resource.from_contents(schema, referencing.jsonschema.DRAFT202012))
+            for name, schema in files.items())
+        return {tag: jsonschema.Draft202012Validator(files[file], registry=registry)
+                for tag, file in SCHEMAS.items()}
+    except ImportError:
+        pass
+    # Older jsonschema (Debian 12 has 4.10): RefResolver, resolving against each file's URI.
     validators = {}
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)  # RefResolver, kept for Debian 12's 4.10
+        warnings.simplefilter("ignore", DeprecationWarning)
         for tag, file in SCHEMAS.items():
             path = (schema_dir / file).resolve()
-            schema = json.loads(path.read_text())
-            jsonschema.Draft202012Validator.check_schema(schema)
-            resolver = jsonschema.RefResolver(base_uri=path.as_uri(), referrer=schema)
-            validators[tag] = jsonschema.Draft202012Validator(schema, resolver=resolver)
-    jsonschema.Draft202012Validator.check_schema(json.loads((schema_dir / "common.schema.json").read_text()))
+            resolver = jsonschema.RefResolver(base_uri=path.as_uri(), referrer=files[file])
+            validators[tag] = jsonschema.Draft202012Validator(files[file], resolver=resolver)
     return validators
 
 
