@@ -13,6 +13,8 @@ if [[ "${1:-build}" == test ]]; then
   # one implementation's rounding. (Installing it makes OpenBLAS the system's default BLAS for
   # other programs, through Debian's alternatives; motobalance's programs keep the reference.)
   need+=(libopenblas0-pthread)
+  # The JSON Schema validator of the JsonSchemas test (run by /usr/bin/python3).
+  need+=(python3 python3-jsonschema)
   # The Cortex-M0+ checks (tests/target): the cross compiler, newlib's headers (the images link
   # only libgcc, so not libnewlib-arm-none-eabi's 370 MB of libraries), libstdc++'s headers (not the
   # 1.5 GB libstdc++-arm-none-eabi-newlib) and the emulator.
