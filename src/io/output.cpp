@@ -81,6 +81,35 @@ std::string random_tag() {
   return fmt::format("{}-{:08x}", ::getpid(), static_cast<unsigned>(gen()));
 }
 
+// `name` cut to at most `room` bytes, never inside a UTF-8 sequence.
+std::string cut_name(std::string name, size_t room) {
+  if (name.size() <= room) return name;
+  name.resize(room);
+  // Walk back from the end to the lead byte of the last character; drop it when its sequence
+  // was cut short.
+  size_t lead = name.size();
+  while (lead > 0 && (static_cast<unsigned char>(name[lead - 1]) & 0xC0) == 0x80) --lead;
+  if (lead == 0) return name;
+  const auto c = static_cast<unsigned char>(name[lead - 1]);
+  const size_t want = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1;
+  if (name.size() - (lead - 1) < want) name.resize(lead - 1);
+  return name;
+}
+
+// A hidden sibling of `target` for a temporary or an old copy, ".NAME<suffix>": the target's name
+// is shortened so that the whole stays within the folder's limit on names (NAME_MAX, 255 bytes on
+// the usual file systems), so that every name the user may give can be written.
+fs::path sibling(const fs::path& target, const std::string& suffix) {
+  long max = ::pathconf(target.parent_path().c_str(), _PC_NAME_MAX);
+  if (max <= 0) max = 255;
+  const size_t limit = static_cast<size_t>(max);
+  const size_t room = limit > suffix.size() + 2 ? limit - suffix.size() - 1 : 1;
+  std::string name(1, '.');  // appended, not `"." + a + b`: GCC 12 warns falsely (-Wrestrict) on that
+  name.append(cut_name(target.filename().string(), room));
+  name.append(suffix);
+  return target.parent_path() / name;
+}
+
 // Writes all of `text` to `fd`; returns 0 or the errno of the failure. A signal inside a scope
 // ends the write (EINTR) with Interrupted.
 int write_all(int fd, std::string_view text) {
@@ -127,6 +156,10 @@ fs::path follow_links(const std::string& option, const fs::path& path) {
     if (ec)
       throw OutputError(fmt::format("{}: cannot read the link ({})", where(option, path), ec.message()));
     const fs::path next = link.is_absolute() ? link : t.parent_path() / link;
+    // The links of /proc (/dev/stdout -> /proc/self/fd/1 -> "pipe:[1234]") name no path, but the
+    // kernel follows them: the link itself is then the way to the pipe or socket.
+    struct stat followed {};
+    if (lstat_of(next, &st) == ENOENT && stat_of(t, &followed) == 0) return t;
     fs::path parent = fs::weakly_canonical(next.parent_path(), ec);
     if (ec) parent = next.parent_path();
     t = parent / next.filename();
@@ -135,6 +168,15 @@ fs::path follow_links(const std::string& option, const fs::path& path) {
 
 // What the file rules say of `t`: writable by rename, in place, or refused (throws).
 enum class FileKind { kMissing, kRegular, kInPlace };
+
+// Throws when no file can be made in the folder `dir` (the temporary file, the staging folder):
+// said before any work, not after it.
+void check_writable_folder(const std::string& option, const fs::path& shown, const fs::path& dir) {
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw OutputError(fmt::format("{}: cannot write in the folder {} ({})", where(option, shown),
+                                  dir.string(), reason(errno)));
+  }
+}
 
 FileKind classify_file(const std::string& option, const fs::path& shown, const fs::path& t) {
   struct stat st {};
@@ -145,10 +187,14 @@ FileKind classify_file(const std::string& option, const fs::path& shown, const f
       throw OutputError(
           fmt::format("{}: the folder {} does not exist", where(option, shown), t.parent_path().string()));
     }
+    check_writable_folder(option, shown, t.parent_path());
     return FileKind::kMissing;
   }
   if (err != 0) throw OutputError(fmt::format("{}: cannot write ({})", where(option, shown), reason(err)));
-  if (S_ISREG(st.st_mode)) return FileKind::kRegular;
+  if (S_ISREG(st.st_mode)) {
+    check_writable_folder(option, shown, t.parent_path());
+    return FileKind::kRegular;
+  }
   if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return FileKind::kInPlace;
   if (S_ISDIR(st.st_mode))
     throw OutputError(fmt::format("{}: is a folder, not a file", where(option, shown)));
@@ -184,7 +230,7 @@ constexpr std::string_view kMarkerHeader =
     "motobalance output folder: replaced whole by the next run that writes it";
 
 // Why `dir` (an existing folder) may not be replaced, or "" when it may: it is empty, or an
-// earlier output folder (marker listing everything in it, or a report from before the marker).
+// earlier output folder (its marker lists everything in it).
 std::string not_replaceable(const fs::path& dir) {
   std::error_code ec;
   if (fs::is_empty(dir, ec)) return "";
@@ -223,25 +269,13 @@ std::string not_replaceable(const fs::path& dir) {
     }
     return "";
   }
-  // A report written before the marker existed: report.md, reproduction.json, figures/*.
-  bool has_report = false;
-  for (const auto& f : present) {
-    const fs::path p(f);
-    const std::string ext = p.extension().string();
-    const bool figure = p.parent_path() == "figures" &&
-                        (ext == ".png" || ext == ".svg" || ext == ".dat" || ext == ".gp" || ext == ".log");
-    if (f == "report.md") has_report = true;
-    if (f != "report.md" && f != "reproduction.json" && !figure) {
-      return fmt::format(
-          "it is not a folder that motobalance wrote (it holds {} and no {} marker); nothing was "
-          "touched: choose another folder or empty it",
-          f, kFolderMarker);
-    }
-  }
-  if (!has_report)
-    return fmt::format("it is not a folder that motobalance wrote (no {} marker); nothing was touched",
-                       kFolderMarker);
-  return "";
+  // No marker: whatever it holds, motobalance did not write it, or wrote it before the marker
+  // existed; the names of the files prove nothing, so it is never replaced.
+  return fmt::format(
+      "it is not empty and has no {} marker, so it is not a folder that motobalance wrote (a report "
+      "made before the marker existed is one of them); nothing was touched: remove it yourself or "
+      "choose another folder",
+      kFolderMarker);
 }
 
 // Is `inner` equal to `outer` or below it (component-wise, both absolute and normalized)?
@@ -333,8 +367,7 @@ PendingFile OutputFile::stage(std::string_view text) const {
   struct stat st {};
   const bool keep_mode = kind == FileKind::kRegular && stat_of(target_, &st) == 0;
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const fs::path temp =
-        target_.parent_path() / fmt::format(".{}.{}.tmp", target_.filename().string(), random_tag());
+    const fs::path temp = sibling(target_, fmt::format(".{}.tmp", random_tag()));
     const int err = create_with(temp, text, O_EXCL, mode);
     if (err == EEXIST) continue;
     check_interrupted();
@@ -369,6 +402,7 @@ OutputFolder::OutputFolder(std::string option, const fs::path& path)
       throw OutputError(fmt::format("{}: the folder {} does not exist", where(option_, path_),
                                     target_.parent_path().string()));
     }
+    check_writable_folder(option_, path_, target_.parent_path());
     return;
   }
   if (err != 0) throw OutputError(fmt::format("{}: cannot use it ({})", where(option_, path_), reason(err)));
@@ -378,13 +412,13 @@ OutputFolder::OutputFolder(std::string option, const fs::path& path)
         fmt::format("{}: exists and is not a folder; nothing was written", where(option_, path_)));
   if (const std::string why = not_replaceable(target_); !why.empty())
     throw OutputError(fmt::format("{}: {}", where(option_, path_), why));
+  check_writable_folder(option_, path_, target_.parent_path());
 }
 
 OutputFolder::Staging OutputFolder::stage() const {
   check_interrupted();
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const fs::path dir =
-        target_.parent_path() / fmt::format(".{}.tmp-{}", target_.filename().string(), random_tag());
+    const fs::path dir = sibling(target_, ".tmp-" + random_tag());
     if (::mkdir(dir.c_str(), 0777) == 0) return Staging(*this, dir);
     if (errno != EEXIST) {
       throw OutputError(fmt::format("{}: cannot create a temporary folder beside it ({})",
@@ -450,7 +484,7 @@ void OutputFolder::Staging::commit() {
     if (const std::string why = not_replaceable(target); !why.empty()) throw fail(why);
     std::error_code ec;
     if (!fs::is_empty(target, ec)) {
-      old = target.parent_path() / fmt::format(".{}.old-{}", target.filename().string(), random_tag());
+      old = sibling(target, ".old-" + random_tag());
       if (::rename(target.c_str(), old.c_str()) != 0)
         throw fail(fmt::format("cannot move the earlier folder aside ({})", reason(errno)));
     }
@@ -477,6 +511,49 @@ void check_apart(const OutputFolder& folder, const OutputFile& file) {
   }
 }
 
+namespace {
+
+// The identity of the file at `p` (links followed), or false when there is none.
+bool identity(const fs::path& p, struct stat* st) { return stat_of(p, st) == 0; }
+
+bool same_file(const struct stat& a, const struct stat& b) {
+  return a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+}  // namespace
+
+void check_not_input(const OutputFile& file, const std::string& input_option, const fs::path& input) {
+  struct stat in {
+  }, out{};
+  if (input.empty() || !identity(input, &in) || !identity(file.target(), &out) || !same_file(in, out)) return;
+  throw OutputError(
+      fmt::format("{}: is the input {} {}; writing it would replace what the command reads: "
+                  "write it elsewhere",
+                  where(file.option(), file.path()), input_option, input.string()));
+}
+
+void check_not_input(const OutputFolder& folder, const std::string& input_option, const fs::path& input) {
+  struct stat in {};
+  if (input.empty() || !identity(input, &in)) return;
+  const auto refuse = [&] {
+    return OutputError(
+        fmt::format("{}: holds the input {} {}, which replacing the folder would remove: "
+                    "choose another folder",
+                    where(folder.option(), folder.path()), input_option, input.string()));
+  };
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(fs::absolute(input), ec);
+  if (!ec && within(real, folder.target())) throw refuse();
+  // A hard link to the input inside the folder: same identity under another name.
+  struct stat st {};
+  if (lstat_of(folder.target(), &st) != 0 || !S_ISDIR(st.st_mode)) return;
+  for (auto it = fs::recursive_directory_iterator(folder.target(), ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    struct stat f {};
+    if (lstat_of(it->path(), &f) == 0 && S_ISREG(f.st_mode) && same_file(f, in)) throw refuse();
+  }
+}
+
 void flush_stdout() {
   errno = 0;
   std::cout.flush();
@@ -488,6 +565,34 @@ void flush_stdout() {
     throw OutputError(
         fmt::format("standard output: cannot write ({})", err != 0 ? reason(err) : "write error"));
   }
+}
+
+void finish(std::string_view text, const std::vector<Pending*>& outputs) {
+  // While files are staged, a closed pipe (the standard output, a FIFO) must not kill the process
+  // before they are removed: SIGPIPE is ignored meanwhile, so the write fails with EPIPE and the
+  // staged files go with the exception. Without staged files the signal keeps its usual effect.
+  const bool staged =
+      std::any_of(outputs.begin(), outputs.end(), [](const Pending* p) { return !p->stream(); });
+  struct sigaction old_pipe {};
+  if (staged) {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &old_pipe);
+  }
+  struct Restore {
+    bool on;
+    const struct sigaction* old;
+    ~Restore() {
+      if (on) sigaction(SIGPIPE, old, nullptr);
+    }
+  } restore{staged, &old_pipe};
+  for (Pending* p : outputs)
+    if (p->stream()) p->commit();
+  std::cout << text;
+  flush_stdout();
+  for (Pending* p : outputs)
+    if (!p->stream()) p->commit();
 }
 
 InterruptScope::InterruptScope() { enter_scope(); }
@@ -508,7 +613,7 @@ void die_of(int signal) {
   ::_exit(128 + signal);
 }
 
-ProgramRun run_program(const std::vector<std::string>& argv, const fs::path& log) {
+ProgramRun run_program(const std::vector<std::string>& argv, const fs::path& log, const fs::path& dir) {
   check_interrupted();
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -518,6 +623,8 @@ ProgramRun run_program(const std::vector<std::string>& argv, const fs::path& log
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  // After the log is opened, so that a relative log path means the same file as for the caller.
+  if (!dir.empty()) posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);

@@ -323,32 +323,33 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
   return md;
 }
 
-std::vector<std::string> write_report_folder(const ReportFolder& f, const io::OutputFolder& out,
-                                             const WriteOptions& options) {
-  if (options.json) io::check_apart(out, *options.json);
-  io::OutputFolder::Staging staging = out.stage();
-  std::vector<std::string> files;
-  staging.write(f.page_name, f.page);
-  files.push_back(f.page_name);
-  staging.write(f.json_name, f.json);
-  files.push_back(f.json_name);
-  if (options.figures && f.figures) {
-    for (const Plot& p : f.figures()) {
-      render(p, staging, "figures");
-      files.push_back("figures/" + p.stem + ".png");
-      files.push_back("figures/" + p.stem + ".svg");
-    }
-  }
-  // Both outputs are complete before either is put in place (two renames).
-  std::optional<io::PendingFile> json;
-  if (options.json) json.emplace(options.json->stage(f.json));
-  staging.commit();
-  if (json) json->commit();
-  return files;
+std::vector<io::Pending*> StagedReport::outputs() {
+  std::vector<io::Pending*> out{&folder};
+  if (json) out.push_back(&*json);
+  return out;
 }
 
-std::vector<std::string> write_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
-                                            const WriteOptions& options) {
+StagedReport stage_report_folder(const ReportFolder& f, const io::OutputFolder& out,
+                                 const WriteOptions& options) {
+  if (options.json) io::check_apart(out, *options.json);
+  StagedReport staged{out.stage(), std::nullopt, {}};
+  staged.folder.write(f.page_name, f.page);
+  staged.files.push_back(f.page_name);
+  staged.folder.write(f.json_name, f.json);
+  staged.files.push_back(f.json_name);
+  if (options.figures && f.figures) {
+    for (const Plot& p : f.figures()) {
+      render(p, staged.folder, "figures");
+      staged.files.push_back("figures/" + p.stem + ".png");
+      staged.files.push_back("figures/" + p.stem + ".svg");
+    }
+  }
+  if (options.json) staged.json.emplace(options.json->stage(f.json));
+  return staged;
+}
+
+StagedReport stage_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
+                                const WriteOptions& options) {
   const auto figures = [&r] {
     std::vector<Plot> plots{pole_zero_figure(r.model, "fig2_4_pole_zero"),
                             root_locus_figure(r.model, "fig2_5_root_locus")};
@@ -356,7 +357,7 @@ std::vector<std::string> write_reproduction(const study::Reproduction& r, const 
     for (const auto& f : digital_figures(r)) plots.push_back(f.plot);
     return plots;
   };
-  return write_report_folder({"report.md", reproduction_markdown(r, options.figures), "reproduction.json",
+  return stage_report_folder({"report.md", reproduction_markdown(r, options.figures), "reproduction.json",
                               dump(reproduction_json(r)), figures},
                              out, options);
 }

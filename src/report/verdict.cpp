@@ -380,9 +380,9 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
   return md;
 }
 
-std::vector<std::string> write_verdict(const study::Verdict& v, const io::OutputFolder& out,
-                                       const WriteOptions& options) {
-  return write_report_folder(
+StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out,
+                           const WriteOptions& options) {
+  return stage_report_folder(
       {"verdict.md", verdict_markdown(v, options.figures), "verdict.json", dump(verdict_json(v)),
        [&v] {
          std::vector<Plot> plots{time_figure(v), roa_figure(v)};

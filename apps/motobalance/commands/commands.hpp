@@ -3,7 +3,9 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
+#include "motobalance/io/output.hpp"
 #include "motobalance/plant/robot.hpp"
 
 namespace motobalance::cli {
@@ -16,6 +18,15 @@ struct StudyText {
   std::string text, origin;
 };
 StudyText load_study(const std::string& path);
+
+/// A file a command reads, as the user named it (`path` empty: the built-in default).
+struct Input {
+  std::string option, path;
+};
+/// Throws io::OutputError when writing `file` would replace one of `inputs` (io::check_not_input).
+void check_not_inputs(const io::OutputFile& file, const std::vector<Input>& inputs);
+/// Throws io::OutputError when replacing `folder` would remove one of `inputs`.
+void check_not_inputs(const io::OutputFolder& folder, const std::vector<Input>& inputs);
 
 void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);

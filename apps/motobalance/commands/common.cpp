@@ -14,6 +14,14 @@ plant::RobotSource load_robot(const std::string& path) {
   return path.empty() ? plant::builtin_robot() : plant::load_robot_file(path);
 }
 
+void check_not_inputs(const io::OutputFile& file, const std::vector<Input>& inputs) {
+  for (const Input& in : inputs) io::check_not_input(file, in.option, in.path);
+}
+
+void check_not_inputs(const io::OutputFolder& folder, const std::vector<Input>& inputs) {
+  for (const Input& in : inputs) io::check_not_input(folder, in.option, in.path);
+}
+
 StudyText load_study(const std::string& path) {
   if (path.empty()) return {std::string(study::builtin_thesis_study()), "built-in thesis study"};
   std::ifstream in(path);

@@ -33,7 +33,9 @@ void add_common(CLI::App* cmd, Common& c, bool responses) {
 
 std::optional<io::OutputFile> csv_output(const Common& c) {
   if (c.csv_option == nullptr || c.csv_option->count() == 0) return std::nullopt;
-  return io::OutputFile("--csv", c.csv);
+  io::OutputFile csv("--csv", c.csv);
+  io::check_not_input(csv, "--robot", c.robot);
+  return csv;
 }
 
 Grid parse_grid(const Common& c) {

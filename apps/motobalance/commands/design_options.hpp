@@ -23,8 +23,8 @@ struct Common {
   const CLI::Option* csv_option = nullptr;  ///< set by add_common when the command has --csv
 };
 void add_common(CLI::App* cmd, Common& c, bool responses);
-/// The --csv output when it was given (an empty path is refused), checked before any work.
-/// Throws io::OutputError.
+/// The --csv output when it was given (an empty path is refused, and so is the --robot file),
+/// checked before any work. Throws io::OutputError.
 std::optional<io::OutputFile> csv_output(const Common& c);
 
 /// The response grid: window (s) and step (s).

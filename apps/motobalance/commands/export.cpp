@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <fstream>
-#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -67,6 +66,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "the header to write (e.g. gains.h)")->required();
   cmd->callback([o] {
     const io::OutputFile out("--out", o->out);
+    check_not_inputs(out, {{"--robot", o->robot}, {"--study", o->study}});
     if (!o->gains.empty() && o->gains != "continuous" && o->gains != "redesign") {
       throw InvalidArgument(fmt::format("--gains is '{}': it must be continuous or redesign", o->gains));
     }
@@ -119,8 +119,9 @@ void add_export_command(CLI::App& app) {
                              gains,
                              report::content_hash(robot_text(robot, o->robot)),
                              report::content_hash(text)};
-    out.write(report::firmware_header(*c, robot.robot->V_max, s));
-    std::cout << fmt::format("motobalance: wrote {} ({} {} gains, {})\n", o->out, id, gains, c->method);
+    io::PendingFile header = out.stage(report::firmware_header(*c, robot.robot->V_max, s));
+    io::finish(fmt::format("motobalance: wrote {} ({} {} gains, {})\n", o->out, id, gains, c->method),
+               {&header});
   });
 }
 

@@ -12,8 +12,8 @@
 namespace motobalance::cli {
 
 /// Renders the CSV of `responses` when `csv` is given (report::responses_csv; InvalidArgument
-/// before anything is written), writes it whole to `csv`, then `text` to the standard output
-/// (whose errors main reports through io::flush_stdout). Called once everything is computed.
+/// before anything is written) and stages it, then puts out `text` and the CSV by io::finish (a
+/// failing standard output leaves no CSV file). Called once everything is computed.
 void write_results(const std::string& text, const std::optional<io::OutputFile>& csv,
                    const std::vector<study::ResponseResult>& responses);
 

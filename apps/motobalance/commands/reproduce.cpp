@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <fstream>
-#include <iostream>
 #include <optional>
 #include <sstream>
 
@@ -52,6 +51,9 @@ void add_reproduce_command(CLI::App& app) {
     std::optional<io::OutputFile> json;
     if (json_option->count() > 0) json.emplace("--json", o->json);
     if (json) io::check_apart(out, *json);
+    const std::vector<Input> inputs{{"--robot", o->robot}, {"--study", o->study}};
+    check_not_inputs(out, inputs);
+    if (json) check_not_inputs(*json, inputs);
     const auto [text, origin] = load_study(o->study);
     study::ReproduceOptions ro;
     ro.ts = o->ts;
@@ -60,9 +62,10 @@ void add_reproduce_command(CLI::App& app) {
     report::WriteOptions w;
     w.figures = !o->no_figures;
     if (json) w.json = &*json;
-    const auto files = report::write_reproduction(r, out, w);
-    std::cout << fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", files.size(), o->out,
-                             o->out);
+    report::StagedReport staged = report::stage_reproduction(r, out, w);
+    io::finish(fmt::format("motobalance: wrote {} files to {}/ (open {}/report.md)\n", staged.files.size(),
+                           o->out, o->out),
+               staged.outputs());
   });
 }
 

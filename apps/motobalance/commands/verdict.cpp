@@ -74,6 +74,9 @@ void add_verdict_command(CLI::App& app) {
     std::optional<io::OutputFile> json;
     if (json_option->count() > 0) json.emplace("--json", o->json);
     if (out && json) io::check_apart(*out, *json);
+    const std::vector<Input> inputs{{"--robot", o->robot}, {"--study", o->study}};
+    if (out) check_not_inputs(*out, inputs);
+    if (json) check_not_inputs(*json, inputs);
     const auto [text, origin] = load_study(o->study);
     study::VerdictOptions vo;
     vo.ts = o->ts;
@@ -91,16 +94,20 @@ void add_verdict_command(CLI::App& app) {
     }
     vo.threads = o->threads;
     const study::Verdict v = study::verdict(load_robot(o->robot), text, origin, vo);
+    std::string shown = report::verdict_text(v);
     if (out) {
       report::WriteOptions w;
       w.figures = !o->no_figures;
       if (json) w.json = &*json;
-      report::write_verdict(v, *out, w);
+      report::StagedReport staged = report::stage_verdict(v, *out, w);
+      shown += fmt::format("motobalance: wrote {}/verdict.md\n", o->out);
+      io::finish(shown, staged.outputs());
     } else if (json) {
-      json->write(report::dump(report::verdict_json(v)));
+      io::PendingFile staged = json->stage(report::dump(report::verdict_json(v)));
+      io::finish(shown, {&staged});
+    } else {
+      io::finish(shown, {});
     }
-    std::cout << report::verdict_text(v);
-    if (out) std::cout << fmt::format("motobalance: wrote {}/verdict.md\n", o->out);
   });
 }
 

@@ -39,8 +39,10 @@ struct Plot {
 
 /// Writes `<subdir>/<stem>.dat` and `.gp` into the staging folder `out`, and runs gnuplot on them to
 /// produce `.svg` and `.png` (1000 px wide) beside them; gnuplot's messages go to `.log`, removed
-/// when empty. Throws io::OutputError when gnuplot cannot be run or fails (with the first lines of
-/// its messages), io::Interrupted on SIGINT/SIGTERM.
+/// when empty. The script names its data and its figures relative to its own folder (gnuplot runs
+/// there), so `cd figures && gnuplot <stem>.gp` redraws the figure wherever the report lies. Throws
+/// io::OutputError when gnuplot cannot be run or fails (with the first lines of its messages),
+/// io::Interrupted on SIGINT/SIGTERM.
 void render(const Plot& plot, const io::OutputFolder::Staging& out, const std::filesystem::path& subdir);
 
 }  // namespace motobalance::report

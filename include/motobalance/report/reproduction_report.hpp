@@ -1,4 +1,5 @@
-// The reproduction report: Markdown text, JSON and figures, written atomically into a folder.
+// The reproduction report: Markdown text, JSON and figures, staged into a folder that is put in
+// place whole.
 #pragma once
 
 #include <filesystem>
@@ -30,18 +31,26 @@ struct ReportFolder {
   std::function<std::vector<Plot>()> figures;
 };
 
-/// Writes a report folder into the staging folder of `out` (figures drawn into figures/) and puts
-/// it (and the extra JSON of `options`) in place only when everything succeeded. Returns the
-/// files written, relative to the folder. Throws io::OutputError (nothing is left behind) or
-/// io::Interrupted.
-std::vector<std::string> write_report_folder(const ReportFolder& folder, const io::OutputFolder& out,
-                                             const WriteOptions& options);
+/// A report folder complete in its staging folder, with the extra JSON staged beside its own
+/// target: nothing is in place until `outputs()` are committed (io::finish, after the standard
+/// output). Destroying it uncommitted removes everything it staged.
+struct StagedReport {
+  io::OutputFolder::Staging folder;
+  std::optional<io::PendingFile> json;
+  std::vector<std::string> files;  ///< the files of the folder, relative to it
+  /// The folder, then the extra JSON when there is one, for io::finish.
+  std::vector<io::Pending*> outputs();
+};
 
-/// Writes `report.md`, `reproduction.json` and `figures/` into the staging folder of `out` and
-/// puts the folder (and the extra JSON) in place only when everything succeeded, by the rules of
-/// io::OutputFolder and io::OutputFile. Returns the files written (relative to the folder).
-/// Throws io::OutputError (nothing is left behind) or io::Interrupted.
-std::vector<std::string> write_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
-                                            const WriteOptions& options);
+/// Writes a report folder into the staging folder of `out` (figures drawn into figures/) and
+/// stages the extra JSON of `options`. Throws io::OutputError (nothing is left behind) or
+/// io::Interrupted.
+StagedReport stage_report_folder(const ReportFolder& folder, const io::OutputFolder& out,
+                                 const WriteOptions& options);
+
+/// `report.md`, `reproduction.json` and `figures/`, staged for `out` by stage_report_folder (by the
+/// rules of io::OutputFolder and io::OutputFile).
+StagedReport stage_reproduction(const study::Reproduction& r, const io::OutputFolder& out,
+                                const WriteOptions& options);
 
 }  // namespace motobalance::report

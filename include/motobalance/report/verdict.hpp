@@ -17,10 +17,9 @@ std::string verdict_text(const study::Verdict& v);
 /// The chapter "The real robot" as Markdown: limits, the ranking table, the rule and its choice,
 /// the figures (when `with_figures`).
 std::string verdict_markdown(const study::Verdict& v, bool with_figures);
-/// Writes verdict.md, verdict.json and figures/ (θ(t) and V(t) from 2° of the recommended
-/// variant and the thesis's favourites; the regions of attraction against the limits) into the
-/// folder `out`, put in place only when complete (io::OutputFolder). Returns the files written.
-std::vector<std::string> write_verdict(const study::Verdict& v, const io::OutputFolder& out,
-                                       const WriteOptions& options);
+/// verdict.md, verdict.json and figures/ (θ(t) and V(t) from 2° of the recommended variant and
+/// the thesis's favourites; the regions of attraction against the limits), staged for the folder
+/// `out` by stage_report_folder: in place once its outputs are committed.
+StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out, const WriteOptions& options);
 
 }  // namespace motobalance::report

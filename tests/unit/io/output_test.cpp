@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -267,7 +268,7 @@ TEST_F(OutputTest, ForeignFoldersAndFilesAreRefusedUntouched) {
   EXPECT_EQ(read(dir_ / "home" / "notes.txt"), "mine");
 }
 
-TEST_F(OutputTest, EmptyFolderAndLegacyReportAreAccepted) {
+TEST_F(OutputTest, EmptyFolderIsAcceptedAndAFolderWithoutMarkerIsNot) {
   fs::create_directories(dir_ / "empty");
   {
     OutputFolder::Staging s = OutputFolder("--out", dir_ / "empty").stage();
@@ -275,17 +276,138 @@ TEST_F(OutputTest, EmptyFolderAndLegacyReportAreAccepted) {
     s.commit();
   }
   EXPECT_EQ(read(dir_ / "empty" / "report.md"), "# e");
-  // A report written before the marker existed: report.md, reproduction.json, figures/.
-  fs::create_directories(dir_ / "legacy" / "figures");
-  put(dir_ / "legacy" / "report.md", "# old");
-  put(dir_ / "legacy" / "reproduction.json", "{}");
-  put(dir_ / "legacy" / "figures" / "fig.png", "png");
+  // The names of a report (as a report made before the marker existed, or the user's own folder
+  // called so): without the marker it is not ours, whatever it holds.
+  fs::create_directories(dir_ / "report" / "figures");
+  put(dir_ / "report" / "report.md", "my thesis notes");
+  put(dir_ / "report" / "reproduction.json", "{\"mine\": 1}");
+  for (const char* f : {"a.png", "a.svg", "a.gp", "a.dat", "a.log"}) put(dir_ / "report" / "figures" / f, f);
+  const std::string e = error_of([&] { OutputFolder("--out", dir_ / "report"); });
+  EXPECT_EQ(e, "--out " + (dir_ / "report").string() +
+                   ": it is not empty and has no .motobalance-output marker, so it is not a folder that "
+                   "motobalance wrote (a report made before the marker existed is one of them); nothing was "
+                   "touched: remove it yourself or choose another folder");
+  EXPECT_EQ(read(dir_ / "report" / "report.md"), "my thesis notes");
+  EXPECT_EQ(names(dir_ / "report" / "figures"),
+            (std::vector<std::string>{"a.dat", "a.gp", "a.log", "a.png", "a.svg"}));
+  // Also at the swap: a folder that a staging found empty but that was filled meanwhile.
+  fs::create_directories(dir_ / "late");
   {
-    OutputFolder::Staging s = OutputFolder("--out", dir_ / "legacy").stage();
+    OutputFolder::Staging s = OutputFolder("--out", dir_ / "late").stage();
     s.write("report.md", "# new");
+    put(dir_ / "late" / "report.md", "theirs");
+    EXPECT_NE(error_of([&] { s.commit(); }).find("has no .motobalance-output marker"), std::string::npos);
+  }
+  EXPECT_EQ(read(dir_ / "late" / "report.md"), "theirs");
+  EXPECT_EQ(names(dir_), (std::vector<std::string>{"empty", "late", "report"}));
+}
+
+// Names up to the file system's limit (255 bytes): the temporary and old siblings shorten the name
+// instead of passing the limit.
+TEST_F(OutputTest, NamesOfAnyLegalLengthCanBeWritten) {
+  for (const size_t n : {250u, 255u}) {
+    const fs::path p = dir_ / std::string(n, 'j');
+    OutputFile("--json", p).write("first");
+    OutputFile("--json", p).write("second");
+    EXPECT_EQ(read(p), "second");
+    const fs::path f = dir_ / std::string(n, 'r');
+    for (const char* text : {"# one", "# two"}) {
+      OutputFolder::Staging s = OutputFolder("--out", f).stage();
+      s.write("report.md", text);
+      s.commit();
+    }
+    EXPECT_EQ(read(f / "report.md"), "# two");
+  }
+  // 127 two-byte characters (254 bytes): the shortened name is still whole characters.
+  std::string accents;
+  for (int i = 0; i < 127; ++i) accents += "\xc3\xa9";
+  PendingFile pending = OutputFile("--csv", dir_ / accents).stage("x");
+  std::string temp;
+  for (const auto& e : names(dir_))
+    if (e.size() > 200 && e.front() == '.') temp = e;
+  ASSERT_FALSE(temp.empty());
+  EXPECT_LE(temp.size(), 255u);
+  const std::string stem = temp.substr(1, temp.find('.', 1) - 1);
+  EXPECT_EQ(stem.size() % 2, 0u) << temp;
+  EXPECT_EQ(accents.compare(0, stem.size(), stem), 0) << temp;
+  pending.commit();
+  EXPECT_EQ(read(dir_ / accents), "x");
+  EXPECT_EQ(names(dir_).size(), 5u) << "no temporary or old sibling is left";
+}
+
+TEST_F(OutputTest, AFolderThatCannotBeWrittenIsRefusedBeforeAnyWork) {
+  // An immutable folder refuses new files even to root (chattr +i), as a read-only one does.
+  const fs::path locked = dir_ / "locked";
+  fs::create_directories(locked);
+  put(locked / "a.csv", "old");
+  if (std::system(("chattr +i " + locked.string() + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "chattr +i is not available here";
+  struct Unlock {
+    fs::path p;
+    ~Unlock() { (void)std::system(("chattr -i " + p.string()).c_str()); }
+  } unlock{locked};
+  const std::string why = "cannot write in the folder " + locked.string() + " (Operation not permitted)";
+  EXPECT_EQ(error_of([&] { OutputFile("--csv", locked / "new.csv"); }),
+            "--csv " + (locked / "new.csv").string() + ": " + why);
+  EXPECT_EQ(error_of([&] { OutputFile("--csv", locked / "a.csv"); }),
+            "--csv " + (locked / "a.csv").string() + ": " + why);
+  EXPECT_EQ(error_of([&] { OutputFolder("--out", locked / "rep"); }),
+            "--out " + (locked / "rep").string() + ": " + why);
+  EXPECT_EQ(read(locked / "a.csv"), "old");
+}
+
+TEST_F(OutputTest, AnOutputThatIsAnInputIsRefused) {
+  const fs::path robot = dir_ / "robot.toml";
+  put(robot, "[robot]");
+  const std::string why = ": is the input --robot " + robot.string() +
+                          "; writing it would replace what the command reads: write it elsewhere";
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFile("--csv", robot), "--robot", robot); }),
+            "--csv " + robot.string() + why);
+  // Through a symbolic link, a hard link, another spelling of the path.
+  fs::create_symlink("robot.toml", dir_ / "link.csv");
+  fs::create_hard_link(robot, dir_ / "hard.csv");
+  for (const fs::path& out : {dir_ / "link.csv", dir_ / "hard.csv", dir_ / "." / "robot.toml"}) {
+    EXPECT_EQ(error_of([&] { check_not_input(OutputFile("--json", out), "--robot", robot); }),
+              "--json " + out.string() + why)
+        << out;
+  }
+  // Another file, a new file, the built-in default (no path).
+  put(dir_ / "other.csv", "x");
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFile("--csv", dir_ / "other.csv"), "--robot", robot); }),
+            "");
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFile("--csv", dir_ / "new.csv"), "--robot", robot); }), "");
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFile("--csv", robot), "--robot", ""); }), "");
+  EXPECT_EQ(read(robot), "[robot]");
+}
+
+TEST_F(OutputTest, AnOutputFolderHoldingAnInputIsRefused) {
+  const fs::path rep = dir_ / "rep";
+  {
+    OutputFolder::Staging s = OutputFolder("--out", rep).stage();
+    s.write("study.toml", "[study]");
     s.commit();
   }
-  EXPECT_EQ(read(dir_ / "legacy" / "report.md"), "# new");
+  const std::string why = ", which replacing the folder would remove: choose another folder";
+  // The input lies in the folder (listed by its marker, so the folder itself would be replaced).
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFolder("--out", rep), "--study", rep / "study.toml"); }),
+            "--out " + rep.string() + ": holds the input --study " + (rep / "study.toml").string() + why);
+  // Through a link to the folder, and a hard link to the input from outside.
+  fs::create_symlink("rep", dir_ / "rep-link");
+  EXPECT_NE(error_of([&] {
+              check_not_input(OutputFolder("--out", rep), "--study", dir_ / "rep-link" / "study.toml");
+            }).find("holds the input --study"),
+            std::string::npos);
+  fs::create_hard_link(rep / "study.toml", dir_ / "mine.toml");
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFolder("--out", rep), "--study", dir_ / "mine.toml"); }),
+            "--out " + rep.string() + ": holds the input --study " + (dir_ / "mine.toml").string() + why);
+  // An input elsewhere, a folder not yet made.
+  put(dir_ / "robot.toml", "[robot]");
+  EXPECT_EQ(error_of([&] { check_not_input(OutputFolder("--out", rep), "--robot", dir_ / "robot.toml"); }),
+            "");
+  EXPECT_EQ(
+      error_of([&] { check_not_input(OutputFolder("--out", dir_ / "new"), "--robot", dir_ / "robot.toml"); }),
+      "");
+  EXPECT_EQ(read(rep / "study.toml"), "[study]");
 }
 
 TEST_F(OutputTest, FileInsideTheFolderCollides) {
@@ -312,6 +434,14 @@ TEST_F(OutputTest, SignalInsideAScopeIsDeferredToTheNextCheck) {
   }
   EXPECT_TRUE(interrupted);
   EXPECT_TRUE(names(dir_).empty()) << "the temporary file was removed";
+}
+
+TEST_F(OutputTest, ProgramRunsInTheFolderAsked) {
+  const fs::path log = dir_ / "log";
+  fs::create_directories(dir_ / "work");
+  EXPECT_EQ(run_program({"sh", "-c", "pwd >&2; echo x > made"}, log, dir_ / "work").exit_status, 0);
+  EXPECT_EQ(read(log), (dir_ / "work").string() + "\n");
+  EXPECT_EQ(read(dir_ / "work" / "made"), "x\n");
 }
 
 TEST_F(OutputTest, ProgramRunReportsStatusAndAMissingProgram) {
