@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "motobalance/core/error.hpp"
 
@@ -15,13 +16,18 @@ namespace {
 
 constexpr int kW = RobotBatch::kWidth;
 
-// The RK4 increments of every lane, in the order of RobotPlant::rk4_step (derivative, axpy, the
+// The RK4 stages of every lane, in the order of RobotPlant::rk4_step (derivative, axpy, the
 // weighted sum), with batch_sin for std::sin. One loop per stage over the lanes: a lane's four
 // stages are a chain of dependent sines, so running a stage for every lane before the next one
-// lets the processor overlap the lanes (a loop of whole steps per lane waits on that chain).
+// lets the processor overlap the lanes (a loop of whole steps per lane waits on that chain). The
+// first stage's state is the state itself (not copied).
 struct Stage {
-  alignas(64) double th[kW], thd[kW], om[kW];  // the stage's state
+  alignas(64) double th[kW], thd[kW], om[kW];  // the stage's state (stages 2 to 4)
   alignas(64) double k_thd[kW], k_om[kW];      // θ̈ and ω̇ there (θ' and φ' are thd and om)
+};
+
+struct Stages {
+  Stage s1, s2, s3, s4;
 };
 
 struct Increments {
@@ -32,55 +38,246 @@ struct Coefs {
   const double *km, *ke, *gbj, *invj, *inviw;
 };
 
-inline void derivative(const Coefs& c, const double* V, Stage& s) {
+// A closed-loop run's lanes. alive is 1 until the robot falls, then 0 (it multiplies the
+// increments, so a fallen robot stays where it fell and its statistics stop); the rest mirrors
+// RobotSimulator's members.
+struct Work {
+  RobotBatch::Lanes x;
+  alignas(64) double alive[kW], u[kW], saturated[kW];
+  alignas(64) double max_theta[kW], max_omega[kW], peak_u[kW], u2[kW], saturated_time[kW], fell_at[kW];
+};
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define MOTOBALANCE_BATCH_X86 1
+#else
+#define MOTOBALANCE_BATCH_X86 0
+#endif
+
+// The kernels below are compiled once per instruction set (the x86-64 baseline, AVX2, AVX-512)
+// from the same always-inlined bodies, with the same IEEE operations in the same order: the file is
+// compiled with -ffp-contract=off, so no fused multiply-add changes a rounding and every kernel
+// gives the same bits (a test runs each one the processor has).
+#define MOTOBALANCE_INLINE inline __attribute__((always_inline))
+
+// θ̈ and ω̇ of every lane at (th, om) under V. With Unreduced, the sine without its reduction
+// by π, which is the same sine bit for bit when every |th| < kBatchSinUnreduced (the caller
+// checks): it saves 16 of the 38 operations of batch_sin, about a quarter of a step's.
+template <bool Unreduced>
+MOTOBALANCE_INLINE void derivative(const Coefs& c, const double* V, const double* th, const double* om,
+                                   Stage& s) {
   for (int j = 0; j < kW; ++j) {
-    const double T = c.km[j] * (V[j] - c.ke[j] * s.om[j]);
-    const double thdd = c.gbj[j] * batch_sin(s.th[j]) - T * c.invj[j];
+    const double T = c.km[j] * (V[j] - c.ke[j] * om[j]);
+    const double sine = Unreduced ? batch_sin_reduced(th[j]) : batch_sin(th[j]);
+    const double thdd = c.gbj[j] * sine - T * c.invj[j];
     s.k_thd[j] = thdd;
     s.k_om[j] = T * c.inviw[j] - thdd;
   }
 }
 
-// s = x + a k(prev), the next stage's state.
-inline void axpy(const RobotBatch::Lanes& x, double a, const Stage& prev, Stage& s) {
-  for (int j = 0; j < kW; ++j) {
-    s.th[j] = x.theta[j] + a * prev.thd[j];
-    s.thd[j] = x.theta_dot[j] + a * prev.k_thd[j];
-    s.om[j] = x.omega[j] + a * prev.k_om[j];
+MOTOBALANCE_INLINE void derivative(const Coefs& c, const double* V, const double* th, const double* om,
+                                   bool unreduced, Stage& s) {
+  if (unreduced) {
+    derivative<true>(c, V, th, om, s);
+  } else {
+    derivative<false>(c, V, th, om, s);
   }
 }
 
-// Compiled three times (the x86-64 baseline, AVX2, AVX-512) and chosen at load time by the
-// processor (GCC function multi-versioning): wider vectors, the same IEEE operations in the same
-// order (the file is compiled with -ffp-contract=off, so no fused multiply-add changes a rounding).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("default", "avx2", "avx512f")))
-#endif
-void rk4_increments(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h, Increments& d) {
-  Stage s1, s2, s3, s4;
+// Nonzero when a lane's |θ| is not below kBatchSinUnreduced (or is NaN): an or of 64-bit masks.
+MOTOBALANCE_INLINE std::uint64_t beyond(double th) { return std::abs(th) < kBatchSinUnreduced ? 0 : ~0ULL; }
+
+MOTOBALANCE_INLINE std::uint64_t beyond_unreduced(const double* th) {
+  std::uint64_t any = 0;
+  for (int j = 0; j < kW; ++j) any |= beyond(th[j]);
+  return any;
+}
+
+// s = x + a k(prev), the next stage's state; with Check, returns beyond_unreduced(s.th).
+template <bool Check>
+MOTOBALANCE_INLINE std::uint64_t axpy(const RobotBatch::Lanes& x, double a, const double* prev_thd,
+                                      const Stage& prev, Stage& s) {
+  std::uint64_t any = 0;
   for (int j = 0; j < kW; ++j) {
-    s1.th[j] = x.theta[j];
-    s1.thd[j] = x.theta_dot[j];
-    s1.om[j] = x.omega[j];
+    const double th = x.theta[j] + a * prev_thd[j];
+    s.th[j] = th;
+    s.thd[j] = x.theta_dot[j] + a * prev.k_thd[j];
+    s.om[j] = x.omega[j] + a * prev.k_om[j];
+    if constexpr (Check) any |= beyond(th);
   }
+  return Check ? any : ~0ULL;
+}
+
+// The four stages of one RK4 step of length h from x. With Check, a stage whose lanes are all
+// below kBatchSinUnreduced takes the unreduced sine (the same bits, fewer operations); the check
+// is left out of the baseline kernel, where GCC does not vectorize its reduction (a scalar check
+// would cost more than it saves).
+template <bool Check>
+MOTOBALANCE_INLINE void stages(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h,
+                               Stages& st) {
   const double a = 0.5 * h;
-  derivative(c, V, s1);
-  axpy(x, a, s1, s2);
-  derivative(c, V, s2);
-  axpy(x, a, s2, s3);
-  derivative(c, V, s3);
-  axpy(x, h, s3, s4);
-  derivative(c, V, s4);
+  derivative(c, V, x.theta, x.omega, Check && beyond_unreduced(x.theta) == 0, st.s1);
+  std::uint64_t any = axpy<Check>(x, a, x.theta_dot, st.s1, st.s2);
+  derivative(c, V, st.s2.th, st.s2.om, any == 0, st.s2);
+  any = axpy<Check>(x, a, st.s2.thd, st.s2, st.s3);
+  derivative(c, V, st.s3.th, st.s3.om, any == 0, st.s3);
+  any = axpy<Check>(x, h, st.s3.thd, st.s3, st.s4);
+  derivative(c, V, st.s4.th, st.s4.om, any == 0, st.s4);
+}
+
+// The weighted sums of lane j, w = h / 6.
+#define MOTOBALANCE_RK4_SUMS(x, st, w, j)                                                             \
+  const double d_theta = w * (x.theta_dot[j] + 2.0 * (st.s2.thd[j] + st.s3.thd[j]) + st.s4.thd[j]);   \
+  const double d_theta_dot =                                                                          \
+      w * (st.s1.k_thd[j] + 2.0 * (st.s2.k_thd[j] + st.s3.k_thd[j]) + st.s4.k_thd[j]);                \
+  const double d_omega = w * (st.s1.k_om[j] + 2.0 * (st.s2.k_om[j] + st.s3.k_om[j]) + st.s4.k_om[j]); \
+  const double d_phi = w * (x.omega[j] + 2.0 * (st.s2.om[j] + st.s3.om[j]) + st.s4.om[j])
+
+template <bool Check>
+MOTOBALANCE_INLINE void increments_body(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h,
+                                        Increments& d) {
+  Stages st;
+  stages<Check>(c, x, V, h, st);
   const double w = h / 6.0;
   for (int j = 0; j < kW; ++j) {
-    d.theta[j] = w * (s1.thd[j] + 2.0 * (s2.thd[j] + s3.thd[j]) + s4.thd[j]);
-    d.theta_dot[j] = w * (s1.k_thd[j] + 2.0 * (s2.k_thd[j] + s3.k_thd[j]) + s4.k_thd[j]);
-    d.omega[j] = w * (s1.k_om[j] + 2.0 * (s2.k_om[j] + s3.k_om[j]) + s4.k_om[j]);
-    d.phi[j] = w * (s1.om[j] + 2.0 * (s2.om[j] + s3.om[j]) + s4.om[j]);
+    MOTOBALANCE_RK4_SUMS(x, st, w, j);
+    d.theta[j] = d_theta;
+    d.theta_dot[j] = d_theta_dot;
+    d.omega[j] = d_omega;
+    d.phi[j] = d_phi;
+  }
+}
+
+// n RK4 steps of length h from time t of every lane of a closed-loop run at the held voltages
+// w.u, with RobotSimulator::step_to's statistics and fall detection: RobotSimulator::integrate
+// over one sample without breakpoints. The whole sample is one kernel call so that the update of
+// the state and of the statistics runs in the kernel's vectors too (compiled at the baseline it
+// costs about as much as the RK4 stages in AVX-512).
+template <bool Check>
+MOTOBALANCE_INLINE void advance_body(const Coefs& c, Work& w, long n, double h, double t, double fall) {
+  Stages st;
+  alignas(64) double before[kW];  // |θ| before the current RK4 step
+  const double sixth = h / 6.0;
+  for (long i = 0; i < n; ++i) {
+    stages<Check>(c, w.x, w.u, h, st);
+    int falls = 0;
+    for (int j = 0; j < kW; ++j) {
+      MOTOBALANCE_RK4_SUMS(w.x, st, sixth, j);
+      const double live = w.alive[j];
+      const double th = w.x.theta[j];
+      const double th_new = th + live * d_theta;
+      w.x.theta[j] = th_new;
+      w.x.theta_dot[j] += live * d_theta_dot;
+      w.x.omega[j] += live * d_omega;
+      w.x.phi[j] += live * d_phi;
+      // Branch-free so that the loop vectorizes; a lane that falls within this step counts only
+      // from the loop below (its `used` is a fraction of h; here it adds 0, which leaves the sums
+      // as they were).
+      const double a = std::abs(th_new);
+      const bool fell = (live != 0.0) & (a >= fall);
+      falls += fell ? 1 : 0;
+      before[j] = std::abs(th);
+      const double used = fell ? 0.0 : live * h;
+      w.max_theta[j] = std::max(w.max_theta[j], std::min(a, fall));
+      w.max_omega[j] = std::max(w.max_omega[j], std::abs(w.x.omega[j]));
+      w.u2[j] += w.u[j] * w.u[j] * used;
+      w.saturated_time[j] += w.saturated[j] * used;
+    }
+    // The fall, interpolated within the step (std::clamp's value by min/max), in the lanes that
+    // fell: rare, so the division is not paid in every lane of every step.
+    for (int j = 0; falls > 0 && j < kW; ++j) {
+      const double a = std::abs(w.x.theta[j]);
+      if (!(w.alive[j] != 0.0 && a >= fall)) continue;
+      const double fraction = std::min(std::max((fall - before[j]) / (a - before[j]), 0.0), 1.0);
+      const double used = h * fraction;
+      w.fell_at[j] = t + used;
+      w.alive[j] = 0.0;
+      w.u2[j] += w.u[j] * w.u[j] * used;
+      w.saturated_time[j] += w.saturated[j] * used;
+      --falls;
+    }
+    t += h;
+  }
+}
+
+#define MOTOBALANCE_KERNELS(suffix, attributes, check)                                                       \
+  attributes void increments_##suffix(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h, \
+                                      Increments& d) {                                                       \
+    increments_body<check>(c, x, V, h, d);                                                                   \
+  }                                                                                                          \
+  attributes void advance_##suffix(const Coefs& c, Work& w, long n, double h, double t, double fall) {       \
+    advance_body<check>(c, w, n, h, t, fall);                                                                \
+  }
+
+MOTOBALANCE_KERNELS(baseline, , false)
+#if MOTOBALANCE_BATCH_X86
+MOTOBALANCE_KERNELS(avx2, __attribute__((target("avx2"))), true)
+MOTOBALANCE_KERNELS(avx512, __attribute__((target("avx512f"))), true)
+#endif
+
+struct Kernels {
+  void (*increments)(const Coefs&, const RobotBatch::Lanes&, const double*, double, Increments&);
+  void (*advance)(const Coefs&, Work&, long, double, double, double);
+};
+
+Kernels kernels(RobotBatch::Kernel k) {
+  switch (k) {
+#if MOTOBALANCE_BATCH_X86
+    case RobotBatch::Kernel::kAvx512:
+      return {increments_avx512, advance_avx512};
+    case RobotBatch::Kernel::kAvx2:
+      return {increments_avx2, advance_avx2};
+#endif
+    default:
+      return {increments_baseline, advance_baseline};
   }
 }
 
 }  // namespace
+
+bool RobotBatch::has_kernel(Kernel k) {
+#if MOTOBALANCE_BATCH_X86
+  __builtin_cpu_init();  // idempotent; needed when called from a static initializer
+#endif
+  switch (k) {
+    case Kernel::kBaseline:
+      return true;
+#if MOTOBALANCE_BATCH_X86
+    // libgcc's processor model also checks that the operating system saves the vector registers.
+    case Kernel::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case Kernel::kAvx512:
+      return __builtin_cpu_supports("avx512f");
+#endif
+    default:
+      return false;
+  }
+}
+
+RobotBatch::Kernel RobotBatch::best_kernel() {
+  static const Kernel best = has_kernel(Kernel::kAvx512) ? Kernel::kAvx512
+                             : has_kernel(Kernel::kAvx2) ? Kernel::kAvx2
+                                                         : Kernel::kBaseline;
+  return best;
+}
+
+const char* RobotBatch::kernel_name(Kernel k) {
+  switch (k) {
+    case Kernel::kAvx2:
+      return "avx2";
+    case Kernel::kAvx512:
+      return "avx512";
+    default:
+      return "baseline";
+  }
+}
+
+void RobotBatch::use_kernel(Kernel k) {
+  if (!has_kernel(k)) {
+    throw InvalidArgument(
+        fmt::format("robot batch: the {} kernel is not in this build or this processor", kernel_name(k)));
+  }
+  kernel_ = k;
+}
 
 bool RobotBatch::supports(const RobotProfile& p) {
   return p.exact_state && p.computation_delay == 0 && !p.quantize_duty && p.motor_connected &&
@@ -132,7 +329,7 @@ void RobotBatch::add(const plant::Motorcycle& m, const Eigen::Vector3d& x0) {
 
 void RobotBatch::rk4_step(Lanes& x, const double* V, double h) const {
   Increments d;
-  rk4_increments(Coefs{c_.km, c_.ke, c_.gb_over_j, c_.inv_j, c_.inv_iw}, x, V, h, d);
+  kernels(kernel_).increments(Coefs{c_.km, c_.ke, c_.gb_over_j, c_.inv_j, c_.inv_iw}, x, V, h, d);
   for (int j = 0; j < kW; ++j) {
     x.theta[j] += d.theta[j];
     x.theta_dot[j] += d.theta_dot[j];
@@ -150,16 +347,8 @@ std::vector<RobotSummary> RobotBatch::run(const embedded::StateFeedback<double, 
 
 template <class T>
 std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback<T, 3>& controller) const {
-  // Per lane: alive is 1 until the robot falls, then 0 (it multiplies the increments, so a fallen
-  // robot stays where it fell and its statistics stop); the rest mirrors RobotSimulator's members.
-  struct Work {
-    Lanes x;
-    alignas(64) double alive[kW], u[kW], saturated[kW];
-    alignas(64) double max_theta[kW], max_omega[kW], peak_u[kW], u2[kW], saturated_time[kW], fell_at[kW];
-  };
   Work w{};
-  Increments d;
-  alignas(64) double before[kW];  // |θ| before the current RK4 step
+  const Kernels kernel = kernels(kernel_);
   const Coefs coefs{c_.km, c_.ke, c_.gb_over_j, c_.inv_j, c_.inv_iw};
   w.x = x0_;
   for (int j = 0; j < kW; ++j) {
@@ -189,51 +378,13 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
       w.saturated[j] = au >= saturation ? 1.0 : 0.0;
     }
     // RobotSimulator::integrate over [t_k, t_(k+1)) without breakpoints.
-    double t = static_cast<double>(k) * ts;
+    const double t = static_cast<double>(k) * ts;
     const double piece = static_cast<double>(k + 1) * ts - t;
     if (piece > eps) {
       const long n = std::max(1L, static_cast<long>(std::ceil(piece / h_max - 1e-9)));
       const double h =
           std::abs(piece - static_cast<double>(n) * h_max) <= eps ? h_max : piece / static_cast<double>(n);
-      for (long i = 0; i < n; ++i) {
-        rk4_increments(coefs, w.x, w.u, h, d);
-        int falls = 0;
-        for (int j = 0; j < kW; ++j) {
-          const double live = w.alive[j];
-          const double th = w.x.theta[j];
-          const double th_new = th + live * d.theta[j];
-          w.x.theta[j] = th_new;
-          w.x.theta_dot[j] += live * d.theta_dot[j];
-          w.x.omega[j] += live * d.omega[j];
-          w.x.phi[j] += live * d.phi[j];
-          // RobotSimulator::step_to's statistics, branch-free so that the loop vectorizes; a lane
-          // that falls within this step counts only from the loop below (its `used` is a fraction
-          // of h; here it adds 0, which leaves the sums as they were).
-          const double a = std::abs(th_new);
-          const bool fell = (live != 0.0) & (a >= fall);
-          falls += fell ? 1 : 0;
-          before[j] = std::abs(th);
-          const double used = fell ? 0.0 : live * h;
-          w.max_theta[j] = std::max(w.max_theta[j], std::min(a, fall));
-          w.max_omega[j] = std::max(w.max_omega[j], std::abs(w.x.omega[j]));
-          w.u2[j] += w.u[j] * w.u[j] * used;
-          w.saturated_time[j] += w.saturated[j] * used;
-        }
-        // The fall, interpolated within the step (std::clamp's value by min/max), in the lanes
-        // that fell: rare, so the division is not paid in every lane of every step.
-        for (int j = 0; falls > 0 && j < kW; ++j) {
-          const double a = std::abs(w.x.theta[j]);
-          if (!(w.alive[j] != 0.0 && a >= fall)) continue;
-          const double fraction = std::min(std::max((fall - before[j]) / (a - before[j]), 0.0), 1.0);
-          const double used = h * fraction;
-          w.fell_at[j] = t + used;
-          w.alive[j] = 0.0;
-          w.u2[j] += w.u[j] * w.u[j] * used;
-          w.saturated_time[j] += w.saturated[j] * used;
-          --falls;
-        }
-        t += h;
-      }
+      kernel.advance(coefs, w, n, h, t, fall);
     }
     alive = 0;
     for (int j = 0; j < kW; ++j) alive += w.alive[j] != 0.0 ? 1 : 0;

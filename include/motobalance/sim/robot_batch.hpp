@@ -14,20 +14,10 @@
 
 namespace motobalance::sim {
 
-/// sin x from a polynomial that the compiler can vectorize (std::sin is a library call, which it
-/// cannot): x = k π + r with k = round(x / π) (Cody-Waite reduction with π split in two parts, so
-/// r is exact for k = 0, that is |x| < π/2), sin x = (−1)^k sin r, and sin r from its Taylor series
-/// to the r^21 term (the first term left out is below 1.3e-18 for |r| <= π/2). Within 2 ulp of the
-/// correctly rounded sine for |x| < 1e6 (a test checks it against std::sin), branch-free.
-inline double batch_sin(double x) {
-  constexpr double kShift = 0x1.8p52;  // adding and subtracting it rounds to an integer
-  constexpr double kInvPi = 0.3183098861837907;
-  constexpr double kPiHi = 0x1.921fb544p+1;  // π to 32 bits: k kPiHi is exact for |k| < 2^21
-  constexpr double kPiLo = 0x1.0b4611a626331p-33;
-  const double k = (x * kInvPi + kShift) - kShift;
-  const double r = (x - k * kPiHi) - k * kPiLo;
-  const double odd = k - 2.0 * ((0.5 * k + kShift) - kShift);  // 0 for even k, ±1 for odd k
-  const double sign = 1.0 - 2.0 * odd * odd;
+/// sin r for |r| <= π/2 from its Taylor series to the r^21 term (the first term left out is below
+/// 1.3e-18 for |r| <= π/2), as r + r z p(z) with z = r² and p by Horner's rule: batch_sin's
+/// polynomial, after the reduction.
+inline double batch_sin_reduced(double r) {
   const double z = r * r;
   double p = 1.9572941063391263e-20;
   p = p * z - 8.22063524662433e-18;
@@ -39,7 +29,28 @@ inline double batch_sin(double x) {
   p = p * z - 0.0001984126984126984;
   p = p * z + 0.008333333333333333;
   p = p * z - 0.16666666666666666;
-  return sign * (r + r * z * p);
+  return r + r * z * p;
+}
+
+/// Below this |x| batch_sin(x) is batch_sin_reduced(x), bit for bit: x / π rounds to k = 0 there
+/// (|x| / π < 0.48), so the reduction gives r = x exactly and the sign 1 (a test checks it).
+inline constexpr double kBatchSinUnreduced = 1.5;
+
+/// sin x from a polynomial that the compiler can vectorize (std::sin is a library call, which it
+/// cannot): x = k π + r with k = round(x / π) (Cody-Waite reduction with π split in two parts, so
+/// r is exact for k = 0, that is |x| < π/2), sin x = (−1)^k sin r, and sin r by
+/// batch_sin_reduced. Within 2 ulp of the correctly rounded sine for |x| < 1e6 (a test checks it
+/// against std::sin), branch-free.
+inline double batch_sin(double x) {
+  constexpr double kShift = 0x1.8p52;  // adding and subtracting it rounds to an integer
+  constexpr double kInvPi = 0.3183098861837907;
+  constexpr double kPiHi = 0x1.921fb544p+1;  // π to 32 bits: k kPiHi is exact for |k| < 2^21
+  constexpr double kPiLo = 0x1.0b4611a626331p-33;
+  const double k = (x * kInvPi + kShift) - kShift;
+  const double r = (x - k * kPiHi) - k * kPiLo;
+  const double odd = k - 2.0 * ((0.5 * k + kShift) - kShift);  // 0 for even k, ±1 for odd k
+  const double sign = 1.0 - 2.0 * odd * odd;
+  return sign * batch_sin_reduced(r);
 }
 
 /// Up to kWidth robots (different physical parameters, the same profile and controller gains)
@@ -54,6 +65,21 @@ inline double batch_sin(double x) {
 class RobotBatch {
  public:
   static constexpr int kWidth = 64;
+
+  /// The instruction sets the batch's loops are compiled for: the x86-64 baseline (SSE2, two
+  /// lanes per instruction), AVX2 (four) and AVX-512F (eight); off x86-64 GCC, the baseline alone.
+  /// Every kernel does the same IEEE operations in the same order, so a run's numbers do not depend
+  /// on which one runs.
+  enum class Kernel { kBaseline, kAvx2, kAvx512 };
+  /// True when this build has `k` and the processor (with its operating system) runs it.
+  static bool has_kernel(Kernel k);
+  /// The widest kernel this processor runs, the one a batch uses unless told otherwise.
+  static Kernel best_kernel();
+  /// "baseline", "avx2" or "avx512".
+  static const char* kernel_name(Kernel k);
+  /// Makes this batch use `k` (for benchmarks and tests). Throws InvalidArgument when !has_kernel(k).
+  void use_kernel(Kernel k);
+  Kernel kernel() const { return kernel_; }
 
   /// True when the batch can run `profile`: exact_state, computation_delay == 0, no
   /// quantize_duty, motor_connected, no viscous or Coulomb friction.
@@ -103,6 +129,7 @@ class RobotBatch {
   long samples_ = 0;
   double v_limit_ = 0.0;
   int size_ = 0;
+  Kernel kernel_ = best_kernel();
   Coefficients c_{};
   Lanes x0_{};
 };

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -150,6 +151,31 @@ TEST(BatchSin, IsWithinTwoUlpOfStdSin) {
   EXPECT_EQ(batch_sin(0.0), 0.0);
 }
 
+// The kernels skip the reduction below kBatchSinUnreduced: there it must change no bit. Every
+// x in a dense grid up to the bound and the doubles nearest it (both signs, ±0); beyond π/2 the two
+// differ (the property the bound relies on: the check is not vacuous).
+TEST(BatchSin, IsItsPolynomialBitForBitBelowTheUnreducedBound) {
+  const auto same = [](double x) {
+    const double a = batch_sin(x), b = batch_sin_reduced(x);
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
+  int differ = 0;
+  for (int i = 0; i <= 300000; ++i) {
+    const double x = kBatchSinUnreduced * i / 300000.0;
+    differ += !same(x) + !same(-x);
+  }
+  double x = kBatchSinUnreduced;
+  for (int i = 0; i < 1000; ++i) {
+    x = std::nextafter(x, 0.0);
+    differ += !same(x) + !same(-x);
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_TRUE(same(-0.0));
+  EXPECT_LT(kBatchSinUnreduced, std::numbers::pi / 2);
+  EXPECT_FALSE(same(1.6));  // x/π rounds to 1: reduced to 1.6 - π, the sign flipped
+  EXPECT_NEAR(batch_sin(1.6), std::sin(1.6), 1e-15);
+}
+
 TEST(RobotBatch, AgreesWithTheRobotByRobotLoop) {
   // 64 robots of ±30 % from leans up to 9°: some balance, some fall.
   MonteCarloOptions o;
@@ -189,6 +215,78 @@ TEST(RobotBatch, AgreesWithTheRobotByRobotLoop) {
   // The case covers both outcomes.
   EXPECT_GT(fell, 3);
   EXPECT_GT(balanced, 3);
+}
+
+// Every kernel the processor runs against the baseline, bit for bit: the robots of
+// AgreesWithTheRobotByRobotLoop (some fall, some balance), every summary field, and one plant step.
+// A kernel that rounded differently (a fused multiply-add, another order) would differ in the last
+// bits of the states after 300 samples of 20 steps.
+TEST(RobotBatch, EveryKernelGivesTheSameBits) {
+  using Kernel = RobotBatch::Kernel;
+  EXPECT_TRUE(RobotBatch::has_kernel(Kernel::kBaseline));
+  EXPECT_TRUE(RobotBatch::has_kernel(RobotBatch::best_kernel()));
+  MonteCarloOptions o;
+  o.spread = 0.3;
+  o.theta0_max = 9.0 * kDeg;
+  RobotBatch batch(ideal(), 3.0);
+  EXPECT_EQ(batch.kernel(), RobotBatch::best_kernel());
+  for (std::uint64_t i = 0; i < RobotBatch::kWidth; ++i) {
+    const MonteCarloDraw d = monte_carlo_draw(plant::kit_rev2(), o, i);
+    batch.add(plant::Motorcycle(d.parameters), Eigen::Vector3d(d.theta0, 0, 0));
+  }
+  RobotBatch::Lanes x0{};
+  double V[RobotBatch::kWidth];
+  for (int j = 0; j < RobotBatch::kWidth; ++j) {
+    x0.theta[j] = 0.06 * (j - 32);  // up to 110°: the sine's reduction by π too (|θ| > 90°)
+    x0.theta_dot[j] = 0.7 * (j - 20);
+    x0.omega[j] = 3.0 * (j - 10);
+    V[j] = 0.3 * (j - 20);
+  }
+  const embedded::StateFeedback<float, 3> law = kit_lqr<float>();
+  batch.use_kernel(Kernel::kBaseline);
+  const std::vector<RobotSummary> ref = batch.run(law);
+  RobotBatch::Lanes ref_step = x0;
+  batch.rk4_step(ref_step, V, 5e-3);
+  int fell = 0;
+  for (const RobotSummary& r : ref) fell += r.outcome == RobotOutcome::kFell;
+  EXPECT_GT(fell, 3);
+  EXPECT_LT(fell, RobotBatch::kWidth - 3);
+  int compared = 0;
+  for (Kernel k : {Kernel::kAvx2, Kernel::kAvx512}) {
+    if (!RobotBatch::has_kernel(k)) {
+      EXPECT_THROW(batch.use_kernel(k), InvalidArgument) << RobotBatch::kernel_name(k);
+      continue;
+    }
+    ++compared;
+    batch.use_kernel(k);
+    EXPECT_EQ(batch.kernel(), k);
+    const std::vector<RobotSummary> s = batch.run(law);
+    ASSERT_EQ(s.size(), ref.size());
+    for (size_t i = 0; i < s.size(); ++i) {
+      SCOPED_TRACE(::testing::Message() << RobotBatch::kernel_name(k) << " robot " << i);
+      EXPECT_EQ(s[i].outcome, ref[i].outcome);
+      EXPECT_EQ(s[i].fell_at, ref[i].fell_at);
+      EXPECT_EQ(s[i].duration, ref[i].duration);
+      EXPECT_EQ(s[i].final_state.theta, ref[i].final_state.theta);
+      EXPECT_EQ(s[i].final_state.theta_dot, ref[i].final_state.theta_dot);
+      EXPECT_EQ(s[i].final_state.omega, ref[i].final_state.omega);
+      EXPECT_EQ(s[i].final_state.phi, ref[i].final_state.phi);
+      EXPECT_EQ(s[i].max_abs_theta, ref[i].max_abs_theta);
+      EXPECT_EQ(s[i].peak_wheel_speed, ref[i].peak_wheel_speed);
+      EXPECT_EQ(s[i].peak_voltage, ref[i].peak_voltage);
+      EXPECT_EQ(s[i].rms_voltage, ref[i].rms_voltage);
+      EXPECT_EQ(s[i].saturated_fraction, ref[i].saturated_fraction);
+    }
+    RobotBatch::Lanes step = x0;
+    batch.rk4_step(step, V, 5e-3);
+    for (int j = 0; j < RobotBatch::kWidth; ++j) {
+      EXPECT_EQ(step.theta[j], ref_step.theta[j]) << j;
+      EXPECT_EQ(step.theta_dot[j], ref_step.theta_dot[j]) << j;
+      EXPECT_EQ(step.omega[j], ref_step.omega[j]) << j;
+      EXPECT_EQ(step.phi[j], ref_step.phi[j]) << j;
+    }
+  }
+  if (compared == 0) GTEST_SKIP() << "only the baseline kernel runs here";
 }
 
 TEST(RobotBatch, PlantStepMatchesRobotPlant) {
