@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The Monte Carlo a NumPy user would write instead of sim::monte_carlo, vectorized across robots.
 
-The same problem as BM_MonteCarloIssue in bench/robot_batch_bench.cpp (ideal profile): N robots
+The same problem as BM_MonteCarloIdeal in bench/robot_batch_bench.cpp (ideal profile): N robots
 (default 10^4) of the kit (thesis Table 2.1) with m_r, m_w, l_AB, l_AC, I_r_B, I_w_C, K_e = K_t
 and R_m each drawn uniformly within +-20 %, g and V_max nominal; initial lean uniform in +-2 deg
 from rest; the LQR of the nominal robot (Q = diag(100, 1, 1e-4), R = 1, continuous gain) run as
