@@ -53,7 +53,7 @@ motobalance_layer(sim plant design analysis lti core embedded)
 # The batched robot loop must vectorize across robots: its fall test and min/max are if-converted
 # only when floating-point operations may be assumed not to trap (values are unchanged: IEEE results
 # are the same, only the exception flags are not kept); no contraction into fused multiply-adds, so
-# its AVX2 and AVX-512 clones round exactly as the baseline code does.
+# its AVX2 and AVX-512 kernels round exactly as the baseline one does (RobotBatch.EveryKernelGivesTheSameBits).
 set_source_files_properties(src/sim/robot_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 motobalance_layer(study sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)

@@ -225,6 +225,10 @@ TEST(RobotBatch, EveryKernelGivesTheSameBits) {
   using Kernel = RobotBatch::Kernel;
   EXPECT_TRUE(RobotBatch::has_kernel(Kernel::kBaseline));
   EXPECT_TRUE(RobotBatch::has_kernel(RobotBatch::best_kernel()));
+  // The default is the widest kernel the processor runs.
+  EXPECT_EQ(RobotBatch::best_kernel(), RobotBatch::has_kernel(Kernel::kAvx512) ? Kernel::kAvx512
+                                       : RobotBatch::has_kernel(Kernel::kAvx2) ? Kernel::kAvx2
+                                                                               : Kernel::kBaseline);
   MonteCarloOptions o;
   o.spread = 0.3;
   o.theta0_max = 9.0 * kDeg;
