@@ -150,8 +150,8 @@ MOTOBALANCE_INLINE void increments_body(const Coefs& c, const RobotBatch::Lanes&
 // n RK4 steps of length h from time t of every lane of a closed-loop run at the held voltages
 // w.u, with RobotSimulator::step_to's statistics and fall detection: RobotSimulator::integrate
 // over one sample without breakpoints. The whole sample is one kernel call so that the update of
-// the state and of the statistics runs in the kernel's vectors too (compiled at the baseline it
-// costs about as much as the RK4 stages in AVX-512).
+// the state and of the statistics runs in the kernel's vectors too (left at the baseline, outside
+// the kernel, it took a fifth of the run's time next to the AVX-512 stages).
 template <bool Check>
 MOTOBALANCE_INLINE void advance_body(const Coefs& c, Work& w, long n, double h, double t, double fall) {
   Stages st;
