@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "balance_core/calibration.h"
 #include "motobalance/plant/robot.hpp"
 #include "motobalance/plant/robot_hardware.hpp"
 #include "motobalance/sim/robot_profile.hpp"
@@ -31,11 +32,14 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTs = 0.01;  // gains.h's kTs (checked against the telemetry's period)
 constexpr uint32_t kTsUs = 10000;
 constexpr uint32_t kClockStepUs = 100;  // loop() is called every 100 µs of simulated time
-constexpr double kBatteryV = 11.1;      // the kit profile's battery
+// The kit's one Li-ion cell at its nominal 3.6-3.7 V (thesis §1.3.6) and the carrier's 12 V boost
+// rail the motor runs from (Arduino ABX00041): M3's duty is a fraction of the rail.
+constexpr double kCellV = 3.7;
+constexpr double kRailV = 12.0;
 
 // One telemetry line.
 struct Line {
-  long t_ms, theta_mdeg, rate_mdps, omega_mrad_s, u_mv, duty, battery_mv, state, reason;
+  long t_ms, theta_mdeg, rate_mdps, omega_mrad_s, u_mv, duty, battery_mv, state, reason, drops;
 };
 
 // Reads the complete lines of serial_out after `from`, leaving a partial line.
@@ -47,8 +51,9 @@ void parse_lines(std::string& out, std::vector<Line>& lines) {
     const std::string s = out.substr(start, end - start);
     start = end + 1;
     Line l{};
-    if (std::sscanf(s.c_str(), "%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld", &l.t_ms, &l.theta_mdeg, &l.rate_mdps,
-                    &l.omega_mrad_s, &l.u_mv, &l.duty, &l.battery_mv, &l.state, &l.reason) == 9)
+    if (std::sscanf(s.c_str(), "%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld", &l.t_ms, &l.theta_mdeg,
+                    &l.rate_mdps, &l.omega_mrad_s, &l.u_mv, &l.duty, &l.battery_mv, &l.state, &l.reason,
+                    &l.drops) >= 9)
       lines.push_back(l);
   }
   out.erase(0, start);
@@ -76,11 +81,14 @@ void set_battery(double v) { shim::world().battery_raw = static_cast<int>(std::l
 
 struct Scenario {
   double theta0_deg = 3.0;
-  double horizon = 60.0;         // s after the release
-  double fall_angle_deg = 12.0;  // where the simulator ends the run
-  uint8_t calib_stat = 0xFF;     // system, gyro, accel, mag all 3
-  double hold_timeout = 5.0;     // s to wait for the sketch to arm
-  double fault_t = 1e9;          // s, where the injected fault starts (for max|u| after it)
+  double battery_v = kCellV;              // the cell's voltage the carrier reads (battery.getRaw() / 236)
+  bool keep_flash = false;                // keep the flash row of the previous run (else erased: a new board)
+  const uint8_t* chip_offsets = nullptr;  // the BNO055's 22 calibration registers at power-up (else 0)
+  double horizon = 60.0;                  // s after the release
+  double fall_angle_deg = 12.0;           // where the simulator ends the run
+  uint8_t calib_stat = 0xFF;              // system, gyro, accel, mag all 3
+  double hold_timeout = 5.0;              // s to wait for the sketch to arm
+  double fault_t = 1e9;                   // s, where the injected fault starts (for max|u| after it)
   // Called at each sample instant t (s after the release) before the sketch's tick; may change
   // the world. Returns a rate change (rad/s) to add to the robot now: a push.
   std::function<double(double t, shim::World&)> inject;
@@ -93,7 +101,7 @@ struct Result {
   std::optional<motobalance::sim::RobotRun> run;  // the last simulator run
   bool fell = false;
   double max_abs_theta = 0;      // rad, true lean over the whole run
-  double max_abs_applied_v = 0;  // V, what the sketch applied (duty × battery / 100)
+  double max_abs_applied_v = 0;  // V, what the sketch applied (duty × 12 V rail / 100)
   int max_abs_duty = 0;
   long max_abs_u_mv = 0;         // the largest |u_mV| in the telemetry (every tick)
   long max_abs_u_mv_fault = 0;   // the same from Scenario::fault_t on
@@ -104,22 +112,43 @@ struct Result {
   bool duty_zero_after_trip = true;
   double end_t = 0;
   uint32_t max_ping_gap_us = 0;
+  uint32_t slowest_i2c_hz = 0;    // the slowest bus clock of any transaction after setup()
+  long watchdog_resets = 0;       // board resets by the watchdog (each followed by setup())
+  std::optional<double> reset_t;  // s after release, the first watchdog reset
+  bool duty_zero_after_reset = true;
+  bool u_matches_rail = true;     // every line's u_mV is duty × 12 V / 100
+  long serial_blocked = 0;        // serial writes that blocked
+  long max_abs_omega_mrad_s = 0;  // the largest |ω| of the telemetry
+  long max_drops = 0;             // the telemetry's drop count at the end
 };
+
+// The watchdog reset the board: the test restarts the sketch as the board would (setup() again).
+bool restart_after_reset() {
+  shim::World& w = shim::world();
+  if (!shim::watchdog_check()) return false;
+  w.in_reset = false;
+  setup();
+  return true;
+}
 
 Result run(const Scenario& sc) {
   using namespace motobalance;
   shim::reset_world();
+  if (!sc.keep_flash) shim::erase_flash();
   shim::World& w = shim::world();
-  set_battery(kBatteryV);
+  set_battery(sc.battery_v);
+  if (sc.chip_offsets) std::copy(sc.chip_offsets, sc.chip_offsets + 22, w.bno_regs + 0x55);
   w.bno_regs[0x35] = sc.calib_stat;
   set_imu(sc.theta0_deg * kDeg, 0.0);
   setup();
+  w.i2c_slowest_hz = 0;
   Result r;
   std::vector<Line> held;
   // Hold the robot still until the sketch arms.
   while (w.now_us < static_cast<uint32_t>(sc.hold_timeout * 1e6)) {
     w.now_us += kClockStepUs;
     loop();
+    restart_after_reset();
     parse_lines(w.serial_out, held);
     if (!held.empty() && held.back().state == 2) {
       r.armed = true;
@@ -157,7 +186,7 @@ Result run(const Scenario& sc) {
     if (w.now_us - release_us >= static_cast<uint32_t>(k + 1) * kTsUs) {
       // Advance over every sample instant passed (a stalled sketch misses some).
       while (running && w.now_us - release_us >= static_cast<uint32_t>(k + 1) * kTsUs && k < samples) {
-        const double u = w.m3_duty * kBatteryV / 100.0;
+        const double u = w.m3_duty * kRailV / 100.0;
         r.max_abs_applied_v = std::max(r.max_abs_applied_v, std::abs(u));
         running = s->advance(u);
         ++k;
@@ -179,9 +208,13 @@ Result run(const Scenario& sc) {
       }
     }
     loop();
-    parse_lines(w.serial_out, r.lines);
+    if (restart_after_reset() && !r.reset_t) r.reset_t = (w.watchdog_reset_us - release_us) / 1e6;
+    if (w.serial_host_reading) parse_lines(w.serial_out, r.lines);
   }
   r.end_t = k * kTs;
+  r.slowest_i2c_hz = w.i2c_slowest_hz;
+  r.watchdog_resets = w.watchdog_resets;
+  r.serial_blocked = w.serial_blocked;
   r.run = s->finish();
   if (r.run->summary.outcome == sim::RobotOutcome::kFell) r.fell = true;
   r.max_abs_duty = w.max_abs_duty;
@@ -195,6 +228,10 @@ Result run(const Scenario& sc) {
     }
     if (r.trip_t && l.duty != 0) r.duty_zero_after_trip = false;
     r.max_abs_u_mv = std::max(r.max_abs_u_mv, std::abs(l.u_mv));
+    if (l.u_mv != l.duty * 120) r.u_matches_rail = false;
+    if (r.reset_t && t >= *r.reset_t && l.duty != 0) r.duty_zero_after_reset = false;
+    r.max_abs_omega_mrad_s = std::max(r.max_abs_omega_mrad_s, std::abs(l.omega_mrad_s));
+    r.max_drops = std::max(r.max_drops, l.drops);
     if (t >= sc.fault_t - 0.005) r.max_abs_u_mv_fault = std::max(r.max_abs_u_mv_fault, std::abs(l.u_mv));
   }
   return r;
@@ -220,11 +257,29 @@ TEST(FirmwareSil, BalancesFromThreeDegreesForSixtySeconds) {
   EXPECT_LE(r.max_abs_applied_v, 12.0);
   EXPECT_LE(r.max_abs_duty, 100);
   EXPECT_LT(r.max_ping_gap_us, 1000000u);  // controller.ping() kept alive
+  // Armed on the one cell's reading: 873 / 236 = 3.699 V.
+  EXPECT_EQ(r.lines.front().battery_mv, 3699);
+  // The duty is a fraction of the 12 V rail: every line's voltage is duty × 120 mV.
+  EXPECT_TRUE(r.u_matches_rail);
+  // Every bus transaction after setup() ran at 400 kHz (the carrier's Wire.begin() came first).
+  EXPECT_EQ(r.slowest_i2c_hz, 400000u);
+  EXPECT_EQ(r.watchdog_resets, 0);
+  EXPECT_EQ(r.max_drops, 0);
   // One telemetry line per tick, 10 ms apart; the last ones show a settled robot.
   ASSERT_GT(r.lines.size(), 5900u);
   EXPECT_EQ(r.lines[100].t_ms - r.lines[99].t_ms, 10);
   EXPECT_LT(std::abs(r.lines.back().theta_mdeg), 500);
   EXPECT_EQ(r.lines.back().state, 2);
+}
+
+// A safe stop for `reason` between `after` and `before` (s after the release): duty 0 from the trip on.
+void expect_safe_stop_at(const Result& r, long reason, double after, double before) {
+  ASSERT_TRUE(r.trip_t);
+  EXPECT_EQ(r.trip_reason, reason);
+  EXPECT_GE(*r.trip_t, after);
+  EXPECT_LT(*r.trip_t, before);
+  EXPECT_TRUE(r.duty_zero_after_trip);
+  EXPECT_EQ(r.final_duty, 0);
 }
 
 TEST(FirmwareSil, PushPastTheLeanLimitSwitchesTheMotorOff) {
@@ -272,11 +327,11 @@ TEST(FirmwareSil, LowBatterySwitchesTheMotorOff) {
   sc.horizon = 6.0;
   sc.fall_angle_deg = 45.0;
   sc.inject = [](double t, shim::World&) {
-    if (t >= 2.0) set_battery(9.2);  // below 9.6 V from t = 2 s (the simulated motor keeps 11.1 V)
+    if (t >= 2.0) set_battery(3.0);  // below the 3.3 V cutoff from t = 2 s (the motor keeps its 12 V rail)
     return 0.0;
   };
   const Result r = run(sc);
-  print("battery 9.2 V at 2 s", r);
+  print("battery 3.0 V at 2 s", r);
   ASSERT_TRUE(r.trip_t);
   EXPECT_EQ(r.trip_reason, 4);  // kBattery
   // The battery is read every 0.1 s and must stay low for 0.3 s.
@@ -290,14 +345,59 @@ TEST(FirmwareSil, LoopOverrunSwitchesTheMotorOff) {
   sc.horizon = 4.0;
   sc.fall_angle_deg = 45.0;
   sc.inject = [](double t, shim::World& w) {
-    if (std::abs(t - 2.0) < 1e-9) w.i2c_stall_us = 25000;  // one I2C transaction hangs 25 ms
+    // The sketch does not run for 15 ms (not on the bus: e.g. an interrupt storm): a 25 ms period,
+    // beyond 1.5 Ts, within the watchdog's 31.25 ms.
+    if (std::abs(t - 2.0) < 1e-9) w.now_us += 15000;
     return 0.0;
   };
   const Result r = run(sc);
-  print("I2C stall 25 ms at 2 s", r);
+  print("sketch stalled 15 ms at 2 s", r);
   ASSERT_TRUE(r.trip_t);
   EXPECT_EQ(r.trip_reason, 5);  // kOverrun
   EXPECT_TRUE(r.duty_zero_after_trip);
+  EXPECT_EQ(r.watchdog_resets, 0);
+}
+
+// One I2C transaction that takes 25 ms (the core's Wire waits without a bound): beyond the 5 ms
+// transaction bound, so the burst counts as a failed IMU read and the motor stops at once.
+TEST(FirmwareSil, SlowI2cTransactionIsAFailedRead) {
+  Scenario sc;
+  sc.horizon = 4.0;
+  sc.fall_angle_deg = 45.0;
+  sc.fault_t = 2.0;
+  sc.inject = [](double t, shim::World& w) {
+    if (std::abs(t - 2.0) < 1e-9) w.i2c_stall_us = 25000;
+    return 0.0;
+  };
+  const Result r = run(sc);
+  print("I2C transaction 25 ms at 2 s", r);
+  expect_safe_stop_at(r, 6, 1.99, 2.02);  // kImu, at the stalled tick itself
+  EXPECT_EQ(r.watchdog_resets, 0);
+}
+
+// The bus hangs for good at 3 s (a slave holding SDA low): the loop stops inside Wire, the
+// watchdog (3 periods: 31.25 ms) resets the board, which stops M3's PWM; the restarted sketch
+// waits to be held upright again while the robot falls. (The shim's motor is off from the reset
+// on; during the hang itself the simulated motor also gets 0, which the board would not.)
+TEST(FirmwareSil, HungBusEndsInAWatchdogReset) {
+  Scenario sc;
+  sc.horizon = 5.0;
+  sc.fall_angle_deg = 45.0;
+  sc.inject = [](double t, shim::World& w) {
+    if (std::abs(t - 3.0) < 1e-9) w.i2c_stall_us = 2000000;  // 2 s: "for good"
+    return 0.0;
+  };
+  const Result r = run(sc);
+  print("I2C hangs at 3 s", r);
+  EXPECT_EQ(r.watchdog_resets, 1);
+  ASSERT_TRUE(r.reset_t);
+  EXPECT_GT(*r.reset_t, 3.0);
+  EXPECT_LT(*r.reset_t, 3.0 + 0.03125 + 0.0105);  // within the period of the last feed
+  EXPECT_TRUE(r.duty_zero_after_reset);
+  EXPECT_EQ(r.final_duty, 0);
+  EXPECT_FALSE(r.trip_t);  // no trip line: the board restarted instead (state 0, then 1)
+  ASSERT_FALSE(r.lines.empty());
+  EXPECT_LT(r.lines.back().state, 2);
 }
 
 TEST(FirmwareSil, DoesNotArmBeforeTheImuIsCalibrated) {
@@ -410,9 +510,10 @@ TEST(FirmwareSil, ShortImuFreezeIsRidden) {
   expect_balanced(r, 8.0);
 }
 
-// encoder1's count jumps by +5000 once at 3 s (and keeps the offset): one tick of ω ≈ 65000 rad/s,
-// a command saturated at the duty limit for that tick, then the count differences are right again.
-TEST(FirmwareSil, EncoderGlitchSaturatesOneTickAndBalances) {
+// encoder1's count jumps by +5000 once at 3 s (and keeps the offset): a step of ω ≈ 65000 rad/s,
+// far beyond the wheel's 632 rad/s no-load speed. That tick keeps the previous ω; the next count
+// confirms the jump, which becomes the new baseline. No tick sees the jump.
+TEST(FirmwareSil, EncoderJumpIsIgnoredAndBalances) {
   Scenario sc;
   sc.fault_t = 3.0;
   sc.horizon = 8.0;
@@ -422,8 +523,81 @@ TEST(FirmwareSil, EncoderGlitchSaturatesOneTickAndBalances) {
   const Result r = run(sc);
   print("encoder jump +5000 counts at 3 s", r);
   expect_balanced(r, 8.0);
-  // The saturated tick: duty 100 % at the 11.10 V reading (2620 / 236), below 12 V.
-  EXPECT_GT(r.max_abs_u_mv_fault, 11000);
+  EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
+}
+
+// One failed carrier read at 3 s: the library returns garbage (the shim's arbitrary 32-bit value)
+// for the count. The count is rejected, ω is held for that tick, and the robot balances on.
+TEST(FirmwareSil, FailedCarrierReadIsIgnored) {
+  Scenario sc;
+  sc.fault_t = 3.0;
+  sc.horizon = 8.0;
+  sc.corrupt = [](double t, shim::World& w) {
+    if (at(t, 3.0)) w.carrier_fail_reads = 1;
+  };
+  const Result r = run(sc);
+  print("carrier read fails once at 3 s", r);
+  expect_balanced(r, 8.0);
+  EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
+}
+
+// Every carrier read fails from 3 s: three ticks without a usable count stop the motor (reason 8).
+TEST(FirmwareSil, FailingCarrierSwitchesTheMotorOff) {
+  Scenario sc;
+  sc.fault_t = 3.0;
+  sc.horizon = 5.0;
+  sc.fall_angle_deg = 45.0;
+  sc.corrupt = [](double t, shim::World& w) {
+    if (at(t, 3.0)) w.carrier_fail_reads = -1;
+  };
+  const Result r = run(sc);
+  print("carrier reads fail from 3 s", r);
+  expect_safe_stop(r, 8, 3.01, 3.04);
+  EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
+}
+
+// The host stops reading the serial port from 3 s to 4 s: the USB buffer fills, and a blocking
+// write would stall the loop for 70 ms. The lines are dropped and counted; the robot balances.
+TEST(FirmwareSil, HostThatStopsReadingNeverBlocksTheLoop) {
+  Scenario sc;
+  sc.fault_t = 3.0;
+  sc.horizon = 8.0;
+  sc.corrupt = [](double t, shim::World& w) { w.serial_host_reading = !(t >= 3.0 && t < 4.0); };
+  const Result r = run(sc);
+  print("host stops reading 1 s at 3 s", r);
+  expect_balanced(r, 8.0);
+  EXPECT_EQ(r.serial_blocked, 0);
+  EXPECT_EQ(r.watchdog_resets, 0);
+  // 100 lines in that second, less the one or two that filled the buffer.
+  EXPECT_GE(r.max_drops, 98);
+  EXPECT_LE(r.max_drops, 100);
+}
+
+// The BNO055 runs in IMU fusion (0x08: no magnetometer next to the motor); a fully calibrated
+// chip's offsets go into the flash row while the robot is held, and the next start (the chip has
+// lost them: its registers are 0) writes them back in CONFIG mode before the fusion starts.
+TEST(FirmwareSil, ImuModeAndCalibrationKeptInFlash) {
+  uint8_t offsets[22];
+  for (int i = 0; i < 22; ++i) offsets[i] = static_cast<uint8_t>(0x11 * (i % 15) + i);
+  Scenario sc;
+  sc.horizon = 1.0;
+  sc.calib_stat = 0xFC;       // system, gyro, accel 3 (IMU mode does not calibrate the magnetometer)
+  sc.chip_offsets = offsets;  // run 1, a new board: the chip has calibrated itself
+  const Result r1 = run(sc);
+  ASSERT_TRUE(r1.armed);
+  EXPECT_EQ(shim::world().bno_regs[0x3D], 0x08);
+  EXPECT_EQ(shim::world().flash_writes, 1);
+  uint8_t kept[22] = {};
+  ASSERT_TRUE(motobalance::firmware::unpack_calibration(shim::flash_row(), kept));
+  EXPECT_TRUE(std::equal(offsets, offsets + 22, kept));
+  sc.chip_offsets = nullptr;
+  sc.keep_flash = true;
+  // Run 2: the chip powered up with no profile; the sketch restores it and writes no flash.
+  const Result r2 = run(sc);
+  ASSERT_TRUE(r2.armed);
+  EXPECT_TRUE(std::equal(offsets, offsets + 22, shim::world().bno_regs + 0x55));
+  EXPECT_EQ(shim::world().flash_writes, 0);
+  EXPECT_EQ(shim::world().bno_regs[0x3D], 0x08);
 }
 
 // The registers are integers, so the bus cannot deliver a NaN: it is injected where they become

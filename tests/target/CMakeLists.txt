@@ -166,6 +166,9 @@ foreach(opt -Os -O2)
   motobalance_arm_object(obj ${target_dir}/firmware_core.cpp ${opt} firmware_core
                          INCLUDES ${fw}/src ${fw}/examples/Balance ${PROJECT_SOURCE_DIR}/embedded/include)
   list(APPEND arm_images ${obj})
+  # The board's register-level watchdog and flash row (the host tests run the shim's model).
+  motobalance_arm_object(obj ${fw}/src/Samd21.cpp ${opt} samd21 INCLUDES ${fw}/src DEFINES ARDUINO_ARCH_SAMD)
+  list(APPEND arm_images ${obj})
 endforeach()
 
 # The size probes on the Nano 33 IoT's map, at the Arduino core's -Os: none, each entry, all.

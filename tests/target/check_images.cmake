@@ -8,7 +8,7 @@
 #   probe's flash (text + data) and RAM (data + bss) minus those of the empty probe.
 string(REPLACE "," ";" probes "${PROBES}")
 set(failed "")
-foreach(check embedded_all:Os embedded_all:O2 firmware_core:Os firmware_core:O2)
+foreach(check embedded_all:Os embedded_all:O2 firmware_core:Os firmware_core:O2 samd21:Os samd21:O2)
   string(REPLACE ":" ";" check "${check}")
   list(GET check 0 unit)
   list(GET check 1 opt)

@@ -1,7 +1,8 @@
 // MotoBalance: the balancing firmware of the Arduino Engineering Kit Rev2 motorcycle on a Nano 33
 // IoT with the Nano Motor Carrier. The board part: the BNO055 on Wire, the reaction-wheel motor on
 // M3 and its encoder on encoder1 (ArduinoMotorCarrier), the micros() scheduler, the carrier's
-// keep-alive and the serial telemetry. Everything else is the board-independent balance_core/.
+// keep-alive, the watchdog, the calibration offsets in flash and the serial telemetry. Everything
+// else is the board-independent balance_core/.
 //
 //   #include <MotoBalance.h>
 //   #include "gains.h"  // motobalance export --out gains.h
@@ -17,6 +18,7 @@
 #include <Wire.h>
 
 #include "Bno055.h"
+#include "Samd21.h"
 #include "balance_core/balance_core.h"
 
 namespace motobalance {
@@ -24,8 +26,21 @@ namespace firmware {
 
 /// The board's settings besides the safety and sensor conventions.
 struct BoardConfig {
-  uint8_t imu_mode = bno055::kModeNdof;   ///< kModeNdof, or kModeImu to leave the magnetometer out
-  uint32_t i2c_clock_hz = 400000UL;       ///< the BNO055 and the carrier both allow 400 kHz
+  /// The BNO055's fusion mode: IMU (0x08, gyro and accelerometer) by default, because NDOF's
+  /// magnetometer sits next to the reaction-wheel motor and its calibration cannot settle there.
+  uint8_t imu_mode = bno055::kModeImu;
+  uint32_t i2c_clock_hz = 400000UL;  ///< the BNO055 and the carrier both allow 400 kHz
+  /// An I2C transaction (IMU burst, encoder or battery read) taking longer than this (µs) counts
+  /// as failed. An assumption: the 12-byte burst takes about 0.4 ms at 400 kHz (1.5 ms at
+  /// 100 kHz); half a 10 ms period leaves room for the BNO055's clock stretching. 0: no bound.
+  uint32_t i2c_timeout_us = 5000UL;
+  /// The watchdog's period is at least this many control periods (3 at 100 Hz: 31.25 ms, the
+  /// SAMD21 watchdog's nearest period); a loop that stops (a bus that hangs for good, a fault
+  /// handler) resets the board, which stops the motor. 0: no watchdog.
+  uint8_t watchdog_ticks = 3;
+  /// Keep the BNO055's calibration offsets in the reserved flash row once gyro and accelerometer
+  /// are fully calibrated (while the motor is off), and restore them at begin().
+  bool keep_calibration = true;
   uint32_t battery_period_us = 100000UL;  ///< battery reading every 0.1 s
   uint32_t ping_period_us = 500000UL;     ///< controller.ping() every 0.5 s (the carrier reboots without)
   uint16_t telemetry_every = 1;           ///< a telemetry line every n control steps (0: none)
@@ -41,20 +56,33 @@ class Robot {
         const BoardConfig& board = BoardConfig())
       : loop_(gains, params, safety, sensors), board_(board), imu_(Wire) {}
 
-  /// Starts the I2C bus, the Motor Carrier (motor off) and the IMU, prints the telemetry header
-  /// and starts the schedule. Serial must be begun by the sketch. Returns false when the carrier
-  /// or the IMU does not answer (the motor then stays off: the loop waits for the IMU).
+  /// Starts the I2C bus, the Motor Carrier (motor off) and the IMU (with the offsets kept in
+  /// flash), prints the telemetry header, starts the watchdog and the schedule. Serial must be
+  /// begun by the sketch. Returns false when the carrier or the IMU does not answer (the motor
+  /// then stays off: the loop waits for the IMU).
   bool begin() {
     Wire.begin();
-    Wire.setClock(board_.i2c_clock_hz);
     const bool carrier = controller.begin() != 0;
+    // The carrier's begin() calls Wire.begin(), which sets the bus back to 100 kHz: the clock is
+    // set after it (the SIL test checks the clock of every transaction).
+    Wire.setClock(board_.i2c_clock_hz);
     M3.setDuty(0);
-    const bool imu = imu_.begin(board_.imu_mode);
+    imu_.set_timeout_us(board_.i2c_timeout_us);
+    have_offsets_ = false;
+    if (board_.keep_calibration) {
+      uint8_t rec[kCalibrationRecordBytes];
+      samd21::flash_read(rec, uint32_t(sizeof rec));
+      have_offsets_ = unpack_calibration(rec, offsets_);
+    }
+    const bool imu = imu_.begin(board_.imu_mode, have_offsets_ ? offsets_ : 0);
+    calibration_done_ = !board_.keep_calibration;
     loop_.reset();
     battery_v_ = 0.0f;
     calib_stat_ = 0;
     ticks_ = 0;
-    Serial.println(telemetry_header());
+    drops_ = 0;
+    Serial.println(telemetry_header());  // once, before the watchdog: it may wait for the host
+    start_watchdog();
     const uint32_t now = micros();
     next_us_ = now;
     last_battery_us_ = now - board_.battery_period_us;
@@ -81,20 +109,40 @@ class Robot {
   }
 
   const BalanceLoop<Controller>& balance_loop() const { return loop_; }
+  /// Telemetry lines dropped since begin() because the serial buffer had no room.
+  uint32_t telemetry_drops() const { return drops_; }
 
  private:
+  void start_watchdog() {
+    if (board_.watchdog_ticks == 0) return;
+    samd21::watchdog_enable(watchdog_code_for(uint32_t(board_.watchdog_ticks) * loop_.gains().ts_us));
+  }
+  bool in_time(uint32_t start_us) const {
+    return board_.i2c_timeout_us == 0 || micros() - start_us <= board_.i2c_timeout_us;
+  }
+
   void tick(uint32_t now) {
+    // Fed once per control step: ticks that stop for watchdog_ticks periods reset the board.
+    if (board_.watchdog_ticks != 0) samd21::watchdog_feed();
     LoopInput in;
     in.now_us = now;
     in.imu_ok = imu_.read_sample(in.imu);
-    if (loop_.supervisor().state() != RunState::kRunning) {
+    const bool running = loop_.supervisor().state() == RunState::kRunning;
+    if (!running) {
       uint8_t c = 0;
       if (imu_.read_calibration(c)) calib_stat_ = c;
     }
     in.calib_stat = calib_stat_;
+    // A failed carrier read returns an arbitrary value; the loop rejects implausible counts, a
+    // late read is not used either.
+    uint32_t t0 = micros();
     in.encoder_count = int32_t(encoder1.getRawCount());
+    in.encoder_ok = in_time(t0);
     if (now - last_battery_us_ >= board_.battery_period_us) {
-      battery_v_ = float(battery.getRaw()) / 236.0f;  // the carrier's divider (DESIGN.md)
+      t0 = micros();
+      const int raw = battery.getRaw();
+      // A 10-bit reading; anything else (or a late one) is a failed read: the previous reading stays.
+      if (raw >= 0 && raw <= 1023 && in_time(t0)) battery_v_ = float(raw) / 236.0f;  // the carrier's divider
       last_battery_us_ = now;
     }
     in.battery_v = battery_v_;
@@ -102,9 +150,48 @@ class Robot {
     M3.setDuty(out.motor_duty);
     if (board_.telemetry_every != 0 && ++ticks_ >= board_.telemetry_every) {
       ticks_ = 0;
-      char line[96];
-      if (format_telemetry(loop_.telemetry(), line, int(sizeof line)) > 0) Serial.print(line);
+      send_telemetry();
     }
+    if (!running && !calibration_done_ && loop_.supervisor().state() != RunState::kRunning &&
+        imu_fully_calibrated(calib_stat_))
+      keep_calibration();
+  }
+
+  // USB serial blocks for about 70 ms once the host stops reading: a line is written only when it
+  // fits into the free buffer, otherwise it is dropped and counted.
+  void send_telemetry() {
+    TelemetrySample t = loop_.telemetry();
+    t.drops = int32_t(drops_);
+    char line[128];
+    const int n = format_telemetry(t, line, int(sizeof line));
+    if (n <= 0) return;
+    if (Serial.availableForWrite() < n) {
+      ++drops_;
+      return;
+    }
+    Serial.write(reinterpret_cast<const uint8_t*>(line), size_t(n));
+  }
+
+  // Once per boot, with the motor off: the chip's offsets into flash when they differ from the
+  // kept ones. Reading them stops the fusion for about 30 ms and the flash write stalls the
+  // processor: the watchdog is off meanwhile (the motor is off too).
+  void keep_calibration() {
+    calibration_done_ = true;
+    uint8_t now_offsets[bno055::kOffsetBytes];
+    if (board_.watchdog_ticks != 0) samd21::watchdog_disable();
+    if (imu_.read_offsets(now_offsets, board_.imu_mode)) {
+      bool same = have_offsets_;
+      for (int i = 0; same && i < bno055::kOffsetBytes; ++i) same = now_offsets[i] == offsets_[i];
+      if (!same) {
+        uint8_t rec[kCalibrationRecordBytes];
+        pack_calibration(now_offsets, rec);
+        if (samd21::flash_write(rec, uint32_t(sizeof rec))) {
+          for (int i = 0; i < bno055::kOffsetBytes; ++i) offsets_[i] = now_offsets[i];
+          have_offsets_ = true;
+        }
+      }
+    }
+    start_watchdog();
   }
 
   BalanceLoop<Controller> loop_;
@@ -113,6 +200,9 @@ class Robot {
   float battery_v_ = 0.0f;
   uint8_t calib_stat_ = 0;
   uint16_t ticks_ = 0;
+  uint32_t drops_ = 0;
+  uint8_t offsets_[bno055::kOffsetBytes] = {};
+  bool have_offsets_ = false, calibration_done_ = false;
   uint32_t next_us_ = 0, last_battery_us_ = 0, last_ping_us_ = 0;
 };
 

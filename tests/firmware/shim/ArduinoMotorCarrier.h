@@ -1,5 +1,8 @@
 // A host shim of the ArduinoMotorCarrier library's objects the firmware uses on the Nano Motor
-// Carrier (class and object names as the library declares them), bound to shim_world.h.
+// Carrier (class and object names as the library declares them), bound to shim_world.h. As in the
+// library, controller.begin() calls Wire.begin() (which resets the bus clock to 100 kHz), and a
+// failed read of the carrier returns an arbitrary value (the library's uninitialised buffer), with
+// no error; battery.getRaw() is the 10-bit ADC reading (0..1023).
 #ifndef MOTOBALANCE_SHIM_ARDUINO_MOTOR_CARRIER_H
 #define MOTOBALANCE_SHIM_ARDUINO_MOTOR_CARRIER_H
 

@@ -1,4 +1,5 @@
 // A host shim of Arduino's Wire (TwoWire) with a simulated BNO055 at 0x28 behind it (shim_world.h).
+// As in ArduinoCore-samd, begin() (re)starts the bus at 100 kHz: a setClock() before it is lost.
 #ifndef MOTOBALANCE_SHIM_WIRE_H
 #define MOTOBALANCE_SHIM_WIRE_H
 

@@ -15,7 +15,8 @@ namespace motobalance::firmware {
 namespace {
 
 TEST(FirmwareDuty, WholePercentNeverAboveTheLimit) {
-  // 11.1 V battery, 12 V limit: the duty may reach 100 %.
+  // The conversion for any supply voltage (the firmware uses the 12 V rail, below): an 11.1 V
+  // supply with a 12 V limit may reach 100 %.
   EXPECT_EQ(max_duty(11.1f, 12.0f), 100);
   // 12.6 V battery (full 3S), 12 V limit: floor(95.238) = 95.
   EXPECT_EQ(max_duty(12.6f, 12.0f), 95);
@@ -28,6 +29,11 @@ TEST(FirmwareDuty, WholePercentNeverAboveTheLimit) {
   EXPECT_EQ(duty_percent(NAN, 11.1f, 12.0f), 0);
   EXPECT_EQ(duty_percent(5.0f, 0.0f, 12.0f), 0);  // no battery reading
   EXPECT_EQ(duty_percent(5.0f, 11.1f, 0.0f), 0);
+  // On the carrier's 12 V rail: 5 V is 41.67 % → 42 %, whose 5.04 V exceeds no 12 V limit.
+  EXPECT_EQ(duty_percent(5.0f, kMotorRailV, 12.0f), 42);
+  EXPECT_EQ(duty_percent(12.5f, kMotorRailV, 12.0f), 100);
+  EXPECT_EQ(duty_percent(5.0f, kMotorRailV, 4.5f), 37);  // soft start at 4.5 V: floor(37.5)
+  EXPECT_FLOAT_EQ(SensorConfig().motor_rail_v, 12.0f);
   for (float vb = 9.0f; vb < 13.0f; vb += 0.013f)
     for (float lim = 0.05f; lim <= 12.0f; lim += 0.37f) {
       const int d = duty_percent(100.0f, vb, lim);
@@ -39,14 +45,18 @@ TEST(FirmwareDuty, WholePercentNeverAboveTheLimit) {
 }
 
 TEST(FirmwareTelemetry, IntegerCsvLine) {
-  TelemetrySample s{123456, -2999, 15, 0, -12000, -100, 11100, 2, 0};
-  char buf[96];
+  TelemetrySample s{123456, -2999, 15, 0, -12000, -100, 3699, 2, 0, 17};
+  char buf[128];
   const int n = format_telemetry(s, buf, sizeof buf);
-  EXPECT_STREQ(buf, "123456,-2999,15,0,-12000,-100,11100,2,0\n");
+  EXPECT_STREQ(buf, "123456,-2999,15,0,-12000,-100,3699,2,0,17\n");
   EXPECT_EQ(n, static_cast<int>(std::strlen(buf)));
-  TelemetrySample big{4000000000u, -2147483647 - 1, 2147483647, 0, 0, 0, 0, 0, 0};
+  TelemetrySample big{4000000000u, -2147483647 - 1, 2147483647, 0, 0, 0, 0, 0, 0, 0};
   EXPECT_GT(format_telemetry(big, buf, 80), 0);
-  EXPECT_STREQ(buf, "-294967296,-2147483648,2147483647,0,0,0,0,0,0\n");
+  EXPECT_STREQ(buf, "-294967296,-2147483648,2147483647,0,0,0,0,0,0,0\n");
+  const int32_t m = -2147483647 - 1;  // every column at its longest: 10 × 11 + 9 commas + newline
+  TelemetrySample longest{2147483648u, m, m, m, m, m, m, m, m, m};
+  EXPECT_EQ(format_telemetry(longest, buf, 121), 120);
+  EXPECT_EQ(format_telemetry(longest, buf, 120), 0);
   EXPECT_EQ(format_telemetry(s, buf, 10), 0);  // does not fit: empty, never overflows
   EXPECT_STREQ(buf, "");
   EXPECT_EQ(round_to_int(2.5f), 3);
@@ -70,18 +80,31 @@ TEST(FirmwareMeasurement, LsbToModelUnits) {
   encode_burst(s, again);
   EXPECT_EQ(std::memcmp(burst, again, 12), 0);
   float y[3];
-  a.assemble(s, 100, y);
+  EXPECT_TRUE(a.assemble(s, 100, true, y));
   EXPECT_FLOAT_EQ(y[0], -3.0f * 0.0174532925f);  // -48/16 °
   EXPECT_FLOAT_EQ(y[1], 2.0f * 0.0174532925f);   // 32/16 °/s
   EXPECT_EQ(y[2], 0.0f);                         // first sample
-  a.assemble(s, 112, y);                         // 12 counts = a quarter turn in 10 ms
+  EXPECT_TRUE(a.assemble(s, 112, true, y));      // 12 counts = a quarter turn in 10 ms
   EXPECT_NEAR(y[2], 0.25 * 2 * M_PI / 0.01, 1e-3);
+  // The largest plausible step: 1263 rad/s · 48 / (2π) · 0.01 s = 96.5 counts a period.
+  EXPECT_TRUE(a.assemble(s, 112 + 96, true, y));
+  EXPECT_NEAR(y[2], 96 * 2 * M_PI / 48 / 0.01, 1e-2);
+  const float held = y[2];
+  EXPECT_FALSE(a.assemble(s, 208 + 97, true, y));  // 97 counts: a failed read's garbage
+  EXPECT_EQ(y[2], held);                           // ω held
+  EXPECT_TRUE(a.assemble(s, 208 + 2, true, y));    // back near the last good count: the garbage was one read
+  EXPECT_NEAR(y[2], 2 * 2 * M_PI / 48 / 0.01, 1e-3);
+  EXPECT_FALSE(a.assemble(s, 210, false, y));  // the board saw the read fail
+  EXPECT_NEAR(y[2], 2 * 2 * M_PI / 48 / 0.01, 1e-3);
+  EXPECT_FALSE(a.assemble(s, 1000000, true, y));  // the counter jumped (a carrier restart) ...
+  EXPECT_TRUE(a.assemble(s, 1000003, true, y));   // ... and stays there: the new baseline
+  EXPECT_NEAR(y[2], 3 * 2 * M_PI / 48 / 0.01, 1e-3);
   const uint8_t neg[12] = {0xF0, 0xFF, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // -16
   EXPECT_EQ(decode_burst(neg).gyro[0], -16);
 }
 
 SupervisorInput upright(uint32_t t, float theta = 0.0f) {
-  return SupervisorInput{t, theta, 0.0f, true, true, false, 0xFF, 11.1f};
+  return SupervisorInput{t, theta, 0.0f, true, true, false, 0xFF, 3.7f, true};
 }
 
 TEST(FirmwareSupervisor, ArmsAfterTheHoldAndRampsTheLimit) {
@@ -152,14 +175,14 @@ TEST(FirmwareSupervisor, TripsOnEachFault) {
   }
   {
     Supervisor s = running(c, t);
-    for (uint32_t k = 0; k < 30; ++k) {  // 9.5 V for 0.29 s: still running
+    for (uint32_t k = 0; k < 30; ++k) {  // 3.25 V (below the 3.3 V cutoff) for 0.29 s: still running
       SupervisorInput in = upright(t + k * 10000);
-      in.battery_v = 9.5f;
+      in.battery_v = 3.25f;
       s.update(in);
     }
     EXPECT_EQ(s.state(), RunState::kRunning);
     SupervisorInput in = upright(t + 300000);
-    in.battery_v = 9.5f;
+    in.battery_v = 3.25f;
     s.update(in);
     EXPECT_EQ(s.reason(), TripReason::kBattery);
   }
@@ -167,10 +190,42 @@ TEST(FirmwareSupervisor, TripsOnEachFault) {
     Supervisor s(c, 10000, 12.0f);  // a low battery prevents arming
     for (t = 0; t < 2000000; t += 10000) {
       SupervisorInput in = upright(t);
-      in.battery_v = 9.0f;
+      in.battery_v = 3.0f;
       s.update(in);
     }
     EXPECT_EQ(s.state(), RunState::kDisarmed);
+  }
+  {
+    // The default cutoff arms on any charge of the kit's one Li-ion cell: 3.3 V (the cutoff) up to
+    // 4.2 V (full), and a battery.getRaw() reading of 1023 (4.33 V, the 10-bit ADC's largest).
+    for (float v : {3.3f, 3.7f, 4.2f, 1023.0f / 236.0f}) {
+      Supervisor s(c, 10000, 12.0f);
+      for (t = 0; t < 1000000 && s.state() != RunState::kRunning; t += 10000) {
+        SupervisorInput in = upright(t);
+        in.battery_v = v;
+        s.update(in);
+      }
+      EXPECT_EQ(s.state(), RunState::kRunning) << v;
+    }
+    EXPECT_FLOAT_EQ(c.battery_min_v, 3.3f);
+  }
+  {
+    // Carrier reads: two unusable encoder counts in a row are ridden, the third trips.
+    Supervisor s = running(c, t);
+    t -= 10000;  // the arming step
+    for (uint32_t k = 1; k <= 2; ++k) {
+      SupervisorInput in = upright(t + k * 10000);
+      in.encoder_ok = false;
+      s.update(in);
+    }
+    EXPECT_EQ(s.state(), RunState::kRunning);
+    s.update(upright(t + 30000));  // a good one resets the count
+    for (uint32_t k = 4; k <= 6; ++k) {
+      SupervisorInput in = upright(t + k * 10000);
+      in.encoder_ok = false;
+      s.update(in);
+    }
+    EXPECT_EQ(s.reason(), TripReason::kCarrier);
   }
 }
 
@@ -219,7 +274,7 @@ void copy_start(const float x0[3], float z0[3]) {
   for (int i = 0; i < 3; ++i) z0[i] = x0[i];
 }
 
-LoopInput tick(uint32_t t, int16_t roll_lsb, int32_t count = 0, float vb = 11.1f) {
+LoopInput tick(uint32_t t, int16_t roll_lsb, int32_t count = 0, float vb = 3.7f) {
   LoopInput in{};
   in.now_us = t;
   in.imu.euler[1] = roll_lsb;
@@ -228,6 +283,7 @@ LoopInput tick(uint32_t t, int16_t roll_lsb, int32_t count = 0, float vb = 11.1f
   in.calib_stat = 0xFF;
   in.encoder_count = count;
   in.battery_v = vb;
+  in.encoder_ok = true;
   return in;
 }
 
@@ -243,18 +299,21 @@ TEST(FirmwareBalanceLoop, SoftStartSaturationAndDuty) {
   LoopOutput out{};
   for (; !out.armed; t += 10000) out = loop.step(tick(t, 16));  // θ = 1°
   EXPECT_EQ(out.motor_duty, 0);                                 // limit 0 at the arming tick
-  // 0.25 s into the ramp the limit is 6 V: floor(100 · 6 / 11.1) = 54 %, sign flipped for the motor.
+  // 0.25 s into the ramp the limit is 6 V: 100 · 6 / 12 = 50 % of the 12 V motor rail (whatever the
+  // cell's 3.7 V), sign flipped for the motor.
   for (; t <= 510000 + 250000; t += 10000) out = loop.step(tick(t, 16));
   EXPECT_EQ(t - 10000, 760000u);
-  EXPECT_EQ(out.motor_duty, -54);
-  EXPECT_NEAR(out.u_applied, 54 * 0.111f, 1e-5);
-  EXPECT_EQ(loop.telemetry().duty, 54);
+  EXPECT_EQ(out.motor_duty, -50);
+  EXPECT_NEAR(out.u_applied, 6.0f, 1e-5);
+  EXPECT_EQ(loop.telemetry().duty, 50);
+  EXPECT_EQ(loop.telemetry().u_mv, 6000);
   EXPECT_EQ(loop.telemetry().theta_mdeg, 1000);
   for (; t < 2000000; t += 10000) out = loop.step(tick(t, 16));
-  EXPECT_EQ(out.motor_duty, -100);  // 12 V limit at 11.1 V: full duty
-  out = loop.step(tick(t, 16, 0, 12.6f));
-  EXPECT_EQ(out.motor_duty, -95);  // never above 12 V at 12.6 V
-  EXPECT_LE(out.u_applied, 12.0f);
+  EXPECT_EQ(out.motor_duty, -100);  // 12 V limit on the 12 V rail: full duty
+  EXPECT_FLOAT_EQ(out.u_applied, 12.0f);
+  out = loop.step(tick(t, 16, 0, 4.2f));
+  EXPECT_EQ(out.motor_duty, -100);  // a full cell changes nothing: the duty is of the rail
+  EXPECT_FLOAT_EQ(out.u_applied, 12.0f);
   out = loop.step(tick(t + 10000, 16 * 13));  // 13°: tripped
   EXPECT_EQ(out.motor_duty, 0);
   EXPECT_EQ(loop.telemetry().state, 3);
@@ -274,7 +333,7 @@ TEST(FirmwareBalanceLoop, DelayAwareCommandGoesOutAtTheNextTick) {
   out = loop.step(tick(t, 8));  // θ = 0.5° → u = 8.73 V, held for the next tick
   EXPECT_EQ(out.motor_duty, 0);
   out = loop.step(tick(t + 10000, 0));
-  EXPECT_EQ(out.motor_duty, 79);  // round(100 · 8.7266 / 11.1) = 79
+  EXPECT_EQ(out.motor_duty, 73);  // round(100 · 8.7266 / 12) = 73 % of the 12 V rail
   out = loop.step(tick(t + 20000, 0));
   EXPECT_EQ(out.motor_duty, 0);
 }
@@ -297,7 +356,7 @@ TEST(FirmwareBalanceLoop, FrozenImuSampleTrips) {
     out = loop.step(frozen);
     if (loop.telemetry().state == 2) {
       ++running_steps;
-      EXPECT_EQ(out.motor_duty, 100);  // u = 17.5 V saturated at 12 V: full duty at 11.1 V
+      EXPECT_EQ(out.motor_duty, 100);  // u = 17.5 V saturated at 12 V: full duty of the 12 V rail
     }
   }
   // Fresh at the first running step (its toggling word differs from the arming step's), the same for
@@ -305,6 +364,46 @@ TEST(FirmwareBalanceLoop, FrozenImuSampleTrips) {
   EXPECT_EQ(running_steps, 10);
   EXPECT_EQ(loop.telemetry().reason, 7);
   EXPECT_EQ(out.motor_duty, 0);
+}
+
+}  // namespace
+}  // namespace motobalance::firmware
+
+namespace motobalance::firmware {
+namespace {
+
+TEST(FirmwareWatchdog, PeriodOfAFewTicks) {
+  EXPECT_EQ(watchdog_period_us(0), 7812u);  // 8 cycles of 1.024 kHz
+  EXPECT_EQ(watchdog_period_us(2), 31250u);
+  EXPECT_EQ(watchdog_period_us(11), 16000000u);
+  EXPECT_EQ(watchdog_code_for(30000), 2);  // 3 ticks of 10 ms: 31.25 ms
+  EXPECT_EQ(watchdog_code_for(31250), 2);
+  EXPECT_EQ(watchdog_code_for(31251), 3);
+  EXPECT_EQ(watchdog_code_for(100000000), 11);
+}
+
+TEST(FirmwareCalibration, RecordRoundTripAndRejectsOthers) {
+  uint8_t offsets[bno055::kOffsetBytes], rec[kCalibrationRecordBytes], back[bno055::kOffsetBytes] = {};
+  for (int i = 0; i < bno055::kOffsetBytes; ++i) offsets[i] = static_cast<uint8_t>(3 * i + 1);
+  pack_calibration(offsets, rec);
+  ASSERT_TRUE(unpack_calibration(rec, back));
+  EXPECT_EQ(std::memcmp(offsets, back, sizeof offsets), 0);
+  // Fletcher-16 of the 26 bytes, worked out independently.
+  uint32_t s1 = 0, s2 = 0;
+  for (int i = 0; i < 26; ++i) {
+    s1 = (s1 + rec[i]) % 255;
+    s2 = (s2 + s1) % 255;
+  }
+  EXPECT_EQ(rec[26], s1);
+  EXPECT_EQ(rec[27], s2);
+  uint8_t erased[kCalibrationRecordBytes];
+  std::memset(erased, 0xFF, sizeof erased);
+  EXPECT_FALSE(unpack_calibration(erased, back));
+  rec[10] ^= 1;  // one flipped bit
+  EXPECT_FALSE(unpack_calibration(rec, back));
+  EXPECT_TRUE(imu_fully_calibrated(0x3C));
+  EXPECT_FALSE(imu_fully_calibrated(0x38));  // accel 2
+  EXPECT_FALSE(imu_fully_calibrated(0xEF));  // gyro 2
 }
 
 }  // namespace

@@ -15,7 +15,10 @@ namespace {
 motobalance::firmware::SafetyConfig safety_config() {
   motobalance::firmware::SafetyConfig s;
   s.lean_limit_rad = motobalance::firmware::deg_to_rad(12.0f);
-  s.battery_min_v = 9.6f;  // 3S LiPo, 3.2 V a cell
+  // The kit's one Li-ion cell (Samsung INR18650-25R, thesis §1.3.6): 3.3 V under load, an assumed
+  // cutoff (3.0 to 3.4 V; the cell's data sheet allows 2.5 V). The motor runs from the carrier's
+  // 12 V boost rail, so the duty does not depend on this reading.
+  s.battery_min_v = motobalance::firmware::kOneCellCutoffV;
   return s;
 }
 

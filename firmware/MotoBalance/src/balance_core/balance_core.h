@@ -4,11 +4,13 @@
 #define MOTOBALANCE_BALANCE_CORE_H
 
 #include "balance_core/balance_loop.h"
+#include "balance_core/calibration.h"
 #include "balance_core/config.h"
 #include "balance_core/duty.h"
 #include "balance_core/imu_frame.h"
 #include "balance_core/measurement.h"
 #include "balance_core/supervisor.h"
 #include "balance_core/telemetry.h"
+#include "balance_core/watchdog.h"
 
 #endif  // MOTOBALANCE_BALANCE_CORE_H

@@ -30,7 +30,8 @@ struct LoopInput {
   bool imu_ok;            ///< the burst read succeeded
   uint8_t calib_stat;     ///< the latest CALIB_STAT byte
   int32_t encoder_count;  ///< encoder1's raw count
-  float battery_v;        ///< V, the latest battery reading (0: none yet)
+  float battery_v;        ///< V, the latest battery reading (0: none yet; arming and the low-battery trip)
+  bool encoder_ok;        ///< encoder_count was read (false: the board saw the read fail or time out)
 };
 
 /// What the board writes at one tick.
@@ -43,11 +44,13 @@ struct LoopOutput {
 /// The balancing loop around `Controller`, one of the embedded layer's classes (reset(x0),
 /// step(y) → u saturated at ±V_max, applied(u), faulted()), normally gains.h's
 /// motobalance_gains::Controller. Each step():
-/// 1. y = [θ, θ̇, ω] from the IMU sample and the encoder count (MeasurementAssembler);
+/// 1. y = [θ, θ̇, ω] from the IMU sample and the encoder count (MeasurementAssembler, which
+///    ignores a failed or implausible count);
 /// 2. the supervisor's checks, told whether the IMU sample repeats the previous one (a frozen IMU);
 ///    when it arms, controller.reset(z0) with z0 = start([θ, 0, 0]);
 /// 3. while running: u = controller.step(y); a fault trips the supervisor; otherwise the duty is
-///    duty_percent(u, V_batt, min(V_max, soft-start limit)), and the controller is told the voltage
+///    duty_percent(u, V_rail, min(V_max, soft-start limit)) with V_rail the carrier's 12 V motor
+///    rail (SensorConfig::motor_rail_v), and the controller is told the voltage
 ///    it applies (applied()), so an observer follows the rounded, limited input;
 /// 4. a delay-aware controller's command goes out at the next tick (it was designed for that).
 /// |u_applied| never exceeds V_max, nor the soft-start limit of the tick it was computed at.
@@ -62,7 +65,8 @@ class BalanceLoop {
         controller_(params),
         assembler_(sensors, gains.ts),
         supervisor_(safety, gains.ts_us, gains.v_max),
-        motor_sign_(sensors.motor_sign) {
+        motor_sign_(sensors.motor_sign),
+        motor_rail_v_(sensors.motor_rail_v) {
     reset();
   }
 
@@ -88,11 +92,12 @@ class BalanceLoop {
   /// One control step at in.now_us.
   LoopOutput step(const LoopInput& in) {
     bool repeated = false;
+    bool encoder_ok = in.encoder_ok;
     if (in.imu_ok) {
       repeated = have_imu_ && same_sample(in.imu, prev_imu_);
       prev_imu_ = in.imu;
       have_imu_ = true;
-      assembler_.assemble(in.imu, in.encoder_count, y_);
+      encoder_ok = assembler_.assemble(in.imu, in.encoder_count, in.encoder_ok, y_);
       MOTOBALANCE_MEASUREMENT_HOOK(y_);
     }
     const bool finite = all_finite(y_);
@@ -105,6 +110,7 @@ class BalanceLoop {
     s.imu_repeated = repeated;
     s.calib_stat = in.calib_stat;
     s.battery_v = in.battery_v;
+    s.encoder_ok = encoder_ok;
     LoopOutput out;
     out.armed = supervisor_.update(s);
     if (out.armed) {
@@ -124,8 +130,9 @@ class BalanceLoop {
       } else {
         float limit = supervisor_.voltage_limit(in.now_us);
         if (limit > gains_.v_max) limit = gains_.v_max;
-        duty = duty_percent(u, in.battery_v, limit);
-        u_applied = duty_volts(duty, in.battery_v);
+        // The duty is a fraction of the carrier's 12 V motor rail, whatever the cell's voltage.
+        duty = duty_percent(u, motor_rail_v_, limit);
+        u_applied = duty_volts(duty, motor_rail_v_);
         controller_.applied(u_applied);
       }
     }
@@ -186,6 +193,7 @@ class BalanceLoop {
   MeasurementAssembler assembler_;
   Supervisor supervisor_;
   int motor_sign_;
+  float motor_rail_v_;
   int pending_duty_;
   float pending_u_;
   float y_[3];

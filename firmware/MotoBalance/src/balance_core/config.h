@@ -9,6 +9,15 @@
 namespace motobalance {
 namespace firmware {
 
+/// The default low-battery cutoff of the kit's one Li-ion cell under load, V (an assumption in
+/// 3.0 to 3.4 V; SafetyConfig::battery_min_v).
+const float kOneCellCutoffV = 3.3f;
+
+/// The Nano Motor Carrier's motor supply, V: its boost converter makes 12 V from the one cell
+/// for the MP6522 motor drivers (Arduino's ABX00041 specification; thesis §1.3.6). A duty of
+/// M3.setDuty() is a fraction of this rail, not of the battery.
+const float kMotorRailV = 12.0f;
+
 /// Degrees to radians (float, for the settings below).
 inline float deg_to_rad(float deg) { return deg * 0.0174532925f; }
 
@@ -25,9 +34,13 @@ struct SafetyConfig {
   /// because the robot is let go as it arms: in the software-in-the-loop test a 0.2 s or 0.5 s ramp
   /// lets the kit fall from 3° (the unstable lean doubles in about 0.1 s), 0.1 s balances it.
   uint32_t ramp_us = 100000UL;
-  /// Low battery: motor off when every reading for battery_low_us is below battery_min_v (V);
-  /// 9.6 V is 3.2 V a cell for the kit's 3S LiPo. A battery below it also prevents arming.
-  float battery_min_v = 9.6f;
+  /// Low battery: motor off when every reading for battery_low_us is below battery_min_v (V). A
+  /// battery below it also prevents arming. The kit has ONE Li-ion cell, a Samsung INR18650-25R
+  /// (thesis §1.3.6: 3.6 V nominal, 4.2 V full; the Nano Motor Carrier ABX00041 takes 4 V at most,
+  /// 1S Li-ion), and battery.getRaw() / 236 cannot exceed 1023 / 236 = 4.33 V. The cutoff is an
+  /// assumption: Samsung's discharge cutoff for the cell is 2.5 V, common firmware cutoffs for a
+  /// Li-ion cell under load are 3.0 to 3.4 V; 3.3 V keeps a margin for the boost converter's sag.
+  float battery_min_v = kOneCellCutoffV;
   uint32_t battery_low_us = 300000UL;
   /// Loop overrun: motor off when the measured period between two control steps exceeds this (µs);
   /// 0 means 1.5 sampling periods.
@@ -37,6 +50,9 @@ struct SafetyConfig {
   /// nearly every 100 Hz read; 10 identical reads in a row mean stale data (a hung fusion core
   /// or a bus that repeats the last bytes), which the lean limit cannot see.
   uint32_t imu_stale_us = 100000UL;
+  /// Failed carrier reads: motor off after this many control steps in a row without a usable
+  /// encoder count (a failed or implausible read; one such step holds the previous wheel speed).
+  uint32_t carrier_fail_limit = 3;
   /// The BNO055's calibration status (CALIB_STAT, 0..3 each) needed before arming.
   uint8_t min_system_calibration = 1;
   uint8_t min_gyro_calibration = 3;
@@ -54,6 +70,12 @@ struct SensorConfig {
   float encoder_cpr = 48.0f;  ///< encoder counts per wheel revolution (the kit's 1:1 wheel, x4 decoding)
   int encoder_sign = 1;       ///< +1 when counts increase as the wheel turns the model's positive way
   int motor_sign = 1;         ///< +1 when a positive duty is a positive model voltage
+  /// V, the supply the duty is a fraction of: the carrier's 12 V boost rail (kMotorRailV).
+  float motor_rail_v = kMotorRailV;
+  /// rad/s, the fastest wheel speed a count difference may show; a larger step is a failed
+  /// carrier read (a garbage count) and is ignored. Twice the kit motor's no-load speed at 12 V,
+  /// 12 V / K_e (0.019 V·s/rad, thesis Table 2.1) = 632 rad/s. 0 disables the check.
+  float encoder_max_rad_s = 1263.0f;
 };
 
 /// What the exported header (`motobalance export`) says about its controller besides the gains.

@@ -29,6 +29,7 @@ enum class TripReason : uint8_t {
   kOverrun = 5,     ///< the period between two steps was too long
   kImu = 6,         ///< the IMU could not be read
   kImuStale = 7,    ///< the IMU returned the very same sample for imu_stale_us (frozen)
+  kCarrier = 8,  ///< the carrier's encoder count failed or was implausible carrier_fail_limit times in a row
 };
 
 /// What the supervisor is told every control step.
@@ -40,6 +41,7 @@ struct SupervisorInput {
   bool imu_repeated;       ///< the IMU's sample is identical to the previous step's (all words)
   uint8_t calib_stat;      ///< the BNO055's CALIB_STAT byte (latest read)
   float battery_v;         ///< V, the latest battery reading (0: none yet)
+  bool encoder_ok;         ///< the carrier's encoder count was read and plausible
 };
 
 /// The state machine of docs/firmware.md "Safety":
@@ -47,9 +49,9 @@ struct SupervisorInput {
 /// good) → kRunning → (any fault) → kTripped, which is left only by rearm() (back to kWaitImu).
 /// In kRunning it checks, every step: |θ| ≤ lean limit, finite measurements, the IMU read, the
 /// period since the previous step ≤ the overrun bound, the battery (low for battery_low_us
-/// trips) and the IMU's freshness (the same sample repeated for imu_stale_us trips: a frozen chip
-/// or bus answers, but its lean no longer follows the robot). The controller's own fault is
-/// reported by the loop with trip().
+/// trips), the carrier's encoder count (carrier_fail_limit unusable counts in a row trip) and the IMU's
+/// freshness (the same sample repeated for imu_stale_us trips: a frozen chip or bus answers, but its lean no
+/// longer follows the robot). The controller's own fault is reported by the loop with trip().
 class Supervisor {
  public:
   Supervisor() : cfg_(), period_us_(10000UL), v_max_(0.0f) { clear(); }
@@ -67,6 +69,7 @@ class Supervisor {
     last_us_ = in.now_us;
     track_battery(in);
     track_stale(in);
+    encoder_failures_ = in.encoder_ok ? 0 : encoder_failures_ + 1;
     switch (state_) {
       case RunState::kWaitImu:
         if (in.imu_ok && calibrated(in.calib_stat)) state_ = RunState::kDisarmed;
@@ -86,6 +89,8 @@ class Supervisor {
           trip(TripReason::kBattery);
         } else if (stale_ && cfg_.imu_stale_us != 0 && in.now_us - last_fresh_us_ >= cfg_.imu_stale_us) {
           trip(TripReason::kImuStale);
+        } else if (encoder_failures_ >= cfg_.carrier_fail_limit) {
+          trip(TripReason::kCarrier);
         }
         return false;
       case RunState::kTripped:
@@ -129,6 +134,7 @@ class Supervisor {
     battery_low_ = false;
     stale_ = false;
     last_us_ = hold_since_ = armed_us_ = battery_low_since_ = last_fresh_us_ = 0;
+    encoder_failures_ = 0;
   }
   bool calibrated(uint8_t s) const {
     return bno055::system_calibration(s) >= cfg_.min_system_calibration &&
@@ -145,8 +151,8 @@ class Supervisor {
     if (in.imu_ok && !in.imu_repeated) last_fresh_us_ = in.now_us;
   }
   bool try_arm(const SupervisorInput& in) {
-    const bool upright = in.imu_ok && in.finite && calibrated(in.calib_stat) && !battery_low_ &&
-                         in.theta < cfg_.arm_angle_rad && in.theta > -cfg_.arm_angle_rad &&
+    const bool upright = in.imu_ok && in.finite && in.encoder_ok && calibrated(in.calib_stat) &&
+                         !battery_low_ && in.theta < cfg_.arm_angle_rad && in.theta > -cfg_.arm_angle_rad &&
                          in.theta_dot < cfg_.arm_rate_rad_s && in.theta_dot > -cfg_.arm_rate_rad_s;
     if (!upright) {
       holding_ = false;
@@ -169,6 +175,7 @@ class Supervisor {
   TripReason reason_;
   bool have_last_, holding_, battery_low_, stale_;
   uint32_t last_us_, hold_since_, armed_us_, battery_low_since_, last_fresh_us_;
+  uint32_t encoder_failures_;  // consecutive steps without a usable encoder count
 };
 
 }  // namespace firmware

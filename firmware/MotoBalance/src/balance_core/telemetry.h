@@ -19,13 +19,16 @@ struct TelemetrySample {
   int32_t battery_mv;    ///< battery voltage, millivolts
   int32_t state;         ///< RunState (0 wait IMU, 1 disarmed, 2 running, 3 tripped)
   /// TripReason (0 none, 1 lean, 2 estimate, 3 controller, 4 battery, 5 overrun, 6 IMU read, 7 IMU
-  /// frozen)
+  /// frozen, 8 carrier read)
   int32_t reason;
+  /// Telemetry lines dropped so far because the serial buffer had no room (the board's count;
+  /// a host that stops reading never blocks the loop).
+  int32_t drops;
 };
 
 /// The header line (without the newline) that names the columns of format_telemetry's lines.
 inline const char* telemetry_header() {
-  return "t_ms,theta_mdeg,rate_mdps,omega_mrad_s,u_mV,duty,battery_mV,state,reason";
+  return "t_ms,theta_mdeg,rate_mdps,omega_mrad_s,u_mV,duty,battery_mV,state,reason,drops";
 }
 
 /// round(x) as an integer, saturated to ±2e9; 0 for NaN.
@@ -55,14 +58,15 @@ inline bool append_int(char* out, int size, int& pos, int32_t v) {
 
 }  // namespace detail
 
-/// Writes the sample as "t_ms,theta_mdeg,...,reason\n" into out (size bytes, NUL-terminated) and
-/// returns its length, or 0 (out = "") when it does not fit. 80 bytes always suffice.
+/// Writes the sample as "t_ms,theta_mdeg,...,drops\n" into out (size bytes, NUL-terminated) and
+/// returns its length, or 0 (out = "") when it does not fit. 120 bytes always suffice.
 inline int format_telemetry(const TelemetrySample& s, char* out, int size) {
   if (size <= 0) return 0;
-  const int32_t v[9] = {int32_t(s.t_ms), s.theta_mdeg, s.rate_mdps, s.omega_mrad_s, s.u_mv,
-                        s.duty,          s.battery_mv, s.state,     s.reason};
+  const int kColumns = 10;
+  const int32_t v[kColumns] = {int32_t(s.t_ms), s.theta_mdeg, s.rate_mdps, s.omega_mrad_s, s.u_mv,
+                               s.duty,          s.battery_mv, s.state,     s.reason,       s.drops};
   int pos = 0;
-  for (int i = 0; i < 9; ++i) {
+  for (int i = 0; i < kColumns; ++i) {
     if (i > 0) {
       if (pos + 1 >= size) break;
       out[pos++] = ',';
@@ -71,7 +75,7 @@ inline int format_telemetry(const TelemetrySample& s, char* out, int size) {
       out[0] = '\0';
       return 0;
     }
-    if (i == 8) {
+    if (i == kColumns - 1) {
       if (pos + 1 >= size) break;
       out[pos++] = '\n';
       out[pos] = '\0';
