@@ -243,6 +243,8 @@ void print(const char* name, const Result& r) {
               r.max_abs_theta / kDeg, r.max_abs_applied_v, r.max_abs_duty, r.trip_t ? "yes" : "no");
   if (r.trip_t) std::printf(" at %.2f s reason=%ld", *r.trip_t, r.trip_reason);
   if (r.max_abs_u_mv_fault != 0) std::printf(" max|u| from the fault=%.2f V", r.max_abs_u_mv_fault / 1e3);
+  if (r.reset_t) std::printf(" watchdog reset at %.4f s", *r.reset_t);
+  if (r.max_drops != 0) std::printf(" telemetry lines dropped=%ld", r.max_drops);
   std::printf(" max ping gap=%.2f s\n", r.max_ping_gap_us / 1e6);
 }
 
