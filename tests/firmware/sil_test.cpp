@@ -181,12 +181,16 @@ Result run(const Scenario& sc) {
   };
   sense();
   bool running = true;
+  std::optional<uint32_t> held_until_us;  // the last watchdog reset (the samples before it had held_duty)
+  int held_duty = 0;
   while (running && k < samples) {
     w.now_us += kClockStepUs;
     if (w.now_us - release_us >= static_cast<uint32_t>(k + 1) * kTsUs) {
       // Advance over every sample instant passed (a stalled sketch misses some).
       while (running && w.now_us - release_us >= static_cast<uint32_t>(k + 1) * kTsUs && k < samples) {
-        const double u = w.m3_duty * kRailV / 100.0;
+        // Until a watchdog reset the motor kept the duty it had when the loop stopped.
+        const bool before_reset = held_until_us && release_us + (k + 1) * kTsUs < *held_until_us;
+        const double u = (before_reset ? held_duty : w.m3_duty) * kRailV / 100.0;
         r.max_abs_applied_v = std::max(r.max_abs_applied_v, std::abs(u));
         running = s->advance(u);
         ++k;
@@ -208,7 +212,11 @@ Result run(const Scenario& sc) {
       }
     }
     loop();
-    if (restart_after_reset() && !r.reset_t) r.reset_t = (w.watchdog_reset_us - release_us) / 1e6;
+    if (restart_after_reset()) {
+      if (!r.reset_t) r.reset_t = (w.watchdog_reset_us - release_us) / 1e6;
+      held_until_us = w.watchdog_reset_us;
+      held_duty = w.duty_at_reset;
+    }
     if (w.serial_host_reading) parse_lines(w.serial_out, r.lines);
   }
   r.end_t = k * kTs;
@@ -379,8 +387,8 @@ TEST(FirmwareSil, SlowI2cTransactionIsAFailedRead) {
 
 // The bus hangs for good at 3 s (a slave holding SDA low): the loop stops inside Wire, the
 // watchdog (3 periods: 31.25 ms) resets the board, which stops M3's PWM; the restarted sketch
-// waits to be held upright again while the robot falls. (The shim's motor is off from the reset
-// on; during the hang itself the simulated motor also gets 0, which the board would not.)
+// waits to be held upright again while the robot falls. Until the reset the simulated motor keeps
+// the duty of the tick that hung, as M3's PWM would.
 TEST(FirmwareSil, HungBusEndsInAWatchdogReset) {
   Scenario sc;
   sc.horizon = 5.0;
@@ -427,6 +435,7 @@ void expect_within_v_max(const Result& r) {
   EXPECT_LE(r.max_abs_applied_v, 12.0);
   EXPECT_LE(r.max_abs_duty, 100);
   EXPECT_LE(r.max_abs_u_mv, 12000);
+  EXPECT_TRUE(r.u_matches_rail);  // every line's voltage is its duty of the 12 V rail
 }
 // A safe stop: tripped for `reason`, duty 0 on every line after the trip and at the end.
 void expect_safe_stop(const Result& r, long reason, double after, double before) {

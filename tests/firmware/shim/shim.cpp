@@ -33,6 +33,7 @@ bool watchdog_check() {
   if (w.watchdog_enabled && w.now_us - w.watchdog_fed_us > w.watchdog_period_us) {
     w.watchdog_enabled = false;
     w.in_reset = true;
+    w.duty_at_reset = w.m3_duty;
     w.m3_duty = 0;  // the Nano's pins float: no PWM on M3
     ++w.watchdog_resets;
     w.watchdog_reset_us = w.watchdog_fed_us + w.watchdog_period_us;

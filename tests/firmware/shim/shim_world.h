@@ -58,6 +58,7 @@ struct World {
   bool in_reset = false;
   long watchdog_resets = 0;
   uint32_t watchdog_reset_us = 0;  ///< when it last reset the board
+  int duty_at_reset = 0;           ///< M3's duty until that reset
   long flash_writes = 0;
 };
 
