@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <lapacke.h>
 
+#include <Eigen/QR>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "motobalance/core/check.hpp"
@@ -52,23 +54,42 @@ Eigen::Index rank(const MatrixRef& M, double tol) {
   return (s.array() > tol).count();
 }
 
-namespace {
-
-// Rank of the Krylov matrix with each block column scaled to unit norm.
-bool full_krylov_rank(const MatrixRef& A, const MatrixRef& B) {
-  Matrix Co = ctrb(A, B);
-  for (Eigen::Index j = 0; j < Co.cols(); ++j) {
-    const double nj = Co.col(j).norm();
-    if (nj > 0) Co.col(j) /= nj;
+Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
+  check::square("A", A);
+  if (B.rows() != A.rows())
+    throw DimensionError(fmt::format("B must have {} rows (as A), got {}", A.rows(), B.rows()));
+  check::finite("A", A);
+  check::finite("B", B);
+  const Eigen::Index n = A.rows();
+  // One tolerance for every step: orthogonal transformations keep the norms, so what falls below
+  // n eps max(||A||, ||B||) is rounding of the original data.
+  const double tol = static_cast<double>(std::max<Eigen::Index>(n, 1)) * std::numeric_limits<double>::epsilon() *
+                     std::max(A.norm(), B.norm());
+  Matrix Ak = A, Bk = B;
+  Eigen::Index found = 0;
+  while (Ak.rows() > 0 && Bk.cols() > 0) {
+    // Q^T Bk = [R; 0] with column pivoting: the first r rows of the new basis span the range of Bk.
+    const Eigen::ColPivHouseholderQR<Matrix> qr(Bk);
+    const Matrix& R = qr.matrixQR();
+    Eigen::Index r = 0;
+    while (r < std::min(R.rows(), R.cols()) && std::abs(R(r, r)) > tol) ++r;
+    if (r == 0) break;
+    found += r;
+    if (r == Ak.rows()) break;
+    // Ak in the new basis; the next step works on the part not yet reached, driven by the block
+    // that couples it to the part just reached.
+    Matrix T = qr.householderQ().transpose() * Ak;
+    T = T * qr.householderQ();
+    const Eigen::Index rest = Ak.rows() - r;
+    Bk = T.bottomLeftCorner(rest, r);
+    Ak = T.bottomRightCorner(rest, rest);
   }
-  return rank(Co) == A.rows();
+  return found;
 }
 
-}  // namespace
-
-bool is_controllable(const MatrixRef& A, const MatrixRef& B) { return full_krylov_rank(A, B); }
+bool is_controllable(const MatrixRef& A, const MatrixRef& B) { return controllable_dimension(A, B) == A.rows(); }
 bool is_observable(const MatrixRef& A, const MatrixRef& C) {
-  return full_krylov_rank(A.transpose(), C.transpose());
+  return controllable_dimension(A.transpose(), C.transpose()) == A.rows();
 }
 
 }  // namespace motobalance::analysis

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "motobalance/core/error.hpp"
 
@@ -19,9 +20,20 @@ toml::table parse(std::string_view text, const std::string& origin) {
 }
 
 double number(const toml::node& node, const std::string& key) {
-  if (!node.is_integer() && !node.is_floating_point())
-    throw ParseError(fmt::format("{} must be a number", key));
-  const double v = node.value<double>().value();
+  if (const toml::value<std::int64_t>* i = node.as_integer()) {
+    // Beyond 2^53 a double does not hold every integer, so the value read would not be the one
+    // written (and toml++ refuses the conversion): the user is told, and how to write it.
+    const std::int64_t n = i->get();
+    if (n > kLargestExactInteger || n < -kLargestExactInteger) {
+      throw ParseError(fmt::format(
+          "{} is the integer {}: beyond +-2^53 = {} an integer is not exactly a double; write it as "
+          "a float (e.g. {:.15e})",
+          key, n, kLargestExactInteger, static_cast<double>(n)));
+    }
+    return static_cast<double>(n);
+  }
+  if (!node.is_floating_point()) throw ParseError(fmt::format("{} must be a number", key));
+  const double v = node.as_floating_point()->get();
   if (!std::isfinite(v)) throw ParseError(fmt::format("{} is {}: it must be finite", key, v));
   return v;
 }

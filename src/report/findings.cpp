@@ -207,6 +207,12 @@ std::string ziegler_nichols(const Finding& f) {
       reported += fmt::format("{}{} = {}{}", reported.empty() ? "" : " and ", key, v.text(name),
                               std::string(key) == "Pu" ? " s" : "");
   }
+  if (v.has("error")) {
+    std::string why = v.text("error");
+    if (!why.empty() && why.back() != '.') why += '.';
+    return fmt::format("{}Not computed on this model: {}",
+                       reported.empty() ? "" : fmt::format("The thesis reports {}. ", reported), why);
+  }
   std::string crossings;
   for (const auto& x : items_of(f, "crossing.")) {
     crossings += fmt::format("{}K = {:.6g} at w = {:.5g} rad/s", crossings.empty() ? "" : "; ",

@@ -40,6 +40,12 @@ std::string model_text(const study::ModelAnalysis& m) {
   out += fmt::format("controllability matrix rank {} of {} ({}), observability matrix rank {} of {} ({})\n",
                      m.ctrb_rank, m.sys.nx(), m.ctrb_rank == m.sys.nx() ? "controllable" : "NOT controllable",
                      m.obsv_rank, m.sys.nx(), m.obsv_rank == m.sys.nx() ? "observable" : "NOT observable");
+  if (m.ctrb.size() == 0 || m.obsv.size() == 0) {
+    out += fmt::format(
+        "({} not representable in double: its entries overflow; rank = the dimension of the subspace, by "
+        "the staircase form)\n",
+        m.ctrb.size() == 0 && m.obsv.size() == 0 ? "ctrb and obsv are" : m.ctrb.size() == 0 ? "ctrb is" : "obsv is");
+  }
   return out;
 }
 

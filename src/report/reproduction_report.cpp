@@ -299,8 +299,11 @@ std::string reproduction_markdown(const study::Reproduction& r, bool with_figure
   const double scale = m.poles.size() ? m.poles.cwiseAbs().maxCoeff() : 1.0;
   md += fmt::format("\npoles: {}\nzeros: {}\nDC gain: {}\n", roots_list(chop(m.poles, scale)),
                     roots_list(chop(m.zeros, scale)), num(chop(m.dcgain(0, 0), 1.0), 6));
-  md += fmt::format("rank ctrb = {} of {}, rank obsv = {} of {}\n```\n\n", m.ctrb_rank, m.sys.nx(),
-                    m.obsv_rank, m.sys.nx());
+  md += fmt::format("rank ctrb = {} of {}, rank obsv = {} of {}\n", m.ctrb_rank, m.sys.nx(), m.obsv_rank,
+                    m.sys.nx());
+  if (m.ctrb.size() == 0 || m.obsv.size() == 0)
+    md += "(ctrb or obsv not representable in double, its entries overflow: rank by the staircase form)\n";
+  md += "```\n\n";
   for (const auto& g : ch2.groups) {
     md += fmt::format("### {}\n\n", g.title);
     md += comparison_table(g);

@@ -23,7 +23,8 @@ Finding about(const DesignResult& d, const std::string& where, FindingKind kind)
 }
 
 // §3.1.2. Values: printed_Ku, printed_Pu (as printed, when the study gives them), reason (the
-// design layer's words on Ku and Pu), boundary_period (the lightly damped pair's period at the
+// design layer's words on Ku and Pu), error (why the step could not run on this model, only then),
+// boundary_period (the lightly damped pair's period at the
 // boundary gain, when there is one). Items: crossing.<n> (gain, frequency: where the roots of
 // the proportional loop cross the imaginary axis), stabilizing.<n> (lower, upper: a stabilizing
 // gain interval, +-inf at its open ends, null in JSON), boundary_pole.<n> (s: the closed-loop poles at Ku).
@@ -37,6 +38,7 @@ Finding ziegler_nichols_finding(const Reproduction& r) {
     if (r.printed.contains(k)) f.values.add(std::string("printed_") + key, r.printed.at(k)[0][0].text);
   }
   f.values.add("reason", zn.reason);
+  if (!r.ziegler_nichols_error.empty()) f.values.add("error", r.ziegler_nichols_error);
   if (zn.boundary_oscillation_period) f.values.add("boundary_period", *zn.boundary_oscillation_period);
   for (size_t i = 0; i < zn.crossings.size(); ++i) {
     FindingItem item{fmt::format("crossing.{}", i + 1)};

@@ -470,8 +470,16 @@ ResponseResult response_result(const std::string& name, const Vector& t, const V
   return ResponseResult{name, t, y, sim::response_metrics(t, y, 0.0)};
 }
 
-design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model) {
-  return design::ziegler_nichols(model.tf);
+design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model, std::string& error) {
+  error.clear();
+  try {
+    return design::ziegler_nichols(model.tf);
+  } catch (const Error& e) {
+    error = e.what();
+    design::ZieglerNicholsResult r;
+    r.reason = "not computed: " + error;
+    return r;
+  }
 }
 
 DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,

@@ -22,7 +22,22 @@ ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_loc
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
-  const Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
+  // A^k B of a large or fast model may overflow although the model is finite: such a matrix is not
+  // representable, is kept empty, and its rank comes from the staircase form instead.
+  Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
+  Eigen::Index co_rank = 0, ob_rank = 0;
+  if (co.allFinite()) {
+    co_rank = analysis::rank(co);
+  } else {
+    co.resize(0, 0);
+    co_rank = analysis::controllable_dimension(sys.A(), sys.B());
+  }
+  if (ob.allFinite()) {
+    ob_rank = analysis::rank(ob);
+  } else {
+    ob.resize(0, 0);
+    ob_rank = analysis::controllable_dimension(sys.A().transpose(), sys.C().transpose());
+  }
   // One eigenvalue problem and one zeros computation, shared: tf is zpk2tf of the same zpk (as
   // lti::tf(sys) computes it), and the poles and zeros are its own, sorted.
   const lti::Zpk zpk = lti::zpk(sys);
@@ -38,8 +53,8 @@ ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_loc
       analysis::dcgain(sys),
       co,
       ob,
-      analysis::rank(co),
-      analysis::rank(ob),
+      co_rank,
+      ob_rank,
       root_locus == RootLocusPolicy::kCompute ? analysis::rlocus(neg) : analysis::RootLocus{}};
 }
 
@@ -77,9 +92,6 @@ std::string nonfinite(const plant::RobotSource& source, RootLocusPolicy root_loc
     const plant::LinearMatrices m = plant::linear_matrices(source);
     for (const std::string& s :
          {first_nonfinite("A", m.A), first_nonfinite("B", m.B), first_nonfinite("F", m.F)})
-      if (!s.empty()) return s;
-    for (const std::string& s : {first_nonfinite("ctrb", analysis::ctrb(m.A, m.B)),
-                                 first_nonfinite("obsv", analysis::obsv(m.A, m.C))})
       if (!s.empty()) return s;
     return nonfinite(compute(source, root_locus));
   } catch (const Error& e) {

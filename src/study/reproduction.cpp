@@ -10,6 +10,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/keys.hpp"
 #include "motobalance/core/parallel.hpp"
+#include "motobalance/sim/response.hpp"
 #include "toml_util.hpp"
 
 namespace motobalance::data {
@@ -100,6 +101,12 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
                       "grid = {} s",
                       origin, spec.id, spec.window, grid));
     }
+    if (spec.window / grid + 1 > sim::kMaxGridPoints) {
+      throw ParseError(fmt::format(
+          "{}: design '{}': window is {} s with [study] grid = {} s: {:.4g} grid points, more than the "
+          "{:g} a response may have; use a larger grid or a shorter window",
+          origin, spec.id, spec.window, grid, spec.window / grid + 1, sim::kMaxGridPoints));
+    }
   }
   // The root locus is Figure 2.5's alone: computed with the figures' curves.
   ModelAnalysis model =
@@ -111,7 +118,8 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
                  .printed = printed,
                  .model = model,
                  .chapter2 = std::move(ch2),
-                 .ziegler_nichols = ziegler_nichols_on(model)};
+                 .ziegler_nichols = {}};
+  r.ziegler_nichols = ziegler_nichols_on(r.model, r.ziegler_nichols_error);
   // §3.1.2 and Table 3.2: the thesis's Ku is the gain at the s = 0 crossing and its Pu the period
   // of the lightly damped pair there, so those are what the printed values are set beside.
   const auto& zn = r.ziegler_nichols;

@@ -24,6 +24,13 @@ constexpr double kDeg = 0.017453292519943295;
 
 void check_options(const VerdictOptions& o) {
   check_sampling_period("--ts", o.ts);
+  if (o.ts < kMinVerdictTs) {
+    throw InvalidArgument(fmt::format(
+        "--ts is {} s: the verdict runs at {} s (1 kHz) or slower: each of its thousands of runs costs "
+        "horizon / ts samples of {} RK4 steps, and faster than 10 times the kit's 100 Hz that buys no "
+        "accuracy (the design and digital commands take --ts down to 1e-06 s)",
+        o.ts, kMinVerdictTs, o.substeps));
+  }
   if (o.profile != "ideal" && o.profile != "kit") {
     throw InvalidArgument(fmt::format("--profile is '{}': it must be ideal or kit", o.profile));
   }
@@ -34,12 +41,22 @@ void check_options(const VerdictOptions& o) {
     throw InvalidArgument(
         fmt::format("--horizon is {} s: it must be at least one sample (--ts {} s)", o.horizon, o.ts));
   }
+  if (o.horizon / o.ts > kMaxVerdictSamples) {
+    throw InvalidArgument(fmt::format(
+        "--horizon is {} s at --ts {} s: {:.4g} samples per run, more than the verdict's {:g} (600 s at "
+        "100 Hz); use a shorter --horizon or a larger --ts",
+        o.horizon, o.ts, o.horizon / o.ts, kMaxVerdictSamples));
+  }
   if (o.substeps < 1 || o.substeps > 10000) {
     throw InvalidArgument(fmt::format("substeps is {}: it must lie in [1, 10000]", o.substeps));
   }
   if (o.threads < 0) throw InvalidArgument(fmt::format("--threads is {}: it must be >= 0", o.threads));
-  if (o.monte_carlo < 0)
-    throw InvalidArgument(fmt::format("--monte-carlo is {}: it must be >= 0", o.monte_carlo));
+  if (o.monte_carlo < 0 || o.monte_carlo > sim::kMaxMonteCarloRobots) {
+    throw InvalidArgument(fmt::format(
+        "--monte-carlo is {}: it must lie in [0, {}] (more robots sharpen the balanced fraction's "
+        "interval no further than +-0.06 % and cost hours)",
+        o.monte_carlo, sim::kMaxMonteCarloRobots));
+  }
   if (!(std::isfinite(o.spread) && o.spread >= 0.0 && o.spread < 1.0)) {
     throw InvalidArgument(fmt::format("--spread is {}: it must lie in [0, 1)", o.spread));
   }
@@ -48,11 +65,27 @@ void check_options(const VerdictOptions& o) {
   }
 }
 
-sim::RobotProfile profile_of(const plant::RobotSource& robot, const VerdictOptions& o) {
-  const double v_max = robot.robot->V_max;
-  return o.profile == "kit" ? sim::kit_profile(robot.hardware, v_max, o.ts, o.substeps)
-                            : sim::ideal_profile(v_max, o.ts, o.substeps);
+// The kit profile runs the robot's computation delay within each sample: a period below it is
+// refused in the words of what set it (`what`: "--ts is 0.001 s"), since the delay may be the
+// kit's default, a key the user never wrote. `remedy` ends the message.
+void check_kit_ts(const plant::RobotSource& robot, const std::string& what, const std::string& remedy) {
+  const double delay = robot.hardware.timing.computation_delay;
+  throw InvalidArgument(fmt::format(
+      "{}: the kit profile needs a sampling period of at least the robot's computation delay, {} s "
+      "([timing] computation_delay of the robot file, or the kit's default when it gives none); {}",
+      what, delay, remedy));
 }
+
+// `what` names the sampling period in messages ("--ts is 0.01 s").
+sim::RobotProfile profile_of(const plant::RobotSource& robot, const VerdictOptions& o,
+                             const std::string& what, const std::string& remedy) {
+  const double v_max = robot.robot->V_max;
+  if (o.profile != "kit") return sim::ideal_profile(v_max, o.ts, o.substeps);
+  if (robot.hardware.timing.computation_delay > o.ts) check_kit_ts(robot, what, remedy);
+  return sim::kit_profile(robot.hardware, v_max, o.ts, o.substeps);
+}
+
+std::string ts_option(double ts) { return fmt::format("--ts is {} s", ts); }
 
 // One run of `c` on the robot from the lean theta0 at rest.
 sim::RobotSummary run_from(const plant::Motorcycle& m, const sim::RobotProfile& p,
@@ -88,7 +121,7 @@ sim::RegionOfAttraction roa_of(const plant::Motorcycle& m, const sim::RobotProfi
 }
 
 void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const sim::RobotProfile& p,
-              const sim::RobotProfile& kit, const lti::StateSpace& plant_model, const VerdictOptions& o) {
+              const std::optional<sim::RobotProfile>& kit, const lti::StateSpace& plant_model, const VerdictOptions& o) {
   const sim::RobotController c(v.controller, p.v_max);
   v.roa = roa_of(m, p, c, o);
   sim::RobotRunOptions record;
@@ -107,7 +140,7 @@ void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const sim::RobotProf
     mc.seed = o.seed;
     mc.threads = 1;  // the variants already run in parallel
     mc.run.fall_angle = o.roa.fall_angle;
-    v.monte_carlo = sim::monte_carlo<float>(m.parameters(), kit, c, mc);
+    v.monte_carlo = sim::monte_carlo<float>(m.parameters(), *kit, c, mc);
   }
   try {
     v.margins = sim::sampled_margins(plant_model, v.controller);
@@ -123,7 +156,7 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
                            std::string_view study_text, const std::string& origin, const plant::Motorcycle& m,
                            const VerdictOptions& o) {
   Sensitivity s{v.id, v.gains};
-  const sim::RobotProfile base = profile_of(robot, o);
+  const sim::RobotProfile base = profile_of(robot, o, ts_option(o.ts), "");
   const sim::RobotController c(v.controller, base.v_max);
   s.delays = {0.0, robot.hardware.timing.computation_delay, o.ts};
   for (double d : s.delays) {
@@ -141,7 +174,7 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
     VerdictOptions at = o;
     at.ts = 1.0 / hz;
     try {
-      const sim::RobotProfile p = profile_of(robot, at);
+      const sim::RobotProfile p = profile_of(robot, at, fmt::format("Ts = {} s", at.ts), "not run");
       ReproduceOptions ro;
       ro.ts = at.ts;
       const Reproduction r = reproduce(robot, study_text, origin, ro);
@@ -182,10 +215,20 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   }
   Verdict out{robot, origin, options};
   const plant::Motorcycle m(*robot.robot);
-  const sim::RobotProfile profile = profile_of(robot, options);
-  VerdictOptions kit_options = options;
-  kit_options.profile = "kit";
-  const sim::RobotProfile kit = profile_of(robot, kit_options);  // the Monte Carlo's
+  const sim::RobotProfile profile =
+      profile_of(robot, options, ts_option(options.ts),
+                 fmt::format("use --ts {} or more, or --profile ideal (no delay)",
+                             robot.hardware.timing.computation_delay));
+  // The Monte Carlo runs under the kit profile whatever the verdict's profile; without one the kit
+  // profile is not made, so the ideal profile is not held to the kit's computation delay.
+  std::optional<sim::RobotProfile> kit;
+  if (options.monte_carlo > 0) {
+    VerdictOptions kit_options = options;
+    kit_options.profile = "kit";
+    kit = profile_of(robot, kit_options, ts_option(options.ts) + " with --monte-carlo",
+                     fmt::format("the Monte Carlo runs the kit profile: use --ts {} or more, or no --monte-carlo",
+                                 robot.hardware.timing.computation_delay));
+  }
   ReproduceOptions ro;
   ro.ts = options.ts;
   const Reproduction r = reproduce(robot, study_text, origin, ro);

@@ -148,3 +148,137 @@ TEST(CliErrors, ARobotThatOverflowsTheModelNamesTheKey) {
 }
 
 }  // namespace
+
+namespace {
+
+// The kit's robot file with the line of `key` replaced by `line`.
+std::string kit_with(const fs::path& dir, const std::string& name, const std::string& key, const std::string& line) {
+  std::string text;
+  std::ifstream kit(kSourceDir + "/robots/arduino-kit-rev2.toml");
+  for (std::string l; std::getline(kit, l);) {
+    if (l.rfind(key + " ", 0) == 0 || l.rfind(key + "=", 0) == 0) l = line;
+    text += l + "\n";
+  }
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
+}
+
+// A one-design study, fast to run.
+const char* kOneLqr = "[[design]]\nid = \"mine\"\nkind = \"lqr\"\nQ = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nR = [[0.01]]\n";
+
+}  // namespace
+
+// 2^53 + 1 is not a double: toml++ refuses the conversion, which ended in "internal error: bad
+// optional access" with exit 1.
+TEST(CliErrors, IntegersBeyondTwoToThe53AreNamed) {
+  const fs::path d = temp_dir("bigint");
+  const std::string robot = kit_with(d, "big.toml", "m_r", "m_r = 9007199254740993");
+  expect_error("model --robot " + robot,
+               robot + ": [robot] m_r is the integer 9007199254740993: beyond +-2^53 = 9007199254740992");
+  std::ofstream(d / "hw.toml") << "[actuator]\nduty_steps = 9223372036854775807\n[model]\nA = [[1]]\nB = [[1]]\n"
+                                  "C = [[1]]\nD = [[0]]\n";
+  expect_error("model --robot " + (d / "hw.toml").string(),
+               (d / "hw.toml").string() + ": [actuator] duty_steps is the integer 9223372036854775807");
+  std::ofstream(d / "s.toml") << "[study]\ngrid = -9007199254740993\n";
+  const std::string out = (d / "r").string();
+  expect_error("reproduce --study " + (d / "s.toml").string() + " --no-figures --out " + out,
+               (d / "s.toml").string() + ": [study]: grid is the integer -9007199254740993");
+  std::ofstream(d / "w.toml") << "[[design]]\nid = \"w\"\nkind = \"pid\"\nKp = 9007199254740993\n";
+  expect_error("reproduce --study " + (d / "w.toml").string() + " --no-figures --out " + out,
+               (d / "w.toml").string() + ": design 'w': Kp is the integer 9007199254740993");
+  // 2^53 itself is exactly a double.
+  const std::string exact = kit_with(d, "exact.toml", "m_r", "m_r = 9007199254740992");
+  EXPECT_FALSE(has(run("model --robot " + exact).out, "is the integer")) << "2^53 is read";
+  // An integer key given a fraction or a huge value: the rule with its range.
+  std::ofstream(d / "frac.toml") << "[actuator]\nduty_steps = 255.5\n[model]\nA = [[1]]\nB = [[1]]\nC = [[1]]\nD = [[0]]\n";
+  expect_error("model --robot " + (d / "frac.toml").string(),
+               "[actuator] duty_steps is 255.5: it must be a whole number in [1, 1e9]");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A study's grid had no bound (1e8 points took gigabytes, then an internal error): the CLI's 1e6.
+TEST(CliErrors, StudyGridsHaveTheCommandLinesLimit) {
+  const fs::path d = temp_dir("grid");
+  std::ofstream(d / "g.toml") << "[study]\ngrid = 1e-8\n" << kOneLqr << "window = 1\n";
+  const std::string s = (d / "g.toml").string();
+  expect_error("reproduce --study " + s + " --no-figures --out " + (d / "r").string(),
+               s + ": design 'mine': window is 1 s with [study] grid = 1e-08 s: 1e+08 grid points, more "
+                   "than the 1e+06 a response may have");
+  EXPECT_FALSE(fs::exists(d / "r"));
+}
+
+// A plant with a zero numerator: no design here needs Ziegler-Nichols, so the study runs and the
+// report says why the step was not computed (it stopped every study, naming no file).
+TEST(CliErrors, ZieglerNicholsOnADegeneratePlantIsAFinding) {
+  const fs::path d = temp_dir("zn");
+  std::ofstream(d / "blind.toml") << "[model]\nA = [[-1, 0], [0, -2]]\nB = [[1], [1]]\nC = [[0, 0]]\nD = [[0]]\n";
+  std::ofstream(d / "s.toml")
+      << "[[design]]\nid = \"mine\"\nkind = \"lqr\"\nQ = [[1, 0], [0, 1]]\nR = [[0.01]]\n";
+  const CliRun r = run("reproduce --robot " + (d / "blind.toml").string() + " --study " +
+                       (d / "s.toml").string() + " --no-figures --out " + (d / "r").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(d / "r" / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(has(md, "Ziegler-Nichols.** Not computed on this model: ")) << md;
+  EXPECT_TRUE(has(md, "numerator is zero")) << md;
+}
+
+// A finite 60-state diagonal model whose Krylov matrix overflows (1e6^59): controllable and
+// observable, not "not finite".
+TEST(CliErrors, AnOverflowingControllabilityMatrixIsNotANonFiniteModel) {
+  const fs::path d = temp_dir("ctrb");
+  const int n = 60;
+  std::string A = "A = [", B = "B = [", C = "C = [[";
+  for (int i = 0; i < n; ++i) {
+    A += "[";
+    for (int j = 0; j < n; ++j) A += (j ? ", " : "") + std::string(i == j ? std::to_string(-1e6 * (1 + i)) : "0");
+    A += std::string("]") + (i + 1 < n ? ", " : "]\n");
+    B += std::string("[1]") + (i + 1 < n ? ", " : "]\n");
+    C += std::string("1") + (i + 1 < n ? ", " : "]]\n");
+  }
+  std::ofstream(d / "big.toml") << "[model]\n" << A << B << C << "D = [[0]]\n";
+  const CliRun r = run("model --robot " + (d / "big.toml").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "controllability matrix rank 60 of 60 (controllable)")) << r.out;
+  EXPECT_TRUE(has(r.out, "observability matrix rank 60 of 60 (observable)")) << r.out;
+  EXPECT_TRUE(has(r.out, "ctrb and obsv are not representable in double")) << r.out;
+}
+
+// export refused nothing: lqr.case1's continuous gains at 100 Hz (spectral radius 2.83) and a Ts
+// of 1.5 µs (written as 2 µs) came out with exit 0.
+TEST(CliErrors, ExportRefusesLoopsAndPeriodsTheFirmwareCannotRun) {
+  const fs::path d = temp_dir("export");
+  const std::string h = (d / "gains.h").string();
+  expect_error("export --design lqr.case1 --gains continuous --out " + h,
+               "export: lqr.case1 (continuous gains) at Ts = 0.01 s: the linear sampled-data loop is unstable "
+               "(spectral radius 2.826, at least 1), so the robot would fall; use --gains redesign");
+  expect_error("export --design lqr.case1 --ts 0.0100005 --out " + h,
+               "--ts is 0.0100005 s: the firmware's period is a whole number of microseconds");
+  expect_error("export --design lqr.case1 --ts 0.0000015 --out " + h,
+               "--ts is 1.5e-06 s: the firmware cannot run a tick in less than the robot's computation delay, "
+               "0.0024 s");
+  EXPECT_FALSE(fs::exists(h));
+  const CliRun forced = run("export --design lqr.case1 --gains continuous --allow-unstable --out " + h);
+  EXPECT_EQ(forced.status, 0) << forced.out;
+  EXPECT_TRUE(fs::exists(h));
+}
+
+// The verdict's bounds: Monte Carlo robots (2^31 - 1 ended in bad_alloc), the sampling period (a
+// 1e-4 s verdict of 1 s runs took minutes), samples per run; a --ts below the kit's delay is
+// told in the words of --ts, and only where the kit profile runs.
+TEST(CliErrors, VerdictBoundsItsCost) {
+  expect_error("verdict --monte-carlo 2147483647", "--monte-carlo is 2147483647: it must lie in [0, 100000]");
+  expect_error("verdict --ts 1e-4 --horizon 1", "--ts is 0.0001 s: the verdict runs at 0.001 s (1 kHz) or slower");
+  expect_error("verdict --horizon 600 --ts 0.005", "1.2e+05 samples per run, more than the verdict's 60000");
+  expect_error("verdict --profile kit --ts 0.002",
+               "--ts is 0.002 s: the kit profile needs a sampling period of at least the robot's computation "
+               "delay, 0.0024 s");
+  expect_error("verdict --ts 0.002 --monte-carlo 10", "--ts is 0.002 s with --monte-carlo: the kit profile needs");
+  expect_error("verdict --seed -1", "--seed: '-1' is negative: it must be >= 0");
+  // The ideal profile has no delay: the same --ts runs.
+  const fs::path d = temp_dir("verdict");
+  std::ofstream(d / "s.toml") << kOneLqr;
+  const CliRun r = run("verdict --study " + (d / "s.toml").string() + " --ts 0.002 --horizon 0.5");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_FALSE(has(r.out, "computation_delay")) << r.out;
+}

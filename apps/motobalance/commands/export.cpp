@@ -1,6 +1,8 @@
 // `motobalance export`: one design's digital controller as the firmware's gains header.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -36,6 +38,53 @@ std::string robot_text(const plant::RobotSource& r, const std::string& path) {
   return t;
 }
 
+// The firmware schedules its ticks in whole microseconds (kTsMicros, micros()): a period that is
+// not one would run at another rate than the gains were computed for.
+void check_whole_microseconds(double ts) {
+  const double us = ts * 1e6;
+  if (!std::isfinite(us) || std::abs(us - std::round(us)) > 1e-6 * std::max(1.0, us)) {
+    throw InvalidArgument(fmt::format(
+        "--ts is {} s: the firmware's period is a whole number of microseconds (kTsMicros, counted by "
+        "micros()), and {} µs is not one; give e.g. --ts {}",
+        ts, us, std::max(1.0, std::round(us)) * 1e-6));
+  }
+}
+
+// Each tick of the firmware reads the IMU and steps the controller before the next one is due: it
+// cannot run with a period shorter than the robot's computation delay.
+void check_firmware_period(double ts, const plant::RobotSource& robot) {
+  const double delay = robot.hardware.timing.computation_delay;
+  if (ts < delay) {
+    throw InvalidArgument(fmt::format(
+        "--ts is {} s: the firmware cannot run a tick in less than the robot's computation delay, {} s "
+        "([timing] computation_delay of the robot file, or the kit's default when it gives none: the "
+        "IMU read and the control step); give --ts {} or more",
+        ts, delay, delay));
+  }
+}
+
+// A header whose linear sampled-data loop is unstable would make the robot fall: refused, with what
+// to do instead.
+void check_stable(const study::DigitalResult& d, const std::string& gains, double ts) {
+  const study::SampledResult& s = gains == "redesign" ? d.redesign->discrete : d.discrete;
+  if (s.spectral_radius < 1.0) return;  // NaN (not realizable) is refused too
+  std::string instead;
+  if (gains == "continuous" && d.redesign && d.redesign->discrete.spectral_radius < 1.0) {
+    instead = fmt::format("--gains redesign (the discrete redesign at this Ts, spectral radius {:.4g})",
+                          d.redesign->discrete.spectral_radius);
+  }
+  if (gains == "continuous" && d.discrete.Ts_max) {
+    instead += fmt::format("{}a --ts below {:.4g} s (where these gains stay stable)",
+                           instead.empty() ? "" : ", or ", *d.discrete.Ts_max);
+  }
+  if (instead.empty()) instead = "a smaller --ts or another design";
+  throw InvalidArgument(fmt::format(
+      "export: {} ({} gains) at Ts = {} s: the linear sampled-data loop is unstable (spectral radius "
+      "{:.4g}, at least 1), so the robot would fall; use {} (--allow-unstable writes it anyway, for "
+      "bench experiments)",
+      d.id, gains, ts, s.spectral_radius, instead));
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& app) {
@@ -48,6 +97,7 @@ void add_export_command(CLI::App& app) {
   struct Options {
     std::string robot, study, design, gains, out, profile = "kit";
     double ts = 0.01;
+    bool allow_unstable = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
@@ -63,7 +113,13 @@ void add_export_command(CLI::App& app) {
       "--gains", o->gains,
       "continuous (the continuous design run digitally) or redesign (the discrete redesign); default: "
       "the redesign when the design has one");
-  cmd->add_option("--ts", o->ts, "sampling period of the controller, s, in [1e-6, 1]")->capture_default_str();
+  cmd->add_option("--ts", o->ts,
+                  "sampling period of the controller, s: a whole number of microseconds (the firmware's "
+                  "scheduler counts micros()), at least the robot's computation delay, at most 1")
+      ->capture_default_str();
+  cmd->add_flag("--allow-unstable", o->allow_unstable,
+                "write the header even when the linear sampled-data loop at --ts is unstable (spectral "
+                "radius >= 1): for bench experiments, never to balance the robot");
   cmd->add_option("--out", o->out, "the header to write (e.g. gains.h)")->required();
   cmd->callback([o] {
     const io::OutputFile out("--out", o->out);
@@ -78,6 +134,8 @@ void add_export_command(CLI::App& app) {
                       "verdict's nonlinear model); this file gives a [model]",
                       robot.origin));
     }
+    check_firmware_period(o->ts, robot);
+    check_whole_microseconds(o->ts);
     std::string id = o->design, gains = o->gains;
     if (id.empty()) {
       study::VerdictOptions vo;
@@ -113,6 +171,7 @@ void add_export_command(CLI::App& app) {
                                           o->ts, d->discrete.note));
       c = &*d->controller;
     }
+    if (!o->allow_unstable) check_stable(*d, gains, o->ts);
     report::FirmwareSource s{robot.origin,
                              origin,
                              id,

@@ -6,12 +6,13 @@
 #include <string_view>
 
 #include "motobalance/core/types.hpp"
+#include "motobalance/sim/response.hpp"
 
 namespace motobalance::cli {
 
 /// The largest number of grid points a response may have (window / dt + 1), so that a typo in
-/// --dt cannot exhaust memory.
-inline constexpr double kMaxSamples = 1e6;
+/// --dt cannot exhaust memory: the study files' limit too.
+inline constexpr double kMaxSamples = sim::kMaxGridPoints;
 
 /// One real number: the whole of `text` (surrounding blanks allowed) in C locale notation
 /// ("-9.835", "1e-7", "+2"). Throws InvalidArgument naming `option` for an empty text, trailing

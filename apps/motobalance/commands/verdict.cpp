@@ -43,19 +43,27 @@ void add_verdict_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--ts", o->ts, "sampling period of the controllers, s, in [1e-6, 1]")
+  cmd->add_option("--ts", o->ts,
+                  "sampling period of the controllers, s, in [0.001, 1] (at most 60000 samples per run; "
+                  "kit profile and Monte Carlo: at least the robot's computation delay)")
       ->capture_default_str();
   cmd->add_option("--profile", o->profile, "ideal (CONTRACT.md) or kit (sensors, duty steps, delay, battery)")
       ->capture_default_str();
   cmd->add_option("--horizon", o->horizon, "length of every run, s, in (0, 600]")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of the kit profile's sensor noise")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the kit profile's sensor noise, a whole number >= 0")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.find('-') == std::string::npos ? std::string() : "'" + v + "' is negative: it must be >= 0";
+          },
+          "UINT"))
+      ->capture_default_str();
   cmd->add_option(
          "--seeds", o->seeds,
          "kit profile: a lean counts as recovered when every one of this many noise streams recovers")
       ->capture_default_str();
   cmd->add_option("--monte-carlo", o->monte_carlo,
                   "robots of the Monte Carlo robustness run per variant (kit profile, parameters within "
-                  "±spread, a lean within ±2°); 0: none")
+                  "±spread, a lean within ±2°), at most 100000; 0: none")
       ->capture_default_str();
   cmd->add_option("--spread", o->spread,
                   "Monte Carlo: relative spread of every physical parameter, in [0, 1)")

@@ -23,9 +23,17 @@ Matrix obsv(const lti::StateSpace& sys);
 /// does not converge.
 Eigen::Index rank(const MatrixRef& M, double tol = -1.0);
 
-/// rank(ctrb(A, B)) == n, by the default rank tolerance applied to ctrb with each column scaled to
-/// unit norm, which removes the growth ||A^k B|| of the Krylov columns (it does not make the
-/// numerical rank independent of the units of the states; the Krylov caveat of rank applies).
+/// The dimension of the controllable subspace of (A, B), by the staircase reduction: orthogonal
+/// similarity transformations bring (A, B) to block upper Hessenberg form, each step finding the
+/// rank of the block that drives the states not yet reached (column-pivoted QR, absolute tolerance
+/// n eps max(||A||_F, ||B||_F)). It never forms A^k B, so it neither overflows nor suffers the
+/// Krylov matrix's decay of singular values (see rank). P. Van Dooren, "The generalized eigenstructure
+/// problem in linear system theory", IEEE Trans. Automat. Control 26 (1981) 111-129; A. Varga,
+/// "Computation of irreducible generalized state-space realizations", Kybernetika 26 (1990).
+/// Throws DimensionError for mismatched sizes, InvalidArgument for non-finite entries.
+Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B);
+
+/// controllable_dimension(A, B) == n.
 bool is_controllable(const MatrixRef& A, const MatrixRef& B);
 /// Dual of is_controllable.
 bool is_observable(const MatrixRef& A, const MatrixRef& C);

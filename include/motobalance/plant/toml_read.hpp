@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstdint>
 #include <string>
 
 #include "motobalance/core/types.hpp"
@@ -17,8 +18,12 @@ namespace motobalance::plant::toml_read {
 /// Parses TOML text; ParseError "`origin`: TOML syntax error at line L, column C: ..." otherwise
 /// (the only helper whose message names the file: there is no key yet to name).
 toml::table parse(std::string_view text, const std::string& origin);
+/// 2^53: the largest magnitude up to which every integer is exactly a double.
+inline constexpr std::int64_t kLargestExactInteger = std::int64_t{1} << 53;
+
 /// A finite number, written as an integer or a float; ParseError "`key` must be a number" for
-/// any other type, "`key` is V: it must be finite" for inf and nan.
+/// any other type, "`key` is V: it must be finite" for inf and nan, and "`key` is the integer N:
+/// ..." for an integer beyond +-kLargestExactInteger (not exactly a double: write it as a float).
 double number(const toml::node& node, const std::string& key);
 /// A string; ParseError "`key` must be a string" otherwise.
 std::string string(const toml::node& node, const std::string& key);

@@ -28,7 +28,8 @@ std::uint64_t content_hash(std::string_view text);
 /// compensator, the map from the estimate to its initial state (start()). Its functions have
 /// internal linkage (static inline): two translation units that include the headers of two
 /// designs do not merge one design's params() into the other's at link time. Throws as
-/// sim::RobotController for a controller the robot cannot run.
+/// sim::RobotController for a controller the robot cannot run, and InvalidArgument when Ts is not
+/// a whole number of microseconds (kTsMicros would round it: the firmware would run another rate).
 std::string firmware_header(const design::DigitalController& c, double v_max, const FirmwareSource& source);
 
 }  // namespace motobalance::report

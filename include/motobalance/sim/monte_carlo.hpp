@@ -17,8 +17,14 @@
 
 namespace motobalance::sim {
 
+/// The largest number of robots of one Monte Carlo. At N = 10^5 the 95 % interval of a balanced
+/// fraction near 0.99 is already +-0.06 %, and a kit robot costs about 1-1.6 ms of one core, so a
+/// variant takes minutes there: a larger N buys no precision a verdict uses, only hours and the
+/// memory of one MonteCarloRun (40 bytes) per robot.
+inline constexpr long kMaxMonteCarloRobots = 100000;
+
 /// The Monte Carlo's inputs (CONTRACT.md "verdict", `monte_carlo`).
-/// - `robots` N >= 1.
+/// - `robots` N in [1, kMaxMonteCarloRobots].
 /// - `spread` in [0, 1): every physical parameter of plant::RobotParameters (m_r, m_w, l_AB, l_AC,
 ///   I_r_B, I_w_C, K_e = K_t, R_m) is drawn independently and uniformly in nominal (1 ± spread);
 ///   K_e and K_t are one draw used for both (in SI units they are the same constant of the motor).
@@ -65,7 +71,7 @@ struct MonteCarloDraw {
 MonteCarloDraw monte_carlo_draw(const plant::RobotParameters& nominal, const MonteCarloOptions& options,
                                 std::uint64_t index);
 
-/// Throws InvalidArgument naming the option: robots < 1, spread not in [0, 1), theta0_max not in
+/// Throws InvalidArgument naming the option: robots not in [1, kMaxMonteCarloRobots], spread not in [0, 1), theta0_max not in
 /// [0, run.fall_angle), horizon not finite and > 0, threads < 1.
 void validate(const MonteCarloOptions& options);
 

@@ -39,6 +39,11 @@ enum class InputHold {
   kFoh,
 };
 
+/// The largest number of grid points (window / dt + 1) a response of the command line or of a
+/// study may have: 10^6 points of a 3-state response are tens of MB, so a typo in a step cannot
+/// exhaust memory. (time_grid's own limit, 1e8, is the last guard of the library.)
+inline constexpr double kMaxGridPoints = 1e6;
+
 /// The grid 0 : dt : t_final (inclusive): t_k = k dt for k = 0..N-1, N = floor(t_final/dt) + 1,
 /// where a ratio t_final/dt within 1e-9 (relative) of an integer counts as that integer, so
 /// that 0:0.01:5 has 501 points. Throws InvalidArgument unless t_final is finite and >= 0 and

@@ -187,6 +187,9 @@ lti::StateSpace continuous_loop(const DesignResult& d, const ModelAnalysis& mode
 ResponseResult response_result(const std::string& name, const Vector& t, const Vector& y);
 
 /// Ziegler-Nichols on the model (thesis §3.1.2): exact crossings; Ku/Pu or the reason why not.
-design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model);
+/// When design::ziegler_nichols throws (an Error: a zero numerator, a plant whose loop cannot be
+/// analysed), an empty result whose reason is "not computed: WHY" and `error` = WHY; otherwise
+/// `error` is cleared.
+design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model, std::string& error);
 
 }  // namespace motobalance::study

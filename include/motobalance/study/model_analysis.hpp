@@ -19,7 +19,11 @@ struct ModelAnalysis {
   lti::Zpk zpk;                    ///< (2.17)
   CVector poles, zeros;
   Matrix dcgain;
-  Matrix ctrb, obsv;  ///< (4.2), (4.4)
+  /// (4.2), (4.4); empty (0 x 0) when not representable: an entry A^k B (C A^k) of a large or
+  /// fast model overflows double although the model is finite.
+  Matrix ctrb, obsv;
+  /// rank(ctrb), rank(obsv); for a matrix left empty, the dimension of the controllable
+  /// (observable) subspace by the staircase form (analysis::controllable_dimension).
   Eigen::Index ctrb_rank, obsv_rank;
   /// Of -G (the thesis's rlocus(-tfu)), gains k >= 0; empty (no gains) when not computed.
   analysis::RootLocus root_locus;

@@ -33,6 +33,10 @@ struct Reproduction {
   ModelAnalysis model;
   Chapter2 chapter2;
   design::ZieglerNicholsResult ziegler_nichols;  ///< on this model (§3.1.2)
+  /// Why the Ziegler-Nichols step could not run on this model (then ziegler_nichols is empty and
+  /// its reason says the same); "" when it ran. No design needs its result, so a degenerate plant
+  /// (a zero numerator) does not stop the study.
+  std::string ziegler_nichols_error{};
   /// Ku, Pu (the boundary pair's period) and the Table 3.2 PID/PD gains from them, vs printed.
   std::vector<Comparison> zn_comparisons{};
   std::vector<DesignResult> designs{};      ///< chapters 3-5, in study order

@@ -18,8 +18,19 @@
 
 namespace motobalance::study {
 
+/// The smallest sampling period of the verdict, s (1 kHz, ten times the kit's rate). A verdict
+/// runs thousands of nonlinear runs (regions of attraction by bisection, sensitivities, noise
+/// streams), each of horizon / ts samples of `substeps` RK4 steps: at 1e-4 s a 1 s verdict took
+/// minutes, for an RK4 step far finer than the dynamics need.
+inline constexpr double kMinVerdictTs = 1e-3;
+/// The largest number of samples of one run, horizon / ts: 600 s, the longest horizon, at 100 Hz.
+inline constexpr double kMaxVerdictSamples = 60000;
+
 /// The options of `motobalance verdict`.
-/// - `ts`: the sampling period (s) the designs run at (their digital controllers and redesigns).
+/// - `ts`: the sampling period (s) the designs run at (their digital controllers and redesigns),
+///   in [kMinVerdictTs, 1], with horizon / ts at most kMaxVerdictSamples. The kit profile (and a
+///   Monte Carlo, which runs it) also needs ts >= the robot's computation delay; the ideal profile
+///   has no delay.
 /// - `profile`: "ideal" (CONTRACT.md) or "kit" (the robot file's [sensors], [actuator], [timing]).
 /// - `horizon`: the length of every run (s).
 /// - `substeps`: RK4 steps per sample (the contract asks for a step fine enough that the ROA
