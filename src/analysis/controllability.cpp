@@ -63,8 +63,8 @@ Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
   const Eigen::Index n = A.rows();
   // One tolerance for every step: orthogonal transformations keep the norms, so what falls below
   // n eps max(||A||, ||B||) is rounding of the original data.
-  const double tol = static_cast<double>(std::max<Eigen::Index>(n, 1)) * std::numeric_limits<double>::epsilon() *
-                     std::max(A.norm(), B.norm());
+  const double tol = static_cast<double>(std::max<Eigen::Index>(n, 1)) *
+                     std::numeric_limits<double>::epsilon() * std::max(A.norm(), B.norm());
   Matrix Ak = A, Bk = B;
   Eigen::Index found = 0;
   while (Ak.rows() > 0 && Bk.cols() > 0) {
@@ -87,7 +87,9 @@ Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
   return found;
 }
 
-bool is_controllable(const MatrixRef& A, const MatrixRef& B) { return controllable_dimension(A, B) == A.rows(); }
+bool is_controllable(const MatrixRef& A, const MatrixRef& B) {
+  return controllable_dimension(A, B) == A.rows();
+}
 bool is_observable(const MatrixRef& A, const MatrixRef& C) {
   return controllable_dimension(A.transpose(), C.transpose()) == A.rows();
 }

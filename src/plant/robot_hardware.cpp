@@ -68,7 +68,8 @@ void validate(const RobotHardware& hw_in) {
         if (!std::isfinite(v) || !(v >= 0)) why = "finite and not negative";
         break;
       case HardwareRule::kPositiveInteger:
-        if (!std::isfinite(v) || !(v >= 1) || v != std::floor(v) || v > 1e9) why = "a whole number in [1, 1e9]";
+        if (!std::isfinite(v) || !(v >= 1) || v != std::floor(v) || v > 1e9)
+          why = "a whole number in [1, 1e9]";
         break;
     }
     if (why != nullptr) {

@@ -44,7 +44,9 @@ std::string model_text(const study::ModelAnalysis& m) {
     out += fmt::format(
         "({} not representable in double: its entries overflow; rank = the dimension of the subspace, by "
         "the staircase form)\n",
-        m.ctrb.size() == 0 && m.obsv.size() == 0 ? "ctrb and obsv are" : m.ctrb.size() == 0 ? "ctrb is" : "obsv is");
+        m.ctrb.size() == 0 && m.obsv.size() == 0 ? "ctrb and obsv are"
+        : m.ctrb.size() == 0                     ? "ctrb is"
+                                                 : "obsv is");
   }
   return out;
 }

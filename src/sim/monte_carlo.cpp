@@ -20,8 +20,8 @@ void validate(const MonteCarloOptions& o) {
   if (o.robots < 1)
     throw InvalidArgument(fmt::format("monte carlo: robots is {}: it must be at least 1", o.robots));
   if (o.robots > kMaxMonteCarloRobots) {
-    throw InvalidArgument(fmt::format("monte carlo: robots is {}: it must be at most {}", o.robots,
-                                      kMaxMonteCarloRobots));
+    throw InvalidArgument(
+        fmt::format("monte carlo: robots is {}: it must be at most {}", o.robots, kMaxMonteCarloRobots));
   }
   if (!(o.spread >= 0 && o.spread < 1))
     throw InvalidArgument(fmt::format("monte carlo: spread is {}: it must be in [0, 1)", o.spread));

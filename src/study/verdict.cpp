@@ -121,7 +121,8 @@ sim::RegionOfAttraction roa_of(const plant::Motorcycle& m, const sim::RobotProfi
 }
 
 void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const sim::RobotProfile& p,
-              const std::optional<sim::RobotProfile>& kit, const lti::StateSpace& plant_model, const VerdictOptions& o) {
+              const std::optional<sim::RobotProfile>& kit, const lti::StateSpace& plant_model,
+              const VerdictOptions& o) {
   const sim::RobotController c(v.controller, p.v_max);
   v.roa = roa_of(m, p, c, o);
   sim::RobotRunOptions record;
@@ -225,9 +226,10 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   if (options.monte_carlo > 0) {
     VerdictOptions kit_options = options;
     kit_options.profile = "kit";
-    kit = profile_of(robot, kit_options, ts_option(options.ts) + " with --monte-carlo",
-                     fmt::format("the Monte Carlo runs the kit profile: use --ts {} or more, or no --monte-carlo",
-                                 robot.hardware.timing.computation_delay));
+    kit = profile_of(
+        robot, kit_options, ts_option(options.ts) + " with --monte-carlo",
+        fmt::format("the Monte Carlo runs the kit profile: use --ts {} or more, or no --monte-carlo",
+                    robot.hardware.timing.computation_delay));
   }
   ReproduceOptions ro;
   ro.ts = options.ts;

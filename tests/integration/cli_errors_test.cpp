@@ -152,7 +152,8 @@ TEST(CliErrors, ARobotThatOverflowsTheModelNamesTheKey) {
 namespace {
 
 // The kit's robot file with the line of `key` replaced by `line`.
-std::string kit_with(const fs::path& dir, const std::string& name, const std::string& key, const std::string& line) {
+std::string kit_with(const fs::path& dir, const std::string& name, const std::string& key,
+                     const std::string& line) {
   std::string text;
   std::ifstream kit(kSourceDir + "/robots/arduino-kit-rev2.toml");
   for (std::string l; std::getline(kit, l);) {
@@ -164,7 +165,8 @@ std::string kit_with(const fs::path& dir, const std::string& name, const std::st
 }
 
 // A one-design study, fast to run.
-const char* kOneLqr = "[[design]]\nid = \"mine\"\nkind = \"lqr\"\nQ = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nR = [[0.01]]\n";
+const char* kOneLqr =
+    "[[design]]\nid = \"mine\"\nkind = \"lqr\"\nQ = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nR = [[0.01]]\n";
 
 }  // namespace
 
@@ -175,8 +177,9 @@ TEST(CliErrors, IntegersBeyondTwoToThe53AreNamed) {
   const std::string robot = kit_with(d, "big.toml", "m_r", "m_r = 9007199254740993");
   expect_error("model --robot " + robot,
                robot + ": [robot] m_r is the integer 9007199254740993: beyond +-2^53 = 9007199254740992");
-  std::ofstream(d / "hw.toml") << "[actuator]\nduty_steps = 9223372036854775807\n[model]\nA = [[1]]\nB = [[1]]\n"
-                                  "C = [[1]]\nD = [[0]]\n";
+  std::ofstream(d / "hw.toml")
+      << "[actuator]\nduty_steps = 9223372036854775807\n[model]\nA = [[1]]\nB = [[1]]\n"
+         "C = [[1]]\nD = [[0]]\n";
   expect_error("model --robot " + (d / "hw.toml").string(),
                (d / "hw.toml").string() + ": [actuator] duty_steps is the integer 9223372036854775807");
   std::ofstream(d / "s.toml") << "[study]\ngrid = -9007199254740993\n";
@@ -190,7 +193,8 @@ TEST(CliErrors, IntegersBeyondTwoToThe53AreNamed) {
   const std::string exact = kit_with(d, "exact.toml", "m_r", "m_r = 9007199254740992");
   EXPECT_FALSE(has(run("model --robot " + exact).out, "is the integer")) << "2^53 is read";
   // An integer key given a fraction or a huge value: the rule with its range.
-  std::ofstream(d / "frac.toml") << "[actuator]\nduty_steps = 255.5\n[model]\nA = [[1]]\nB = [[1]]\nC = [[1]]\nD = [[0]]\n";
+  std::ofstream(d / "frac.toml")
+      << "[actuator]\nduty_steps = 255.5\n[model]\nA = [[1]]\nB = [[1]]\nC = [[1]]\nD = [[0]]\n";
   expect_error("model --robot " + (d / "frac.toml").string(),
                "[actuator] duty_steps is 255.5: it must be a whole number in [1, 1e9]");
   EXPECT_FALSE(fs::exists(out));
@@ -211,7 +215,8 @@ TEST(CliErrors, StudyGridsHaveTheCommandLinesLimit) {
 // report says why the step was not computed (it stopped every study, naming no file).
 TEST(CliErrors, ZieglerNicholsOnADegeneratePlantIsAFinding) {
   const fs::path d = temp_dir("zn");
-  std::ofstream(d / "blind.toml") << "[model]\nA = [[-1, 0], [0, -2]]\nB = [[1], [1]]\nC = [[0, 0]]\nD = [[0]]\n";
+  std::ofstream(d / "blind.toml")
+      << "[model]\nA = [[-1, 0], [0, -2]]\nB = [[1], [1]]\nC = [[0, 0]]\nD = [[0]]\n";
   std::ofstream(d / "s.toml")
       << "[[design]]\nid = \"mine\"\nkind = \"lqr\"\nQ = [[1, 0], [0, 1]]\nR = [[0.01]]\n";
   const CliRun r = run("reproduce --robot " + (d / "blind.toml").string() + " --study " +
@@ -231,7 +236,8 @@ TEST(CliErrors, AnOverflowingControllabilityMatrixIsNotANonFiniteModel) {
   std::string A = "A = [", B = "B = [", C = "C = [[";
   for (int i = 0; i < n; ++i) {
     A += "[";
-    for (int j = 0; j < n; ++j) A += (j ? ", " : "") + std::string(i == j ? std::to_string(-1e6 * (1 + i)) : "0");
+    for (int j = 0; j < n; ++j)
+      A += (j ? ", " : "") + std::string(i == j ? std::to_string(-1e6 * (1 + i)) : "0");
     A += std::string("]") + (i + 1 < n ? ", " : "]\n");
     B += std::string("[1]") + (i + 1 < n ? ", " : "]\n");
     C += std::string("1") + (i + 1 < n ? ", " : "]]\n");
@@ -249,14 +255,16 @@ TEST(CliErrors, AnOverflowingControllabilityMatrixIsNotANonFiniteModel) {
 TEST(CliErrors, ExportRefusesLoopsAndPeriodsTheFirmwareCannotRun) {
   const fs::path d = temp_dir("export");
   const std::string h = (d / "gains.h").string();
-  expect_error("export --design lqr.case1 --gains continuous --out " + h,
-               "export: lqr.case1 (continuous gains) at Ts = 0.01 s: the linear sampled-data loop is unstable "
-               "(spectral radius 2.826, at least 1), so the robot would fall; use --gains redesign");
+  expect_error(
+      "export --design lqr.case1 --gains continuous --out " + h,
+      "export: lqr.case1 (continuous gains) at Ts = 0.01 s: the linear sampled-data loop is unstable "
+      "(spectral radius 2.826, at least 1), so the robot would fall; use --gains redesign");
   expect_error("export --design lqr.case1 --ts 0.0100005 --out " + h,
                "--ts is 0.0100005 s: the firmware's period is a whole number of microseconds");
-  expect_error("export --design lqr.case1 --ts 0.0000015 --out " + h,
-               "--ts is 1.5e-06 s: the firmware cannot run a tick in less than the robot's computation delay, "
-               "0.0024 s");
+  expect_error(
+      "export --design lqr.case1 --ts 0.0000015 --out " + h,
+      "--ts is 1.5e-06 s: the firmware cannot run a tick in less than the robot's computation delay, "
+      "0.0024 s");
   EXPECT_FALSE(fs::exists(h));
   const CliRun forced = run("export --design lqr.case1 --gains continuous --allow-unstable --out " + h);
   EXPECT_EQ(forced.status, 0) << forced.out;
@@ -268,12 +276,14 @@ TEST(CliErrors, ExportRefusesLoopsAndPeriodsTheFirmwareCannotRun) {
 // told in the words of --ts, and only where the kit profile runs.
 TEST(CliErrors, VerdictBoundsItsCost) {
   expect_error("verdict --monte-carlo 2147483647", "--monte-carlo is 2147483647: it must lie in [0, 100000]");
-  expect_error("verdict --ts 1e-4 --horizon 1", "--ts is 0.0001 s: the verdict runs at 0.001 s (1 kHz) or slower");
+  expect_error("verdict --ts 1e-4 --horizon 1",
+               "--ts is 0.0001 s: the verdict runs at 0.001 s (1 kHz) or slower");
   expect_error("verdict --horizon 600 --ts 0.005", "1.2e+05 samples per run, more than the verdict's 60000");
   expect_error("verdict --profile kit --ts 0.002",
                "--ts is 0.002 s: the kit profile needs a sampling period of at least the robot's computation "
                "delay, 0.0024 s");
-  expect_error("verdict --ts 0.002 --monte-carlo 10", "--ts is 0.002 s with --monte-carlo: the kit profile needs");
+  expect_error("verdict --ts 0.002 --monte-carlo 10",
+               "--ts is 0.002 s with --monte-carlo: the kit profile needs");
   expect_error("verdict --seed -1", "--seed: '-1' is negative: it must be >= 0");
   // The ideal profile has no delay: the same --ts runs.
   const fs::path d = temp_dir("verdict");

@@ -53,7 +53,8 @@ void add_verdict_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the kit profile's sensor noise, a whole number >= 0")
       ->check(CLI::Validator(
           [](std::string& v) {
-            return v.find('-') == std::string::npos ? std::string() : "'" + v + "' is negative: it must be >= 0";
+            return v.find('-') == std::string::npos ? std::string()
+                                                    : "'" + v + "' is negative: it must be >= 0";
           },
           "UINT"))
       ->capture_default_str();

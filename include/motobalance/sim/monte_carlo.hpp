@@ -71,8 +71,8 @@ struct MonteCarloDraw {
 MonteCarloDraw monte_carlo_draw(const plant::RobotParameters& nominal, const MonteCarloOptions& options,
                                 std::uint64_t index);
 
-/// Throws InvalidArgument naming the option: robots not in [1, kMaxMonteCarloRobots], spread not in [0, 1), theta0_max not in
-/// [0, run.fall_angle), horizon not finite and > 0, threads < 1.
+/// Throws InvalidArgument naming the option: robots not in [1, kMaxMonteCarloRobots], spread not in [0, 1),
+/// theta0_max not in [0, run.fall_angle), horizon not finite and > 0, threads < 1.
 void validate(const MonteCarloOptions& options);
 
 /// A binomial proportion's confidence interval.

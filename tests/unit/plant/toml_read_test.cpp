@@ -44,6 +44,22 @@ TEST(TomlRead, NumbersAreFiniteIntegersOrFloats) {
   EXPECT_EQ(message([] { tr::number(Doc("[1]").x(), "x"); }), "x must be a number");
 }
 
+// toml++ will not convert an integer beyond 2^53 to a double (it is not one exactly): that was
+// "bad optional access"; every integer up to 2^53 in magnitude is read exactly.
+TEST(TomlRead, IntegersBeyondTwoToThe53AreRefusedByName) {
+  EXPECT_EQ(tr::number(Doc("9007199254740992").x(), "x"), 9007199254740992.0);
+  EXPECT_EQ(tr::number(Doc("-9007199254740992").x(), "x"), -9007199254740992.0);
+  EXPECT_EQ(message([] { tr::number(Doc("9007199254740993").x(), "[robot] m_r"); }),
+            "[robot] m_r is the integer 9007199254740993: beyond +-2^53 = 9007199254740992 an integer is not "
+            "exactly a double; write it as a float (e.g. 9.007199254740992e+15)");
+  EXPECT_NE(message([] {
+              tr::number(Doc("-9223372036854775808").x(), "x");
+            }).find("x is the integer -9223372036854775808"),
+            std::string::npos);
+  EXPECT_NE(message([] { tr::vector(Doc("[1, 9223372036854775807]").x(), "Q"); }).find("Q[2] is the integer"),
+            std::string::npos);
+}
+
 TEST(TomlRead, StringsTablesAndRequiredKeys) {
   EXPECT_EQ(tr::string(Doc("\"kit\"").x(), "name"), "kit");
   EXPECT_EQ(message([] { tr::string(Doc("3").x(), "name"); }), "name must be a string");
