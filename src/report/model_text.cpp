@@ -42,7 +42,7 @@ std::string model_text(const study::ModelAnalysis& m) {
                      m.obsv_rank, m.sys.nx(), m.obsv_rank == m.sys.nx() ? "observable" : "NOT observable");
   if (m.ctrb.size() == 0 || m.obsv.size() == 0) {
     out += fmt::format(
-        "({} not representable in double: its entries overflow; rank = the dimension of the subspace, by "
+        "({} not representable in double (entries overflow); rank = the dimension of the subspace, by "
         "the staircase form)\n",
         m.ctrb.size() == 0 && m.obsv.size() == 0 ? "ctrb and obsv are"
         : m.ctrb.size() == 0                     ? "ctrb is"

@@ -228,8 +228,9 @@ TEST(CliErrors, ZieglerNicholsOnADegeneratePlantIsAFinding) {
   EXPECT_TRUE(has(md, "numerator is zero")) << md;
 }
 
-// A finite 60-state diagonal model whose Krylov matrix overflows (1e6^59): controllable and
-// observable, not "not finite".
+// A finite 60-state diagonal model whose Krylov matrix overflows (one mode at -1e6: 1e6^59 > 1e308)
+// while its G(s) stays finite (the others at -1 ... -59): controllable and observable, not "not
+// finite".
 TEST(CliErrors, AnOverflowingControllabilityMatrixIsNotANonFiniteModel) {
   const fs::path d = temp_dir("ctrb");
   const int n = 60;
@@ -237,7 +238,7 @@ TEST(CliErrors, AnOverflowingControllabilityMatrixIsNotANonFiniteModel) {
   for (int i = 0; i < n; ++i) {
     A += "[";
     for (int j = 0; j < n; ++j)
-      A += (j ? ", " : "") + std::string(i == j ? std::to_string(-1e6 * (1 + i)) : "0");
+      A += (j ? ", " : "") + std::string(i == j ? std::to_string(i == 0 ? -1e6 : -1.0 * i) : "0");
     A += std::string("]") + (i + 1 < n ? ", " : "]\n");
     B += std::string("[1]") + (i + 1 < n ? ", " : "]\n");
     C += std::string("1") + (i + 1 < n ? ", " : "]]\n");
