@@ -61,10 +61,15 @@ Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
   check::finite("A", A);
   check::finite("B", B);
   const Eigen::Index n = A.rows();
-  // One tolerance for every step: orthogonal transformations keep the norms, so what falls below
-  // n eps max(||A||, ||B||) is rounding of the original data.
-  const double tol = static_cast<double>(std::max<Eigen::Index>(n, 1)) *
-                     std::numeric_limits<double>::epsilon() * std::max(A.norm(), B.norm());
+  // The first step's block is B itself, every later one a block of A in an orthogonal basis (which
+  // keeps norms): each is compared with the rounding of its own data, n eps ||B|| and n eps ||A||.
+  // One tolerance from max(||A||, ||B||) would call a B of small units (B -> 1e-12 B) zero, or an
+  // A of slow time units (A -> 1e-12 A) uncoupled; with two, scaling the inputs or the time changes
+  // nothing.
+  const double unit =
+      static_cast<double>(std::max<Eigen::Index>(n, 1)) * std::numeric_limits<double>::epsilon();
+  const double tol_a = unit * A.norm();
+  double tol = unit * B.norm();
   Matrix Ak = A, Bk = B;
   Eigen::Index found = 0;
   while (Ak.rows() > 0 && Bk.cols() > 0) {
@@ -83,6 +88,7 @@ Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
     const Eigen::Index rest = Ak.rows() - r;
     Bk = T.bottomLeftCorner(rest, r);
     Ak = T.bottomRightCorner(rest, rest);
+    tol = tol_a;
   }
   return found;
 }

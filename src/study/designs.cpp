@@ -474,7 +474,11 @@ design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model, std:
   error.clear();
   try {
     return design::ziegler_nichols(model.tf);
-  } catch (const Error& e) {
+  } catch (const TimebaseError&) {
+    throw;  // the model is continuous and SISO: these would be the program's errors, not the model's
+  } catch (const DimensionError&) {
+    throw;
+  } catch (const InvalidArgument& e) {  // the model's: a zero numerator
     error = e.what();
     design::ZieglerNicholsResult r;
     r.reason = "not computed: " + error;

@@ -266,6 +266,11 @@ TEST(CliErrors, ExportRefusesLoopsAndPeriodsTheFirmwareCannotRun) {
       "export --design lqr.case1 --ts 0.0000015 --out " + h,
       "--ts is 1.5e-06 s: the firmware cannot run a tick in less than the robot's computation delay, "
       "0.0024 s");
+  // These gains stay stable only below 72 µs, less than the kit's computation delay: that --ts is
+  // not suggested, only the redesign.
+  expect_error("export --design compensator.place.case4.x5 --gains continuous --out " + h,
+               "use --gains redesign (the discrete redesign at this Ts, spectral radius 0.8187) "
+               "(--allow-unstable writes it anyway");
   EXPECT_FALSE(fs::exists(h));
   const CliRun forced = run("export --design lqr.case1 --gains continuous --allow-unstable --out " + h);
   EXPECT_EQ(forced.status, 0) << forced.out;

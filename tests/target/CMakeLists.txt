@@ -11,23 +11,33 @@ set(gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The exported controllers every image carries: entry id, design, gains. One of each embedded
 # class the exporter writes (StateFeedback, Pid, ObserverCompensator as LQG and as an observer
 # compensator, StateSpaceLaw for an emulated continuous compensator). More entries: add a line.
+# Options after the gains go to export as they are: the Tustin emulation of
+# compensator.place.case4.x5 is unstable at 100 Hz (spectral radius 1.19), which export refuses
+# for a robot; the replay feeds a recorded sensor sequence and compares outputs bit for bit, so
+# that entry is there for its class (StateSpaceLaw) and is written with --allow-unstable.
 set(motobalance_target_entries
     "lqr_case2 lqr.case2 continuous"
     "pid_pidtune pid.pidtune continuous"
     "lqg_case1 lqg.case1 redesign"
     "compensator_lqr_case1_x5 compensator.lqr.case1.x5 redesign"
-    "compensator_place_case4_x5 compensator.place.case4.x5 continuous")
+    "compensator_place_case4_x5 compensator.place.case4.x5 continuous --allow-unstable")
 set(entry_ids "")
 foreach(line IN LISTS motobalance_target_entries)
   separate_arguments(f UNIX_COMMAND "${line}")
   list(GET f 0 id)
   list(GET f 1 design)
   list(GET f 2 gains)
+  set(export_options "")
+  list(LENGTH f fields)
+  if(fields GREATER 3)
+    list(SUBLIST f 3 -1 export_options)
+  endif()
   list(APPEND entry_ids ${id})
   set(header ${gen}/gains/${id}/gains.h)
   add_custom_command(OUTPUT ${header}
                      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/gains/${id}
-                     COMMAND motobalance_cli export --design ${design} --gains ${gains} --out ${header}
+                     COMMAND motobalance_cli export --design ${design} --gains ${gains} ${export_options}
+                             --out ${header}
                      DEPENDS motobalance_cli COMMENT "motobalance export --design ${design} --gains ${gains}"
                      VERBATIM)
   set(gains_header_${id} ${header})

@@ -65,7 +65,9 @@ void check_firmware_period(double ts, const plant::RobotSource& robot) {
 
 // A header whose linear sampled-data loop is unstable would make the robot fall: refused, with what
 // to do instead.
-void check_stable(const study::DigitalResult& d, const std::string& gains, double ts) {
+// `delay` is the robot's computation delay: a --ts below it is not suggested (check_firmware_period
+// would refuse it).
+void check_stable(const study::DigitalResult& d, const std::string& gains, double ts, double delay) {
   const study::SampledResult& s = gains == "redesign" ? d.redesign->discrete : d.discrete;
   if (s.spectral_radius < 1.0) return;  // NaN (not realizable) is refused too
   std::string instead;
@@ -73,9 +75,11 @@ void check_stable(const study::DigitalResult& d, const std::string& gains, doubl
     instead = fmt::format("--gains redesign (the discrete redesign at this Ts, spectral radius {:.4g})",
                           d.redesign->discrete.spectral_radius);
   }
-  if (gains == "continuous" && d.discrete.Ts_max) {
-    instead += fmt::format("{}a --ts below {:.4g} s (where these gains stay stable)",
-                           instead.empty() ? "" : ", or ", *d.discrete.Ts_max);
+  if (gains == "continuous" && d.discrete.Ts_max && *d.discrete.Ts_max > delay) {
+    instead += fmt::format(
+        "{}a --ts in [{}, {:.4g}) s (at least the computation delay, and below the "
+        "period where these gains stop being stable)",
+        instead.empty() ? "" : ", or ", delay, *d.discrete.Ts_max);
   }
   if (instead.empty()) instead = "a smaller --ts or another design";
   throw InvalidArgument(fmt::format(
@@ -171,7 +175,7 @@ void add_export_command(CLI::App& app) {
                                           o->ts, d->discrete.note));
       c = &*d->controller;
     }
-    if (!o->allow_unstable) check_stable(*d, gains, o->ts);
+    if (!o->allow_unstable) check_stable(*d, gains, o->ts, robot.hardware.timing.computation_delay);
     report::FirmwareSource s{robot.origin,
                              origin,
                              id,

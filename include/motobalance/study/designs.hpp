@@ -187,9 +187,10 @@ lti::StateSpace continuous_loop(const DesignResult& d, const ModelAnalysis& mode
 ResponseResult response_result(const std::string& name, const Vector& t, const Vector& y);
 
 /// Ziegler-Nichols on the model (thesis §3.1.2): exact crossings; Ku/Pu or the reason why not.
-/// When design::ziegler_nichols throws (an Error: a zero numerator, a plant whose loop cannot be
-/// analysed), an empty result whose reason is "not computed: WHY" and `error` = WHY; otherwise
-/// `error` is cleared.
+/// When design::ziegler_nichols refuses the model (InvalidArgument: a zero numerator), an empty
+/// result whose reason is "not computed: WHY" and `error` = WHY; otherwise `error` is cleared. Its
+/// other errors (TimebaseError, DimensionError: the model is continuous and SISO, so they are not
+/// the model's) propagate.
 design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model, std::string& error);
 
 }  // namespace motobalance::study

@@ -49,6 +49,26 @@ TEST(Controllability, StaircaseIsBasisIndependent) {
   EXPECT_EQ(controllable_dimension(Q * diagonal(6, 1.0) * Q.transpose(), Q * B), 5);
 }
 
+// Units do not decide the answer: B -> s B (the inputs' units) and A -> s A (the time's) keep the
+// controllable dimension, 4 of 5 here. One tolerance n eps max(||A||, ||B||) called B = 1e-20 ones
+// zero (dimension 0) and A = 1e-20 diag uncoupled (dimension 1).
+TEST(Controllability, StaircaseIsScaleInvariant) {
+  const Matrix A = diagonal(5, 1.0);
+  Matrix B = Matrix::Ones(5, 1);
+  B(3) = 0;
+  for (const double s : {1e-20, 1e-8, 1.0, 1e8, 1e20}) {
+    EXPECT_EQ(controllable_dimension(A, s * B), 4) << "B scaled by " << s;
+    EXPECT_EQ(controllable_dimension(s * A, B), 4) << "A scaled by " << s;
+    EXPECT_EQ(controllable_dimension(s * A, s * B), 4) << "both scaled by " << s;
+  }
+  // A coupling far below the other entries but far above rounding is a coupling.
+  Matrix W(2, 2);
+  W << -1, 0, 1e-10, -2;
+  EXPECT_EQ(controllable_dimension(W, Vector::Unit(2, 0)), 2);
+  W(1, 0) = 0;
+  EXPECT_EQ(controllable_dimension(W, Vector::Unit(2, 0)), 1);
+}
+
 // A 60-state model whose ctrb overflows (1e6^59 > 1e308) and a 200-state one whose Krylov matrix
 // loses numerical rank: both controllable.
 TEST(Controllability, LargeModelsNeitherOverflowNorLoseRank) {
