@@ -62,12 +62,14 @@ Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
   check::finite("B", B);
   const Eigen::Index n = A.rows();
   // The first step's block is B itself, every later one a block of A in an orthogonal basis (which
-  // keeps norms): each is compared with the rounding of its own data, n eps ||B|| and n eps ||A||.
-  // One tolerance from max(||A||, ||B||) would call a B of small units (B -> 1e-12 B) zero, or an
-  // A of slow time units (A -> 1e-12 A) uncoupled; with two, scaling the inputs or the time changes
-  // nothing.
-  const double unit =
-      static_cast<double>(std::max<Eigen::Index>(n, 1)) * std::numeric_limits<double>::epsilon();
+  // keeps norms): each is compared with the rounding of its own data, n^2 eps ||B|| and
+  // n^2 eps ||A|| (each step's transformations add rounding of order eps ||A||, so after n steps a
+  // block that is zero in exact arithmetic is of order n eps ||A||: diag(1, -2, -3) with
+  // B = [0; 1; 1] leaves 2.7e-15 = 3.2 eps ||A||_F where the exact value is 0). One tolerance
+  // from max(||A||, ||B||) would call a B of small units (B -> 1e-12 B) zero, or an A of slow
+  // time units (A -> 1e-12 A) uncoupled; with two, scaling the inputs or the time changes nothing.
+  const double nn = static_cast<double>(std::max<Eigen::Index>(n, 1));
+  const double unit = nn * nn * std::numeric_limits<double>::epsilon();
   const double tol_a = unit * A.norm();
   double tol = unit * B.norm();
   Matrix Ak = A, Bk = B;

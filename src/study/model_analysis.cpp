@@ -22,22 +22,21 @@ ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_loc
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
-  // A^k B of a large or fast model may overflow although the model is finite: such a matrix is not
-  // representable, is kept empty, and its rank comes from the staircase form instead.
+  // A^k B of a [model] of many states or fast modes may overflow although the rest of its analysis
+  // is finite: such a matrix is not representable, is kept empty, and its rank comes from the
+  // staircase form instead. A [robot]'s model has 3 states, so its A^2 B overflows only for
+  // entries near 1e150 or beyond, where the rest of the analysis has lost every digit already
+  // (R_m = 1e-300: computed poles 0, 0, -4e300 for +-9.8 and G(s) = 0): there the overflow is
+  // kept, and told as the model's non-finiteness with the parameters that cause it.
   Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
-  Eigen::Index co_rank = 0, ob_rank = 0;
-  if (co.allFinite()) {
-    co_rank = analysis::rank(co);
-  } else {
-    co.resize(0, 0);
-    co_rank = analysis::controllable_dimension(sys.A(), sys.B());
-  }
-  if (ob.allFinite()) {
-    ob_rank = analysis::rank(ob);
-  } else {
-    ob.resize(0, 0);
-    ob_rank = analysis::controllable_dimension(sys.A().transpose(), sys.C().transpose());
-  }
+  const auto rank_of = [&](Matrix& krylov, const Matrix& A, const Matrix& B) -> Eigen::Index {
+    if (krylov.allFinite()) return analysis::rank(krylov);
+    if (source.robot) return 0;
+    krylov.resize(0, 0);
+    return analysis::controllable_dimension(A, B);
+  };
+  const Eigen::Index co_rank = rank_of(co, sys.A(), sys.B());
+  const Eigen::Index ob_rank = rank_of(ob, sys.A().transpose(), sys.C().transpose());
   // One eigenvalue problem and one zeros computation, shared: tf is zpk2tf of the same zpk (as
   // lti::tf(sys) computes it), and the poles and zeros are its own, sorted.
   const lti::Zpk zpk = lti::zpk(sys);

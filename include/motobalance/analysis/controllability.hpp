@@ -26,7 +26,7 @@ Eigen::Index rank(const MatrixRef& M, double tol = -1.0);
 /// The dimension of the controllable subspace of (A, B), by the staircase reduction: orthogonal
 /// similarity transformations bring (A, B) to block upper Hessenberg form, each step finding the
 /// rank of the block that drives the states not yet reached (column-pivoted QR; a diagonal entry of
-/// R counts when above n eps ||B||_F in the first step, whose block is B, and n eps ||A||_F in the
+/// R counts when above n^2 eps ||B||_F in the first step, whose block is B, and n^2 eps ||A||_F in the
 /// later ones, whose blocks are parts of A: so scaling B or A by a positive number leaves the answer
 /// as it is; scaling single states does not, as for any numerical rank). It never forms A^k B, so it
 /// neither overflows nor suffers the

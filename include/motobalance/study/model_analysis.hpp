@@ -19,8 +19,9 @@ struct ModelAnalysis {
   lti::Zpk zpk;                    ///< (2.17)
   CVector poles, zeros;
   Matrix dcgain;
-  /// (4.2), (4.4); empty (0 x 0) when not representable: an entry A^k B (C A^k) of a large or
-  /// fast model overflows double although the model is finite.
+  /// (4.2), (4.4); for a [model], empty (0 x 0) when not representable: an entry A^k B (C A^k)
+  /// of a large or fast model overflows double although the model is finite. (A [robot]'s
+  /// overflowing ctrb makes analyze_model throw, naming the parameters.)
   Matrix ctrb, obsv;
   /// rank(ctrb), rank(obsv); for a matrix left empty, the dimension of the controllable
   /// (observable) subspace by the staircase form (analysis::controllable_dimension).

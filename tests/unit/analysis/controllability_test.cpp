@@ -69,6 +69,17 @@ TEST(Controllability, StaircaseIsScaleInvariant) {
   EXPECT_EQ(controllable_dimension(W, Vector::Unit(2, 0)), 1);
 }
 
+// The rounding of the transformations is not a coupling: here the last block is 2.7e-15 where it
+// is 0 exactly, above n eps ||A||_F = 2.5e-15 (that tolerance found the unreachable s = 1).
+TEST(Controllability, RoundingOfTheStaircaseIsNotACoupling) {
+  Matrix A = Matrix::Zero(3, 3);
+  A.diagonal() << 1, -2, -3;
+  Matrix B(3, 1);
+  B << 0, 1, 1;
+  EXPECT_EQ(controllable_dimension(A, B), 2);
+  EXPECT_FALSE(is_observable(A, B.transpose()));
+}
+
 // A 60-state model whose ctrb overflows (1e6^59 > 1e308) and a 200-state one whose Krylov matrix
 // loses numerical rank: both controllable.
 TEST(Controllability, LargeModelsNeitherOverflowNorLoseRank) {
