@@ -33,7 +33,10 @@ struct Options {
 };
 
 void run_kalman(const Options& o) {
-  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  // No root locus: only the report's figures draw it, and it is one eigenvalue problem per gain,
+  // nearly all of the cost for a large [model] (a 200-state one took 90 s).
+  const study::ModelAnalysis model =
+      study::analyze_model(load_robot(o.common.robot), study::RootLocusPolicy::kSkip);
   const Matrix& A = model.sys.A();
   const Matrix& C = model.sys.C();
   const Eigen::Index n = A.rows(), p = C.rows();
@@ -53,7 +56,8 @@ void run(Kind kind, const Options& o) {
   if (kind == Kind::kKalman) return run_kalman(o);
   const Grid grid = parse_grid(o.common);
   const std::optional<io::OutputFile> csv = csv_output(o.common);
-  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  const study::ModelAnalysis model =
+      study::analyze_model(load_robot(o.common.robot), study::RootLocusPolicy::kSkip);
   const Eigen::Index n = model.sys.nx(), m = model.sys.nu(), p = model.sys.ny();
   study::DesignSpec spec;
   spec.window = grid.window;

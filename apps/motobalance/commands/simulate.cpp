@@ -77,7 +77,10 @@ void run(const Options& o) {
   }
   const Grid grid = parse_grid(o.common);
   const std::optional<io::OutputFile> csv = csv_output(o.common);
-  const study::ModelAnalysis model = study::analyze_model(load_robot(o.common.robot));
+  // No root locus: only the report's figures draw it, and it is one eigenvalue problem per gain,
+  // nearly all of the cost for a large [model] (a 200-state one took 90 s).
+  const study::ModelAnalysis model =
+      study::analyze_model(load_robot(o.common.robot), study::RootLocusPolicy::kSkip);
   const Eigen::Index n = model.sys.nx();
   study::DesignResult d;
   std::optional<Vector> x0;
