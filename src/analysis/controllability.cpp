@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <lapacke.h>
 
+#include <Eigen/QR>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "motobalance/core/check.hpp"
@@ -52,23 +54,52 @@ Eigen::Index rank(const MatrixRef& M, double tol) {
   return (s.array() > tol).count();
 }
 
-namespace {
-
-// Rank of the Krylov matrix with each block column scaled to unit norm.
-bool full_krylov_rank(const MatrixRef& A, const MatrixRef& B) {
-  Matrix Co = ctrb(A, B);
-  for (Eigen::Index j = 0; j < Co.cols(); ++j) {
-    const double nj = Co.col(j).norm();
-    if (nj > 0) Co.col(j) /= nj;
+Eigen::Index controllable_dimension(const MatrixRef& A, const MatrixRef& B) {
+  check::square("A", A);
+  if (B.rows() != A.rows())
+    throw DimensionError(fmt::format("B must have {} rows (as A), got {}", A.rows(), B.rows()));
+  check::finite("A", A);
+  check::finite("B", B);
+  const Eigen::Index n = A.rows();
+  // The first step's block is B itself, every later one a block of A in an orthogonal basis (which
+  // keeps norms): each is compared with the rounding of its own data, n^2 eps ||B|| and
+  // n^2 eps ||A|| (each step's transformations add rounding of order eps ||A||, so after n steps a
+  // block that is zero in exact arithmetic is of order n eps ||A||: diag(1, -2, -3) with
+  // B = [0; 1; 1] leaves 2.7e-15 = 3.2 eps ||A||_F where the exact value is 0). One tolerance
+  // from max(||A||, ||B||) would call a B of small units (B -> 1e-12 B) zero, or an A of slow
+  // time units (A -> 1e-12 A) uncoupled; with two, scaling the inputs or the time changes nothing.
+  const double nn = static_cast<double>(std::max<Eigen::Index>(n, 1));
+  const double unit = nn * nn * std::numeric_limits<double>::epsilon();
+  const double tol_a = unit * A.norm();
+  double tol = unit * B.norm();
+  Matrix Ak = A, Bk = B;
+  Eigen::Index found = 0;
+  while (Ak.rows() > 0 && Bk.cols() > 0) {
+    // Q^T Bk = [R; 0] with column pivoting: the first r rows of the new basis span the range of Bk.
+    const Eigen::ColPivHouseholderQR<Matrix> qr(Bk);
+    const Matrix& R = qr.matrixQR();
+    Eigen::Index r = 0;
+    while (r < std::min(R.rows(), R.cols()) && std::abs(R(r, r)) > tol) ++r;
+    if (r == 0) break;
+    found += r;
+    if (r == Ak.rows()) break;
+    // Ak in the new basis; the next step works on the part not yet reached, driven by the block
+    // that couples it to the part just reached.
+    Matrix T = qr.householderQ().transpose() * Ak;
+    T = T * qr.householderQ();
+    const Eigen::Index rest = Ak.rows() - r;
+    Bk = T.bottomLeftCorner(rest, r);
+    Ak = T.bottomRightCorner(rest, rest);
+    tol = tol_a;
   }
-  return rank(Co) == A.rows();
+  return found;
 }
 
-}  // namespace
-
-bool is_controllable(const MatrixRef& A, const MatrixRef& B) { return full_krylov_rank(A, B); }
+bool is_controllable(const MatrixRef& A, const MatrixRef& B) {
+  return controllable_dimension(A, B) == A.rows();
+}
 bool is_observable(const MatrixRef& A, const MatrixRef& C) {
-  return full_krylov_rank(A.transpose(), C.transpose());
+  return controllable_dimension(A.transpose(), C.transpose()) == A.rows();
 }
 
 }  // namespace motobalance::analysis

@@ -470,8 +470,20 @@ ResponseResult response_result(const std::string& name, const Vector& t, const V
   return ResponseResult{name, t, y, sim::response_metrics(t, y, 0.0)};
 }
 
-design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model) {
-  return design::ziegler_nichols(model.tf);
+design::ZieglerNicholsResult ziegler_nichols_on(const ModelAnalysis& model, std::string& error) {
+  error.clear();
+  try {
+    return design::ziegler_nichols(model.tf);
+  } catch (const TimebaseError&) {
+    throw;  // the model is continuous and SISO: these would be the program's errors, not the model's
+  } catch (const DimensionError&) {
+    throw;
+  } catch (const InvalidArgument& e) {  // the model's: a zero numerator
+    error = e.what();
+    design::ZieglerNicholsResult r;
+    r.reason = "not computed: " + error;
+    return r;
+  }
 }
 
 DesignResult run_design(const DesignSpec& spec, const ModelAnalysis& model,

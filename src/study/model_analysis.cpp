@@ -22,7 +22,21 @@ ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_loc
   const plant::LinearMatrices m = plant::linear_matrices(source);
   const lti::StateSpace sys = plant::plant_model(m);
   const lti::StateSpace neg(sys.A(), sys.B(), -sys.C(), -sys.D());
-  const Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
+  // A^k B of a [model] of many states or fast modes may overflow although the rest of its analysis
+  // is finite: such a matrix is not representable, is kept empty, and its rank comes from the
+  // staircase form instead. A [robot]'s model has 3 states, so its A^2 B overflows only for
+  // entries near 1e150 or beyond, where the rest of the analysis has lost every digit already
+  // (R_m = 1e-300: computed poles 0, 0, -4e300 for +-9.8 and G(s) = 0): there the overflow is
+  // kept, and told as the model's non-finiteness with the parameters that cause it.
+  Matrix co = analysis::ctrb(sys), ob = analysis::obsv(sys);
+  const auto rank_of = [&](Matrix& krylov, const Matrix& A, const Matrix& B) -> Eigen::Index {
+    if (krylov.allFinite()) return analysis::rank(krylov);
+    if (source.robot) return 0;
+    krylov.resize(0, 0);
+    return analysis::controllable_dimension(A, B);
+  };
+  const Eigen::Index co_rank = rank_of(co, sys.A(), sys.B());
+  const Eigen::Index ob_rank = rank_of(ob, sys.A().transpose(), sys.C().transpose());
   // One eigenvalue problem and one zeros computation, shared: tf is zpk2tf of the same zpk (as
   // lti::tf(sys) computes it), and the poles and zeros are its own, sorted.
   const lti::Zpk zpk = lti::zpk(sys);
@@ -38,8 +52,8 @@ ModelAnalysis compute(const plant::RobotSource& source, RootLocusPolicy root_loc
       analysis::dcgain(sys),
       co,
       ob,
-      analysis::rank(co),
-      analysis::rank(ob),
+      co_rank,
+      ob_rank,
       root_locus == RootLocusPolicy::kCompute ? analysis::rlocus(neg) : analysis::RootLocus{}};
 }
 
@@ -77,9 +91,6 @@ std::string nonfinite(const plant::RobotSource& source, RootLocusPolicy root_loc
     const plant::LinearMatrices m = plant::linear_matrices(source);
     for (const std::string& s :
          {first_nonfinite("A", m.A), first_nonfinite("B", m.B), first_nonfinite("F", m.F)})
-      if (!s.empty()) return s;
-    for (const std::string& s : {first_nonfinite("ctrb", analysis::ctrb(m.A, m.B)),
-                                 first_nonfinite("obsv", analysis::obsv(m.A, m.C))})
       if (!s.empty()) return s;
     return nonfinite(compute(source, root_locus));
   } catch (const Error& e) {
