@@ -20,7 +20,9 @@ constexpr double kDeg = 0.017453292519943295;
 json deg_or_null(const std::optional<double>& v) { return v ? json(*v / kDeg) : json(nullptr); }
 json or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-json summary_json(const sim::RobotSummary& s) {
+}  // namespace
+
+json robot_summary_json(const sim::RobotSummary& s) {
   return {{"outcome", sim::to_string(s.outcome)},
           {"fell_at", or_null(s.fell_at)},
           {"max_abs_theta_deg", s.max_abs_theta / kDeg},
@@ -29,6 +31,8 @@ json summary_json(const sim::RobotSummary& s) {
           {"saturated_fraction", s.saturated_fraction},
           {"peak_wheel_speed", s.peak_wheel_speed}};
 }
+
+namespace {
 
 json margins_json(const study::VerdictDesign& d) {
   if (!d.margins) return json{{"note", d.margins_note}};
@@ -53,7 +57,7 @@ json verdict_json(const study::Verdict& v) {
            {"roa_deg", d.roa.roa / kDeg},
            {"first_failure_deg", d.roa.first_failure / kDeg},
            {"islands_deg", islands},
-           {"from_2deg", summary_json(d.from_2deg)},
+           {"from_2deg", robot_summary_json(d.from_2deg)},
            {"margins", margins_json(d)}};
     if (d.monte_carlo) {
       const sim::MonteCarloResult& mc = *d.monte_carlo;

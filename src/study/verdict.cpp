@@ -303,4 +303,77 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   return out;
 }
 
+RunResult run_variant(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
+                      const RunOptions& options) {
+  VerdictOptions vo;
+  vo.ts = options.ts;
+  vo.profile = options.profile;
+  vo.horizon = options.horizon;
+  vo.substeps = options.substeps;
+  vo.seed = options.seed;
+  check_options(vo);
+  if (!options.gains.empty() && options.gains != "continuous" && options.gains != "redesign") {
+    throw InvalidArgument(fmt::format("--gains is '{}': it must be continuous or redesign", options.gains));
+  }
+  if (!options.x0.allFinite()) {
+    throw InvalidArgument("--theta-deg, --theta-dot, --omega: the initial state must be finite");
+  }
+  if (!(std::abs(options.x0(0)) < vo.roa.fall_angle)) {
+    throw InvalidArgument(fmt::format(
+        "--theta-deg is {}: the initial lean must be below the fall angle, {}° (the robot has fallen there)",
+        options.x0(0) / kDeg, vo.roa.fall_angle / kDeg));
+  }
+  if (!robot.robot) {
+    throw InvalidArgument(fmt::format(
+        "{}: a run simulates the nonlinear equations (2.6)-(2.12), which need the physical parameters of a "
+        "[robot] table; this file gives only the matrices of a [model]",
+        robot.origin));
+  }
+  const sim::RobotProfile profile =
+      profile_of(robot, vo, ts_option(options.ts),
+                 fmt::format("use --ts {} or more, or --profile ideal (no delay)",
+                             robot.hardware.timing.computation_delay));
+  ReproduceOptions ro;
+  ro.ts = options.ts;
+  const Reproduction r = reproduce(robot, study_text, origin, ro);
+  const DigitalResult* d = nullptr;
+  std::string ids;
+  for (const auto& x : r.digital) {
+    if (x.id == options.design) d = &x;
+    ids += (ids.empty() ? "" : ", ") + x.id;
+  }
+  if (d == nullptr) {
+    throw InvalidArgument(
+        fmt::format("--design: '{}' is not a design of {} (one of: {})", options.design, origin, ids));
+  }
+  RunResult out;
+  out.id = d->id;
+  out.gains = options.gains.empty() ? (d->redesign ? "redesign" : "continuous") : options.gains;
+  const design::DigitalController* c = nullptr;
+  if (out.gains == "redesign") {
+    if (!d->redesign) {
+      throw InvalidArgument(fmt::format("--gains redesign: {} has none ({})", d->id, d->redesign_note));
+    }
+    c = &d->redesign->controller;
+  } else {
+    if (!d->controller) {
+      throw InvalidArgument(fmt::format("--gains continuous: {} is not realizable at Ts = {} s ({})", d->id,
+                                        options.ts, d->discrete.note));
+    }
+    c = &*d->controller;
+  }
+  out.method = c->method;
+  out.profile = profile;
+  out.fall_angle = vo.roa.fall_angle;
+  out.noise_key = sim::RobotNoise::stream_key(options.seed, 0);
+  sim::RobotRunOptions record;
+  record.fall_angle = vo.roa.fall_angle;
+  record.record_trajectory = true;
+  sim::RobotController controller(*c, profile.v_max);
+  const plant::Motorcycle m(*robot.robot);
+  out.run =
+      sim::simulate_robot<float>(m, profile, controller, options.x0, options.horizon, out.noise_key, record);
+  return out;
+}
+
 }  // namespace motobalance::study

@@ -33,6 +33,7 @@ SCHEMAS = {
     "motobalance.simulation/1": "simulation.schema.json",
     "motobalance.reproduction/1": "reproduction.schema.json",
     "motobalance.verdict/1": "verdict.schema.json",
+    "motobalance.run/1": "run.schema.json",
 }
 
 # Marks a key to remove in the negative checks.
@@ -71,6 +72,9 @@ PRINTED = [
     ("simulate-ts", f"simulate --K {K_LQR1} --initial --x0 0.05,0,0 --ts 0.01 --json", "motobalance.simulation/1"),
     ("simulate-pid-ts", "simulate --Kp -256 --Ki -733 --Kd -22.4 --window 3 --ts 0.01 --json",
      "motobalance.simulation/1"),
+    ("run-balances", "run --design lqr.case2 --theta-deg 2 --horizon 2 --json", "motobalance.run/1"),
+    ("run-falls-kit", "run --design lqr.case2 --gains continuous --theta-deg 11 --horizon 2 --profile kit "
+     "--seed 3 --json", "motobalance.run/1"),
 ]
 
 
@@ -203,6 +207,7 @@ def negative_checks(validators, docs):
     mc = next(i for i, x in enumerate(verdict["designs"]) if "monte_carlo" in x)
     sim = first(docs, "motobalance.simulation/1", lambda d: d["excitation"] == "initial")
     model = first(docs, "motobalance.model/1")
+    fell = first(docs, "motobalance.run/1", lambda d: d["outcome"] == "fell")
     lqr_ts = first(docs, "motobalance.design/1", lambda d: d.get("kind") == "lqr" and "redesign" in d)
     cases = [
         ("model without A", model, ["A"], DELETE),
@@ -236,6 +241,9 @@ def negative_checks(validators, docs):
         ("verdict with an unknown outcome", verdict, ["designs", 0, "from_2deg", "outcome"], "upright"),
         ("verdict with a fraction above 1", verdict, ["designs", mc, "monte_carlo", "balanced_fraction"], 1.5),
         ("verdict with an unknown profile", verdict, ["profile"], "real"),
+        ("run without initial_state", fell, ["initial_state"], DELETE),
+        ("run that fell without fell_at", fell, ["summary", "fell_at"], None),
+        ("run with an unknown outcome", fell, ["outcome"], "upright"),
     ]
     failures = []
     for name, doc, path, value in cases:

@@ -38,5 +38,7 @@ void add_simulate_command(CLI::App& app);
 void add_verdict_command(CLI::App& app);
 /// `motobalance export`: one design's gains as the firmware's header.
 void add_export_command(CLI::App& app);
+/// `motobalance run`: one design on the simulated robot from a given state.
+void add_run_command(CLI::App& app);
 
 }  // namespace motobalance::cli

@@ -124,6 +124,41 @@ struct Verdict {
 Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
                 const VerdictOptions& options = {});
 
+/// The options of `motobalance run`: one variant of one design of a study, run once by the
+/// verdict's simulator (the same profile, fall angle and noise stream as the verdict's run from 2°).
+/// - `design`: a design id of the study; `gains`: "continuous", "redesign" or "" (the redesign
+///   when the design has one, as `motobalance export`).
+/// - `profile`, `ts`, `horizon`, `substeps`: as VerdictOptions (checked the same way).
+/// - `seed`: keys the kit profile's noise; the run uses stream sim::RobotNoise::stream_key(seed, 0),
+///   the stream of the verdict's run from 2° with the same --seed.
+/// - `x0`: [θ, θ̇, ω] at t = 0 (rad, rad/s, rad/s); |θ| below the fall angle.
+struct RunOptions {
+  std::string design;
+  std::string gains;
+  std::string profile = "ideal";
+  double ts = 0.01;
+  double horizon = 10.0;
+  int substeps = 20;
+  std::uint64_t seed = 1;
+  Eigen::Vector3d x0 = Eigen::Vector3d::Zero();
+};
+
+/// One run: which variant ran (`gains` resolved, `method` of its digital controller), under which
+/// profile and fall angle (rad), with which noise key, and the run with its samples.
+struct RunResult {
+  std::string id, gains, method;
+  sim::RobotProfile profile;
+  double fall_angle = 0.0;
+  std::uint64_t noise_key = 0;
+  sim::RobotRun run;
+};
+
+/// Runs one variant from `options.x0`. Throws InvalidArgument for bad options (named by their
+/// command-line option: --design, --gains, --theta-deg, ...), a robot without parameters, and as
+/// study::reproduce.
+RunResult run_variant(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
+                      const RunOptions& options);
+
 /// The rule of Verdict::recommended, in words.
 std::string recommendation_rule();
 

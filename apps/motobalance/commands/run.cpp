@@ -1,0 +1,95 @@
+// `motobalance run`: one variant of one design on the simulated nonlinear robot from a given state.
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+
+#include "commands.hpp"
+#include "motobalance/core/error.hpp"
+#include "motobalance/io/output.hpp"
+#include "motobalance/report/json.hpp"
+#include "motobalance/report/robot_run.hpp"
+#include "motobalance/study/verdict.hpp"
+
+namespace motobalance::cli {
+
+void add_run_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "run", "run one design on the simulated nonlinear robot from a given lean: its trajectory and outcome");
+  cmd->footer(
+      "Examples:\n"
+      "  motobalance run --design lqr.case2 --theta-deg 2 --csv run.csv\n"
+      "  motobalance run --design lqr.case2 --gains continuous --profile kit --theta-deg 5 --seed 3 --json");
+  struct Options {
+    std::string robot, study, design, gains, profile = "ideal", csv;
+    double ts = 0.01, horizon = 10.0;
+    double theta_deg = 0.0, theta_dot = 0.0, omega = 0.0;
+    std::uint64_t seed = 1;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--design", o->design, "design id of the study (e.g. lqr.case2)")->required();
+  cmd->add_option(
+      "--gains", o->gains,
+      "continuous (the continuous design run digitally) or redesign (the discrete redesign); default: "
+      "the redesign when the design has one");
+  cmd->add_option(
+         "--profile", o->profile,
+         "ideal (exact state, no delay: docs/contract.md) or kit (sensors, duty steps, delay, battery)")
+      ->capture_default_str();
+  cmd->add_option("--theta-deg", o->theta_deg, "initial lean θ_0, degrees, below the fall angle (12°)")
+      ->required();
+  cmd->add_option("--theta-dot", o->theta_dot, "initial lean rate, °/s")->capture_default_str();
+  cmd->add_option("--omega", o->omega, "initial wheel speed relative to the body, rad/s")
+      ->capture_default_str();
+  cmd->add_option("--ts", o->ts,
+                  "sampling period of the controller, s, in [0.001, 1] (kit profile: at least the robot's "
+                  "computation delay)")
+      ->capture_default_str();
+  cmd->add_option("--horizon", o->horizon, "length of the run, s, in (0, 600]")->capture_default_str();
+  cmd->add_option("--seed", o->seed,
+                  "seed of the kit profile's sensor noise, a whole number >= 0 (the stream of the verdict's "
+                  "run from 2° with the same --seed)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.find('-') == std::string::npos ? std::string()
+                                                    : "'" + v + "' is negative: it must be >= 0";
+          },
+          "UINT"))
+      ->capture_default_str();
+  auto* csv_option = cmd->add_option(
+      "--csv", o->csv,
+      "write the samples to this file: t, theta, theta_dot, omega, u, measured_theta, measured_theta_dot, "
+      "measured_omega (SI units, radians)");
+  cmd->add_flag("--json", o->json, "print JSON (schema motobalance.run/1) instead of text");
+  cmd->callback([o, csv_option] {
+    std::optional<io::OutputFile> csv;
+    if (csv_option->count() > 0) csv.emplace("--csv", o->csv);
+    if (csv) check_not_inputs(*csv, {{"--robot", o->robot}, {"--study", o->study}});
+    constexpr double kDeg = 0.017453292519943295;
+    study::RunOptions ro;
+    ro.design = o->design;
+    ro.gains = o->gains;
+    ro.profile = o->profile;
+    ro.ts = o->ts;
+    ro.horizon = o->horizon;
+    ro.seed = o->seed;
+    ro.x0 = Eigen::Vector3d(o->theta_deg * kDeg, o->theta_dot * kDeg, o->omega);
+    const auto [text, origin] = load_study(o->study);
+    const plant::RobotSource robot = load_robot(o->robot);
+    const study::RunResult r = study::run_variant(robot, text, origin, ro);
+    const std::string shown = o->json ? report::dump(report::robot_run_json(r, robot, origin, ro))
+                                      : report::robot_run_text(r, robot, origin, ro);
+    std::optional<io::PendingFile> staged;
+    if (csv) staged.emplace(csv->stage(report::robot_run_csv(*r.run.trajectory)));
+    std::vector<io::Pending*> outputs;
+    if (staged) outputs.push_back(&*staged);
+    io::finish(shown, outputs);
+  });
+}
+
+}  // namespace motobalance::cli

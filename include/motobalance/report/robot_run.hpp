@@ -1,0 +1,30 @@
+// The renderings of `motobalance run` (one variant on the simulated robot): the samples as CSV,
+// the outcome as text, the JSON of schema motobalance.run/1. Pure conversion: nothing is computed here.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "motobalance/plant/robot.hpp"
+#include "motobalance/study/verdict.hpp"
+
+namespace motobalance::report {
+
+/// The header "t,theta,theta_dot,omega,u,measured_theta,measured_theta_dot,measured_omega" and one
+/// line per sample t_k (SI units, radians; u the voltage the motor receives from the command of
+/// t_k), every value with 10 significant digits. The first line is the initial state.
+std::string robot_run_csv(const sim::RobotTrajectory& t);
+
+/// The outcome in words ("balanced ...", "fell at t = ... s", "drifting ..."), as the verdict
+/// classifies a run.
+std::string robot_outcome_text(const study::RunResult& r);
+
+/// What ran and how it ended, for a terminal.
+std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& robot,
+                           const std::string& study_origin, const study::RunOptions& o);
+
+/// `motobalance run --json`: schema "motobalance.run/1".
+nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSource& robot,
+                              const std::string& study_origin, const study::RunOptions& o);
+
+}  // namespace motobalance::report

@@ -1,0 +1,91 @@
+// The renderings of one run of a variant on the simulated robot.
+#include "motobalance/report/robot_run.hpp"
+
+#include <fmt/format.h>
+
+#include "motobalance/report/json.hpp"
+#include "motobalance/report/verdict.hpp"
+
+namespace motobalance::report {
+
+namespace {
+
+constexpr double kDeg = 0.017453292519943295;
+
+}  // namespace
+
+std::string robot_run_csv(const sim::RobotTrajectory& t) {
+  std::string out = "t,theta,theta_dot,omega,u,measured_theta,measured_theta_dot,measured_omega\n";
+  for (size_t k = 0; k < t.t.size(); ++k) {
+    out += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", t.t[k],
+                       t.theta[k], t.theta_dot[k], t.omega[k], t.command[k], t.measured_theta[k],
+                       t.measured_theta_dot[k], t.measured_omega[k]);
+  }
+  return out;
+}
+
+std::string robot_outcome_text(const study::RunResult& r) {
+  const sim::RobotSummary& s = r.run.summary;
+  switch (s.outcome) {
+    case sim::RobotOutcome::kBalanced:
+      return fmt::format(
+          "balanced: never fell, and settled at the end, t = {:.4g} s (|theta| < 0.1°, "
+          "|theta_dot| < 1°/s)",
+          s.duration);
+    case sim::RobotOutcome::kFell:
+      return fmt::format("fell at t = {:.4g} s (|theta| reached {:.4g}°)", s.fell_at.value_or(s.duration),
+                         r.fall_angle / kDeg);
+    case sim::RobotOutcome::kDrifting:
+      break;
+  }
+  return fmt::format(
+      "drifting: still up at t = {:.4g} s but not settled (theta = {:.4g}°, theta_dot = {:.4g}°/s)",
+      s.duration, s.final_state.theta / kDeg, s.final_state.theta_dot / kDeg);
+}
+
+std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& robot,
+                           const std::string& study_origin, const study::RunOptions& o) {
+  const sim::RobotSummary& s = r.run.summary;
+  std::string out =
+      fmt::format("run: {} ({} gains, {}) of {} on {} ({}), {} profile, Ts = {} s", r.id, r.gains, r.method,
+                  study_origin, robot.name, robot.origin, r.profile.name, r.profile.ts);
+  if (!r.profile.exact_state || r.profile.quantize_duty) out += fmt::format(", seed {}", o.seed);
+  out += fmt::format("\nfrom theta = {:.6g}°, theta_dot = {:.6g}°/s, omega = {:.6g} rad/s, horizon {} s\n",
+                     o.x0(0) / kDeg, o.x0(1) / kDeg, o.x0(2), o.horizon);
+  out += "outcome: " + robot_outcome_text(r) + "\n";
+  out += fmt::format(
+      "max |theta| {:.4g}°, peak |u| {:.4g} V, RMS u {:.4g} V, saturated {:.1f} % of the time, peak |omega| "
+      "{:.4g} rad/s\n",
+      s.max_abs_theta / kDeg, s.peak_voltage, s.rms_voltage, 100.0 * s.saturated_fraction,
+      s.peak_wheel_speed);
+  return out;
+}
+
+nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSource& robot,
+                              const std::string& study_origin, const study::RunOptions& o) {
+  const sim::RobotSummary& s = r.run.summary;
+  nlohmann::json summary = robot_summary_json(s);
+  summary["duration"] = s.duration;
+  summary["final_state"] = {{"theta_deg", s.final_state.theta / kDeg},
+                            {"theta_dot_deg_s", s.final_state.theta_dot / kDeg},
+                            {"omega", s.final_state.omega},
+                            {"phi", s.final_state.phi}};
+  return {{"schema", "motobalance.run/1"},
+          {"robot", robot_json(robot)},
+          {"study", study_origin},
+          {"design", r.id},
+          {"gains", r.gains},
+          {"method", r.method},
+          {"profile", r.profile.name},
+          {"ts", r.profile.ts},
+          {"horizon", o.horizon},
+          {"seed", o.seed},
+          {"fall_angle_deg", r.fall_angle / kDeg},
+          {"initial_state",
+           {{"theta_deg", o.x0(0) / kDeg}, {"theta_dot_deg_s", o.x0(1) / kDeg}, {"omega", o.x0(2)}}},
+          {"outcome", sim::to_string(s.outcome)},
+          {"outcome_text", robot_outcome_text(r)},
+          {"summary", summary}};
+}
+
+}  // namespace motobalance::report

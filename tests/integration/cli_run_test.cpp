@@ -1,0 +1,163 @@
+// run: one design on the simulated robot from a given lean. The outcome and the samples are those
+// of the library's simulator called directly with the same controller, profile and state; bad
+// options exit 2 and write no CSV.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "motobalance/plant/motorcycle.hpp"
+#include "motobalance/sim/robot_controller.hpp"
+#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/study/reproduction.hpp"
+#include "support/cli_runner.hpp"
+#include "support/oracle.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace motobalance;
+
+constexpr double kDeg = 0.017453292519943295;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::vector<double>> csv_rows(const std::string& text, std::string* header) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, *header);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The same run without the command: the thesis study's continuous lqr.case2 gains at 0.01 s, the
+// kit robot, the ideal profile, run by sim::simulate_robot from [theta0, 0, 0].
+sim::RobotRun direct_run(double theta0, double horizon) {
+  const plant::RobotSource robot = plant::builtin_robot();
+  study::ReproduceOptions ro;
+  ro.ts = 0.01;
+  const study::Reproduction r =
+      study::reproduce(robot, study::builtin_thesis_study(), "built-in thesis study", ro);
+  const study::DigitalResult* d = nullptr;
+  for (const auto& x : r.digital)
+    if (x.id == "lqr.case2") d = &x;
+  EXPECT_NE(d, nullptr);
+  const sim::RobotProfile p = sim::ideal_profile(robot.robot->V_max, 0.01);
+  sim::RobotController c(*d->controller, p.v_max);
+  sim::RobotRunOptions o;
+  o.record_trajectory = true;
+  return sim::simulate_robot<float>(plant::Motorcycle(*robot.robot), p, c, Eigen::Vector3d(theta0, 0, 0),
+                                    horizon, sim::RobotNoise::stream_key(1, 0), o);
+}
+
+TEST(CliRun, SmallLeanBalancesLargeLeanFallsAsTheSimulatorSays) {
+  const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_run", "outcome");
+  for (const double lean_deg : {2.0, 11.0}) {
+    const std::string csv = (d / fmt::format("run{}.csv", lean_deg)).string();
+    const std::string args = fmt::format(
+        "run --design lqr.case2 --gains continuous --theta-deg {} --horizon 3 --csv {}", lean_deg, csv);
+    const auto text = motobalance::testing::run_cli(args);
+    ASSERT_EQ(text.status, 0) << text.out;
+    const auto js = motobalance::testing::run_cli(args + " --json", true);
+    ASSERT_EQ(js.status, 0) << js.out;
+    const nlohmann::json j = nlohmann::json::parse(js.out);
+    EXPECT_EQ(j["schema"], "motobalance.run/1");
+
+    const sim::RobotRun want = direct_run(lean_deg * kDeg, 3.0);
+    const std::string outcome = sim::to_string(want.summary.outcome);
+    EXPECT_EQ(outcome, lean_deg < 5 ? "balanced" : "fell") << lean_deg;  // the two cases the test is for
+    EXPECT_EQ(j["outcome"], outcome);
+    EXPECT_NE(text.out.find("outcome: " + outcome), std::string::npos) << text.out;
+    if (want.summary.fell_at) {
+      EXPECT_EQ(j["summary"]["fell_at"].get<double>(), *want.summary.fell_at);
+      EXPECT_NE(text.out.find(fmt::format("fell at t = {:.4g} s", *want.summary.fell_at)), std::string::npos);
+    } else {
+      EXPECT_TRUE(j["summary"]["fell_at"].is_null());
+    }
+    EXPECT_EQ(j["summary"]["peak_voltage"].get<double>(), want.summary.peak_voltage);
+
+    std::string header;
+    const auto rows = csv_rows(read(csv), &header);
+    EXPECT_EQ(header, "t,theta,theta_dot,omega,u,measured_theta,measured_theta_dot,measured_omega");
+    ASSERT_EQ(rows.size(), want.trajectory->t.size());
+    // The first row is the initial state, as given on the command line.
+    ASSERT_EQ(rows.front().size(), 8u);
+    EXPECT_EQ(rows.front()[0], 0.0);
+    EXPECT_NEAR(rows.front()[1], lean_deg * kDeg, 5e-10 * lean_deg * kDeg);  // 10 significant digits
+    EXPECT_EQ(rows.front()[2], 0.0);
+    EXPECT_EQ(rows.front()[3], 0.0);
+    // The last sample and command are the direct run's (10 significant digits in the CSV).
+    const size_t n = rows.size() - 1;
+    EXPECT_NEAR(rows[n][1], want.trajectory->theta[n], 1e-9 * std::abs(want.trajectory->theta[n]) + 1e-15);
+    EXPECT_NEAR(rows[n][4], want.trajectory->command[n],
+                1e-9 * std::abs(want.trajectory->command[n]) + 1e-15);
+  }
+}
+
+TEST(CliRun, InitialRateAndWheelSpeedAreTheFirstRow) {
+  const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_run", "state");
+  const std::string csv = (d / "run.csv").string();
+  const auto r = motobalance::testing::run_cli(
+      "run --design lqr.case2 --theta-deg -1 --theta-dot 5 --omega 20 --horizon 0.5 --profile kit --seed 4 "
+      "--csv " +
+      csv);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::string header;
+  const auto rows = csv_rows(read(csv), &header);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_NEAR(rows.front()[1], -1.0 * kDeg, 1e-12);
+  EXPECT_NEAR(rows.front()[2], 5.0 * kDeg, 1e-12);
+  EXPECT_EQ(rows.front()[3], 20.0);
+  EXPECT_EQ(rows.size(), 50u);  // 0.5 s at 0.01 s
+  EXPECT_NE(r.out.find("kit profile"), std::string::npos) << r.out;
+}
+
+TEST(CliRun, BadOptionsExitTwoAndWriteNothing) {
+  const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_run", "bad");
+  const std::string bad = (d / "bad.csv").string();
+  const std::string src = motobalance::testing::kSourceDir;
+  const std::string base = "run --csv " + bad + " ";
+  for (const std::string& args :
+       {base + "--theta-deg 2", base + "--design nope --theta-deg 2",
+        base + "--design lqr.case2 --gains sideways --theta-deg 2", base + "--design lqr.case2",
+        base + "--design lqr.case2 --theta-deg 12", base + "--design lqr.case2 --theta-deg -15",
+        base + "--design lqr.case2 --theta-deg nan", base + "--design lqr.case2 --theta-deg 2 --profile moon",
+        base + "--design lqr.case2 --theta-deg 2 --horizon 0",
+        base + "--design lqr.case2 --theta-deg 2 --seed -1",
+        base + "--design lqr.case2 --theta-deg 2 --ts 0.0001",
+        base + "--design lqr.case2 --theta-deg 2 --profile kit --ts 0.001",
+        base + "--design pid.zn --gains redesign --theta-deg 2",
+        base + "--design lqr.case2 --theta-deg 2 --robot " + src + "/robots/thesis-printed.toml"}) {
+    const auto r = motobalance::testing::run_cli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(bad)) << args;
+  }
+  // An output that is an input is refused, and left as it was.
+  const fs::path robot = d / "robot.toml";
+  fs::copy_file(fs::path(src) / "robots/arduino-kit-rev2.toml", robot);
+  const std::string before = read(robot);
+  const auto r = motobalance::testing::run_cli("run --design lqr.case2 --theta-deg 2 --robot " +
+                                               robot.string() + " --csv " + robot.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(read(robot), before);
+}
+
+}  // namespace
