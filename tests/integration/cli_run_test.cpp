@@ -16,6 +16,7 @@
 #include "motobalance/sim/robot_profile.hpp"
 #include "motobalance/sim/robot_sim.hpp"
 #include "motobalance/study/reproduction.hpp"
+#include "motobalance/study/verdict.hpp"
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
 
@@ -158,6 +159,55 @@ TEST(CliRun, BadOptionsExitTwoAndWriteNothing) {
                                                robot.string() + " --csv " + robot.string());
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_EQ(read(robot), before);
+}
+
+// The verdict's own run from 2° (its `from_2deg`), under the kit profile with its noise: run_variant
+// with the same study, profile, period, horizon and seed gives the same run, variant by variant.
+TEST(RunVariant, RepeatsTheVerdictsRunFromTwoDegrees) {
+  const char* study_text = R"(
+[study]
+name = "run test"
+grid = 0.01
+ts = 0.01
+
+[[design]]
+id = "lqr.case2"
+kind = "lqr"
+Q = [[100, 0, 0], [0, 0.25, 0], [0, 0, 1e-5]]
+R = [[0.0069]]
+)";
+  const plant::RobotSource robot = plant::builtin_robot();
+  study::VerdictOptions vo;
+  vo.profile = "kit";
+  vo.horizon = 3.0;
+  vo.seed = 7;
+  vo.seeds = 2;
+  vo.roa.scan_step = 0.5 * kDeg;
+  const study::Verdict v = study::verdict(robot, study_text, "run test", vo);
+  ASSERT_EQ(v.designs.size(), 2u);  // continuous and redesign
+  for (const study::VerdictDesign& d : v.designs) {
+    study::RunOptions ro;
+    ro.design = d.id;
+    ro.gains = d.gains;
+    ro.profile = "kit";
+    ro.horizon = 3.0;
+    ro.seed = 7;
+    ro.x0 = Eigen::Vector3d(2.0 * kDeg, 0, 0);
+    const study::RunResult r = study::run_variant(robot, study_text, "run test", ro);
+    const sim::RobotSummary& a = r.run.summary;
+    const sim::RobotSummary& b = d.from_2deg;
+    EXPECT_EQ(a.outcome, b.outcome) << d.gains;
+    EXPECT_EQ(a.fell_at, b.fell_at) << d.gains;
+    EXPECT_EQ(a.peak_voltage, b.peak_voltage) << d.gains;
+    EXPECT_EQ(a.rms_voltage, b.rms_voltage) << d.gains;
+    EXPECT_EQ(a.final_state.theta, b.final_state.theta) << d.gains;
+    EXPECT_EQ(r.run.trajectory->measured_theta, d.trajectory_2deg.measured_theta) << d.gains;  // same noise
+    // Another seed is another noise stream.
+    ro.seed = 8;
+    EXPECT_NE(study::run_variant(robot, study_text, "run test", ro).run.trajectory->measured_theta,
+              d.trajectory_2deg.measured_theta)
+        << d.gains;
+  }
 }
 
 }  // namespace
