@@ -2,8 +2,14 @@
 #include "motobalance/report/robot_run.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "motobalance/report/json.hpp"
+#include "motobalance/report/plot.hpp"
 #include "motobalance/report/verdict.hpp"
 
 namespace motobalance::report {
@@ -59,6 +65,45 @@ std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& 
       s.max_abs_theta / kDeg, s.peak_voltage, s.rms_voltage, 100.0 * s.saturated_fraction,
       s.peak_wheel_speed);
   return out;
+}
+
+std::string robot_run_figure(const study::RunResult& r, const std::string& format) {
+  const sim::RobotTrajectory& tr = *r.run.trajectory;
+  Plot theta;
+  theta.stem = "run";
+  theta.title = fmt::format("{} ({}) from θ_0 = {:.4g}° ({} profile, Ts = {} s): {}", r.id, r.gains,
+                            tr.theta.front() / kDeg, r.profile.name, r.profile.ts,
+                            sim::to_string(r.run.summary.outcome));
+  theta.xlabel = "t (s)";
+  theta.ylabel = "θ (°)";
+  theta.key = "inside right top";
+  Plot volts;
+  volts.xlabel = "t (s)";
+  volts.ylabel = "u (V)";
+  volts.key = "inside right top";
+  const Eigen::Index n = static_cast<Eigen::Index>(tr.t.size());
+  Matrix a(n, 2), b(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    a(i, 0) = b(i, 0) = tr.t[size_t(i)];
+    a(i, 1) = tr.theta[size_t(i)] / kDeg;
+    b(i, 1) = tr.command[size_t(i)];
+  }
+  theta.series.push_back({"θ", a, "lines lw 2", {}});
+  volts.series.push_back({"u applied", b, "steps lw 1.5", {}});
+  theta.below.push_back(volts);
+  // gnuplot writes beside its script: a private folder in the temporary directory, never committed,
+  // so it is removed with everything in it when `staging` goes.
+  const std::filesystem::path scratch =
+      std::filesystem::temp_directory_path() / fmt::format("motobalance-run-figure-{}", ::getpid());
+  const io::OutputFolder folder("figure", scratch);
+  const io::OutputFolder::Staging staging = folder.stage();
+  render(theta, staging, ".");
+  const std::filesystem::path file = staging.dir() / ("run." + format);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw io::OutputError(fmt::format("--figure: gnuplot wrote no {}", file.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSource& robot,

@@ -131,6 +131,23 @@ TEST(CliRun, InitialRateAndWheelSpeedAreTheFirstRow) {
   EXPECT_NE(r.out.find("kit profile"), std::string::npos) << r.out;
 }
 
+TEST(CliRun, FigureIsAPngOrAnSvg) {
+  const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_run", "figure");
+  for (const std::string ext : {"png", "svg"}) {
+    const fs::path fig = d / ("run." + ext);
+    const auto r = motobalance::testing::run_cli(
+        "run --design lqr.case2 --theta-deg 3 --horizon 1 --figure " + fig.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    const std::string bytes = read(fig);
+    if (ext == "png") {
+      EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    } else {
+      EXPECT_NE(bytes.find("<svg"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(d), fs::directory_iterator()), 2);  // nothing else left
+}
+
 TEST(CliRun, BadOptionsExitTwoAndWriteNothing) {
   const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_run", "bad");
   const std::string bad = (d / "bad.csv").string();
@@ -146,10 +163,12 @@ TEST(CliRun, BadOptionsExitTwoAndWriteNothing) {
         base + "--design lqr.case2 --theta-deg 2 --ts 0.0001",
         base + "--design lqr.case2 --theta-deg 2 --profile kit --ts 0.001",
         base + "--design pid.zn --gains redesign --theta-deg 2",
-        base + "--design lqr.case2 --theta-deg 2 --robot " + src + "/robots/thesis-printed.toml"}) {
+        base + "--design lqr.case2 --theta-deg 2 --robot " + src + "/robots/thesis-printed.toml",
+        base + "--design lqr.case2 --theta-deg 2 --figure " + (d / "run.pdf").string()}) {
     const auto r = motobalance::testing::run_cli(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(bad)) << args;
+    EXPECT_FALSE(fs::exists(d / "run.pdf")) << args;
   }
   // An output that is an input is refused, and left as it was.
   const fs::path robot = d / "robot.toml";

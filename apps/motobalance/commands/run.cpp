@@ -1,6 +1,7 @@
 // `motobalance run`: one variant of one design on the simulated nonlinear robot from a given state.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -18,10 +19,10 @@ void add_run_command(CLI::App& app) {
       "run", "run one design on the simulated nonlinear robot from a given lean: its trajectory and outcome");
   cmd->footer(
       "Examples:\n"
-      "  motobalance run --design lqr.case2 --theta-deg 2 --csv run.csv\n"
+      "  motobalance run --design lqr.case2 --theta-deg 2 --csv run.csv --figure run.png\n"
       "  motobalance run --design lqr.case2 --gains continuous --profile kit --theta-deg 5 --seed 3 --json");
   struct Options {
-    std::string robot, study, design, gains, profile = "ideal", csv;
+    std::string robot, study, design, gains, profile = "ideal", csv, figure;
     double ts = 0.01, horizon = 10.0;
     double theta_deg = 0.0, theta_dot = 0.0, omega = 0.0;
     std::uint64_t seed = 1;
@@ -65,11 +66,25 @@ void add_run_command(CLI::App& app) {
       "--csv", o->csv,
       "write the samples to this file: t, theta, theta_dot, omega, u, measured_theta, measured_theta_dot, "
       "measured_omega (SI units, radians)");
+  auto* figure_option = cmd->add_option("--figure", o->figure,
+                                        "draw θ(t) and u(t) with gnuplot to this file, FILE.png or FILE.svg");
   cmd->add_flag("--json", o->json, "print JSON (schema motobalance.run/1) instead of text");
-  cmd->callback([o, csv_option] {
-    std::optional<io::OutputFile> csv;
+  cmd->callback([o, csv_option, figure_option] {
+    const std::vector<Input> inputs{{"--robot", o->robot}, {"--study", o->study}};
+    std::optional<io::OutputFile> csv, figure;
     if (csv_option->count() > 0) csv.emplace("--csv", o->csv);
-    if (csv) check_not_inputs(*csv, {{"--robot", o->robot}, {"--study", o->study}});
+    if (csv) check_not_inputs(*csv, inputs);
+    std::string format;
+    if (figure_option->count() > 0) {
+      const std::string ext = std::filesystem::path(o->figure).extension().string();
+      if (ext != ".png" && ext != ".svg") {
+        throw InvalidArgument(fmt::format(
+            "--figure {}: the file must end in .png or .svg (the format gnuplot draws)", o->figure));
+      }
+      format = ext.substr(1);
+      figure.emplace("--figure", o->figure);
+      check_not_inputs(*figure, inputs);
+    }
     constexpr double kDeg = 0.017453292519943295;
     study::RunOptions ro;
     ro.design = o->design;
@@ -88,6 +103,9 @@ void add_run_command(CLI::App& app) {
     if (csv) staged.emplace(csv->stage(report::robot_run_csv(*r.run.trajectory)));
     std::vector<io::Pending*> outputs;
     if (staged) outputs.push_back(&*staged);
+    std::optional<io::PendingFile> drawn;
+    if (figure) drawn.emplace(figure->stage(report::robot_run_figure(r, format)));
+    if (drawn) outputs.push_back(&*drawn);
     io::finish(shown, outputs);
   });
 }

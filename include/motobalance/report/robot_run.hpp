@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "motobalance/io/output.hpp"
 #include "motobalance/plant/robot.hpp"
 #include "motobalance/study/verdict.hpp"
 
@@ -22,6 +23,11 @@ std::string robot_outcome_text(const study::RunResult& r);
 /// What ran and how it ended, for a terminal.
 std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& robot,
                            const std::string& study_origin, const study::RunOptions& o);
+
+/// θ(t) and u(t) of the run (two panels) drawn by gnuplot (report::render) in a temporary folder
+/// that is removed afterwards: the bytes of the figure, `format` "png" or "svg". Throws
+/// io::OutputError when gnuplot cannot be run or fails.
+std::string robot_run_figure(const study::RunResult& r, const std::string& format);
 
 /// `motobalance run --json`: schema "motobalance.run/1".
 nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSource& robot,
