@@ -49,15 +49,16 @@ motobalance_layer(design analysis lti core)
 target_link_libraries(motobalance_design PRIVATE motobalance_lapack)
 motobalance_layer(plant lti core)
 target_link_libraries(motobalance_plant PUBLIC tomlplusplus::tomlplusplus)
-motobalance_layer(sim plant design analysis lti core embedded)
+motobalance_layer(sim design analysis lti core)
+motobalance_layer(robot sim plant design analysis lti core embedded)
 # The batched robot loop must vectorize across robots: its fall test and min/max are if-converted
 # only when floating-point operations may be assumed not to trap (values are unchanged: IEEE results
 # are the same, only the exception flags are not kept); no contraction into fused multiply-adds, so
 # its AVX2 and AVX-512 kernels round exactly as the baseline one does (RobotBatch.EveryKernelGivesTheSameBits).
-set_source_files_properties(src/sim/robot_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
-motobalance_layer(study sim plant design analysis lti core)
+set_source_files_properties(src/robot/robot_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
+motobalance_layer(study robot sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)
-motobalance_layer(report study sim plant design analysis lti io core)
+motobalance_layer(report study robot sim plant design analysis lti io core)
 target_link_libraries(motobalance_report PUBLIC nlohmann_json::nlohmann_json)
 
 # Built-in data (default study) compiled into the study layer.
@@ -65,7 +66,7 @@ motobalance_embed_text(motobalance_study thesis_study_toml ${CMAKE_CURRENT_SOURC
 
 add_library(motobalance INTERFACE)
 target_link_libraries(motobalance INTERFACE motobalance_core motobalance_io motobalance_lti motobalance_analysis
-                                            motobalance_design motobalance_plant motobalance_sim
+                                            motobalance_design motobalance_plant motobalance_sim motobalance_robot
                                             motobalance_study motobalance_report motobalance_embedded)
 target_include_directories(motobalance INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

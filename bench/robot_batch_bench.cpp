@@ -14,7 +14,7 @@
 
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/monte_carlo.hpp"
+#include "motobalance/robot/monte_carlo.hpp"
 
 namespace {
 
@@ -34,17 +34,17 @@ embedded::StateFeedback<float, 3> kit_lqr() {
 
 void BM_BatchPlantRk4Step(benchmark::State& state) {
   const plant::Motorcycle m(plant::kit_rev2());
-  sim::RobotBatch batch(sim::ideal_profile(12.0, 0.01), 1.0);
+  robot::RobotBatch batch(robot::ideal_profile(12.0, 0.01), 1.0);
   batch.add(m, Eigen::Vector3d(0.01, 0, 0));
-  sim::RobotBatch::Lanes x{};
-  double V[sim::RobotBatch::kWidth];
-  for (int j = 0; j < sim::RobotBatch::kWidth; ++j) x.theta[j] = 0.01 + 1e-4 * j;
+  robot::RobotBatch::Lanes x{};
+  double V[robot::RobotBatch::kWidth];
+  for (int j = 0; j < robot::RobotBatch::kWidth; ++j) x.theta[j] = 0.01 + 1e-4 * j;
   for (auto _ : state) {
-    for (int j = 0; j < sim::RobotBatch::kWidth; ++j) V[j] = 0.5 - 50.0 * x.theta[j];  // keeps it bounded
+    for (int j = 0; j < robot::RobotBatch::kWidth; ++j) V[j] = 0.5 - 50.0 * x.theta[j];  // keeps it bounded
     batch.rk4_step(x, V, 5e-4);
     benchmark::DoNotOptimize(x);
   }
-  state.SetItemsProcessed(state.iterations() * sim::RobotBatch::kWidth);
+  state.SetItemsProcessed(state.iterations() * robot::RobotBatch::kWidth);
 }
 BENCHMARK(BM_BatchPlantRk4Step);
 
@@ -59,31 +59,31 @@ double process_cpu_seconds() {
 // Closed-loop samples (controller + 20 RK4 steps) of 64 robots from 2° for 10 s, with each kernel
 // the processor runs (0 baseline, 1 AVX2, 2 AVX-512; the default is the widest, see the label).
 void BM_BatchClosedLoopIdeal(benchmark::State& state) {
-  const auto kernel = static_cast<sim::RobotBatch::Kernel>(state.range(0));
-  if (!sim::RobotBatch::has_kernel(kernel)) {
+  const auto kernel = static_cast<robot::RobotBatch::Kernel>(state.range(0));
+  if (!robot::RobotBatch::has_kernel(kernel)) {
     state.SkipWithError("the processor does not run this kernel");
     for (auto _ : state) {
     }
     return;
   }
   const plant::Motorcycle m(plant::kit_rev2());
-  sim::RobotBatch batch(sim::ideal_profile(12.0, 0.01), 10.0);
-  for (int j = 0; j < sim::RobotBatch::kWidth; ++j) batch.add(m, Eigen::Vector3d(0.035 - 1e-4 * j, 0, 0));
+  robot::RobotBatch batch(robot::ideal_profile(12.0, 0.01), 10.0);
+  for (int j = 0; j < robot::RobotBatch::kWidth; ++j) batch.add(m, Eigen::Vector3d(0.035 - 1e-4 * j, 0, 0));
   batch.use_kernel(kernel);
   const embedded::StateFeedback<float, 3> law = kit_lqr();
   const double cpu_start = process_cpu_seconds();
   for (auto _ : state) {
-    const std::vector<sim::RobotSummary> s = batch.run(law);
-    if (s[0].outcome == sim::RobotOutcome::kFell) state.SkipWithError("the robot fell");
+    const std::vector<robot::RobotSummary> s = batch.run(law);
+    if (s[0].outcome == robot::RobotOutcome::kFell) state.SkipWithError("the robot fell");
     benchmark::DoNotOptimize(s.data());
   }
   // As the Monte Carlo's rows: CPU ms per 10^4 robots of 10 s.
   state.counters["cpu_ms_per_1e4"] = 1e3 * (process_cpu_seconds() - cpu_start) * 1e4 /
-                                     (static_cast<double>(state.iterations()) * sim::RobotBatch::kWidth);
-  state.SetItemsProcessed(state.iterations() * 1000 * sim::RobotBatch::kWidth);
-  state.SetLabel(kernel == sim::RobotBatch::best_kernel()
-                     ? std::string(sim::RobotBatch::kernel_name(kernel)) + " (default)"
-                     : sim::RobotBatch::kernel_name(kernel));
+                                     (static_cast<double>(state.iterations()) * robot::RobotBatch::kWidth);
+  state.SetItemsProcessed(state.iterations() * 1000 * robot::RobotBatch::kWidth);
+  state.SetLabel(kernel == robot::RobotBatch::best_kernel()
+                     ? std::string(robot::RobotBatch::kernel_name(kernel)) + " (default)"
+                     : robot::RobotBatch::kernel_name(kernel));
 }
 BENCHMARK(BM_BatchClosedLoopIdeal)
     ->Arg(0)
@@ -95,8 +95,8 @@ BENCHMARK(BM_BatchClosedLoopIdeal)
 
 // Both paths report ms per 10^4 robots, wall and CPU (all threads), so that they compare directly
 // whatever the number of robots.
-void monte_carlo(benchmark::State& state, const sim::RobotProfile& profile, long robots, bool batched) {
-  sim::MonteCarloOptions o;
+void monte_carlo(benchmark::State& state, const robot::RobotProfile& profile, long robots, bool batched) {
+  robot::MonteCarloOptions o;
   o.robots = robots;
   o.spread = 0.2;
   o.horizon = 10.0;
@@ -108,7 +108,7 @@ void monte_carlo(benchmark::State& state, const sim::RobotProfile& profile, long
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = process_cpu_seconds();
-    const sim::MonteCarloResult r = sim::monte_carlo(plant::kit_rev2(), profile, law, o);
+    const robot::MonteCarloResult r = robot::monte_carlo(plant::kit_rev2(), profile, law, o);
     cpu += process_cpu_seconds() - cpu_start;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fraction = r.balanced_fraction;
@@ -120,15 +120,15 @@ void monte_carlo(benchmark::State& state, const sim::RobotProfile& profile, long
   state.counters["wall_ms_per_1e4"] = wall * per_1e4;
   state.counters["cpu_ms_per_1e4"] = cpu * per_1e4;
   state.SetItemsProcessed(state.iterations() * robots);
-  state.SetLabel(ran_batched
-                     ? std::string("batched, ") + sim::RobotBatch::kernel_name(sim::RobotBatch::best_kernel())
-                     : std::string("robot by robot"));
+  state.SetLabel(ran_batched ? std::string("batched, ") +
+                                   robot::RobotBatch::kernel_name(robot::RobotBatch::best_kernel())
+                             : std::string("robot by robot"));
 }
 
 // The Monte Carlo (10^4 robots, ideal profile) by both paths in one run, batched (path 1,
 // the default) and robot by robot (path 0, simulate_robot), on 1 and 2 threads.
 void BM_MonteCarloIdeal(benchmark::State& state) {
-  monte_carlo(state, sim::ideal_profile(12.0, 0.01), 10000, state.range(1) != 0);
+  monte_carlo(state, robot::ideal_profile(12.0, 0.01), 10000, state.range(1) != 0);
 }
 BENCHMARK(BM_MonteCarloIdeal)
     ->ArgsProduct({{1, 2}, {1, 0}})
@@ -139,7 +139,7 @@ BENCHMARK(BM_MonteCarloIdeal)
 
 // The kit profile (sensors, delay, duty steps: robot by robot), 10^3 robots.
 void BM_MonteCarloKit(benchmark::State& state) {
-  monte_carlo(state, sim::kit_profile(plant::kit_hardware(), 12.0, 0.01), 1000, true);
+  monte_carlo(state, robot::kit_profile(plant::kit_hardware(), 12.0, 0.01), 1000, true);
 }
 BENCHMARK(BM_MonteCarloKit)
     ->Arg(1)

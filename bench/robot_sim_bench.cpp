@@ -7,7 +7,7 @@
 
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 
 namespace {
 
@@ -21,8 +21,8 @@ struct Feedback {
 };
 
 void BM_RobotPlantRk4Step(benchmark::State& state) {
-  const sim::RobotPlant plant{plant::Motorcycle(plant::kit_rev2())};
-  sim::RobotState x{0.01, 0.0, 0.0, 0.0};
+  const robot::RobotPlant plant{plant::Motorcycle(plant::kit_rev2())};
+  robot::RobotState x{0.01, 0.0, 0.0, 0.0};
   for (auto _ : state) {
     plant.rk4_step(x, 0.5 - 50.0 * x.theta, 5e-4);  // a stabilizing law keeps the state bounded
     benchmark::DoNotOptimize(x);
@@ -31,7 +31,7 @@ void BM_RobotPlantRk4Step(benchmark::State& state) {
 }
 BENCHMARK(BM_RobotPlantRk4Step);
 
-void closed_loop(benchmark::State& state, const sim::RobotProfile& profile) {
+void closed_loop(benchmark::State& state, const robot::RobotProfile& profile) {
   const plant::Motorcycle m(plant::kit_rev2());
   const plant::LinearMatrices lm = m.linearize();
   Matrix Q = Matrix::Zero(3, 3);
@@ -42,19 +42,22 @@ void closed_loop(benchmark::State& state, const sim::RobotProfile& profile) {
   const double horizon = 10.0;
   long samples = 0;
   for (auto _ : state) {
-    const sim::RobotRun run = sim::simulate_robot(m, profile, c, Eigen::Vector3d(0.035, 0, 0), horizon, 1);
-    if (run.summary.outcome == sim::RobotOutcome::kFell) state.SkipWithError("the robot fell");
+    const robot::RobotRun run =
+        robot::simulate_robot(m, profile, c, Eigen::Vector3d(0.035, 0, 0), horizon, 1);
+    if (run.summary.outcome == robot::RobotOutcome::kFell) state.SkipWithError("the robot fell");
     benchmark::DoNotOptimize(run.summary.max_abs_theta);
     samples += std::lround(std::min(run.summary.duration, horizon) / profile.ts);
   }
   state.SetItemsProcessed(samples);
 }
 
-void BM_RobotClosedLoopIdeal(benchmark::State& state) { closed_loop(state, sim::ideal_profile(12.0, 0.01)); }
+void BM_RobotClosedLoopIdeal(benchmark::State& state) {
+  closed_loop(state, robot::ideal_profile(12.0, 0.01));
+}
 BENCHMARK(BM_RobotClosedLoopIdeal)->Unit(benchmark::kMillisecond);
 
 void BM_RobotClosedLoopKit(benchmark::State& state) {
-  closed_loop(state, sim::kit_profile(plant::kit_hardware(), 12.0, 0.01));
+  closed_loop(state, robot::kit_profile(plant::kit_hardware(), 12.0, 0.01));
 }
 BENCHMARK(BM_RobotClosedLoopKit)->Unit(benchmark::kMillisecond);
 

@@ -1,7 +1,7 @@
 # motobalance_layer(name [deps...]): a static library from src/<name>/*.cpp with the public
 # headers in include/motobalance/<name>/. Dependencies are the lower layers it may include
-# (`embedded`, the header-only folder, is linked publicly: sim's headers (embedded_params,
-# monte_carlo, robot_batch) hold its types, so the layers above sim see it too).
+# (`embedded`, the header-only folder, is linked publicly: robot's headers (embedded_params,
+# monte_carlo, robot_batch) hold its types, so the layers above robot see it too).
 #
 # The wall: a layer is compiled with its own include root, layer-include/<name>/ in the build tree,
 # whose motobalance/ folder holds one symbolic link per visible layer (itself and the transitive

@@ -20,7 +20,7 @@ constexpr double kDeg = 0.017453292519943295;
 
 }  // namespace
 
-std::string robot_run_csv(const sim::RobotTrajectory& t) {
+std::string robot_run_csv(const robot::RobotTrajectory& t) {
   std::string out = "t,theta,theta_dot,omega,u,measured_theta,measured_theta_dot,measured_omega\n";
   for (size_t k = 0; k < t.t.size(); ++k) {
     out += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", t.t[k],
@@ -31,24 +31,24 @@ std::string robot_run_csv(const sim::RobotTrajectory& t) {
 }
 
 std::string robot_outcome_text(const study::RunResult& r) {
-  const sim::RobotSummary& s = r.run.summary;
+  const robot::RobotSummary& s = r.run.summary;
   switch (s.outcome) {
-    case sim::RobotOutcome::kBalanced:
+    case robot::RobotOutcome::kBalanced:
       return fmt::format(
           "balanced: never fell, and settled over the last {:.4g} s up to t = {:.4g} s (|theta| < {:.4g}°, "
           "|theta_dot| < {:.4g}°/s; at most {:.3g}° and {:.3g}°/s)",
           r.run_options.settle_window, s.duration, r.run_options.settled_angle / kDeg,
           r.run_options.settled_rate / kDeg, s.window_max_theta / kDeg, s.window_max_theta_dot / kDeg);
-    case sim::RobotOutcome::kFell:
+    case robot::RobotOutcome::kFell:
       return fmt::format("fell at t = {:.4g} s (|theta| reached {:.4g}°)", s.fell_at.value_or(s.duration),
                          r.fall_angle / kDeg);
-    case sim::RobotOutcome::kLimitCycle:
+    case robot::RobotOutcome::kLimitCycle:
       return fmt::format(
           "limit_cycle: never fell and stayed within {:.4g}° of upright over the last {:.4g} s, but did not "
           "settle (at most {:.3g}° and {:.3g}°/s there)",
           r.run_options.upright_angle / kDeg, r.run_options.settle_window, s.window_max_theta / kDeg,
           s.window_max_theta_dot / kDeg);
-    case sim::RobotOutcome::kDrifting:
+    case robot::RobotOutcome::kDrifting:
       break;
   }
   return fmt::format(
@@ -60,7 +60,7 @@ std::string robot_outcome_text(const study::RunResult& r) {
 
 std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& robot,
                            const std::string& study_origin, const study::RunOptions& o) {
-  const sim::RobotSummary& s = r.run.summary;
+  const robot::RobotSummary& s = r.run.summary;
   std::string out = fmt::format("run: {} ({} gains, {}) of {} on {} ({}), {} profile, Ts = {} s", r.id,
                                 study::to_string(r.gains), r.method, study_origin, robot.name, robot.origin,
                                 r.profile.name, r.profile.ts);
@@ -77,12 +77,12 @@ std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& 
 }
 
 std::string robot_run_figure(const study::RunResult& r, const std::string& format) {
-  const sim::RobotTrajectory& tr = *r.run.trajectory;
+  const robot::RobotTrajectory& tr = *r.run.trajectory;
   Plot theta;
   theta.stem = "run";
   theta.title = fmt::format("{} ({}) from θ_0 = {:.4g}° ({} profile, Ts = {} s): {}", r.id,
                             study::to_string(r.gains), tr.theta.front() / kDeg, r.profile.name, r.profile.ts,
-                            sim::to_string(r.run.summary.outcome));
+                            robot::to_string(r.run.summary.outcome));
   theta.xlabel = "t (s)";
   theta.ylabel = "θ (°)";
   theta.key = "inside right top";
@@ -117,7 +117,7 @@ std::string robot_run_figure(const study::RunResult& r, const std::string& forma
 
 nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSource& robot,
                               const std::string& study_origin, const study::RunOptions& o) {
-  const sim::RobotSummary& s = r.run.summary;
+  const robot::RobotSummary& s = r.run.summary;
   nlohmann::json summary = robot_summary_json(s);
   summary["duration"] = s.duration;
   summary["final_state"] = {{"theta_deg", s.final_state.theta / kDeg},
@@ -137,7 +137,7 @@ nlohmann::json robot_run_json(const study::RunResult& r, const plant::RobotSourc
           {"fall_angle_deg", r.fall_angle / kDeg},
           {"initial_state",
            {{"theta_deg", o.x0(0) / kDeg}, {"theta_dot_deg_s", o.x0(1) / kDeg}, {"omega", o.x0(2)}}},
-          {"outcome", sim::to_string(s.outcome)},
+          {"outcome", robot::to_string(s.outcome)},
           {"outcome_text", robot_outcome_text(r)},
           {"summary", summary}};
 }

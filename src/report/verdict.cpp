@@ -22,8 +22,8 @@ json or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullpt
 
 }  // namespace
 
-json robot_summary_json(const sim::RobotSummary& s) {
-  return {{"outcome", sim::to_string(s.outcome)},
+json robot_summary_json(const robot::RobotSummary& s) {
+  return {{"outcome", robot::to_string(s.outcome)},
           {"fell_at", or_null(s.fell_at)},
           {"max_abs_theta_deg", s.max_abs_theta / kDeg},
           {"peak_voltage", s.peak_voltage},
@@ -45,9 +45,9 @@ json margins_json(const study::VerdictDesign& d) {
           {"delay_margin_s", or_null(m.delay_margin)}};
 }
 
-json roa_test_json(const sim::RegionOfAttraction& r) {
+json roa_test_json(const robot::RegionOfAttraction& r) {
   json failures = json::array();
-  for (const sim::RoaFailure& f : r.failures)
+  for (const robot::RoaFailure& f : r.failures)
     failures.push_back({{"theta_deg", f.theta / kDeg}, {"stream", f.stream}});
   return {{"scan_end_deg", r.scan_end / kDeg},
           {"noisy", r.noisy},
@@ -64,30 +64,30 @@ json roa_test_json(const sim::RegionOfAttraction& r) {
 
 namespace {
 
-// The up fraction (sim::stays_up) of the robots whose initial |θ| lies in [lo, hi), with its
+// The up fraction (robot::stays_up) of the robots whose initial |θ| lies in [lo, hi), with its
 // Wilson interval.
 struct LeanBin {
   double lo, hi;
   long robots = 0, up = 0;
-  sim::ProportionInterval interval{};
+  robot::ProportionInterval interval{};
 };
 
-std::vector<LeanBin> lean_bins(const sim::MonteCarloResult& mc) {
+std::vector<LeanBin> lean_bins(const robot::MonteCarloResult& mc) {
   std::vector<LeanBin> bins{{0.0, 2.0 * kDeg}, {2.0 * kDeg, 90.0 * kDeg}};
-  for (const sim::MonteCarloRun& r : mc.runs) {
+  for (const robot::MonteCarloRun& r : mc.runs) {
     for (LeanBin& b : bins) {
       if (std::abs(r.theta0) >= b.lo && std::abs(r.theta0) < b.hi) {
         ++b.robots;
-        if (sim::stays_up(r.outcome)) ++b.up;
+        if (robot::stays_up(r.outcome)) ++b.up;
       }
     }
   }
   for (LeanBin& b : bins)
-    if (b.robots > 0) b.interval = sim::wilson_interval(b.up, b.robots);
+    if (b.robots > 0) b.interval = robot::wilson_interval(b.up, b.robots);
   return bins;
 }
 
-json monte_carlo_json(const sim::MonteCarloResult& mc) {
+json monte_carlo_json(const robot::MonteCarloResult& mc) {
   json bins = json::array();
   for (const LeanBin& b : lean_bins(mc)) {
     bins.push_back({{"from_deg", b.lo / kDeg},
@@ -248,7 +248,7 @@ std::string verdict_text(const study::Verdict& v) {
           : fmt::format("; the edge confirmed under {0} more streams and {0} pooled runs below it "
                         "without a failure (failure rate < {1:.2f} % at 95 %)",
                         v.options.seeds,
-                        100.0 * sim::zero_failure_bound(v.options.seeds, sim::kRoaConfidence)));
+                        100.0 * robot::zero_failure_bound(v.options.seeds, robot::kRoaConfidence)));
   std::vector<size_t> order(v.designs.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -260,8 +260,8 @@ std::string verdict_text(const study::Verdict& v) {
     const auto& s = d.from_2deg;
     out +=
         fmt::format("{:<22} {:<10} {:>8.4f} {:>9.3f}  {:<11} {:>8.2f} {:>7.2f} {:>6.2f} {:>7}\n", d.id,
-                    study::to_string(d.gains), d.spectral_radius, d.roa.roa / kDeg, sim::to_string(s.outcome),
-                    s.max_abs_theta / kDeg, s.peak_voltage, s.rms_voltage,
+                    study::to_string(d.gains), d.spectral_radius, d.roa.roa / kDeg,
+                    robot::to_string(s.outcome), s.max_abs_theta / kDeg, s.peak_voltage, s.rms_voltage,
                     d.margins && d.margins->gain_lower ? fmt::format("{:.3f}", *d.margins->gain_lower) : "-");
   }
   for (const auto& [id, why] : v.skipped) out += fmt::format("{}: not run ({})\n", id, why);
@@ -307,7 +307,7 @@ Plot time_figure(const study::Verdict& v) {
   double t_end = 0.0;
   for (size_t k : shown(v)) {
     const study::VerdictDesign& d = v.designs[k];
-    const sim::RobotTrajectory& tr = d.trajectory_2deg;
+    const robot::RobotTrajectory& tr = d.trajectory_2deg;
     const Eigen::Index n = static_cast<Eigen::Index>(tr.t.size());
     Matrix a(n, 2), b(n, 2);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -392,7 +392,7 @@ Plot monte_carlo_figure(const study::Verdict& v) {
     const study::VerdictDesign& d = v.designs[k];
     if (!d.monte_carlo) continue;
     std::vector<double> count(size_t(bins), 0.0);
-    for (const sim::MonteCarloRun& run : d.monte_carlo->runs) {
+    for (const robot::MonteCarloRun& run : d.monte_carlo->runs) {
       const int b = std::min(bins - 1, static_cast<int>(run.max_abs_theta / kDeg / kBin));
       count[size_t(std::max(0, b))] += 1.0;
     }
@@ -435,7 +435,7 @@ std::string hardware_section(const study::Verdict& v) {
   return md;
 }
 
-std::string mc_cell(const std::optional<sim::MonteCarloResult>& mc) {
+std::string mc_cell(const std::optional<robot::MonteCarloResult>& mc) {
   if (!mc) return "-";
   return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100.0 * mc->up_fraction, 100.0 * mc->up_interval.low,
                      100.0 * mc->up_interval.high);
@@ -484,7 +484,7 @@ std::string scenario_section(const study::Verdict& v) {
                       d.roa.roa / kDeg, d.scenarios_complete ? "" : "≤ ", d.worst_roa / kDeg,
                       d.worst_scenario ? v.scenarios[*d.worst_scenario].name : "nominal");
     if (mc) {
-      const sim::MonteCarloResult* worst = nullptr;
+      const robot::MonteCarloResult* worst = nullptr;
       for (const study::ScenarioRun& r : d.scenarios)
         if (r.run && r.monte_carlo && (!worst || r.monte_carlo->up_fraction < worst->up_fraction))
           worst = &*r.monte_carlo;
@@ -528,7 +528,7 @@ std::string scenario_section(const study::Verdict& v) {
 // The region of attraction's method and claim, and for a noisy profile its test per variant.
 std::string roa_method(const study::Verdict& v) {
   const bool noisy = v.options.profile != "ideal";
-  const double bound = 100.0 * sim::zero_failure_bound(v.options.seeds, sim::kRoaConfidence);
+  const double bound = 100.0 * robot::zero_failure_bound(v.options.seeds, robot::kRoaConfidence);
   std::string md = fmt::format(
       "- Region of attraction: every lean on a {:.3g}° grid tried upward under noise stream 0{} (a failing "
       "band "
@@ -545,7 +545,7 @@ std::string roa_method(const study::Verdict& v) {
       "{1:.2f} % at 95 % confidence (0 failures in {0} runs).\n",
       v.options.seeds, bound);
   for (const study::VerdictDesign& d : v.designs) {
-    const sim::RegionOfAttraction& r = d.roa;
+    const robot::RegionOfAttraction& r = d.roa;
     if (r.roa <= 0.0 && r.failures.empty()) continue;
     std::string met;
     for (size_t i = 0; i < r.failures.size() && i < 4; ++i)
@@ -566,7 +566,7 @@ std::string roa_method(const study::Verdict& v) {
 }
 
 std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
-  const sim::RobotRunOptions run_options{};  // the verdict's runs use the default thresholds
+  const robot::RobotRunOptions run_options{};  // the verdict's runs use the default thresholds
   std::string md = "# The real robot\n\n";
   md += fmt::format(
       "Every design of the study ({}), its continuous gains run digitally and its discrete redesign, run by "
@@ -645,7 +645,7 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
         "| {} | {} | {} | {} | {:.3f} | {} | {}{} | {:.2f} | {:.2f} | {:.2f} | {:.0f} % | {:.0f} | {} | {} | "
         "{} |{}\n",
         d.id, study::to_string(d.gains), d.controller.method, num(d.spectral_radius, 6), d.roa.roa / kDeg,
-        islands.empty() ? "-" : islands, sim::to_string(s.outcome),
+        islands.empty() ? "-" : islands, robot::to_string(s.outcome),
         s.fell_at ? fmt::format(" at {:.2f} s", *s.fell_at) : "", s.max_abs_theta / kDeg, s.peak_voltage,
         s.rms_voltage, 100.0 * s.saturated_fraction, s.peak_wheel_speed, gm, pm, dm, mc);
   }

@@ -12,9 +12,9 @@
 #include "motobalance/core/parallel.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/plant/robot_scenarios.hpp"
-#include "motobalance/sim/robot_controller.hpp"
-#include "motobalance/sim/robot_limits.hpp"
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_controller.hpp"
+#include "motobalance/robot/robot_limits.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 #include "motobalance/study/digital.hpp"
 #include "motobalance/study/reproduction.hpp"
 
@@ -53,11 +53,11 @@ void check_options(const VerdictOptions& o) {
     throw InvalidArgument(fmt::format("--substeps is {}: it must lie in [1, 10000]", o.substeps));
   }
   if (o.threads < 0) throw InvalidArgument(fmt::format("--threads is {}: it must be >= 0", o.threads));
-  if (o.monte_carlo < 0 || o.monte_carlo > sim::kMaxMonteCarloRobots) {
+  if (o.monte_carlo < 0 || o.monte_carlo > robot::kMaxMonteCarloRobots) {
     throw InvalidArgument(fmt::format(
         "--monte-carlo is {}: it must lie in [0, {}] (more robots sharpen the balanced fraction's "
         "interval no further than +-0.06 % and cost hours)",
-        o.monte_carlo, sim::kMaxMonteCarloRobots));
+        o.monte_carlo, robot::kMaxMonteCarloRobots));
   }
   if (!(std::isfinite(o.spread) && o.spread >= 0.0 && o.spread < 1.0)) {
     throw InvalidArgument(fmt::format("--spread is {}: it must lie in [0, 1)", o.spread));
@@ -80,24 +80,24 @@ void check_kit_ts(const plant::RobotSource& robot, const std::string& what, cons
 }
 
 // `what` names the sampling period in messages ("--ts is 0.01 s").
-sim::RobotProfile profile_of(const plant::RobotSource& robot, const VerdictOptions& o,
-                             const std::string& what, const std::string& remedy) {
+robot::RobotProfile profile_of(const plant::RobotSource& robot, const VerdictOptions& o,
+                               const std::string& what, const std::string& remedy) {
   const double v_max = robot.robot->V_max;
-  if (o.profile != "kit") return sim::ideal_profile(v_max, o.ts, o.substeps);
+  if (o.profile != "kit") return robot::ideal_profile(v_max, o.ts, o.substeps);
   const plant::TimingParameters& t = robot.hardware.timing;
   if (t.computation_delay + t.computation_jitter > o.ts) check_kit_ts(robot, what, remedy);
-  return sim::kit_profile(robot.hardware, v_max, o.ts, o.substeps);
+  return robot::kit_profile(robot.hardware, v_max, o.ts, o.substeps);
 }
 
 std::string ts_option(double ts) { return fmt::format("--ts is {} s", ts); }
 
 // One run of `c` on the robot from the lean theta0 at rest.
-sim::RobotSummary run_from(const plant::Motorcycle& m, const sim::RobotProfile& p,
-                           const sim::RobotController& c, double theta0, const VerdictOptions& o,
-                           const sim::RobotRunOptions& ro, std::uint64_t stream = 0) {
-  sim::RobotController copy = c;
-  const std::uint64_t seed = sim::RobotNoise::stream_key(o.seed, stream);
-  return sim::simulate_robot<float>(m, p, copy, Eigen::Vector3d(theta0, 0.0, 0.0), o.horizon, seed, ro)
+robot::RobotSummary run_from(const plant::Motorcycle& m, const robot::RobotProfile& p,
+                             const robot::RobotController& c, double theta0, const VerdictOptions& o,
+                             const robot::RobotRunOptions& ro, std::uint64_t stream = 0) {
+  robot::RobotController copy = c;
+  const std::uint64_t seed = robot::RobotNoise::stream_key(o.seed, stream);
+  return robot::simulate_robot<float>(m, p, copy, Eigen::Vector3d(theta0, 0.0, 0.0), o.horizon, seed, ro)
       .summary;
 }
 
@@ -113,38 +113,38 @@ struct Candidate {
 // attraction"): stream s of the search is the noise key RobotNoise::stream_key(seed, s), so its
 // stream 0 is the run from 2°'s; the profiles with noise (the kit's) confirm the edge with
 // `seeds` streams. `upper_bound`: the from-rest limit, which no controller passes.
-sim::RegionOfAttraction roa_of(const plant::Motorcycle& m, const sim::RobotProfile& p,
-                               const sim::RobotController& c, const VerdictOptions& o,
-                               const std::optional<double>& upper_bound, bool confirm = true) {
-  sim::RobotRunOptions ro;
+robot::RegionOfAttraction roa_of(const plant::Motorcycle& m, const robot::RobotProfile& p,
+                                 const robot::RobotController& c, const VerdictOptions& o,
+                                 const std::optional<double>& upper_bound, bool confirm = true) {
+  robot::RobotRunOptions ro;
   ro.fall_angle = o.roa.fall_angle;
   ro.stop_off_upright = true;  // the search asks "does it stay up": a run stops once it cannot
-  sim::RoaOptions roa = o.roa;
+  robot::RoaOptions roa = o.roa;
   roa.noisy = confirm && !(p.exact_state && !p.quantize_duty);  // the ideal profile has no noise
   roa.confirm_streams = o.seeds;
   roa.upper_bound = upper_bound;
-  return sim::region_of_attraction(
+  return robot::region_of_attraction(
       [&](double theta0, std::uint64_t stream) {
-        return sim::stays_up(run_from(m, p, c, theta0, o, ro, stream).outcome);
+        return robot::stays_up(run_from(m, p, c, theta0, o, ro, stream).outcome);
       },
       roa);
 }
 
 // The limits of the plant the runs use (its friction and power chain), at the largest command the
 // profile's actuator applies; with a computation delay also from the runs' dead start.
-VerdictLimits limits_of(const plant::Motorcycle& m, const sim::RobotProfile& profile,
+VerdictLimits limits_of(const plant::Motorcycle& m, const robot::RobotProfile& profile,
                         const VerdictOptions& o) {
-  sim::LimitOptions lo;
+  robot::LimitOptions lo;
   lo.v_max = profile.v_limit();
-  const sim::RobotPlant limit_plant(m, sim::plant_options(profile));
+  const robot::RobotPlant limit_plant(m, robot::plant_options(profile));
   VerdictLimits out;
-  out.static_limit = sim::static_limit(limit_plant, lo.v_max);
-  const sim::FromRestLimit from_rest = sim::from_rest_limit(limit_plant, lo);
+  out.static_limit = robot::static_limit(limit_plant, lo.v_max);
+  const robot::FromRestLimit from_rest = robot::from_rest_limit(limit_plant, lo);
   out.from_rest = std::min(from_rest.theta0, o.roa.fall_angle);
   out.from_rest_is_upper_bound = from_rest.upper_bound;
   if (profile.computation_delay > 0) {
     lo.dead_time = profile.computation_delay;
-    out.from_rest_dead_start = std::min(sim::from_rest_limit(limit_plant, lo).theta0, o.roa.fall_angle);
+    out.from_rest_dead_start = std::min(robot::from_rest_limit(limit_plant, lo).theta0, o.roa.fall_angle);
   }
   out.fall = o.roa.fall_angle;
   return out;
@@ -154,25 +154,26 @@ VerdictLimits limits_of(const plant::Motorcycle& m, const sim::RobotProfile& pro
 // eligibility rule's robustness. The robots from larger leans are drawn up to the nominal region of
 // attraction, beyond the physical limit of the weaker robots of the spread, so their fraction is
 // reported, not required.
-double near_upright_up_fraction(const sim::MonteCarloResult& mc) {
+double near_upright_up_fraction(const robot::MonteCarloResult& mc) {
   long n = 0, up = 0;
-  for (const sim::MonteCarloRun& r : mc.runs) {
+  for (const robot::MonteCarloRun& r : mc.runs) {
     if (std::abs(r.theta0) >= 2.0 * kDeg) continue;
     ++n;
-    if (sim::stays_up(r.outcome)) ++up;
+    if (robot::stays_up(r.outcome)) ++up;
   }
   return n > 0 ? static_cast<double>(up) / static_cast<double>(n) : 1.0;
 }
 
 // The Monte Carlo's leans: uniform in ±max(2°, the variant's region of attraction), so that it
 // covers the near-upright leans and every lean the variant claims to recover from.
-double monte_carlo_lean(const sim::RegionOfAttraction& roa) { return std::max(2.0 * kDeg, roa.roa); }
+double monte_carlo_lean(const robot::RegionOfAttraction& roa) { return std::max(2.0 * kDeg, roa.roa); }
 
-std::optional<sim::MonteCarloResult> monte_carlo_of(const plant::Motorcycle& m, const sim::RobotProfile& kit,
-                                                    const sim::RobotController& c, double lean,
-                                                    const VerdictOptions& o) {
+std::optional<robot::MonteCarloResult> monte_carlo_of(const plant::Motorcycle& m,
+                                                      const robot::RobotProfile& kit,
+                                                      const robot::RobotController& c, double lean,
+                                                      const VerdictOptions& o) {
   if (o.monte_carlo <= 0) return std::nullopt;
-  sim::MonteCarloOptions mc;
+  robot::MonteCarloOptions mc;
   mc.robots = o.monte_carlo;
   mc.spread = o.spread;
   mc.horizon = o.horizon;
@@ -180,23 +181,23 @@ std::optional<sim::MonteCarloResult> monte_carlo_of(const plant::Motorcycle& m, 
   mc.threads = 1;  // the variants (or scenarios) already run in parallel
   mc.run.fall_angle = o.roa.fall_angle;
   mc.theta0_max = std::min(lean, std::nextafter(o.roa.fall_angle, 0.0));
-  return sim::monte_carlo<float>(m.parameters(), kit, c, mc);
+  return robot::monte_carlo<float>(m.parameters(), kit, c, mc);
 }
 
-// The largest push on the running loop (rad/s; sim::RobotRunOptions::push_rate) that every one of
+// The largest push on the running loop (rad/s; robot::RobotRunOptions::push_rate) that every one of
 // kPushStreams noise streams recovers from: balanced upright until kPushTime, pushed, and judged by
 // the run's outcome at the horizon. Bisection from a bracket found by doubling; 0 when the loop does
 // not even stay up unpushed.
-double push_tolerance(const plant::Motorcycle& m, const sim::RobotProfile& p, const sim::RobotController& c,
-                      const VerdictOptions& o) {
+double push_tolerance(const plant::Motorcycle& m, const robot::RobotProfile& p,
+                      const robot::RobotController& c, const VerdictOptions& o) {
   const auto recovers = [&](double rate) {
-    sim::RobotRunOptions ro;
+    robot::RobotRunOptions ro;
     ro.fall_angle = o.roa.fall_angle;
     ro.push_time = kPushTime;
     ro.push_rate = rate;
     const int streams = p.exact_state && p.computation_jitter == 0 ? 1 : kPushStreams;  // no noise: one
     for (int s = 0; s < streams; ++s)
-      if (!sim::stays_up(run_from(m, p, c, 0.0, o, ro, s).outcome)) return false;
+      if (!robot::stays_up(run_from(m, p, c, 0.0, o, ro, s).outcome)) return false;
     return true;
   };
   if (!recovers(0.0)) return 0.0;
@@ -214,29 +215,30 @@ double push_tolerance(const plant::Motorcycle& m, const sim::RobotProfile& p, co
   return lo;
 }
 
-ScenarioRun run_scenario(const VerdictDesign& v, const plant::Motorcycle& m, const sim::RobotProfile& p,
+ScenarioRun run_scenario(const VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotProfile& p,
                          const VerdictOptions& o, const std::optional<double>& upper_bound) {
-  const sim::RobotController c(v.controller, p.v_max);
+  const robot::RobotController c(v.controller, p.v_max);
   ScenarioRun out;
   out.roa = roa_of(m, p, c, o, upper_bound);
-  sim::RobotRunOptions ro;
+  robot::RobotRunOptions ro;
   ro.fall_angle = o.roa.fall_angle;
   out.from_2deg = run_from(m, p, c, 2.0 * kDeg, o, ro);
   out.monte_carlo = monte_carlo_of(m, p, c, monte_carlo_lean(v.roa), o);
   return out;
 }
 
-void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const sim::RobotProfile& p,
-              const std::optional<sim::RobotProfile>& kit, const lti::StateSpace& plant_model,
+void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotProfile& p,
+              const std::optional<robot::RobotProfile>& kit, const lti::StateSpace& plant_model,
               const VerdictOptions& o, const std::optional<double>& upper_bound) {
-  const sim::RobotController c(v.controller, p.v_max);
+  const robot::RobotController c(v.controller, p.v_max);
   v.roa = roa_of(m, p, c, o, upper_bound);
-  sim::RobotRunOptions record;
+  robot::RobotRunOptions record;
   record.fall_angle = o.roa.fall_angle;
   record.record_trajectory = true;
-  sim::RobotController copy = c;
-  sim::RobotRun run = sim::simulate_robot<float>(m, p, copy, Eigen::Vector3d(2.0 * kDeg, 0.0, 0.0), o.horizon,
-                                                 sim::RobotNoise::stream_key(o.seed, 0), record);
+  robot::RobotController copy = c;
+  robot::RobotRun run =
+      robot::simulate_robot<float>(m, p, copy, Eigen::Vector3d(2.0 * kDeg, 0.0, 0.0), o.horizon,
+                                   robot::RobotNoise::stream_key(o.seed, 0), record);
   v.from_2deg = run.summary;
   if (run.trajectory) v.trajectory_2deg = std::move(*run.trajectory);
   if (kit) v.monte_carlo = monte_carlo_of(m, *kit, c, monte_carlo_lean(v.roa), o);
@@ -255,8 +257,8 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
                            const plant::Motorcycle& m, const VerdictOptions& o,
                            const std::optional<double>& upper_bound) {
   Sensitivity s{v.id, v.gains};
-  const sim::RobotProfile base = profile_of(robot, o, ts_option(o.ts), "");
-  const sim::RobotController c(v.controller, base.v_max);
+  const robot::RobotProfile base = profile_of(robot, o, ts_option(o.ts), "");
+  const robot::RobotController c(v.controller, base.v_max);
   // None, the robot's, the 100 kHz bus's (the kit's scenario), half a period and a whole one.
   s.delays = {0.0, robot.hardware.timing.computation_delay, 0.0024, 0.5 * o.ts, o.ts};
   std::sort(s.delays.begin(), s.delays.end());
@@ -268,7 +270,7 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
       s.notes.push_back(fmt::format("delay {} s exceeds Ts = {} s", d, o.ts));
       continue;
     }
-    sim::RobotProfile p = base;
+    robot::RobotProfile p = base;
     p.computation_delay = d;
     p.computation_jitter = std::min(p.computation_jitter, o.ts - d);  // the loop keeps its period
     // The grid scan under stream 0 alone (not confirmed, unlike the variant's own ROA): a
@@ -295,13 +297,13 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
       continue;
     }
     try {
-      const sim::RobotProfile p = profile_of(robot, at, fmt::format("Ts = {} s", at.ts), "not run");
+      const robot::RobotProfile p = profile_of(robot, at, fmt::format("Ts = {} s", at.ts), "not run");
       // The variant's design at this rate, from the design results the verdict already has.
       const DigitalControllers dcs = digital_controllers(r.designs, r.model, v.id, at.ts);
       const design::DigitalController* dc = dcs.get(v.gains);
       if (!dc)
         throw InvalidArgument(fmt::format("{} has no {} variant at {} Hz", v.id, to_string(v.gains), hz));
-      s.roa_by_rate.push_back(roa_of(m, p, sim::RobotController(*dc, p.v_max), at, upper_bound, false).roa);
+      s.roa_by_rate.push_back(roa_of(m, p, robot::RobotController(*dc, p.v_max), at, upper_bound, false).roa);
     } catch (const InvalidArgument& e) {
       s.roa_by_rate.push_back(std::nullopt);
       s.notes.push_back(fmt::format("{} Hz: {}", hz, e.what()));
@@ -331,13 +333,13 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   }
   Verdict out{robot, origin, options};
   const plant::Motorcycle m(*robot.robot);
-  const sim::RobotProfile profile = profile_of(
+  const robot::RobotProfile profile = profile_of(
       robot, options, ts_option(options.ts),
       fmt::format("use --ts {} or more, or --profile ideal (no delay)",
                   robot.hardware.timing.computation_delay + robot.hardware.timing.computation_jitter));
   // The Monte Carlo runs under the kit profile whatever the verdict's profile; without one the kit
   // profile is not made, so the ideal profile is not held to the kit's computation delay.
-  std::optional<sim::RobotProfile> kit;
+  std::optional<robot::RobotProfile> kit;
   if (options.monte_carlo > 0) {
     VerdictOptions kit_options = options;
     kit_options.profile = "kit";
@@ -354,7 +356,7 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
 
   // The scenarios (kit profile): each one's profile and limits. A scenario whose delay does not
   // fit the period is an error of the robot file's sets, named as such.
-  std::vector<sim::RobotProfile> scenario_profiles;
+  std::vector<robot::RobotProfile> scenario_profiles;
   std::vector<bool> is_nominal;  // the scenario's value is the nominal one: its runs are the nominal runs
   if (options.profile == "kit" && options.scenarios) {
     for (const plant::Scenario& sc : plant::expand_scenarios(robot.hardware, robot.scenarios)) {
@@ -381,7 +383,7 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   // The ROA scans stop at the from-rest limit: no input within the actuator's limit brings the
   // robot up from a larger lean, whatever the rate, delay or noise (they only take from it). The
   // limit lies within the limit search's resolution above the value found (its bracket's lower end).
-  const double limit_resolution = sim::LimitOptions{}.resolution;
+  const double limit_resolution = robot::LimitOptions{}.resolution;
   const auto scenario_bound = [&](const VerdictScenario& sc) {
     return sc.limits.from_rest ? std::optional<double>(*sc.limits.from_rest + limit_resolution)
                                : std::nullopt;
@@ -423,7 +425,7 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   jobs.wait();
 
   const auto eligible = [&](const VerdictDesign& v) {
-    return sim::stays_up(v.from_2deg.outcome) && v.spectral_radius < 1.0 &&
+    return robot::stays_up(v.from_2deg.outcome) && v.spectral_radius < 1.0 &&
            (!v.monte_carlo || near_upright_up_fraction(*v.monte_carlo) >= kRobustFraction);
   };
   // The scenarios, eligible variants first by nominal region of attraction (widest first): a
@@ -574,7 +576,7 @@ RunResult run_variant(const plant::RobotSource& robot, std::string_view study_te
         "[robot] table; this file gives only the matrices of a [model]",
         robot.origin));
   }
-  const sim::RobotProfile profile = profile_of(
+  const robot::RobotProfile profile = profile_of(
       robot, vo, ts_option(options.ts),
       fmt::format("use --ts {} or more, or --profile ideal (no delay)",
                   robot.hardware.timing.computation_delay + robot.hardware.timing.computation_jitter));
@@ -598,15 +600,15 @@ RunResult run_variant(const plant::RobotSource& robot, std::string_view study_te
   out.method = c->method;
   out.profile = profile;
   out.fall_angle = vo.roa.fall_angle;
-  out.noise_key = sim::RobotNoise::stream_key(options.seed, 0);
-  sim::RobotRunOptions record;
+  out.noise_key = robot::RobotNoise::stream_key(options.seed, 0);
+  robot::RobotRunOptions record;
   record.fall_angle = vo.roa.fall_angle;
   record.record_trajectory = true;
   out.run_options = record;
-  sim::RobotController controller(*c, profile.v_max);
+  robot::RobotController controller(*c, profile.v_max);
   const plant::Motorcycle m(*robot.robot);
-  out.run =
-      sim::simulate_robot<float>(m, profile, controller, options.x0, options.horizon, out.noise_key, record);
+  out.run = robot::simulate_robot<float>(m, profile, controller, options.x0, options.horizon, out.noise_key,
+                                         record);
   return out;
 }
 

@@ -1,6 +1,6 @@
 // Software in the loop: the Balance sketch (firmware/MotoBalance/examples/Balance/Balance.ino, with
 // its gains.h and the MotoBalance library, compiled as C++11 against tests/firmware/shim/) runs
-// its own setup() and loop() on a simulated board whose sensors come from sim::RobotSimulator
+// its own setup() and loop() on a simulated board whose sensors come from robot::RobotSimulator
 // (kit profile: the BNO055's 1/16 LSB readings with noise and bias, the encoder's counts, the
 // delay, the whole-percent duty) and whose M3 duty drives the simulated motor.
 //
@@ -25,8 +25,8 @@
 #include "motobalance/plant/robot.hpp"
 #include "motobalance/plant/robot_hardware.hpp"
 #include "motobalance/plant/telemetry.hpp"
-#include "motobalance/sim/robot_profile.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_profile.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 #include "shim_world.h"
 
 namespace {
@@ -143,7 +143,7 @@ struct Tick {
 
 struct Result {
   bool armed = false;
-  std::optional<motobalance::sim::RobotRun> run;  // the last simulator run
+  std::optional<motobalance::robot::RobotRun> run;  // the last simulator run
   bool fell = false;
   double max_abs_theta = 0;      // rad, true lean over the whole run
   double max_abs_applied_v = 0;  // V, what the sketch applied (duty × 12 V rail / 100)
@@ -216,8 +216,8 @@ Result run(const Scenario& sc) {
   if (!r.armed) return r;
   // Let go: sample k of the simulator is the sketch's tick at release + k Ts.
   static const plant::Motorcycle m(plant::kit_rev2());
-  const sim::RobotProfile profile = sim::kit_profile(plant::kit_hardware(), 12.0, kTs);
-  sim::RobotRunOptions opt;
+  const robot::RobotProfile profile = robot::kit_profile(plant::kit_hardware(), 12.0, kTs);
+  robot::RobotRunOptions opt;
   opt.fall_angle = sc.fall_angle_deg * kDeg;
   const uint32_t release_us = w.now_us;
   const double cpr = plant::kit_hardware().sensors.encoder_cpr;
@@ -226,9 +226,9 @@ Result run(const Scenario& sc) {
   const long samples = std::lround(sc.horizon / kTs);
   long k = 0;
   auto start = [&](const Eigen::Vector3d& x, double horizon) {
-    return sim::RobotSimulator(m, profile, x, horizon, 7, opt);
+    return robot::RobotSimulator(m, profile, x, horizon, 7, opt);
   };
-  std::optional<sim::RobotSimulator> s(start(x0, sc.horizon));
+  std::optional<robot::RobotSimulator> s(start(x0, sc.horizon));
   double measured[3] = {0, 0, 0};  // θ, θ̇ measured and the wheel's true φ
   auto sense = [&] {
     double y[3];
@@ -263,7 +263,7 @@ Result run(const Scenario& sc) {
         if (sc.inject) {
           const double push = sc.inject(k * kTs, w);
           if (push != 0.0) {  // restart the simulator from the current state with the push
-            const sim::RobotState st = s->state();
+            const robot::RobotState st = s->state();
             phi_offset += st.phi;
             s->finish();
             s.emplace(start(Eigen::Vector3d(st.theta, st.theta_dot + push, st.omega), (samples - k) * kTs));
@@ -297,7 +297,7 @@ Result run(const Scenario& sc) {
   r.watchdog_resets = w.watchdog_resets;
   r.serial_blocked = w.serial_blocked;
   r.run = s->finish();
-  if (r.run->summary.outcome == sim::RobotOutcome::kFell) r.fell = true;
+  if (r.run->summary.outcome == robot::RobotOutcome::kFell) r.fell = true;
   r.max_abs_duty = w.max_abs_duty;
   r.final_duty = w.m3_duty;
   r.max_ping_gap_us = w.max_ping_gap_us;
@@ -320,7 +320,7 @@ Result run(const Scenario& sc) {
 
 void print(const char* name, const Result& r) {
   std::printf("%s: armed=%d end=%.2f s outcome=%s max|theta|=%.2f deg max|u|=%.2f V max|duty|=%d trip=%s",
-              name, r.armed, r.end_t, r.run ? motobalance::sim::to_string(r.run->summary.outcome) : "-",
+              name, r.armed, r.end_t, r.run ? motobalance::robot::to_string(r.run->summary.outcome) : "-",
               r.max_abs_theta / kDeg, r.max_abs_applied_v, r.max_abs_duty, r.trip_t ? "yes" : "no");
   if (r.trip_t) std::printf(" at %.2f s reason=%ld", *r.trip_t, r.trip_reason);
   if (r.max_abs_u_mv_fault != 0) std::printf(" max|u| from the fault=%.2f V", r.max_abs_u_mv_fault / 1e3);
@@ -334,7 +334,7 @@ TEST(FirmwareSil, BalancesFromTwoDegreesForSixtySeconds) {
   print("2 deg, 60 s", r);
   ASSERT_TRUE(r.armed);
   ASSERT_TRUE(r.run);
-  EXPECT_EQ(r.run->summary.outcome, motobalance::sim::RobotOutcome::kBalanced);
+  EXPECT_EQ(r.run->summary.outcome, motobalance::robot::RobotOutcome::kBalanced);
   EXPECT_NEAR(r.end_t, 60.0, 1e-9);
   EXPECT_FALSE(r.trip_t);
   EXPECT_LE(r.max_abs_applied_v, 12.0);
@@ -673,7 +673,7 @@ TEST(FirmwareSil, IdentificationTelemetryHasEveryTick) {
   const Result r = run(sc);
   ASSERT_TRUE(r.armed);
   ASSERT_TRUE(r.run);
-  EXPECT_EQ(r.run->summary.outcome, motobalance::sim::RobotOutcome::kBalanced);
+  EXPECT_EQ(r.run->summary.outcome, motobalance::robot::RobotOutcome::kBalanced);
   ASSERT_EQ(r.ticks.size(), 300u);  // 3 s at 100 Hz
   std::map<long long, RawLine> by_time;
   size_t longest = 0;
@@ -749,7 +749,7 @@ TEST(FirmwareSil, IdentificationTelemetryDropsWhenTheHostStopsReading) {
   const Result r = run(sc);
   ASSERT_TRUE(r.armed);
   ASSERT_TRUE(r.run);
-  EXPECT_EQ(r.run->summary.outcome, motobalance::sim::RobotOutcome::kBalanced);
+  EXPECT_EQ(r.run->summary.outcome, motobalance::robot::RobotOutcome::kBalanced);
   EXPECT_EQ(r.serial_blocked, 0);
   EXPECT_EQ(r.watchdog_resets, 0);
   ASSERT_EQ(r.ticks.size(), 300u);

@@ -12,8 +12,8 @@
 
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/report/firmware_header.hpp"
-#include "motobalance/sim/embedded_params.hpp"
+#include "motobalance/robot/embedded_params.hpp"
+#include "motobalance/robot/firmware_header.hpp"
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
 
@@ -38,10 +38,10 @@ TEST(FirmwareHeader, PrintsTheSimulatorsFloatsExactly) {
   const Matrix Q = Eigen::Vector3d(100.0, 0.25, 1e-5).asDiagonal();
   const Matrix K = design::lqr(lm.A, lm.B, Q, Matrix::Constant(1, 1, 0.0069)).K;
   const design::DigitalController c = design::realize_state_feedback(K, 0.01);
-  const report::FirmwareSource s{"kit", "study", "lqr.case2", "continuous", 1, 2};
-  const std::string h = report::firmware_header(c, 12.0, s);
-  EXPECT_EQ(h, report::firmware_header(c, 12.0, s));  // deterministic
-  const auto p = sim::embedded_state_feedback<float, 3>(c, 12.0);
+  const robot::FirmwareSource s{"kit", "study", "lqr.case2", "continuous", 1, 2};
+  const std::string h = robot::firmware_header(c, 12.0, s);
+  EXPECT_EQ(h, robot::firmware_header(c, 12.0, s));  // deterministic
+  const auto p = robot::embedded_state_feedback<float, 3>(c, 12.0);
   const std::vector<float> v = printed_floats(h);
   ASSERT_EQ(v.size(), 4u);
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(same_bits(v[size_t(i)], p.K[i])) << i;

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_controller.hpp"
-#include "motobalance/sim/robot_profile.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_controller.hpp"
+#include "motobalance/robot/robot_profile.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "motobalance/study/verdict.hpp"
 #include "support/cli_runner.hpp"
@@ -50,8 +50,8 @@ std::vector<std::vector<double>> csv_rows(const std::string& text, std::string* 
 }
 
 // The same run without the command: the thesis study's continuous lqr.case2 gains at 0.01 s, the
-// kit robot, the ideal profile, run by sim::simulate_robot from [theta0, 0, 0].
-sim::RobotRun direct_run(double theta0, double horizon) {
+// kit robot, the ideal profile, run by robot::simulate_robot from [theta0, 0, 0].
+robot::RobotRun direct_run(double theta0, double horizon) {
   const plant::RobotSource robot = plant::builtin_robot();
   study::ReproduceOptions ro;
   ro.ts = 0.01;
@@ -61,12 +61,12 @@ sim::RobotRun direct_run(double theta0, double horizon) {
   for (const auto& x : r.digital)
     if (x.id == "lqr.case2") d = &x;
   EXPECT_NE(d, nullptr);
-  const sim::RobotProfile p = sim::ideal_profile(robot.robot->V_max, 0.01);
-  sim::RobotController c(*d->controller, p.v_max);
-  sim::RobotRunOptions o;
+  const robot::RobotProfile p = robot::ideal_profile(robot.robot->V_max, 0.01);
+  robot::RobotController c(*d->controller, p.v_max);
+  robot::RobotRunOptions o;
   o.record_trajectory = true;
-  return sim::simulate_robot<float>(plant::Motorcycle(*robot.robot), p, c, Eigen::Vector3d(theta0, 0, 0),
-                                    horizon, sim::RobotNoise::stream_key(1, 0), o);
+  return robot::simulate_robot<float>(plant::Motorcycle(*robot.robot), p, c, Eigen::Vector3d(theta0, 0, 0),
+                                      horizon, robot::RobotNoise::stream_key(1, 0), o);
 }
 
 TEST(CliRun, SmallLeanBalancesLargeLeanFallsAsTheSimulatorSays) {
@@ -83,8 +83,8 @@ TEST(CliRun, SmallLeanBalancesLargeLeanFallsAsTheSimulatorSays) {
     EXPECT_EQ(j["schema"], "motobalance.run/1");
 
     // 5 s: the outcome is decided over the last 2 s, so the run from 2° must settle by t = 3 s.
-    const sim::RobotRun want = direct_run(lean_deg * kDeg, 5.0);
-    const std::string outcome = sim::to_string(want.summary.outcome);
+    const robot::RobotRun want = direct_run(lean_deg * kDeg, 5.0);
+    const std::string outcome = robot::to_string(want.summary.outcome);
     EXPECT_EQ(outcome, lean_deg < 5 ? "balanced" : "fell") << lean_deg;  // the two cases the test is for
     EXPECT_EQ(j["outcome"], outcome);
     EXPECT_NE(text.out.find("outcome: " + outcome), std::string::npos) << text.out;
@@ -214,8 +214,8 @@ R = [[0.0069]]
     ro.seed = 7;
     ro.x0 = Eigen::Vector3d(2.0 * kDeg, 0, 0);
     const study::RunResult r = study::run_variant(robot, study_text, "run test", ro);
-    const sim::RobotSummary& a = r.run.summary;
-    const sim::RobotSummary& b = d.from_2deg;
+    const robot::RobotSummary& a = r.run.summary;
+    const robot::RobotSummary& b = d.from_2deg;
     EXPECT_EQ(a.outcome, b.outcome) << study::to_string(d.gains);
     EXPECT_EQ(a.fell_at, b.fell_at) << study::to_string(d.gains);
     EXPECT_EQ(a.peak_voltage, b.peak_voltage) << study::to_string(d.gains);
@@ -236,7 +236,7 @@ R = [[0.0069]]
 // A failing band the earlier 0.1° scan stepped over (ideal profile, 100 Hz): the thesis study's lqr.case1
 // redesign falls from 5.55° and 5.56° but recovers from 5.54° and again from 5.57° to 5.60°. The
 // old scan every 0.1° tried 5.5° and 5.6°, both recover, and stepped over the band; the 0.01° grid
-// of sim::region_of_attraction tries 5.55° (the verdict reports roa 5.54°, first failure 5.55°,
+// of robot::region_of_attraction tries 5.55° (the verdict reports roa 5.54°, first failure 5.55°,
 // an island [5.57°, 5.60°]).
 TEST(RunVariant, TheThesisLqrCase1RedesignFallsInsideABandTheOldScanSteppedOver) {
   const plant::RobotSource robot = plant::builtin_robot();
@@ -247,7 +247,7 @@ TEST(RunVariant, TheThesisLqrCase1RedesignFallsInsideABandTheOldScanSteppedOver)
     ro.x0 = Eigen::Vector3d(lean_deg * kDeg, 0, 0);
     return study::run_variant(robot, study::builtin_thesis_study(), "thesis", ro).run.summary.outcome;
   };
-  using sim::RobotOutcome;
+  using robot::RobotOutcome;
   EXPECT_EQ(outcome(5.5), RobotOutcome::kBalanced);
   EXPECT_EQ(outcome(5.6), RobotOutcome::kBalanced);
   EXPECT_EQ(outcome(5.54), RobotOutcome::kBalanced);
@@ -256,7 +256,7 @@ TEST(RunVariant, TheThesisLqrCase1RedesignFallsInsideABandTheOldScanSteppedOver)
   EXPECT_EQ(outcome(5.57), RobotOutcome::kBalanced);
 }
 
-// The search itself on that loop (sim::region_of_attraction with the verdict's run, scans
+// The search itself on that loop (robot::region_of_attraction with the verdict's run, scans
 // stopped at 5.62° to keep the test short): it stops below the band and lists the island.
 TEST(RunVariant, TheGridSearchFindsTheBandOfTheThesisLqrCase1Redesign) {
   const plant::RobotSource robot = plant::builtin_robot();
@@ -268,16 +268,16 @@ TEST(RunVariant, TheGridSearchFindsTheBandOfTheThesisLqrCase1Redesign) {
     if (x.id == "lqr.case1") d = &x;
   ASSERT_TRUE(d != nullptr && d->redesign.has_value());
   const plant::Motorcycle m(*robot.robot);
-  const sim::RobotProfile p = sim::ideal_profile(robot.robot->V_max, 0.01);
+  const robot::RobotProfile p = robot::ideal_profile(robot.robot->V_max, 0.01);
   const auto recovers = [&](double theta0, std::uint64_t stream) {
-    sim::RobotController c(d->redesign->controller, p.v_max);
-    return sim::simulate_robot<float>(m, p, c, Eigen::Vector3d(theta0, 0, 0), 10.0,
-                                      sim::RobotNoise::stream_key(1, stream))
-               .summary.outcome == sim::RobotOutcome::kBalanced;
+    robot::RobotController c(d->redesign->controller, p.v_max);
+    return robot::simulate_robot<float>(m, p, c, Eigen::Vector3d(theta0, 0, 0), 10.0,
+                                        robot::RobotNoise::stream_key(1, stream))
+               .summary.outcome == robot::RobotOutcome::kBalanced;
   };
-  sim::RoaOptions ro;
+  robot::RoaOptions ro;
   ro.upper_bound = 5.62 * kDeg;
-  const sim::RegionOfAttraction a = sim::region_of_attraction(recovers, ro);
+  const robot::RegionOfAttraction a = robot::region_of_attraction(recovers, ro);
   EXPECT_NEAR(a.roa, 5.54 * kDeg, 1e-12);
   EXPECT_NEAR(a.first_failure, 5.55 * kDeg, 1e-12);
   ASSERT_EQ(a.islands.size(), 1u);

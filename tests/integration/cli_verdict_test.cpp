@@ -12,8 +12,8 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_controller.hpp"
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_controller.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 #include "motobalance/study/verdict.hpp"
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
@@ -110,7 +110,7 @@ TEST(Verdict, RepeatableWhateverTheThreadsAndBelowTheStaticLimit) {
     EXPECT_EQ(a.designs[k].from_2deg.rms_voltage, b.designs[k].from_2deg.rms_voltage);
     EXPECT_GT(a.designs[k].roa.roa, 2.0 * kDeg) << a.designs[k].id;
     EXPECT_LT(a.designs[k].roa.roa, a.limits.static_limit) << a.designs[k].id;
-    EXPECT_EQ(a.designs[k].from_2deg.outcome, sim::RobotOutcome::kBalanced);
+    EXPECT_EQ(a.designs[k].from_2deg.outcome, robot::RobotOutcome::kBalanced);
   }
   // The static limit, asin(K_t V_max / R_m / (g B_1)), from Table 2.1 by hand: 7.31°.
   const double B1 = 0.2948 * 0.065 + 0.0695 * 0.13;
@@ -143,7 +143,7 @@ TEST(Verdict, MonteCarloPerVariantIsRepeatable) {
     const double lean = std::max(2.0 * kDeg, a.designs[k].roa.roa);
     EXPECT_DOUBLE_EQ(m.theta0_max, lean);
     double largest = 0.0;
-    for (const sim::MonteCarloRun& run : m.runs) largest = std::max(largest, std::abs(run.theta0));
+    for (const robot::MonteCarloRun& run : m.runs) largest = std::max(largest, std::abs(run.theta0));
     EXPECT_LE(largest, lean);
     if (a.designs[k].roa.roa > 3.0 * kDeg) {
       EXPECT_GT(largest, 2.0 * kDeg) << a.designs[k].id;  // beyond the old ±2°
@@ -162,11 +162,12 @@ TEST(Verdict, HalvingTheStepMovesTheRegionOfAttractionByLessThanTheContractAllow
   for (const study::VerdictDesign& d : a.designs) {
     double edge[2];
     for (int half = 0; half < 2; ++half) {
-      const sim::RobotProfile p = sim::ideal_profile(kit().robot->V_max, o.ts, o.substeps * (1 + half));
+      const robot::RobotProfile p = robot::ideal_profile(kit().robot->V_max, o.ts, o.substeps * (1 + half));
       const auto recovers = [&](double theta0) {
-        sim::RobotController c(d.controller, p.v_max);
-        return sim::stays_up(
-            sim::simulate_robot<float>(m, p, c, Eigen::Vector3d(theta0, 0, 0), o.horizon, 1).summary.outcome);
+        robot::RobotController c(d.controller, p.v_max);
+        return robot::stays_up(
+            robot::simulate_robot<float>(m, p, c, Eigen::Vector3d(theta0, 0, 0), o.horizon, 1)
+                .summary.outcome);
       };
       double good = d.roa.roa, bad = d.roa.first_failure;
       ASSERT_TRUE(recovers(good)) << d.id << " " << half;
@@ -291,8 +292,8 @@ TEST(Verdict, ALimitCycleNearUprightCountsAsStayingUp) {
   ASSERT_TRUE(b.scenarios_complete && b.scenarios.size() == 1 && b.scenarios[0].run);
   EXPECT_GT(b.roa.roa, 3.0 * kDeg);
   EXPECT_GT(b.scenarios[0].roa.roa, 0.75 * b.roa.roa);
-  EXPECT_TRUE(sim::stays_up(sim::RobotOutcome::kLimitCycle));
-  EXPECT_FALSE(sim::stays_up(sim::RobotOutcome::kDrifting));
+  EXPECT_TRUE(robot::stays_up(robot::RobotOutcome::kLimitCycle));
+  EXPECT_FALSE(robot::stays_up(robot::RobotOutcome::kDrifting));
 }
 
 TEST(CliVerdict, ErrorsExitTwoAndWriteNothing) {

@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/io/output.hpp"
-#include "motobalance/report/firmware_header.hpp"
+#include "motobalance/robot/firmware_header.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "motobalance/study/verdict.hpp"
 
@@ -171,13 +171,13 @@ void add_export_command(CLI::App& app) {
     if (!gains) gains = study::default_gains(*d);
     const design::DigitalController* c = &study::select_controller(*d, *gains);
     if (!o->allow_unstable) check_stable(*d, *gains, o->ts, robot.hardware.timing.computation_delay);
-    report::FirmwareSource s{robot.origin,
-                             origin,
-                             id,
-                             study::to_string(*gains),
-                             report::content_hash(robot_text(robot, o->robot)),
-                             report::content_hash(text)};
-    io::PendingFile header = out.stage(report::firmware_header(*c, robot.robot->V_max, s));
+    robot::FirmwareSource s{robot.origin,
+                            origin,
+                            id,
+                            study::to_string(*gains),
+                            robot::content_hash(robot_text(robot, o->robot)),
+                            robot::content_hash(text)};
+    io::PendingFile header = out.stage(robot::firmware_header(*c, robot.robot->V_max, s));
     io::finish(fmt::format("motobalance: wrote {} ({} {} gains, {})\n", o->out, id, study::to_string(*gains),
                            c->method),
                {&header});

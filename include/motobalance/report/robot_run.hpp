@@ -14,7 +14,7 @@ namespace motobalance::report {
 /// The header "t,theta,theta_dot,omega,u,measured_theta,measured_theta_dot,measured_omega" and one
 /// line per sample t_k (SI units, radians; u the voltage the motor receives from the command of
 /// t_k), every value with 10 significant digits. The first line is the initial state.
-std::string robot_run_csv(const sim::RobotTrajectory& t);
+std::string robot_run_csv(const robot::RobotTrajectory& t);
 
 /// The outcome in words ("balanced ...", "fell at t = ... s", "drifting ..."), as the verdict
 /// classifies a run.

@@ -13,7 +13,7 @@ namespace motobalance::report {
 
 /// A run's summary: outcome, fell_at (s or null), max_abs_theta_deg, peak_voltage, rms_voltage,
 /// saturated_fraction, peak_wheel_speed (the `from_2deg` object of motobalance.verdict/1).
-nlohmann::json robot_summary_json(const sim::RobotSummary& s);
+nlohmann::json robot_summary_json(const robot::RobotSummary& s);
 nlohmann::json verdict_json(const study::Verdict& v);
 /// The ranking table (widest region of attraction first) and the limits, for a terminal.
 std::string verdict_text(const study::Verdict& v);

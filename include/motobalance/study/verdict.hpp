@@ -11,9 +11,9 @@
 
 #include "motobalance/design/digital_controller.hpp"
 #include "motobalance/plant/robot.hpp"
-#include "motobalance/sim/monte_carlo.hpp"
-#include "motobalance/sim/region_of_attraction.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/monte_carlo.hpp"
+#include "motobalance/robot/region_of_attraction.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 #include "motobalance/study/digital.hpp"
 
@@ -38,12 +38,12 @@ inline constexpr double kMaxVerdictSamples = 60000;
 ///   moves by < 0.005° when it is halved; see tests).
 /// - `seed`: keys the kit profile's noise (the ideal profile has none).
 /// - `seeds`: kit profile: the noise streams N that confirm the region of attraction's edge and
-///   the size of the pooled check below it (sim::RoaOptions::confirm_streams; stream s is
-///   sim::RobotNoise::stream_key(seed, s)); with no failure in N runs the failure probability is
+///   the size of the pooled check below it (robot::RoaOptions::confirm_streams; stream s is
+///   robot::RobotNoise::stream_key(seed, s)); with no failure in N runs the failure probability is
 ///   below 1 - 0.05^(1/N) at 95 % confidence (< 1 % from N = 299, the default). The ideal profile
 ///   runs stream 0 alone (it has no noise).
 /// - `monte_carlo`: robots of the Monte Carlo robustness run per variant (0: none): every physical
-///   parameter drawn within ±`spread` of nominal (sim::monte_carlo), the kit profile, a lean drawn
+///   parameter drawn within ±`spread` of nominal (robot::monte_carlo), the kit profile, a lean drawn
 ///   in ±2°, seeded with `seed`.
 /// - `threads`: designs run in parallel (0: every core).
 /// - `progress`: called with (variants done, variants) as they finish (from any thread, one call
@@ -54,12 +54,12 @@ struct VerdictOptions {
   double horizon = 10.0;
   int substeps = 20;
   std::uint64_t seed = 1;
-  int seeds = sim::zero_failure_runs(sim::kRoaFailureRate, sim::kRoaConfidence);
+  int seeds = robot::zero_failure_runs(robot::kRoaFailureRate, robot::kRoaConfidence);
   long monte_carlo = 0;
   double spread = 0.2;
   int threads = 0;
   std::function<void(size_t, size_t)> progress{};
-  sim::RoaOptions roa{};
+  robot::RoaOptions roa{};
   /// Kit profile: run the robot file's scenario sets (plant::RobotSource::scenarios). The
   /// recommendation then maximizes the worst region of attraction over the nominal robot and its
   /// scenarios. Ignored by the ideal profile (it has no hardware).
@@ -74,7 +74,7 @@ struct VerdictOptions {
 /// discrete redesign (Gains::kRedesign).
 /// - `controller`: what was run (the library's value; the robot runs its embedded form).
 /// - `spectral_radius`: of the linear sampled-data loop (no delay).
-/// - `roa`: the region of attraction (sim::region_of_attraction) under the profile, its scans
+/// - `roa`: the region of attraction (robot::region_of_attraction) under the profile, its scans
 ///   stopped at the from-rest limit; a lean counts as recovered when the run is balanced (a
 ///   limit cycle does not count).
 /// - `from_2deg`: the run from θ_0 = 2°.
@@ -84,9 +84,9 @@ struct VerdictOptions {
 /// Carlo, its robots.
 struct ScenarioRun {
   bool run = false;  ///< false: not run (the variant was stopped before, see scenarios_note)
-  sim::RegionOfAttraction roa{};
-  sim::RobotSummary from_2deg{};
-  std::optional<sim::MonteCarloResult> monte_carlo{};
+  robot::RegionOfAttraction roa{};
+  robot::RobotSummary from_2deg{};
+  std::optional<robot::MonteCarloResult> monte_carlo{};
 };
 
 struct VerdictDesign {
@@ -94,12 +94,12 @@ struct VerdictDesign {
   Gains gains = Gains::kContinuous;
   design::DigitalController controller;
   double spectral_radius = 0.0;
-  sim::RegionOfAttraction roa{};
-  sim::RobotSummary from_2deg{};
-  sim::RobotTrajectory trajectory_2deg{};  ///< the samples of the run from 2° (for figures)
+  robot::RegionOfAttraction roa{};
+  robot::RobotSummary from_2deg{};
+  robot::RobotTrajectory trajectory_2deg{};  ///< the samples of the run from 2° (for figures)
   std::optional<sim::SampledMargins> margins{};
   std::string margins_note{};
-  std::optional<sim::MonteCarloResult> monte_carlo{};  ///< when VerdictOptions::monte_carlo > 0
+  std::optional<robot::MonteCarloResult> monte_carlo{};  ///< when VerdictOptions::monte_carlo > 0
   /// Under each of Verdict::scenarios, in order; empty when the variant was not run under them
   /// (`scenarios_note` says why: not eligible, or its nominal ROA cannot beat the best worst case);
   /// entries with `run` false were not run (a scenario already put it below the best worst case).
@@ -124,7 +124,7 @@ struct VerdictLimits {
   std::optional<double> from_rest_dead_start{};
   double fall = 0.0;
   /// The driver shuts down at its current limit: the full push is not known to be the best input,
-  /// and the from-rest limits are those of a limiting driver, upper bounds (sim::FromRestLimit).
+  /// and the from-rest limits are those of a limiting driver, upper bounds (robot::FromRestLimit).
   bool from_rest_is_upper_bound = false;
 };
 
@@ -201,7 +201,7 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
 /// - `design`: a design id of the study; `gains`: the variant, or nullopt for default_gains (the
 ///   redesign when the design has one, as `motobalance export`).
 /// - `profile`, `ts`, `horizon`, `substeps`: as VerdictOptions (checked the same way).
-/// - `seed`: keys the kit profile's noise; the run uses stream sim::RobotNoise::stream_key(seed, 0),
+/// - `seed`: keys the kit profile's noise; the run uses stream robot::RobotNoise::stream_key(seed, 0),
 ///   the stream of the verdict's run from 2° with the same --seed.
 /// - `x0`: [θ, θ̇, ω] at t = 0 (rad, rad/s, rad/s); |θ| below the fall angle.
 struct RunOptions {
@@ -221,11 +221,11 @@ struct RunResult {
   std::string id;
   Gains gains = Gains::kContinuous;
   std::string method;
-  sim::RobotProfile profile;
+  robot::RobotProfile profile;
   double fall_angle = 0.0;
   std::uint64_t noise_key = 0;
-  sim::RobotRunOptions run_options{};  ///< the thresholds and settle window the outcome used
-  sim::RobotRun run;
+  robot::RobotRunOptions run_options{};  ///< the thresholds and settle window the outcome used
+  robot::RobotRun run;
 };
 
 /// Runs one variant from `options.x0`. Throws InvalidArgument for bad options (named by their

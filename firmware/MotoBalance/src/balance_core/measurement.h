@@ -13,7 +13,7 @@ namespace firmware {
 
 /// θ = s_θ euler[i] / 16 °, θ̇ = s_r gyro[j] / 16 °/s, ω = s_e (n[k] − n[k−1]) 2π / (cpr Ts):
 /// the wheel speed is the count difference over one sampling period (the simulator's encoder
-/// model, sim::RobotProfile), 0 on the first sample after reset().
+/// model, robot::RobotProfile), 0 on the first sample after reset().
 ///
 /// A failed carrier read returns an arbitrary value (the ArduinoMotorCarrier library returns its
 /// uninitialised buffer), so a count whose step from the last accepted count is faster than

@@ -1,7 +1,7 @@
 // The simulated robot's power chain (RobotPlant with PlantOptions::power_chain): the driver's
 // current clamp, the rail's sag against its closed form and the power balance it must satisfy,
 // the torque's monotonicity the limits' proof needs, and the shutdown driver at RK4 step resolution.
-#include "motobalance/sim/robot_plant.hpp"
+#include "motobalance/robot/robot_plant.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/robot.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 const plant::Motorcycle& kit() {
@@ -180,4 +180,4 @@ TEST(PowerChain, ShutdownDriverTripsAndRetriesAtStepResolution) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

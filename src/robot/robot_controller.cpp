@@ -1,4 +1,4 @@
-#include "motobalance/sim/robot_controller.hpp"
+#include "motobalance/robot/robot_controller.hpp"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <variant>
 
 #include "motobalance/core/error.hpp"
-#include "motobalance/sim/embedded_params.hpp"
+#include "motobalance/robot/embedded_params.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 namespace {
 
@@ -147,4 +147,4 @@ bool RobotController::faulted() const {
 }
 int RobotController::inputs() const { return impl_->inputs; }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

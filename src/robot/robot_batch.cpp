@@ -1,7 +1,7 @@
 // Robots advanced together: RobotPlant's RK4 step written over arrays (one lane per robot) so the
 // compiler vectorizes it, and the ideal profile's sampled-data loop with state feedback, the
 // arithmetic of RobotSimulator kept operation for operation (so the runs agree to rounding).
-#include "motobalance/sim/robot_batch.hpp"
+#include "motobalance/robot/robot_batch.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr int kW = RobotBatch::kWidth;
@@ -432,4 +432,4 @@ std::vector<RobotSummary> RobotBatch::run_feedback(const embedded::StateFeedback
   return out;
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,18 +1,18 @@
-// Many simulated robots advanced together: the plant of sim::RobotPlant in structure-of-arrays
+// Many simulated robots advanced together: the plant of robot::RobotPlant in structure-of-arrays
 // form (one array per state and per coefficient, one lane per robot) so that the compiler
 // vectorizes the RK4 step across robots, and the ideal profile's loop with saturated state
-// feedback around it, for Monte Carlo runs (sim::monte_carlo).
+// feedback around it, for Monte Carlo runs (robot::monte_carlo).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "motobalance/embedded/state_feedback.hpp"
-#include "motobalance/sim/robot_plant.hpp"
-#include "motobalance/sim/robot_profile.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_plant.hpp"
+#include "motobalance/robot/robot_profile.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// sin r for |r| <= π/2 from its Taylor series to the r^21 term (the first term left out is below
 /// 1.3e-18 for |r| <= π/2), as r + r z p(z) with z = r² and p by Horner's rule: batch_sin's
@@ -136,4 +136,4 @@ class RobotBatch {
   Lanes x0_{};
 };
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

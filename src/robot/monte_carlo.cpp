@@ -1,6 +1,6 @@
 // Monte Carlo robustness: the draws of robot i, the thread pool that runs the robots, the counts
 // and the Wilson interval.
-#include "motobalance/sim/monte_carlo.hpp"
+#include "motobalance/robot/monte_carlo.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 void validate(const MonteCarloOptions& o) {
   if (o.robots < 1)
@@ -101,4 +101,4 @@ MonteCarloResult summarize(std::vector<MonteCarloRun> runs, const MonteCarloOpti
 }
 
 }  // namespace detail
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

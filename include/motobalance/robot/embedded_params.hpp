@@ -16,7 +16,7 @@
 #include "motobalance/embedded/state_feedback.hpp"
 #include "motobalance/embedded/state_space_law.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The gains of a delay-aware state feedback: K = [K_x, K_u].
 struct DelayAwareGains {
@@ -173,4 +173,4 @@ typename embedded::ComplementaryFilter<T>::Params embedded_complementary_filter(
   return typename embedded::ComplementaryFilter<T>::Params{static_cast<T>(d.alpha), static_cast<T>(d.Ts)};
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,7 +1,7 @@
-// The region-of-attraction search (sim::region_of_attraction): the grid that cannot step over a
+// The region-of-attraction search (robot::region_of_attraction): the grid that cannot step over a
 // failing band wider than its resolution, the confirmation and pooled check under noise with
 // their stated test, the islands, the cap, and the statistical constant.
-#include "motobalance/sim/region_of_attraction.hpp"
+#include "motobalance/robot/region_of_attraction.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <set>
 
 #include "motobalance/core/error.hpp"
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = 0.017453292519943295;
@@ -194,4 +194,4 @@ TEST(RegionOfAttraction, BadOptionsAreRefused) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

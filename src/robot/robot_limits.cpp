@@ -1,6 +1,6 @@
 // The robot's physical limits: the static limit and the from-rest limit by a full push and a
 // one-switch bang-bang on the nonlinear plant (docs/robot-simulation.md, "Physical limits").
-#include "motobalance/sim/robot_limits.hpp"
+#include "motobalance/robot/robot_limits.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2.0;
@@ -247,4 +247,4 @@ FromRestLimit from_rest_limit(const plant::Motorcycle& m, const LimitOptions& o)
   return from_rest_limit(RobotPlant(m), o);
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The failure rate the region of attraction bounds under noise (1 %) and the confidence of the
 /// bound (95 %).
@@ -111,4 +111,4 @@ using RoaRecovers = std::function<bool(double theta0, std::uint64_t stream)>;
 /// confirm_streams < 1 when noisy, confidence not in (0, 1), max_restarts < 0.
 RegionOfAttraction region_of_attraction(const RoaRecovers& recovers, const RoaOptions& options = {});
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -9,7 +9,7 @@
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/plant/robot_hardware.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The simulated robot's state: plant::Motorcycle's x = [θ, θ̇, ω] and the wheel angle φ relative to
 /// the body (φ' = ω, what the encoder counts). SI units, radians.
@@ -176,4 +176,4 @@ class RobotPlant {
   double rm_ = 1.0, i_drv_ = 0.0, p_avail_ = 0.0, retry_ = 0.0;
 };
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

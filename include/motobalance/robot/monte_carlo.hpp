@@ -12,10 +12,10 @@
 
 #include "motobalance/core/parallel.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_batch.hpp"
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_batch.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The largest number of robots of one Monte Carlo. At N = 10^5 the 95 % interval of a balanced
 /// fraction near 0.99 is already +-0.06 %, and a kit robot costs about 1-1.6 ms of one core, so a
@@ -34,10 +34,10 @@ inline constexpr long kMaxMonteCarloRobots = 100000;
 ///   rest (θ̇ = ω = 0); with `fixed_lean` every robot starts at +theta0_max.
 /// - `horizon` (s), `run`: as simulate_robot.
 /// - `seed`: robot i's parameters, lean and noise come from the stream
-///   RobotNoise(RobotNoise::stream_key(seed, i)) (sim::monte_carlo_draw), so the numbers do not
+///   RobotNoise(RobotNoise::stream_key(seed, i)) (robot::monte_carlo_draw), so the numbers do not
 ///   depend on the number of threads or on how the robots are split among them.
 /// - `threads` >= 1 (default: the hardware's).
-/// - `batched`: run the robots lanes-at-a-time (sim::RobotBatch) when the controller is an
+/// - `batched`: run the robots lanes-at-a-time (robot::RobotBatch) when the controller is an
 ///   embedded::StateFeedback<T, 3> and RobotBatch::supports the profile (the ideal profile);
 ///   false forces simulate_robot for every robot.
 /// - `progress`: when set, called from the calling thread (never concurrently) with the number of
@@ -99,7 +99,7 @@ struct MonteCarloRun {
 
 /// The Monte Carlo's result: counts, the balanced fraction with its 95 % Wilson interval, and
 /// every robot's run in index order (for histograms). `balanced` counts the settled robots alone;
-/// `up` = balanced + limit_cycle those that stayed up (sim::stays_up), with its own fraction and
+/// `up` = balanced + limit_cycle those that stayed up (robot::stays_up), with its own fraction and
 /// interval.
 struct MonteCarloResult {
   long robots = 0, balanced = 0, fell = 0, drifting = 0, limit_cycle = 0, up = 0;
@@ -110,7 +110,7 @@ struct MonteCarloResult {
   double spread = 0.0;
   double theta0_max = 0.0;  ///< rad, the initial leans' range (MonteCarloOptions::theta0_max)
   std::uint64_t seed = 0;
-  bool batched = false;  ///< true when sim::RobotBatch ran the robots
+  bool batched = false;  ///< true when robot::RobotBatch ran the robots
   std::vector<MonteCarloRun> runs;
 };
 
@@ -186,4 +186,4 @@ MonteCarloResult monte_carlo(const plant::RobotParameters& nominal, const RobotP
   return detail::summarize(std::move(runs), options, batched);
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -3,7 +3,7 @@
 // recovery below the limit and no recovery above it, random admissible inputs never beating the
 // full push, the hold equilibrium, the step and the datasheet-motor robot file; and the same
 // limits through the kit's power chain (current limit, rail sag), with friction and the dead start.
-#include "motobalance/sim/robot_limits.hpp"
+#include "motobalance/robot/robot_limits.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 #include "motobalance/lti/c2d.hpp"
 #include "support/oracle.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -414,4 +414,4 @@ TEST(PowerChainLimits, ShutdownDriverGivesAnUpperBound) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -7,7 +7,7 @@
 
 #include "motobalance/design/digital_controller.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The embedded controller (float, embedded/include/motobalance/embedded/) of a digital
 /// controller for the three-state robot x = [θ, θ̇, ω], one motor:
@@ -61,4 +61,4 @@ class RobotController {
   std::string method_;
 };
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,5 +1,5 @@
 // The embedded controllers' numbers from the library's digital controllers.
-#include "motobalance/sim/embedded_params.hpp"
+#include "motobalance/robot/embedded_params.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/design/discrete_pid.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 namespace {
 
@@ -158,4 +158,4 @@ embedded::ComplementaryFilter<double>::Params complementary_filter(double tau, d
   return embedded::ComplementaryFilter<double>::Params{tau / (tau + Ts), Ts};
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -5,9 +5,9 @@
 #pragma once
 
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_plant.hpp"
+#include "motobalance/robot/robot_plant.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The static limit θ_s (rad): the lean at which the stall torque at `v_max`, T_s = K_t v_max / R_m
 /// (eq. (2.11) at ω = 0), just holds gravity g B_1 sin θ (eq. (2.6) at rest): θ_s = asin(T_s / (g B_1)).
@@ -105,4 +105,4 @@ FromRestLimit from_rest_limit(const RobotPlant& plant, const LimitOptions& optio
 /// from_rest_limit of the frictionless plant of `m`.
 FromRestLimit from_rest_limit(const plant::Motorcycle& m, const LimitOptions& options = {});
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

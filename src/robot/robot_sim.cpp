@@ -1,6 +1,6 @@
 // The simulated robot's sampled-data loop: sensors at t_k, the held and delayed command, RK4
 // between breakpoints, and the run's summary.
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -275,4 +275,4 @@ RobotRun RobotSimulator::finish() {
   return run;
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

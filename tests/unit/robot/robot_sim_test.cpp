@@ -1,7 +1,7 @@
 // The simulated robot: RK4 order, energy without motor, agreement with the linear sampled loop for
 // small leans, the ideal profile as docs/contract.md ("Verdict") defines it, delay, actuator and sensor
 // models, and the run's outcome and summary.
-#include "motobalance/sim/robot_sim.hpp"
+#include "motobalance/robot/robot_sim.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -14,10 +14,10 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/lti/c2d.hpp"
-#include "motobalance/sim/robot_batch.hpp"
+#include "motobalance/robot/robot_batch.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -277,7 +277,7 @@ TEST(RobotSim, SmallLeansFollowTheLinearSampledLoop) {
   const plant::LinearMatrices lm = kit().linearize();
   const lti::StateSpace Pd =
       lti::c2d(lti::StateSpace(lm.A, lm.B, Matrix::Identity(3, 3), Matrix::Zero(3, 1)), 0.01);
-  ASSERT_LT(sampled_state_feedback(plant::full_state_model(lm), K, 0.01).spectral_radius, 1.0);
+  ASSERT_LT(sim::sampled_state_feedback(plant::full_state_model(lm), K, 0.01).spectral_radius, 1.0);
   const auto relative_difference = [&](double theta0) {
     auto c = lqr_controller<double>();
     RobotRunOptions o;
@@ -655,4 +655,4 @@ TEST(RobotSim, BadProfilesAndRunsAreErrors) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,5 +1,5 @@
 // The ideal and kit profiles of the simulated robot, their checks, and the noise generator.
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 void require(bool ok, const char* field, double v, const char* rule) {
@@ -115,4 +115,4 @@ double RobotNoise::gaussian() {
   return r * std::cos(a);
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -2,7 +2,7 @@
 // function of seed and index), determinism across seeds and thread counts, identical robots when
 // nothing varies, the Wilson interval against hand-computed and published values, the batched
 // loop against the robot-by-robot one, and the errors bad options raise.
-#include "motobalance/sim/monte_carlo.hpp"
+#include "motobalance/robot/monte_carlo.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/design/lqr.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -509,4 +509,4 @@ TEST(MonteCarlo, RejectsBadOptionsNamingThem) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

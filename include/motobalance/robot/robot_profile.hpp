@@ -7,7 +7,7 @@
 
 #include "motobalance/plant/robot_hardware.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The timing, actuator and sensors of a simulated robot. Angles in radians inside (the sensor
 /// parameters keep the robot file's units, degrees, and are converted when a run starts).
@@ -24,7 +24,7 @@ namespace motobalance::sim {
 /// whole duty steps of the rail voltage, u = round(duty_steps u / V_rail) V_rail / duty_steps,
 /// the duty never exceeding v_limit(). With `power_chain` that voltage is d · V_rail (d the duty,
 /// V_rail = power.rail_voltage, nominal) and the plant applies the chain (the rail's sag, the
-/// driver's current limit: sim::RobotPlant); without it the motor gets it as it is.
+/// driver's current limit: robot::RobotPlant); without it the motor gets it as it is.
 ///
 /// Sensors: `exact_state` gives the controller y = [θ, θ̇, ω] at t_k exactly. Otherwise:
 /// - the IMU refreshes its output at t = j imu_period − imu_output_age (j = 0, 1, ...; the output
@@ -33,7 +33,7 @@ namespace motobalance::sim {
 /// - the wheel speed is the difference of encoder counts floor(φ cpr / 2π) between t_k and
 ///   t_(k−1), times 2π / (cpr ts) (0 at k = 0).
 /// Noise and offsets are drawn from a counter-based generator keyed by the run's seed
-/// (sim::RobotNoise), so a run is a function of its seed alone.
+/// (robot::RobotNoise), so a run is a function of its seed alone.
 struct RobotProfile {
   std::string name = "ideal";
   double ts = 0.01;                   ///< s, sampling period
@@ -47,7 +47,7 @@ struct RobotProfile {
   int duty_steps = 100;               ///< duty steps from 0 to the rail voltage
   bool power_chain = false;           ///< the motor gets d V_rail through `power`'s chain
   plant::PowerParameters power{};     ///< used when power_chain (rail_voltage is power.rail_voltage)
-  bool motor_connected = true;        ///< false: open-circuit motor (sim::PlantOptions)
+  bool motor_connected = true;        ///< false: open-circuit motor (robot::PlantOptions)
   double viscous_friction = 0.0;      ///< N m s/rad
   double coulomb_friction = 0.0;      ///< N m
   double coulomb_smoothing = 0.1;     ///< rad/s
@@ -102,4 +102,4 @@ class RobotNoise {
   bool has_spare_ = false;
 };
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,5 +1,5 @@
-// The simulated robot: the nonlinear plant (sim::RobotPlant, double) in a sampled-data loop with a
-// controller object (float on the robot), under a profile (sim::RobotProfile: ideal or kit), and
+// The simulated robot: the nonlinear plant (robot::RobotPlant, double) in a sampled-data loop with a
+// controller object (float on the robot), under a profile (robot::RobotProfile: ideal or kit), and
 // the outcome of a run in the terms of docs/contract.md, "Verdict" ("from_2deg" and the recovery rule).
 #pragma once
 
@@ -7,10 +7,10 @@
 #include <optional>
 #include <vector>
 
-#include "motobalance/sim/robot_plant.hpp"
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_plant.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 /// The plant options a profile runs its plant with: its motor, friction and power chain.
 PlantOptions plant_options(const RobotProfile& p);
@@ -223,4 +223,4 @@ RobotRun simulate_robot(const plant::Motorcycle& m, const RobotProfile& profile,
   return sim.finish();
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,5 +1,5 @@
 // The pieces of the verdict: the robot's embedded controller of a digital controller
-// (sim::RobotController), the margins at the plant input of a sampled-data loop
+// (robot::RobotController), the margins at the plant input of a sampled-data loop
 // (sim::sampled_margins); the region-of-attraction search has its own tests
 // (region_of_attraction_test.cpp).
 #include <gtest/gtest.h>
@@ -12,10 +12,10 @@
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/design/observer.hpp"
 #include "motobalance/plant/motorcycle.hpp"
-#include "motobalance/sim/robot_controller.hpp"
+#include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 constexpr double kDeg = 0.017453292519943295;
@@ -71,14 +71,14 @@ TEST(RobotController, EmulatedCompensatorStartsFromTheEstimate) {
 // against the spectral radius of the loop with k B in place of B, just inside and outside each.
 TEST(SampledMargins, GainMarginsBracketTheStableGains) {
   const design::DigitalController dc = design::realize_state_feedback(kit().K, kTs);
-  const SampledMargins m = sampled_margins(kit().siso, dc);
+  const sim::SampledMargins m = sim::sampled_margins(kit().siso, dc);
   ASSERT_TRUE(m.gain_lower.has_value());
   EXPECT_GT(*m.gain_lower, 0.0);  // open-loop unstable: too little gain loses the robot
   EXPECT_LT(*m.gain_lower, 1.0);
   const auto rho = [&](double k) {
     const lti::StateSpace scaled(kit().siso.A(), k * kit().siso.B(), kit().siso.C(), kit().siso.D(),
                                  kit().siso.timebase());
-    return sampled_loop(scaled, dc).spectral_radius;
+    return sim::sampled_loop(scaled, dc).spectral_radius;
   };
   EXPECT_LT(rho(*m.gain_lower * 1.01), 1.0);
   EXPECT_GT(rho(*m.gain_lower * 0.99), 1.0);
@@ -92,4 +92,4 @@ TEST(SampledMargins, GainMarginsBracketTheStableGains) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,6 +1,6 @@
 // The simulated robot's plant: the coefficients of eqs. (2.6)-(2.12) and of the power chain,
 // computed once.
-#include "motobalance/sim/robot_plant.hpp"
+#include "motobalance/robot/robot_plant.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "motobalance/core/error.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 
 RobotPlant::RobotPlant(const plant::Motorcycle& m, const PlantOptions& options) : m_(m), options_(options) {
   const auto check = [](double v, const char* name, bool positive) {
@@ -62,4 +62,4 @@ RobotPlant RobotPlant::with_limiting_driver() const {
   return RobotPlant(m_, o);
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,4 +1,4 @@
-#include "motobalance/sim/region_of_attraction.hpp"
+#include "motobalance/robot/region_of_attraction.hpp"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 
 #include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
-#include "motobalance/sim/robot_profile.hpp"
+#include "motobalance/robot/robot_profile.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 // The key of the pooled check's lean draws (round r draws from stream_key(kDrawKey, r)): a fixed
@@ -151,4 +151,4 @@ RegionOfAttraction region_of_attraction(const RoaRecovers& recovers, const RoaOp
   return r;
 }
 
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot

@@ -1,4 +1,4 @@
-#include "motobalance/report/firmware_header.hpp"
+#include "motobalance/robot/firmware_header.hpp"
 
 #include <fmt/format.h>
 
@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
-#include "motobalance/sim/embedded_params.hpp"
-#include "motobalance/sim/robot_controller.hpp"
+#include "motobalance/robot/embedded_params.hpp"
+#include "motobalance/robot/robot_controller.hpp"
 
-namespace motobalance::report {
+namespace motobalance::robot {
 
 namespace {
 
@@ -46,14 +46,14 @@ Body body(const design::DigitalController& c, double v_max) {
   Body b;
   switch (c.form) {
     case design::DigitalForm::kStateFeedback: {
-      const auto p = sim::embedded_state_feedback<float, kStates>(c, v_max);
+      const auto p = robot::embedded_state_feedback<float, kStates>(c, v_max);
       b.includes = "motobalance/embedded/state_feedback.hpp";
       b.controller = "motobalance::embedded::StateFeedback<float, 3>";
       b.params = vector("K", p.K, kStates) + fmt::format("  p.v_max = {};\n", f(p.v_max));
       return b;
     }
     case design::DigitalForm::kDelayAwareStateFeedback: {
-      const auto p = sim::embedded_delay_aware_state_feedback<float, kStates>(c, v_max);
+      const auto p = robot::embedded_delay_aware_state_feedback<float, kStates>(c, v_max);
       b.includes = "motobalance/embedded/state_feedback.hpp";
       b.controller = "motobalance::embedded::DelayAwareStateFeedback<float, 3>";
       b.params =
@@ -61,7 +61,7 @@ Body body(const design::DigitalController& c, double v_max) {
       return b;
     }
     case design::DigitalForm::kPid: {
-      const auto p = sim::embedded_pid<float>(c, v_max);
+      const auto p = robot::embedded_pid<float>(c, v_max);
       b.includes = "motobalance/embedded/pid.hpp";
       b.controller = "motobalance::embedded::Pid<float>";
       b.params = fmt::format(
@@ -71,7 +71,7 @@ Body body(const design::DigitalController& c, double v_max) {
       return b;
     }
     case design::DigitalForm::kObserverCompensator: {
-      const auto p = sim::embedded_observer_compensator<float, kStates, 1>(c, v_max);
+      const auto p = robot::embedded_observer_compensator<float, kStates, 1>(c, v_max);
       b.includes = "motobalance/embedded/observer_compensator.hpp";
       b.controller = "motobalance::embedded::ObserverCompensator<float, 3, 1>";
       b.params = matrix("F", &p.F[0][0], kStates, kStates) + matrix("Ly", &p.Ly[0][0], kStates, 1) +
@@ -84,7 +84,7 @@ Body body(const design::DigitalController& c, double v_max) {
         throw InvalidArgument(fmt::format(
             "export: the emulated controller {} has {} states; the firmware runs 3", c.method, c.law.nx()));
       }
-      const auto p = sim::embedded_state_space_law<float, kStates, 1>(c, v_max);
+      const auto p = robot::embedded_state_space_law<float, kStates, 1>(c, v_max);
       b.includes = "motobalance/embedded/state_space_law.hpp";
       b.controller = "motobalance::embedded::StateSpaceLaw<float, 3, 1>";
       b.params = matrix("A", &p.A[0][0], kStates, kStates) + matrix("B", &p.B[0][0], kStates, 1) +
@@ -108,7 +108,7 @@ std::uint64_t content_hash(std::string_view text) {
 }
 
 std::string firmware_header(const design::DigitalController& c, double v_max, const FirmwareSource& s) {
-  const sim::RobotController check(c, v_max);  // the same refusals as the simulator
+  const robot::RobotController check(c, v_max);  // the same refusals as the simulator
   // kTsMicros is the firmware's period: a Ts it does not hold exactly would run other gains' rate.
   const double us = c.Ts() * 1e6;
   if (!(std::abs(us - std::round(us)) <= 1e-6 * std::max(1.0, us)) || std::round(us) < 1.0) {
@@ -145,7 +145,7 @@ std::string firmware_header(const design::DigitalController& c, double v_max, co
       "// The state reset() takes: the plant-state estimate for observers, the previous measurement for\n"
       "// a PID, the law's own state for an emulated compensator (start() maps the estimate to it).\n";
   if (c.form == design::DigitalForm::kEmulation) {
-    const sim::EmulationStart e = sim::emulation_start(c);
+    const robot::EmulationStart e = robot::emulation_start(c);
     out += "static inline void start(const float x0[3], float z0[3]) {\n";
     for (int i = 0; i < kStates; ++i) {
       out += fmt::format("  z0[{}] = {} * x0[0] + {} * x0[1] + {} * x0[2] + {} * x0[0];\n", i,
@@ -162,4 +162,4 @@ std::string firmware_header(const design::DigitalController& c, double v_max, co
   return out;
 }
 
-}  // namespace motobalance::report
+}  // namespace motobalance::robot

@@ -2,7 +2,7 @@
 // the kit's robot, against the library's double-precision law stepped by hand (as
 // DigitalController.SampledLoopIsTheControllerSteppedByHand): in the same sampled loop with the
 // same disturbance, in float to float accuracy and in double to rounding; and the errors.
-#include "motobalance/sim/embedded_params.hpp"
+#include "motobalance/robot/embedded_params.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/sim/sampled_data.hpp"
 
-namespace motobalance::sim {
+namespace motobalance::robot {
 namespace {
 
 using design::ComputationDelay;
@@ -63,7 +63,7 @@ std::vector<double> disturbance(unsigned seed) {
 // The library's law stepped by hand, in double.
 std::vector<double> library_loop(const lti::StateSpace& plant, const DigitalController& c,
                                  const std::vector<double>& w) {
-  const lti::StateSpace Pd = zoh_model(plant, c.Ts());
+  const lti::StateSpace Pd = sim::zoh_model(plant, c.Ts());
   Vector x = Vector::Zero(Pd.nx());
   x(0) = 0.05;
   Vector xc = Vector::Zero(c.law.nx());
@@ -84,7 +84,7 @@ std::vector<double> library_loop(const lti::StateSpace& plant, const DigitalCont
 template <typename Controller, typename T>
 std::vector<double> embedded_loop(const lti::StateSpace& plant, const DigitalController& c, Controller& ctl,
                                   const std::vector<double>& w) {
-  const lti::StateSpace Pd = zoh_model(plant, c.Ts());
+  const lti::StateSpace Pd = sim::zoh_model(plant, c.Ts());
   Vector x = Vector::Zero(Pd.nx());
   x(0) = 0.05;
   ctl.reset(nullptr);
@@ -170,10 +170,10 @@ struct MakeLaw {
 
 TEST(EmbeddedParams, StateFeedbackMatchesTheLibrary) {
   const Kit& k = kit();
-  const Matrix K = design::dlqr(zoh_model(k.full, kTs), k.Q, k.R).K;
+  const Matrix K = design::dlqr(sim::zoh_model(k.full, kTs), k.Q, k.R).K;
   for (const ComputationDelay d : {ComputationDelay::kNone, ComputationDelay::kOneSample}) {
     const DigitalController c = design::realize_state_feedback(K, kTs, "dlqr", d);
-    ASSERT_EQ(sampled_loop(k.full, c).stability, analysis::Stability::kStable);
+    ASSERT_EQ(sim::sampled_loop(k.full, c).stability, analysis::Stability::kStable);
     expect_agreement<MakeStateFeedback>(k.full, c, d == ComputationDelay::kNone ? "dlqr" : "dlqr_delayed_1");
   }
 }
@@ -185,13 +185,13 @@ TEST(EmbeddedParams, PlacementDesignsMatchTheLibrary) {
   const Vector s_poles = Eigen::Vector3d(-8.0, -10.0, -12.0);
   const Matrix K = design::redesign_place(k.full, s_poles, kTs).K;
   const DigitalController sf = design::realize_state_feedback(K, kTs, "place_mapped_poles");
-  ASSERT_EQ(sampled_loop(k.full, sf).stability, analysis::Stability::kStable);
+  ASSERT_EQ(sim::sampled_loop(k.full, sf).stability, analysis::Stability::kStable);
   expect_agreement<MakeStateFeedback>(k.full, sf, "place_mapped_poles");
-  const lti::StateSpace Pd = zoh_model(k.siso, kTs);
+  const lti::StateSpace Pd = sim::zoh_model(k.siso, kTs);
   const CVector z_poles = design::map_poles(CVector(s_poles.cast<Complex>()), kTs);
   const Matrix L = design::observer_gain(Pd, design::faster_poles(z_poles, 4.0, Pd.timebase())).L;
   const DigitalController comp = design::realize_observer_compensator(Pd, K, L, "compensator_mapped_poles");
-  ASSERT_EQ(sampled_loop(k.siso, comp).stability, analysis::Stability::kStable);
+  ASSERT_EQ(sim::sampled_loop(k.siso, comp).stability, analysis::Stability::kStable);
   expect_agreement<MakeCompensator>(k.siso, comp, "compensator_mapped_poles");
 }
 
@@ -199,13 +199,13 @@ TEST(EmbeddedParams, DelayAwareStateFeedbackMatchesTheLibrary) {
   const Kit& k = kit();
   const DigitalController c = design::realize_delay_aware_state_feedback(
       design::redesign_lqr_delayed(k.full, k.Q, k.R, kTs).K, 3, kTs);
-  ASSERT_EQ(sampled_loop(k.full, c).stability, analysis::Stability::kStable);
+  ASSERT_EQ(sim::sampled_loop(k.full, c).stability, analysis::Stability::kStable);
   expect_agreement<MakeDelayAware>(k.full, c, "dlqr_delay_aware");
 }
 
 TEST(EmbeddedParams, ObserverCompensatorIsTheLqgLaw) {
   const Kit& k = kit();
-  const lti::StateSpace Pd = zoh_model(k.siso, kTs);
+  const lti::StateSpace Pd = sim::zoh_model(k.siso, kTs);
   const Matrix K = design::dlqr(Pd, k.Q, k.R).K;
   const design::KalmanResult kf = design::kalman(Pd, k.Qn, k.Rn);
   for (const ComputationDelay d : {ComputationDelay::kNone, ComputationDelay::kOneSample}) {
@@ -214,12 +214,12 @@ TEST(EmbeddedParams, ObserverCompensatorIsTheLqgLaw) {
     const DigitalController cur =
         design::realize_observer_compensator(Pd, K, kf.M, "lqg_current", EstimatorForm::kCurrent, d);
     const std::string tag = d == ComputationDelay::kNone ? "" : "_delayed_1";
-    if (sampled_loop(k.siso, pred).stability == analysis::Stability::kStable) {
+    if (sim::sampled_loop(k.siso, pred).stability == analysis::Stability::kStable) {
       expect_agreement<MakeCompensator>(k.siso, pred, "lqg_predictor" + tag);
     } else {
       ADD_FAILURE() << "the predictor LQG loop is not stable" << tag;
     }
-    if (sampled_loop(k.siso, cur).stability == analysis::Stability::kStable) {
+    if (sim::sampled_loop(k.siso, cur).stability == analysis::Stability::kStable) {
       expect_agreement<MakeCompensator>(k.siso, cur, "lqg_current" + tag);
     } else {
       ADD_FAILURE() << "the current-estimate LQG loop is not stable" << tag;
@@ -233,7 +233,7 @@ TEST(EmbeddedParams, StateSpaceLawRunsTheEmulatedCompensator) {
   const Matrix L = design::kalman(k.siso, k.Qn, k.Rn).L;
   for (const lti::C2dMethod m : {lti::C2dMethod::kTustin, lti::C2dMethod::kZoh}) {
     const DigitalController c = design::realize_emulated_compensator(k.siso, K, L, kTs, m);
-    ASSERT_EQ(sampled_loop(k.siso, c).stability, analysis::Stability::kStable) << c.method;
+    ASSERT_EQ(sim::sampled_loop(k.siso, c).stability, analysis::Stability::kStable) << c.method;
     expect_agreement<MakeLaw>(k.siso, c, c.method);
   }
 }
@@ -296,7 +296,7 @@ TEST(EmbeddedParams, PidMatchesTheLibraryForEveryRule) {
 TEST(EmbeddedParams, SaturatedCompensatorStaysWithinTheLimit) {
   const Kit& k = kit();
   const double v_max = plant::kit_rev2().V_max;
-  const lti::StateSpace Pd = zoh_model(k.siso, kTs);
+  const lti::StateSpace Pd = sim::zoh_model(k.siso, kTs);
   const DigitalController c = design::realize_observer_compensator(Pd, design::dlqr(Pd, k.Q, k.R).K,
                                                                    design::kalman(Pd, k.Qn, k.Rn).L, "lqg");
   embedded::ObserverCompensator<float, 3, 1> ctl(embedded_observer_compensator<float, 3, 1>(c, v_max));
@@ -332,7 +332,7 @@ TEST(EmbeddedParams, SaturatedCompensatorStaysWithinTheLimit) {
 // numbers: fed the compensator's measurements and commands it holds the same estimate.
 TEST(EmbeddedParams, ObserverAloneIsTheCompensatorsKalmanFilter) {
   const Kit& k = kit();
-  const lti::StateSpace Pd = zoh_model(k.siso, kTs);
+  const lti::StateSpace Pd = sim::zoh_model(k.siso, kTs);
   const design::KalmanResult kf = design::kalman(Pd, k.Qn, k.Rn);
   const DigitalController c = design::realize_observer_compensator(Pd, design::dlqr(Pd, k.Q, k.R).K, kf.M,
                                                                    "lqg_current", EstimatorForm::kCurrent);
@@ -351,7 +351,7 @@ TEST(EmbeddedParams, ObserverAloneIsTheCompensatorsKalmanFilter) {
 
 TEST(EmbeddedParams, BadFormsAndSizes) {
   const Kit& k = kit();
-  const lti::StateSpace Pd = zoh_model(k.siso, kTs);
+  const lti::StateSpace Pd = sim::zoh_model(k.siso, kTs);
   const Matrix K = design::dlqr(Pd, k.Q, k.R).K;
   const DigitalController sf = design::realize_state_feedback(K, kTs);
   const DigitalController comp =
@@ -383,4 +383,4 @@ TEST(EmbeddedParams, BadFormsAndSizes) {
 }
 
 }  // namespace
-}  // namespace motobalance::sim
+}  // namespace motobalance::robot
