@@ -1,6 +1,6 @@
 // embedded::Pid: conditional integration against the bare law under saturation, no derivative
 // kick, the reference's sign, and non-finite input. Its agreement with the library's discrete
-// PID is tests/unit/sim/embedded_params_test.cpp.
+// PID is tests/unit/robot/embedded_params_test.cpp.
 #include "motobalance/embedded/pid.hpp"
 
 #include <gtest/gtest.h>

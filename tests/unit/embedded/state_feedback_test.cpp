@@ -1,5 +1,5 @@
 // embedded::StateFeedback and DelayAwareStateFeedback: the limit, the held command being the
-// applied one, and non-finite input. Agreement with the library: tests/unit/sim/embedded_params_test.cpp.
+// applied one, and non-finite input. Agreement with the library: tests/unit/robot/embedded_params_test.cpp.
 #include "motobalance/embedded/state_feedback.hpp"
 
 #include <gtest/gtest.h>

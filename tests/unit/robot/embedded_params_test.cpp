@@ -1,4 +1,4 @@
-// The embedded controllers, filled by sim::embedded_* from the library's digital controllers of
+// The embedded controllers, filled by robot::embedded_* from the library's digital controllers of
 // the kit's robot, against the library's double-precision law stepped by hand (as
 // DigitalController.SampledLoopIsTheControllerSteppedByHand): in the same sampled loop with the
 // same disturbance, in float to float accuracy and in double to rounding; and the errors.
