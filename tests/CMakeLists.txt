@@ -1,18 +1,50 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB_RECURSE unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
-add_executable(motobalance_tests ${unit_sources})
-target_link_libraries(motobalance_tests PRIVATE motobalance::motobalance GTest::gtest_main nlohmann_json::nlohmann_json motobalance_options)
-target_include_directories(motobalance_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(motobalance_tests PRIVATE
-  MOTOBALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MOTOBALANCE_CLI="$<TARGET_FILE:motobalance_cli>")
-add_dependencies(motobalance_tests motobalance_cli)
-# The expected BLAS/LAPACK of a run (core/lapack_library): the configured one, or the one a
-# test's environment chose.
+# One test binary per layer: tests/unit/<layer>/ is compiled with that layer's own include root
+# (cmake/Layers.cmake), so a layer's tests see only the headers the layer itself may use, and an
+# include of a higher layer fails to compile there as it would in the layer. tests/unit/embedded/
+# sees the embedded layer only, tests/unit/firmware/ the embedded layer and the firmware's
+# board-independent sources; the integration tests (the CLI, the goldens) see the whole include/.
+get_property(layers GLOBAL PROPERTY MOTOBALANCE_LAYERS)
 string(REPLACE ";" ":" lapack_folders "${MOTOBALANCE_LAPACK_FOLDERS}")
-target_compile_definitions(motobalance_tests PRIVATE MOTOBALANCE_LAPACK_FOLDERS="${lapack_folders}")
-gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60)
+set(firmware_dir ${PROJECT_SOURCE_DIR}/firmware/MotoBalance)
+set(test_binaries)
+foreach(suite IN LISTS layers ITEMS embedded firmware integration)
+  if(suite STREQUAL "integration")
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
+  else()
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${suite}/*.cpp)
+  endif()
+  if(NOT sources)
+    continue()
+  endif()
+  set(target motobalance_tests_${suite})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json motobalance_options)
+  if(suite STREQUAL "integration")
+    target_link_libraries(${target} PRIVATE motobalance::motobalance)
+  elseif(suite STREQUAL "embedded" OR suite STREQUAL "firmware")
+    target_link_libraries(${target} PRIVATE motobalance_embedded)
+  else()
+    target_link_libraries(${target} PRIVATE motobalance_${suite})
+    target_include_directories(${target} PRIVATE ${PROJECT_BINARY_DIR}/layer-include/${suite})
+  endif()
+  if(suite STREQUAL "firmware")
+    target_include_directories(${target} PRIVATE ${firmware_dir}/src)
+  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    MOTOBALANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MOTOBALANCE_CLI="$<TARGET_FILE:motobalance_cli>"
+    # The expected BLAS/LAPACK of a run (core/lapack_library): the configured one, or the one a
+    # test's environment chose.
+    MOTOBALANCE_LAPACK_FOLDERS="${lapack_folders}")
+  add_dependencies(${target} motobalance_cli)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  list(APPEND test_binaries ${target})
+endforeach()
+# `motobalance_tests` builds them all.
+add_custom_target(motobalance_tests DEPENDS ${test_binaries})
 
 # The same tests under the other BLAS/LAPACK implementation(s), chosen for the run by
 # LD_LIBRARY_PATH (which overrides the programs' RUNPATH, and reaches the CLI the integration tests
@@ -28,14 +60,15 @@ endif()
 foreach(kind IN LISTS other_lapacks)
   motobalance_lapack_folders(${kind} folders)
   string(REPLACE ";" ":" folders "${folders}")
-  gtest_discover_tests(motobalance_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "lapack-${kind}/"
-                       TEST_LIST motobalance_tests_${kind}
-                       PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders}"
-                                  LABELS lapack-${kind})
+  foreach(target IN LISTS test_binaries)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_PREFIX "lapack-${kind}/"
+                         TEST_LIST ${target}_${kind}
+                         PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders}"
+                                    LABELS lapack-${kind})
+  endforeach()
 endforeach()
 
 # The layer table of CMakeLists.txt, enforced on the includes.
-get_property(layers GLOBAL PROPERTY MOTOBALANCE_LAYERS)
 set(layer_spec "embedded=")
 foreach(l IN LISTS layers)
   get_property(deps GLOBAL PROPERTY MOTOBALANCE_LAYER_DEPS_${l})
@@ -95,7 +128,6 @@ set_tests_properties(InstallAndFindPackage PROPERTIES TIMEOUT 300)
 # The firmware (firmware/MotoBalance): the Balance sketch, the library's sources and the shim of the
 # Arduino, Wire and Motor Carrier APIs, compiled as the board compiles C++ (gnu++11, no exceptions or
 # RTTI), and the software-in-the-loop test that binds them to the robot simulator.
-set(firmware_dir ${PROJECT_SOURCE_DIR}/firmware/MotoBalance)
 add_library(motobalance_firmware_sketch STATIC firmware/balance_sketch.cpp firmware/shim/shim.cpp
                                                ${firmware_dir}/src/Bno055.cpp)
 set_target_properties(motobalance_firmware_sketch PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS ON)
@@ -108,8 +140,6 @@ target_link_libraries(motobalance_firmware_sil PRIVATE motobalance::motobalance 
                                                        GTest::gtest_main motobalance_options)
 target_include_directories(motobalance_firmware_sil PRIVATE ${firmware_dir}/src)
 gtest_discover_tests(motobalance_firmware_sil DISCOVERY_TIMEOUT 60)
-# The board-independent part's unit tests (tests/unit/firmware/) include it from the library.
-target_include_directories(motobalance_tests PRIVATE ${firmware_dir}/src)
 
 # Every JSON document the program writes against its schema (docs/contract.md, docs/schemas/).
 # Debian's interpreter, not the first python3 on PATH: python3-jsonschema is installed for it.

@@ -191,6 +191,59 @@ bool sweep_inverse(Matrix& X, Matrix& Xinv, const std::vector<Slot>& slots) {
   return true;
 }
 
+// KNV sweeps (Kautz, Nichols and Van Dooren) from the start X: X becomes the best
+// conditioned eigenvector matrix the sweeps reached, in the Frobenius condition
+// ||X||_F ||X^{-1}||_F that they decrease.
+void minimize_condition(Matrix& X, std::vector<Slot>& slots) {
+  auto fresh_inverse = [&](Matrix& Xinv) {
+    const Eigen::PartialPivLU<Matrix> lu(X);
+    if (!(lu.rcond() > 1e-13)) return std::numeric_limits<double>::infinity();
+    Xinv = lu.inverse();
+    return X.norm() * Xinv.norm();
+  };
+  Matrix Xinv;
+  double c = fresh_inverse(Xinv);
+  Matrix best = X;
+  double best_cond = c, last = c, stall_ref = c;
+  int stalled = 0;
+  for (int it = 0; it < kMaxSweeps; ++it) {
+    if (!std::isfinite(c) || !sweep_inverse(X, Xinv, slots)) sweep(X, slots);
+    c = fresh_inverse(Xinv);
+    if (c < best_cond) {
+      best_cond = c;
+      best = X;
+    }
+    if (std::isfinite(last) && std::abs(last - c) <= 1e-6 * last) break;
+    last = c;
+    if (best_cond < 0.99 * stall_ref) {
+      stall_ref = best_cond;
+      stalled = 0;
+    } else if (++stalled >= kStall) {
+      break;
+    }
+  }
+  X = best;
+}
+
+// Lambda: the real block diagonal of the poles, matching the columns of X (a 2 x 2 block
+// [a b; -b a] for a pair a ± bi).
+Matrix real_pole_blocks(const std::vector<Slot>& slots, Eigen::Index n) {
+  Matrix L = Matrix::Zero(n, n);
+  for (const Slot& s : slots) {
+    const Eigen::Index c = s.col;
+    if (s.pair) {
+      const double a = s.lambda.real(), b = s.lambda.imag();
+      L(c, c) = a;
+      L(c, c + 1) = b;
+      L(c + 1, c) = -b;
+      L(c + 1, c + 1) = a;
+    } else {
+      L(c, c) = s.lambda.real();
+    }
+  }
+  return L;
+}
+
 // Placement for B of full column rank m.
 Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
   const Eigen::Index n = A.rows(), m = B.cols();
@@ -231,52 +284,9 @@ Matrix place_full_rank(const Matrix& A, const Matrix& B, const CVector& poles) {
       }
     }
   }
-  if (m > 1 && m < n) {
-    // Frobenius condition ||X||_F ||X^{-1}||_F, the measure KNV sweeps decrease.
-    auto fresh_inverse = [&](Matrix& Xinv) {
-      const Eigen::PartialPivLU<Matrix> lu(X);
-      if (!(lu.rcond() > 1e-13)) return std::numeric_limits<double>::infinity();
-      Xinv = lu.inverse();
-      return X.norm() * Xinv.norm();
-    };
-    Matrix Xinv;
-    double c = fresh_inverse(Xinv);
-    Matrix best = X;
-    double best_cond = c, last = c, stall_ref = c;
-    int stalled = 0;
-    for (int it = 0; it < kMaxSweeps; ++it) {
-      if (!std::isfinite(c) || !sweep_inverse(X, Xinv, slots)) sweep(X, slots);
-      c = fresh_inverse(Xinv);
-      if (c < best_cond) {
-        best_cond = c;
-        best = X;
-      }
-      if (std::isfinite(last) && std::abs(last - c) <= 1e-6 * last) break;
-      last = c;
-      if (best_cond < 0.99 * stall_ref) {
-        stall_ref = best_cond;
-        stalled = 0;
-      } else if (++stalled >= kStall) {
-        break;
-      }
-    }
-    X = best;
-  }
+  if (m > 1 && m < n) minimize_condition(X, slots);
 
-  // Lambda: real block diagonal matching the columns of X.
-  Matrix L = Matrix::Zero(n, n);
-  for (const Slot& s : slots) {
-    const Eigen::Index c = s.col;
-    if (s.pair) {
-      const double a = s.lambda.real(), b = s.lambda.imag();
-      L(c, c) = a;
-      L(c, c + 1) = b;
-      L(c + 1, c) = -b;
-      L(c + 1, c + 1) = a;
-    } else {
-      L(c, c) = s.lambda.real();
-    }
-  }
+  const Matrix L = real_pole_blocks(slots, n);
   // (A - B K) X = X L with B = U0 Z: K X = Z^{-1} U0' (A X - X L) =: G, solved as X' K' = G'
   // (a backward-stable solve with X; forming X L X^{-1} first would square kappa(X)).
   const Matrix G = Z.triangularView<Eigen::Upper>().solve(U0.transpose() * (A * X - X * L));

@@ -565,7 +565,41 @@ std::string roa_method(const study::Verdict& v) {
   return md + "\n";
 }
 
-std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
+// One design's row of the verdict's table (the Monte Carlo column when the verdict ran one).
+std::string design_row(const study::VerdictDesign& d) {
+  const auto& s = d.from_2deg;
+  std::string islands;
+  for (const auto& [a, b] : d.roa.islands)
+    islands += fmt::format("{}{:.2f}-{:.2f}", islands.empty() ? "" : ", ", a / kDeg, b / kDeg);
+  const auto opt = [](const std::optional<double>& x, double scale, int digits) {
+    return x ? num(*x * scale, digits) : std::string("-");
+  };
+  const std::string mc =
+      d.monte_carlo
+          ? fmt::format(" {:.1f} % [{:.1f}, {:.1f}]{} |", 100.0 * d.monte_carlo->up_fraction,
+                        100.0 * d.monte_carlo->up_interval.low, 100.0 * d.monte_carlo->up_interval.high,
+                        d.monte_carlo->limit_cycle > 0
+                            ? fmt::format(" ({} of them limit cycles)", d.monte_carlo->limit_cycle)
+                            : std::string())
+          : std::string();
+  std::string gm = "-", pm = "-", dm = "-";
+  if (d.margins) {
+    gm = fmt::format("[{}, {}]", opt(d.margins->gain_lower, 1.0, 3),
+                     d.margins->gain_upper ? num(*d.margins->gain_upper, 3) : "∞");
+    pm = opt(d.margins->phase_margin_deg, 1.0, 3);
+    dm = opt(d.margins->delay_margin, 1000.0, 3);
+  }
+  return fmt::format(
+      "| {} | {} | {} | {} | {:.3f} | {} | {}{} | {:.2f} | {:.2f} | {:.2f} | {:.0f} % | {:.0f} | {} | {} | "
+      "{} |{}\n",
+      d.id, study::to_string(d.gains), d.controller.method, num(d.spectral_radius, 6), d.roa.roa / kDeg,
+      islands.empty() ? "-" : islands, robot::to_string(s.outcome),
+      s.fell_at ? fmt::format(" at {:.2f} s", *s.fell_at) : "", s.max_abs_theta / kDeg, s.peak_voltage,
+      s.rms_voltage, 100.0 * s.saturated_fraction, s.peak_wheel_speed, gm, pm, dm, mc);
+}
+
+// The verdict's opening: what was run, what counts as recovering, and the robot's limits.
+std::string verdict_intro(const study::Verdict& v) {
   const robot::RobotRunOptions run_options{};  // the verdict's runs use the default thresholds
   std::string md = "# The real robot\n\n";
   md += fmt::format(
@@ -600,9 +634,12 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
         "**{:.3f}°**\n",
         v.robot.hardware.timing.computation_delay, *v.limits.from_rest_dead_start / kDeg);
   }
-  md += roa_method(v);
-  if (v.recommended)
-    md += fmt::format("**Recommended: {}.** Rule: {}.\n\n", label(v.designs[*v.recommended]), v.why);
+  return md;
+}
+
+// The table of designs, best region of attraction first, and the designs not run.
+std::string design_table(const study::Verdict& v) {
+  std::string md;
   const bool with_mc = !v.designs.empty() && v.designs.front().monte_carlo.has_value();
   md +=
       "| design | gains | method | ρ (linear loop) | ROA (°) | islands (°) | from 2° | max \\|θ\\| (°) | V "
@@ -618,36 +655,7 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return v.designs[a].roa.roa > v.designs[b].roa.roa; });
   for (size_t k : order) {
-    const study::VerdictDesign& d = v.designs[k];
-    const auto& s = d.from_2deg;
-    std::string islands;
-    for (const auto& [a, b] : d.roa.islands)
-      islands += fmt::format("{}{:.2f}-{:.2f}", islands.empty() ? "" : ", ", a / kDeg, b / kDeg);
-    const auto opt = [](const std::optional<double>& x, double scale, int digits) {
-      return x ? num(*x * scale, digits) : std::string("-");
-    };
-    const std::string mc =
-        d.monte_carlo
-            ? fmt::format(" {:.1f} % [{:.1f}, {:.1f}]{} |", 100.0 * d.monte_carlo->up_fraction,
-                          100.0 * d.monte_carlo->up_interval.low, 100.0 * d.monte_carlo->up_interval.high,
-                          d.monte_carlo->limit_cycle > 0
-                              ? fmt::format(" ({} of them limit cycles)", d.monte_carlo->limit_cycle)
-                              : std::string())
-            : std::string();
-    std::string gm = "-", pm = "-", dm = "-";
-    if (d.margins) {
-      gm = fmt::format("[{}, {}]", opt(d.margins->gain_lower, 1.0, 3),
-                       d.margins->gain_upper ? num(*d.margins->gain_upper, 3) : "∞");
-      pm = opt(d.margins->phase_margin_deg, 1.0, 3);
-      dm = opt(d.margins->delay_margin, 1000.0, 3);
-    }
-    md += fmt::format(
-        "| {} | {} | {} | {} | {:.3f} | {} | {}{} | {:.2f} | {:.2f} | {:.2f} | {:.0f} % | {:.0f} | {} | {} | "
-        "{} |{}\n",
-        d.id, study::to_string(d.gains), d.controller.method, num(d.spectral_radius, 6), d.roa.roa / kDeg,
-        islands.empty() ? "-" : islands, robot::to_string(s.outcome),
-        s.fell_at ? fmt::format(" at {:.2f} s", *s.fell_at) : "", s.max_abs_theta / kDeg, s.peak_voltage,
-        s.rms_voltage, 100.0 * s.saturated_fraction, s.peak_wheel_speed, gm, pm, dm, mc);
+    md += design_row(v.designs[k]);
   }
   for (const auto& [id, why] : v.skipped) md += fmt::format("\n- {}: not run ({})", id, why);
   md +=
@@ -656,49 +664,64 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
       "margin), the critical phase margin and the delay margin. A loop with ρ > 1 is unstable in the linear "
       "analysis; on the saturated robot it may still hold the angle for a while (a limit cycle), which the "
       "outcome shows.\n";
-  md += hardware_section(v);
-  md += scenario_section(v);
-  if (!v.sensitivity.empty()) {
-    const study::Sensitivity& h = v.sensitivity.front();
-    md +=
-        "\n## Delay and loop rate\n\nThe region of attraction (°; the grid scan under noise stream 0 alone, "
-        "not confirmed) of the best variants when the command computed at t_k reaches the motor d later "
-        "(this includes the start: the first command acts at t = "
-        "d, "
-        "the plant gets 0 V until then); on the running loop, apart from the start, the largest push (°/s, a "
-        "step of θ̇ at t = 2 s while balancing upright, the wheel keeping its speed in space) that every one "
-        "of 3 noise streams recovers from, to 0.5 °/s; and the region of attraction when the loop runs "
-        "faster "
-        "(the design realized again at that period):\n\n| design | gains |";
-    std::string rule = "|---|---|";
-    for (double d : h.delays) {
-      md += fmt::format(" d = {} ms |", num(d * 1000.0, 3));
-      rule += "---:|";
-    }
-    for (double d : h.delays) {
-      md += fmt::format(" push, d = {} ms |", num(d * 1000.0, 3));
-      rule += "---:|";
-    }
-    for (double r : h.rates) {
-      md += fmt::format(" {} Hz |", num(r, 3));
-      rule += "---:|";
-    }
-    md += "\n" + rule + "\n";
-    const auto cell = [](const std::optional<double>& r) {
-      return r ? fmt::format(" {:.3f} |", *r / kDeg) : std::string(" - |");
-    };
-    for (const study::Sensitivity& x : v.sensitivity) {
-      md += fmt::format("| {} | {} |", x.id, study::to_string(x.gains));
-      for (const auto& r : x.roa_by_delay) md += cell(r);
-      for (const auto& r : x.push_by_delay) md += cell(r);
-      for (const auto& r : x.roa_by_rate) md += cell(r);
-      md += "\n";
-    }
-    for (const study::Sensitivity& x : v.sensitivity)
-      for (const std::string& n : x.notes)
-        md += fmt::format("\n- {} ({}): {}", x.id, study::to_string(x.gains), n);
+  return md;
+}
+
+// "Delay and loop rate": the regions of attraction and push tolerances of the best variants.
+std::string sensitivity_section(const study::Verdict& v) {
+  if (v.sensitivity.empty()) return {};
+  std::string md;
+  const study::Sensitivity& h = v.sensitivity.front();
+  md +=
+      "\n## Delay and loop rate\n\nThe region of attraction (°; the grid scan under noise stream 0 alone, "
+      "not confirmed) of the best variants when the command computed at t_k reaches the motor d later "
+      "(this includes the start: the first command acts at t = "
+      "d, "
+      "the plant gets 0 V until then); on the running loop, apart from the start, the largest push (°/s, a "
+      "step of θ̇ at t = 2 s while balancing upright, the wheel keeping its speed in space) that every one "
+      "of 3 noise streams recovers from, to 0.5 °/s; and the region of attraction when the loop runs "
+      "faster "
+      "(the design realized again at that period):\n\n| design | gains |";
+  std::string rule = "|---|---|";
+  for (double d : h.delays) {
+    md += fmt::format(" d = {} ms |", num(d * 1000.0, 3));
+    rule += "---:|";
+  }
+  for (double d : h.delays) {
+    md += fmt::format(" push, d = {} ms |", num(d * 1000.0, 3));
+    rule += "---:|";
+  }
+  for (double r : h.rates) {
+    md += fmt::format(" {} Hz |", num(r, 3));
+    rule += "---:|";
+  }
+  md += "\n" + rule + "\n";
+  const auto cell = [](const std::optional<double>& r) {
+    return r ? fmt::format(" {:.3f} |", *r / kDeg) : std::string(" - |");
+  };
+  for (const study::Sensitivity& x : v.sensitivity) {
+    md += fmt::format("| {} | {} |", x.id, study::to_string(x.gains));
+    for (const auto& r : x.roa_by_delay) md += cell(r);
+    for (const auto& r : x.push_by_delay) md += cell(r);
+    for (const auto& r : x.roa_by_rate) md += cell(r);
     md += "\n";
   }
+  for (const study::Sensitivity& x : v.sensitivity)
+    for (const std::string& n : x.notes)
+      md += fmt::format("\n- {} ({}): {}", x.id, study::to_string(x.gains), n);
+  md += "\n";
+  return md;
+}
+
+std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
+  std::string md = verdict_intro(v);
+  md += roa_method(v);
+  if (v.recommended)
+    md += fmt::format("**Recommended: {}.** Rule: {}.\n\n", label(v.designs[*v.recommended]), v.why);
+  md += design_table(v);
+  md += hardware_section(v);
+  md += scenario_section(v);
+  md += sensitivity_section(v);
   if (with_figures) {
     md +=
         "\n![θ and V from 2°](figures/real_robot_from_2deg.png)\n\n![Regions of "

@@ -28,6 +28,10 @@ void check_not_inputs(const io::OutputFile& file, const std::vector<Input>& inpu
 /// Throws io::OutputError when replacing `folder` would remove one of `inputs`.
 void check_not_inputs(const io::OutputFolder& folder, const std::vector<Input>& inputs);
 
+/// The check of an unsigned option such as `--seed` (CLI11 would wrap a negative value around):
+/// "'V' is negative: it must be >= 0".
+CLI::Validator non_negative_whole_number();
+
 void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 /// `motobalance design <pid|place|lqr|observer|kalman|lqg>`: one design on a robot.

@@ -31,4 +31,12 @@ StudyText load_study(const std::string& path) {
   return {ss.str(), path};
 }
 
+CLI::Validator non_negative_whole_number() {
+  return CLI::Validator(
+      [](std::string& v) {
+        return v.find('-') == std::string::npos ? std::string() : "'" + v + "' is negative: it must be >= 0";
+      },
+      "UINT");
+}
+
 }  // namespace motobalance::cli

@@ -18,6 +18,71 @@
 
 namespace motobalance::cli {
 
+namespace {
+
+// The command line of `verdict`, as CLI11 fills it.
+struct Options {
+  std::string robot, study, json, out;
+  bool no_figures = false;
+  std::string profile = "ideal";
+  double ts = 0.01, horizon = 10.0;
+  int substeps = 20;
+  std::uint64_t seed = 1;
+  int seeds = study::VerdictOptions{}.seeds;
+  long monte_carlo = 0;
+  double spread = 0.2;
+  int threads = 0;
+  bool no_scenarios = false, all_scenarios = false;
+};
+
+// Checks the output paths before any work, runs the verdict and writes what was asked for.
+void run_verdict(const Options& o, bool json_given, bool out_given) {
+  std::optional<io::OutputFolder> out;
+  if (out_given) out.emplace("--out", o.out);
+  std::optional<io::OutputFile> json;
+  if (json_given) json.emplace("--json", o.json);
+  if (out && json) io::check_apart(*out, *json);
+  const std::vector<Input> inputs{{"--robot", o.robot}, {"--study", o.study}};
+  if (out) check_not_inputs(*out, inputs);
+  if (json) check_not_inputs(*json, inputs);
+  const auto [text, origin] = load_study(o.study);
+  study::VerdictOptions vo;
+  vo.ts = o.ts;
+  vo.profile = o.profile;
+  vo.horizon = o.horizon;
+  vo.substeps = o.substeps;
+  vo.seed = o.seed;
+  vo.seeds = o.seeds;
+  vo.monte_carlo = o.monte_carlo;
+  vo.spread = o.spread;
+  vo.scenarios = !o.no_scenarios;
+  vo.all_scenarios = o.all_scenarios;
+  if (isatty(STDERR_FILENO)) {
+    vo.progress = [](size_t done, size_t total) {
+      std::cerr << fmt::format("\rverdict: {}/{} variants", done, total) << (done == total ? "\n" : "")
+                << std::flush;
+    };
+  }
+  vo.threads = o.threads;
+  const study::Verdict v = study::verdict(load_robot(o.robot), text, origin, vo);
+  std::string shown = report::verdict_text(v);
+  if (out) {
+    report::WriteOptions w;
+    w.figures = !o.no_figures;
+    if (json) w.json = &*json;
+    report::StagedReport staged = report::stage_verdict(v, *out, w);
+    shown += fmt::format("motobalance: wrote {}/verdict.md\n", o.out);
+    io::finish(shown, staged.outputs());
+  } else if (json) {
+    io::PendingFile staged = json->stage(report::dump(report::verdict_json(v)));
+    io::finish(shown, {&staged});
+  } else {
+    io::finish(shown, {});
+  }
+}
+
+}  // namespace
+
 void add_verdict_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "verdict",
@@ -27,19 +92,6 @@ void add_verdict_command(CLI::App& app) {
       "  motobalance verdict                          # the thesis designs on the kit robot, ideal profile\n"
       "  motobalance verdict --profile kit --json verdict.json\n"
       "  motobalance verdict --ts 0.005 --horizon 5");
-  struct Options {
-    std::string robot, study, json, out;
-    bool no_figures = false;
-    std::string profile = "ideal";
-    double ts = 0.01, horizon = 10.0;
-    int substeps = 20;
-    std::uint64_t seed = 1;
-    int seeds = study::VerdictOptions{}.seeds;
-    long monte_carlo = 0;
-    double spread = 0.2;
-    int threads = 0;
-    bool no_scenarios = false, all_scenarios = false;
-  };
   auto o = std::make_shared<Options>();
   cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
       ->check(CLI::ExistingFile);
@@ -59,12 +111,7 @@ void add_verdict_command(CLI::App& app) {
                   "the region of attraction by less than 0.005°)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the kit profile's sensor noise, a whole number >= 0")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            return v.find('-') == std::string::npos ? std::string()
-                                                    : "'" + v + "' is negative: it must be >= 0";
-          },
-          "UINT"))
+      ->check(non_negative_whole_number())
       ->capture_default_str();
   cmd->add_option(
          "--seeds", o->seeds,
@@ -93,50 +140,8 @@ void add_verdict_command(CLI::App& app) {
   cmd->add_flag("--no-figures", o->no_figures, "with --out: skip the gnuplot figures");
   auto* json_option =
       cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.verdict/1) to this file");
-  cmd->callback([o, json_option, out_option] {
-    std::optional<io::OutputFolder> out;
-    if (out_option->count() > 0) out.emplace("--out", o->out);
-    std::optional<io::OutputFile> json;
-    if (json_option->count() > 0) json.emplace("--json", o->json);
-    if (out && json) io::check_apart(*out, *json);
-    const std::vector<Input> inputs{{"--robot", o->robot}, {"--study", o->study}};
-    if (out) check_not_inputs(*out, inputs);
-    if (json) check_not_inputs(*json, inputs);
-    const auto [text, origin] = load_study(o->study);
-    study::VerdictOptions vo;
-    vo.ts = o->ts;
-    vo.profile = o->profile;
-    vo.horizon = o->horizon;
-    vo.substeps = o->substeps;
-    vo.seed = o->seed;
-    vo.seeds = o->seeds;
-    vo.monte_carlo = o->monte_carlo;
-    vo.spread = o->spread;
-    vo.scenarios = !o->no_scenarios;
-    vo.all_scenarios = o->all_scenarios;
-    if (isatty(STDERR_FILENO)) {
-      vo.progress = [](size_t done, size_t total) {
-        std::cerr << fmt::format("\rverdict: {}/{} variants", done, total) << (done == total ? "\n" : "")
-                  << std::flush;
-      };
-    }
-    vo.threads = o->threads;
-    const study::Verdict v = study::verdict(load_robot(o->robot), text, origin, vo);
-    std::string shown = report::verdict_text(v);
-    if (out) {
-      report::WriteOptions w;
-      w.figures = !o->no_figures;
-      if (json) w.json = &*json;
-      report::StagedReport staged = report::stage_verdict(v, *out, w);
-      shown += fmt::format("motobalance: wrote {}/verdict.md\n", o->out);
-      io::finish(shown, staged.outputs());
-    } else if (json) {
-      io::PendingFile staged = json->stage(report::dump(report::verdict_json(v)));
-      io::finish(shown, {&staged});
-    } else {
-      io::finish(shown, {});
-    }
-  });
+  cmd->callback(
+      [o, json_option, out_option] { run_verdict(*o, json_option->count() > 0, out_option->count() > 0); });
 }
 
 }  // namespace motobalance::cli

@@ -1,5 +1,6 @@
 // Invariant zeros of square and non-square systems and the structure at infinity (markov_lead),
 // against analytic results and Octave's zero(sys, "invariant") (tests/oracle/zeros_reference.m).
+// Built with analysis's tests: analysis::zero and rlocus are the entry points checked.
 #include "motobalance/lti/zeros.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,8 @@
 // Sampled-data loops: closed-form scalar cases, the interconnection against lti::feedback of the ZOH
 // model, convergence to the continuous loop as Ts -> 0, Ts_max on an analytic case, the errors,
 // and the thesis's designs against the Octave reference (tests/oracle/sampled_reference.m).
+// It is built with robot's tests: the thesis's designs run on the kit's model, from plant, which sim
+// itself does not see.
 #include "motobalance/sim/sampled_data.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // Digital controllers as values: each realization's law against its defining formula, the loop
 // sim::sampled_loop builds from it against closed forms written out here, and the errors.
+// Built with sim's tests: the loops are sim::sampled_loop's.
 #include "motobalance/design/digital_controller.hpp"
 
 #include <gtest/gtest.h>

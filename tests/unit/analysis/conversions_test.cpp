@@ -1,4 +1,5 @@
 // ss <-> tf <-> zpk conversions, checked against analytic results.
+// Built with analysis's tests: the poles and zeros are checked with analysis::pole and zero.
 #include "motobalance/lti/conversions.hpp"
 
 #include <gtest/gtest.h>
