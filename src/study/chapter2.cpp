@@ -45,10 +45,9 @@ size_t count_truncated(const std::vector<Comparison>& rows) {
       std::count_if(rows.begin(), rows.end(), [](const Comparison& c) { return c.truncated; }));
 }
 
-// The entry of `rows` that deviates most (relative to its printed value) beyond rounding, as the
-// values "<prefix>.quantity", ".printed" (as printed), ".computed" and ".percent" (signed: positive
-// when the computed value is larger in magnitude); nothing when every entry is within rounding.
-void add_worst(FindingValues& v, const std::string& prefix, const std::vector<Comparison>& rows) {
+// The entry of `rows` that deviates most (relative to its printed value) beyond rounding; none when
+// every entry is within rounding.
+std::optional<finding::Worst> worst_of(const std::vector<Comparison>& rows) {
   const Comparison* worst = nullptr;
   double wr = -1;
   for (const auto& c : rows) {
@@ -59,12 +58,12 @@ void add_worst(FindingValues& v, const std::string& prefix, const std::vector<Co
       worst = &c;
     }
   }
-  if (worst == nullptr) return;
-  v.add(prefix + ".quantity", worst->quantity)
-      .add(prefix + ".printed", worst->printed.text)
-      .add(prefix + ".computed", worst->computed)
-      .add(prefix + ".percent",
-           100 * wr * (worst->deviation >= 0 ? 1 : -1) * (worst->printed.value >= 0 ? 1 : -1));
+  if (worst == nullptr) return std::nullopt;
+  return finding::Worst{
+      .quantity = worst->quantity,
+      .printed = worst->printed.text,
+      .computed = worst->computed,
+      .percent = 100 * wr * (worst->deviation >= 0 ? 1 : -1) * (worst->printed.value >= 0 ? 1 : -1)};
 }
 
 std::int64_t count(size_t n) { return static_cast<std::int64_t>(n); }
@@ -89,10 +88,8 @@ std::vector<Comparison> compare_ab(const PrintedValues& printed, const std::stri
   return rows;
 }
 
-// Which parameter set do the printed appendix .2 matrices come from? Values: the appendix .1
-// inertias I_w_C, I_r_B; for the entries that depend on g and the inertias (A(2,1), A(3,1), B),
-// with Table 2.1 ("table") and with appendix .1 ("appendix"): <p>.off (beyond rounding),
-// <p>.count, the worst entry <p>.worst.* (add_worst), and appendix.truncated.
+// Which parameter set do the printed appendix .2 matrices come from? The entries that depend on g and
+// the inertias (A(2,1), A(3,1), B), compared with Table 2.1 and with appendix .1.
 Finding provenance(const PrintedValues& printed) {
   const auto table = compare_ab(printed, "appendix_2", plant::Motorcycle(plant::kit_rev2()).linearize());
   const auto appx =
@@ -105,18 +102,17 @@ Finding provenance(const PrintedValues& printed) {
     return r;
   };
   const auto bt = b_only(table), ba = b_only(appx);
-  Finding f{"eq. (2.14), appendix .2"};
-  f.kind = FindingKind::kPrintedProvenance;
-  f.refs = {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"};
-  f.values.add("I_w_C", plant::appendix_geometry_robot().I_w_C)
-      .add("I_r_B", plant::appendix_geometry_robot().I_r_B)
-      .add("table.off", count(count_off(bt)))
-      .add("table.count", count(bt.size()));
-  add_worst(f.values, "table.worst", bt);
-  f.values.add("appendix.off", count(count_off(ba))).add("appendix.count", count(ba.size()));
-  add_worst(f.values, "appendix.worst", ba);
-  f.values.add("appendix.truncated", count(count_truncated(ba)));
-  return f;
+  finding::PrintedProvenance v;
+  v.I_w_C = plant::appendix_geometry_robot().I_w_C;
+  v.I_r_B = plant::appendix_geometry_robot().I_r_B;
+  v.table_off = count(count_off(bt));
+  v.table_count = count(bt.size());
+  v.table_worst = worst_of(bt);
+  v.appendix_off = count(count_off(ba));
+  v.appendix_count = count(ba.size());
+  v.appendix_worst = worst_of(ba);
+  v.appendix_truncated = count(count_truncated(ba));
+  return Finding{"eq. (2.14), appendix .2", v, {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"}};
 }
 
 // A(3,3) = -(A_1 / I_w) A(2,3) and B(3) = -(A_1 / I_w) B(2) by the structure of (2.14). Values:
@@ -130,17 +126,14 @@ Finding a33_consistency(const PrintedValues& printed) {
   const double implied = -ratio * A[1][2].value;
   const double kit = plant::Motorcycle(plant::kit_rev2()).linearize().A(2, 2);
   const double appx = plant::Motorcycle(plant::appendix_geometry_robot()).linearize().A(2, 2);
-  Finding f{"eq. (2.14), A(3,3)"};
-  f.kind = FindingKind::kA33Inconsistent;
-  f.refs = {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"};
-  f.values.add("printed_A33", A[2][2].text)
-      .add("ratio", ratio)
-      .add("implied_A33", implied)
-      .add("implied_A33_rounding", ratio * A[1][2].half_unit)
-      .add("table_A33", kit)
-      .add("appendix_A33", appx)
-      .add("excess_percent", 100 * (std::abs(A[2][2].value) / std::abs(appx) - 1));
-  return f;
+  const finding::A33Inconsistent v{.printed_A33 = A[2][2].text,
+                                   .ratio = ratio,
+                                   .implied_A33 = implied,
+                                   .implied_A33_rounding = ratio * A[1][2].half_unit,
+                                   .table_A33 = kit,
+                                   .appendix_A33 = appx,
+                                   .excess_percent = 100 * (std::abs(A[2][2].value) / std::abs(appx) - 1)};
+  return Finding{"eq. (2.14), A(3,3)", v, {"eq. (2.14)", "appendix .2", "appendix .1", "Table 2.1"}};
 }
 
 // The printed zero -0.0078 comes from the inconsistent A(3,3): with the structural value the
@@ -153,14 +146,11 @@ Finding zero_at_origin(const PrintedValues& printed, const ModelAnalysis& model)
   const double a23 = A[1][2].value, a33 = A[2][2].value, b2 = B[1][0].value, b3 = B[2][0].value;
   double zero_here = 0;
   for (auto z : model.zeros) zero_here = z.real();
-  Finding f{"eqs. (2.16)-(2.17), the zero"};
-  f.kind = FindingKind::kZeroAtOrigin;
-  f.refs = {"eq. (2.14)", "eq. (2.16)", "eq. (2.17)", "appendix .2"};
-  f.values
-      .add("printed_constant", a23 * b3 - a33 * b2)  // numerator of (2.16): b2 s + (a23 b3 - a33 b2)
-      .add("consistent_A33", a23 * b3 / b2)
-      .add("zero", zero_here);
-  return f;
+  // The numerator of (2.16) is b2 s + (a23 b3 - a33 b2).
+  const finding::ZeroAtOrigin v{
+      .printed_constant = a23 * b3 - a33 * b2, .consistent_A33 = a23 * b3 / b2, .zero = zero_here};
+  return Finding{
+      "eqs. (2.16)-(2.17), the zero", v, {"eq. (2.14)", "eq. (2.16)", "eq. (2.17)", "appendix .2"}};
 }
 
 }  // namespace
@@ -223,18 +213,15 @@ Chapter2 reproduce_chapter2(const ModelAnalysis& model, const PrintedValues& pri
   for (const auto& g : out.groups) {
     const size_t off = count_off(g.rows);
     if (off == 0) continue;
-    Finding f{g.title};
-    f.kind = FindingKind::kPrintedDeviations;
-    f.refs = {group_reference(g.id)};
-    f.values.add("group", g.id);
-    f.values.add("robot", model.source.name).add("off", count(off)).add("count", count(g.rows.size()));
-    add_worst(f.values, "worst", g.rows);
-    out.findings.push_back(std::move(f));
+    const finding::PrintedDeviations v{.group = g.id,
+                                       .robot = model.source.name,
+                                       .off = count(off),
+                                       .count = count(g.rows.size()),
+                                       .worst = worst_of(g.rows)};
+    out.findings.push_back(Finding{g.title, v, {group_reference(g.id)}});
   }
-  Finding pairing{"eq. (2.1)"};
-  pairing.kind = FindingKind::kKineticEnergyPairing;
-  pairing.refs = {"eq. (2.1)", "eq. (2.2)", "eq. (2.6)", "eq. (2.14)"};
-  out.findings.push_back(std::move(pairing));
+  out.findings.push_back(Finding{
+      "eq. (2.1)", finding::KineticEnergyPairing{}, {"eq. (2.1)", "eq. (2.2)", "eq. (2.6)", "eq. (2.14)"}});
   return out;
 }
 

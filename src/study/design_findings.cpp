@@ -15,47 +15,31 @@ namespace {
 std::int64_t count(size_t n) { return static_cast<std::int64_t>(n); }
 
 // A finding about design `d`, at `where`, referring to where the thesis has the design.
-Finding about(const DesignResult& d, const std::string& where, FindingKind kind) {
-  Finding f{where};
-  f.kind = kind;
+Finding about(const DesignResult& d, const std::string& where, FindingData data) {
+  Finding f{where, std::move(data)};
   if (!d.spec.thesis.empty()) f.refs.push_back(d.spec.thesis);
   return f;
 }
 
-// §3.1.2. Values: printed_Ku, printed_Pu (as printed, when the study gives them), reason (the
-// design layer's words on Ku and Pu), error (why the step could not run on this model, only then),
-// boundary_period (the lightly damped pair's period at the
-// boundary gain, when there is one). Items: crossing.<n> (gain, frequency: where the roots of
-// the proportional loop cross the imaginary axis), stabilizing.<n> (lower, upper: a stabilizing
-// gain interval, +-inf at its open ends, null in JSON), boundary_pole.<n> (s: the closed-loop poles at Ku).
+// The printed value `key` as printed, when the study gives it.
+std::optional<std::string> printed_text(const PrintedValues& printed, const std::string& key) {
+  if (!printed.contains(key)) return std::nullopt;
+  return printed.at(key)[0][0].text;
+}
+
+// §3.1.2: the printed Ku and Pu against the exact crossings of the proportional loop, its
+// stabilizing gain intervals and the closed-loop poles at Ku.
 Finding ziegler_nichols_finding(const Reproduction& r) {
   const auto& zn = r.ziegler_nichols;
-  Finding f{"§3.1.2, Ziegler-Nichols"};
-  f.kind = FindingKind::kZieglerNichols;
-  f.refs = {"§3.1.2"};
-  for (const char* key : {"Ku", "Pu"}) {
-    const std::string k = std::string("zn.") + key;
-    if (r.printed.contains(k)) f.values.add(std::string("printed_") + key, r.printed.at(k)[0][0].text);
-  }
-  f.values.add("reason", zn.reason);
-  if (!r.ziegler_nichols_error.empty()) f.values.add("error", r.ziegler_nichols_error);
-  if (zn.boundary_oscillation_period) f.values.add("boundary_period", *zn.boundary_oscillation_period);
-  for (size_t i = 0; i < zn.crossings.size(); ++i) {
-    FindingItem item{fmt::format("crossing.{}", i + 1)};
-    item.values.add("gain", zn.crossings[i].gain).add("frequency", zn.crossings[i].frequency);
-    f.items.push_back(std::move(item));
-  }
-  for (size_t i = 0; i < zn.stabilizing.size(); ++i) {
-    FindingItem item{fmt::format("stabilizing.{}", i + 1)};
-    item.values.add("lower", zn.stabilizing[i].lower).add("upper", zn.stabilizing[i].upper);
-    f.items.push_back(std::move(item));
-  }
-  for (Eigen::Index i = 0; i < zn.boundary_poles.size(); ++i) {
-    FindingItem item{fmt::format("boundary_pole.{}", i + 1)};
-    item.values.add("s", zn.boundary_poles(i));
-    f.items.push_back(std::move(item));
-  }
-  return f;
+  finding::ZieglerNichols v{.printed_Ku = printed_text(r.printed, "zn.Ku"),
+                            .printed_Pu = printed_text(r.printed, "zn.Pu"),
+                            .reason = zn.reason,
+                            .boundary_period = zn.boundary_oscillation_period};
+  if (!r.ziegler_nichols_error.empty()) v.error = r.ziegler_nichols_error;
+  for (const auto& x : zn.crossings) v.crossings.push_back({.gain = x.gain, .frequency = x.frequency});
+  for (const auto& x : zn.stabilizing) v.stabilizing.push_back({.lower = x.lower, .upper = x.upper});
+  for (auto p : zn.boundary_poles) v.boundary_poles.push_back(p);
+  return Finding{"§3.1.2, Ziegler-Nichols", std::move(v), {"§3.1.2"}};
 }
 
 // Printed poles (Tables 4.12, 4.14) as printed: "-1735, -48.35 + 0.7i".
@@ -72,14 +56,8 @@ std::string printed_list(const PrintedMatrix& p) {
 }
 
 // Tables 4.12, 4.14: the design's observer (N x the computed controller poles) beside the thesis's
-// (at its printed poles, N x its printed, rounded controller poles). Values: factor, printed_poles
-// (as printed), L_reproduced (the L rows, at the printed poles, within rounding), and with an
-// impulse θ: theta_min, theta_max (the design's), variant_theta_min, variant_theta_max. Items:
-// pole.<i> (design: the design's observer pole), L.<i> (printed_poles: L at the printed poles,
-// design: the design's L, relative: design / printed_poles - 1).
-// Then printed observer poles that are not N x the controller's printed poles (Table 4.14's -101):
-// values factor, controller, L_reproduced; items off.<i> (printed, controller_pole: the printed
-// controller pole, n_times: N x it), L.<i> (at_n_times: L with N x the printed controller poles).
+// (at its printed poles, N x its printed, rounded controller poles). Then printed observer poles that
+// are not N x the controller's printed poles (Table 4.14's -101).
 std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignResult& d,
                                             const std::string& where) {
   const auto* typed = std::get_if<CompensatorDesign>(&d.design);
@@ -95,26 +73,21 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   for (const auto& x : d.responses)
     if (x.name == "impulse.theta") theta = &x;
   std::vector<Finding> out;
-  Finding f = about(d, where, FindingKind::kPrintedPolesObserver);
-  f.refs.push_back("Tables 4.12, 4.14");
-  f.values.add("factor", N)
-      .add("printed_poles", printed_list(d.spec.printed.at("observer_poles")))
-      .add("L_reproduced", L_reproduced);
+  finding::PrintedPolesObserver o{.factor = N,
+                                  .printed_poles = printed_list(d.spec.printed.at("observer_poles")),
+                                  .L_reproduced = L_reproduced};
   if (theta != nullptr) {
-    f.values.add("theta_min", theta->metrics.min)
-        .add("theta_max", theta->metrics.max)
-        .add("variant_theta_min", v.theta.metrics.min)
-        .add("variant_theta_max", v.theta.metrics.max);
+    o.theta = {.theta_min = theta->metrics.min,
+               .theta_max = theta->metrics.max,
+               .variant_theta_min = v.theta.metrics.min,
+               .variant_theta_max = v.theta.metrics.max};
   }
-  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i)
-    f.items.push_back({fmt::format("pole.{}", i + 1), FindingValues().add("design", d.observer_poles(i))});
-  for (Eigen::Index i = 0; i < d.L.size(); ++i) {
-    f.items.push_back({fmt::format("L.{}", i + 1), FindingValues()
-                                                       .add("printed_poles", v.observer.L(i))
-                                                       .add("design", d.L(i))
-                                                       .add("relative", d.L(i) / v.observer.L(i) - 1.0)});
-  }
-  out.push_back(std::move(f));
+  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) o.poles.push_back(d.observer_poles(i));
+  for (Eigen::Index i = 0; i < d.L.size(); ++i)
+    o.L.push_back(
+        {.printed_poles = v.observer.L(i), .design = d.L(i), .relative = d.L(i) / v.observer.L(i) - 1.0});
+  out.push_back(about(d, where, std::move(o)));
+  out.back().refs.push_back("Tables 4.12, 4.14");
   const DesignResult* ctrl = nullptr;
   for (const DesignResult& x : r.designs)
     if (x.spec.id == spec.controller) ctrl = &x;
@@ -128,9 +101,7 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
   }();
   // N x a printed pole is exact arithmetic: a printed observer pole that differs from it at all was
   // not computed as N x the printed controller pole.
-  Finding g = about(d, where, FindingKind::kPrintedPolesNotNTimes);
-  g.refs.push_back("Table 4.14");
-  g.values.add("factor", N).add("controller", spec.controller).add("L_reproduced", L_reproduced);
+  finding::PrintedPolesNotNTimes g{.factor = N, .controller = spec.controller, .L_reproduced = L_reproduced};
   CVector scaled = v.poles;
   for (Eigen::Index i = 0; i < v.poles.size(); ++i) {
     const Complex p = v.poles(i);
@@ -138,25 +109,23 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
     for (Eigen::Index j = 1; j < printed_ctrl.size(); ++j)
       if (std::abs(printed_ctrl(j) - p) < std::abs(printed_ctrl(best) - p)) best = j;
     if (std::abs(printed_ctrl(best) - p) > 1e-9 * std::abs(p)) {
-      g.items.push_back({fmt::format("off.{}", i + 1), FindingValues()
-                                                           .add("printed", p)
-                                                           .add("controller_pole", printed_ctrl(best) / N)
-                                                           .add("n_times", printed_ctrl(best))});
+      g.off.push_back({.index = static_cast<std::size_t>(i) + 1,
+                       .printed = p,
+                       .controller_pole = printed_ctrl(best) / N,
+                       .n_times = printed_ctrl(best)});
       scaled(i) = printed_ctrl(best);
     }
   }
-  if (g.items.empty()) return out;
-  const design::ObserverResult o = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
-  for (Eigen::Index i = 0; i < o.L.size(); ++i)
-    g.items.push_back({fmt::format("L.{}", i + 1), FindingValues().add("at_n_times", o.L(i))});
-  out.push_back(std::move(g));
+  if (g.off.empty()) return out;
+  const design::ObserverResult at_n = design::observer_gain(r.model.sys.A(), r.model.sys.C(), scaled);
+  for (Eigen::Index i = 0; i < at_n.L.size(); ++i) g.L_at_n_times.push_back(at_n.L(i));
+  out.push_back(about(d, where, std::move(g)));
+  out.back().refs.push_back("Table 4.14");
   return out;
 }
 
 // Tables 4.2-4.15: a degree cell against the radian cell of the same metric. Consistent when some
 // value within the radian cell's rounding, in degrees, rounds or truncates to the degree cell.
-// Values: quantity (the radian cell's key), printed_deg, printed_rad (as printed), rad_in_deg (the
-// radian cell in degrees), deg_lo, deg_hi (its rounding interval in degrees).
 std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::string& where) {
   constexpr double kDeg = 180.0 / M_PI;
   std::vector<Finding> out;
@@ -174,20 +143,18 @@ std::vector<Finding> degree_cell_findings(const DesignResult& d, const std::stri
     const bool truncated = deg.decimals >= 0 && (deg.value >= 0 ? overlaps(deg.value, deg.value + unit)
                                                                 : overlaps(deg.value - unit, deg.value));
     if (rounded || truncated) continue;
-    Finding f = about(d, where, FindingKind::kDegreeCell);
-    f.values.add("quantity", rad_it->first)
-        .add("printed_deg", deg.text)
-        .add("printed_rad", rad.text)
-        .add("rad_in_deg", rad.value * kDeg)
-        .add("deg_lo", lo)
-        .add("deg_hi", hi);
-    out.push_back(std::move(f));
+    out.push_back(about(d, where,
+                        finding::DegreeCell{.quantity = rad_it->first,
+                                            .printed_deg = deg.text,
+                                            .printed_rad = rad.text,
+                                            .rad_in_deg = rad.value * kDeg,
+                                            .deg_lo = lo,
+                                            .deg_hi = hi}));
   }
   return out;
 }
 
-// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time. Values:
-// response, printed (as printed), peak_time, rise_time (the 10-90 % one).
+// §3.1.2.2: a printed rise time that is not the 10-90 % rise time but the peak time.
 std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string& where) {
   std::vector<Finding> out;
   for (const Comparison& cmp : d.comparisons) {
@@ -196,34 +163,30 @@ std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string
     for (const auto& x : d.responses) {
       if (x.name != cmp.quantity.substr(0, at)) continue;
       if (!compare("", cmp.printed, x.metrics.peak_time).within_rounding) continue;
-      Finding f = about(d, where, FindingKind::kRiseTimeIsPeakTime);
-      f.values.add("response", x.name)
-          .add("printed", cmp.printed.text)
-          .add("peak_time", x.metrics.peak_time)
-          .add("rise_time", cmp.computed);
-      out.push_back(std::move(f));
+      out.push_back(about(d, where,
+                          finding::RiseTimeIsPeakTime{.response = x.name,
+                                                      .printed = cmp.printed.text,
+                                                      .peak_time = x.metrics.peak_time,
+                                                      .rise_time = cmp.computed}));
     }
   }
   return out;
 }
 
 // Tables 4.2-5.3, "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not
-// stay. Values: window (s), stability (the loop's verdict). Items: the responses that end within
-// the 2 % band (by name, no values).
+// stay: the responses that end within the 2 % band.
 std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
   if (d.stability == analysis::Stability::kStable) return {};
-  Finding f = about(d, where, FindingKind::kFinalValueHidesLoop);
+  finding::FinalValueHidesLoop f{.window = d.spec.window, .stability = d.stability};
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
-      f.items.push_back(FindingItem{cmp.quantity.substr(0, cmp.quantity.find(" final value"))});
-  if (f.items.empty()) return {};
-  f.values.add("window", d.spec.window).add("stability", std::string(analysis::to_string(d.stability)));
-  return {f};
+      f.responses.push_back(cmp.quantity.substr(0, cmp.quantity.find(" final value")));
+  if (f.responses.empty()) return {};
+  return {about(d, where, std::move(f))};
 }
 
-// A closed loop that is not stable. Values: stability, rightmost (the pole with the largest real
-// part), integrator_meets_zero (a PID's integrator pole at s = 0 on the plant's zero at s = 0).
-// Items: p<n> (s: every closed-loop pole).
+// A closed loop that is not stable: its rightmost pole, whether it is a PID's integrator pole at s = 0
+// on the plant's zero at s = 0, and every closed-loop pole.
 Finding not_stable_finding(const Reproduction& r, const DesignResult& d, const std::string& where) {
   Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
   for (auto p : d.closed_loop_poles)
@@ -236,22 +199,15 @@ Finding not_stable_finding(const Reproduction& r, const DesignResult& d, const s
   for (auto z : r.model.zeros) plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
   const bool integrator = origin && plant_zero_at_origin && d.spec.kind() == DesignKind::kPid &&
                           d.spec.get<PidSpec>().pid.Ki != 0;
-  Finding f = about(d, where, FindingKind::kNotStable);
+  finding::NotStable v{.stability = d.stability, .rightmost = worst, .integrator_meets_zero = integrator};
+  for (auto p : d.closed_loop_poles) v.poles.push_back(p);
+  Finding f = about(d, where, std::move(v));
   if (integrator) f.refs.push_back("chapter 2");
-  f.values.add("stability", std::string(analysis::to_string(d.stability)))
-      .add("rightmost", worst)
-      .add("integrator_meets_zero", integrator);
-  for (Eigen::Index i = 0; i < d.closed_loop_poles.size(); ++i) {
-    FindingItem item{fmt::format("p{}", i + 1)};
-    item.values.add("s", d.closed_loop_poles(i));
-    f.items.push_back(std::move(item));
-  }
   return f;
 }
 
-// The printed values of `d` beyond rounding: a factor-of-ten finding for each (values quantity,
-// printed, computed, ratio = computed / printed) and their count (values off, count, worst.quantity,
-// worst.printed, worst.computed: NaN when the metric does not exist, a response that does not settle).
+// The printed values of `d` beyond rounding: a factor-of-ten finding for each, and their count and the
+// worst of them.
 std::vector<Finding> comparison_findings(const DesignResult& d, const std::string& where) {
   std::vector<Finding> out;
   size_t off = 0;
@@ -267,28 +223,28 @@ std::vector<Finding> comparison_findings(const DesignResult& d, const std::strin
     }
     const double ratio = cmp.computed / cmp.printed.value;
     if (std::isfinite(ratio) && (std::abs(ratio / 10 - 1) < 0.03 || std::abs(ratio * 10 - 1) < 0.03)) {
-      Finding f = about(d, where, FindingKind::kFactorOfTen);
-      f.values.add("quantity", cmp.quantity)
-          .add("printed", cmp.printed.text)
-          .add("computed", cmp.computed)
-          .add("ratio", ratio);
-      out.push_back(std::move(f));
+      out.push_back(about(d, where,
+                          finding::FactorOfTen{.quantity = cmp.quantity,
+                                               .printed = cmp.printed.text,
+                                               .computed = cmp.computed,
+                                               .ratio = ratio}));
     }
   }
   if (off > 0 && worst != nullptr) {
-    Finding f = about(d, where, FindingKind::kNotReproduced);
-    f.values.add("off", count(off))
-        .add("count", count(d.comparisons.size()))
-        .add("worst.quantity", worst->quantity)
-        .add("worst.printed", worst->printed.text)
-        .add("worst.computed", std::isfinite(worst->computed) ? worst->computed : std::nan(""));
-    out.push_back(std::move(f));
+    out.push_back(
+        about(d, where,
+              finding::NotReproduced{
+                  .off = count(off),
+                  .count = count(d.comparisons.size()),
+                  .worst_quantity = worst->quantity,
+                  .worst_printed = worst->printed.text,
+                  .worst_computed = std::isfinite(worst->computed) ? worst->computed : std::nan("")}));
   }
   return out;
 }
 
-// §4.5: Bryson's rule against the weights the design computes with. Values: rule.Q11, rule.Q22,
-// rule.Q33 (and rule.R when the maxima give u_max) from the rule, Q11, Q22, Q33 and R used.
+// §4.5: Bryson's rule against the weights the design computes with (the rule's R when the maxima
+// give u_max).
 std::vector<Finding> bryson_findings(const DesignResult& d, const std::string& where) {
   const LqrSpec* lqr = std::get_if<LqrSpec>(&d.spec.parameters);
   if (lqr == nullptr || lqr->bryson_x_max.size() == 0) return {};
@@ -298,11 +254,13 @@ std::vector<Finding> bryson_findings(const DesignResult& d, const std::string& w
       design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.R.rows()) : lqr->bryson_u_max);
   if (!hand_r && (w.Q - d.Q).norm() <= 1e-12 * w.Q.norm() && (w.R - d.R).norm() <= 1e-12 * w.R.norm())
     return {};
-  Finding f = about(d, where, hand_r ? FindingKind::kBrysonHandR : FindingKind::kBrysonRounded);
+  const std::array<double, 3> rule_Q{w.Q(0, 0), w.Q(1, 1), w.Q(2, 2)};
+  const std::array<double, 3> Q{d.Q(0, 0), d.Q(1, 1), d.Q(2, 2)};
+  const double R = d.R(0, 0);
+  Finding f =
+      hand_r ? about(d, where, finding::BrysonHandR{.rule_Q = rule_Q, .Q = Q, .R = R})
+             : about(d, where, finding::BrysonRounded{.rule_Q = rule_Q, .rule_R = w.R(0, 0), .Q = Q, .R = R});
   f.refs.push_back(hand_r ? "eq. (4.28)" : "eqs. (4.26)-(4.28)");
-  f.values.add("rule.Q11", w.Q(0, 0)).add("rule.Q22", w.Q(1, 1)).add("rule.Q33", w.Q(2, 2));
-  if (!hand_r) f.values.add("rule.R", w.R(0, 0));
-  f.values.add("Q11", d.Q(0, 0)).add("Q22", d.Q(1, 1)).add("Q33", d.Q(2, 2)).add("R", d.R(0, 0));
   return {f};
 }
 
@@ -318,12 +276,12 @@ std::vector<Finding> design_findings(const Reproduction& r) {
     if (d.stability != analysis::Stability::kStable) {
       out.push_back(not_stable_finding(r, d, where));
     } else {
-      // Values: pole, time_constant (1 / |Re|), window.
       for (auto p : d.closed_loop_poles) {
         if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
-        Finding f = about(d, where, FindingKind::kSlowPole);
-        f.values.add("pole", p).add("time_constant", 1.0 / std::abs(p.real())).add("window", d.spec.window);
-        out.push_back(std::move(f));
+        out.push_back(
+            about(d, where,
+                  finding::SlowPole{
+                      .pole = p, .time_constant = 1.0 / std::abs(p.real()), .window = d.spec.window}));
       }
     }
     append(comparison_findings(d, where));

@@ -11,18 +11,19 @@ namespace motobalance::study {
 
 namespace {
 
-std::int64_t count(int n) { return n; }
-
-// Values: equation, Ts (the thesis's), thesis_verdict (its word), c2d_verdict (what the poles of
-// its H(z) make it), sampled (the loop the robot would run at the thesis's Ts), thesis_holds, and
-// at the study's Ts: study_Ts, discrete, discrete_delay1. Items: the poles of H(z) within 1e-3 of
-// the unit circle, each with z, abs_z, abs_z_minus_1, circle ("on", "inside", "outside": beyond
-// analysis::kStabilityTolerance) and s, the continuous closed-loop pole it is the image of.
+// The thesis's H(z) against the sampled-data loop; its poles within 1e-3 of the unit circle, each
+// with the continuous closed-loop pole it is the image of.
 Finding thesis_c2d_finding(const DigitalResult& g) {
   const ThesisC2dResult& t = *g.thesis_c2d;
-  Finding f{fmt::format("§3.2, eq. {}", t.spec.equation)};
-  f.kind = FindingKind::kThesisC2d;
-  f.refs = {"§3.2", fmt::format("eq. {}", t.spec.equation)};
+  finding::ThesisC2d v{.equation = t.spec.equation,
+                       .Ts = t.spec.Ts,
+                       .thesis_verdict = t.spec.thesis_verdict,
+                       .c2d_verdict = analysis::classify(t.poles, t.H.timebase()),
+                       .sampled = loop_verdict(t.sampled),
+                       .thesis_holds = t.spec.thesis_verdict == analysis::to_string(t.sampled.stability),
+                       .study_Ts = g.Ts,
+                       .discrete = loop_verdict(g.discrete),
+                       .discrete_delay1 = loop_verdict(g.discrete_delay1)};
   for (Eigen::Index i = 0; i < t.poles.size(); ++i) {
     if (std::abs(t.pole_magnitudes(i) - 1.0) > 1e-3) continue;
     // The continuous pole this z-plane pole is the image of: z = e^{s Ts}.
@@ -33,36 +34,24 @@ Finding thesis_c2d_finding(const DigitalResult& g) {
       if (e < best) best = e, k = j;
     }
     const double d = t.pole_magnitudes(i) - 1.0;
-    FindingItem item{fmt::format("z{}", i + 1)};
-    item.values.add("z", t.poles(i))
-        .add("abs_z", t.pole_magnitudes(i))
-        .add("abs_z_minus_1", d)
-        .add("circle", std::string(std::abs(d) <= analysis::kStabilityTolerance ? "on"
-                                   : d > 0                                      ? "outside"
-                                                                                : "inside"))
-        .add("s", t.continuous_poles(k));
-    f.items.push_back(std::move(item));
+    using finding::UnitCircle;
+    v.near_unit_circle.push_back({.index = static_cast<std::size_t>(i) + 1,
+                                  .z = t.poles(i),
+                                  .abs_z = t.pole_magnitudes(i),
+                                  .abs_z_minus_1 = d,
+                                  .circle = std::abs(d) <= analysis::kStabilityTolerance ? UnitCircle::kOn
+                                            : d > 0 ? UnitCircle::kOutside
+                                                    : UnitCircle::kInside,
+                                  .s = t.continuous_poles(k)});
   }
-  const analysis::Stability c2d_verdict = analysis::classify(t.poles, t.H.timebase());
-  const std::string sampled = analysis::to_string(t.sampled.stability);
-  f.values.add("equation", t.spec.equation)
-      .add("Ts", t.spec.Ts)
-      .add("thesis_verdict", t.spec.thesis_verdict)
-      .add("c2d_verdict", analysis::to_string(c2d_verdict))
-      .add("sampled", loop_verdict(t.sampled))
-      .add("thesis_holds", t.spec.thesis_verdict == sampled)
-      .add("study_Ts", g.Ts)
-      .add("discrete", loop_verdict(g.discrete))
-      .add("discrete_delay1", loop_verdict(g.discrete_delay1));
-  return f;
+  return Finding{fmt::format("§3.2, eq. {}", t.spec.equation),
+                 std::move(v),
+                 {"§3.2", fmt::format("eq. {}", t.spec.equation)}};
 }
 
-Finding at_ts(FindingKind kind, double ts) {
-  Finding f{fmt::format("Digital implementation at Ts = {} s", ts)};
-  f.kind = kind;
-  f.refs = {"§3.2"};
-  f.values.add("Ts", ts);
-  return f;
+// A finding of the digital implementation at `ts`.
+Finding at_ts(double ts, FindingData data) {
+  return Finding{fmt::format("Digital implementation at Ts = {} s", ts), std::move(data), {"§3.2"}};
 }
 
 }  // namespace
@@ -77,73 +66,44 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
   for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
     if (r.digital[i].thesis_c2d) out.push_back(thesis_c2d_finding(r.digital[i]));
   }
-  // Items: lost (id, loop: without delay), delay_lost (id, loop: with delay), too_fast (id,
-  // fastest_pole rad/s, pole_Ts = |s| Ts), not_redesigned (id, note), aware (id, ignoring, knowing).
-  Finding lost = at_ts(FindingKind::kLostBySampling, r.ts);
-  Finding delay_lost = at_ts(FindingKind::kLostByDelay, r.ts);
-  Finding too_fast = at_ts(FindingKind::kBeyondNyquist, r.ts);
-  Finding redesigns = at_ts(FindingKind::kRedesigns, r.ts);
-  Finding aware = at_ts(FindingKind::kDelayAwareRedesigns, r.ts);
-  const double nyquist = M_PI / r.ts;
-  int continuous_stable = 0, sampled_stable = 0, delay_stable = 0, redesigned = 0, redesign_stable = 0,
-      pids = 0;
+  const auto n = static_cast<std::int64_t>(r.designs.size());
+  finding::LostBySampling lost{.Ts = r.ts};
+  finding::LostByDelay delay_lost{.Ts = r.ts};
+  finding::BeyondNyquist too_fast{.Ts = r.ts, .nyquist = M_PI / r.ts, .sampling_frequency = 1.0 / r.ts};
+  finding::Redesigns redesigns{.Ts = r.ts, .designs = n};
+  finding::DelayAwareRedesigns aware{.Ts = r.ts};
+  finding::DigitalSummary summary{.Ts = r.ts, .designs = n};
   for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
     const DesignResult& d = r.designs[i];
     const DigitalResult& g = r.digital[i];
     const bool cs = d.stability == analysis::Stability::kStable;
-    continuous_stable += cs;
-    sampled_stable += g.discrete.stability == analysis::Stability::kStable;
-    delay_stable += g.discrete_delay1.stability == analysis::Stability::kStable;
+    summary.continuous_stable += cs;
+    summary.sampled_stable += g.discrete.stability == analysis::Stability::kStable;
+    summary.delay_stable += g.discrete_delay1.stability == analysis::Stability::kStable;
     if (cs && g.discrete.stability != analysis::Stability::kStable) {
-      FindingItem item{d.spec.id};
-      item.values.add("loop", loop_verdict(g.discrete));
-      lost.items.push_back(std::move(item));
+      lost.designs.push_back({d.spec.id, loop_verdict(g.discrete)});
     } else if (cs && g.discrete_delay1.stability != analysis::Stability::kStable) {
-      FindingItem item{d.spec.id};
-      item.values.add("loop", loop_verdict(g.discrete_delay1));
-      delay_lost.items.push_back(std::move(item));
+      delay_lost.designs.push_back({d.spec.id, loop_verdict(g.discrete_delay1)});
     }
-    if (g.fastest_pole > nyquist) {
-      FindingItem item{d.spec.id};
-      item.values.add("fastest_pole", g.fastest_pole).add("pole_Ts", g.fastest_pole * r.ts);
-      too_fast.items.push_back(std::move(item));
-    }
-    pids += d.spec.kind() == DesignKind::kPid;
+    if (g.fastest_pole > too_fast.nyquist)
+      too_fast.designs.push_back({d.spec.id, g.fastest_pole, g.fastest_pole * r.ts});
+    redesigns.pids += d.spec.kind() == DesignKind::kPid;
     if (g.redesign) {
-      ++redesigned;
-      redesign_stable += g.redesign->discrete.stability == analysis::Stability::kStable;
+      ++redesigns.redesigned;
+      redesigns.redesign_stable += g.redesign->discrete.stability == analysis::Stability::kStable;
     } else if (d.spec.kind() != DesignKind::kPid) {
-      FindingItem item{d.spec.id};
-      item.values.add("note", g.redesign_note);
-      redesigns.items.push_back(std::move(item));
+      redesigns.not_redesigned.push_back({d.spec.id, g.redesign_note});
     }
     const auto& x = g.redesign;
-    if (x && x->delay_aware) {
-      FindingItem item{d.spec.id};
-      item.values.add("ignoring", loop_verdict(x->discrete_delay1))
-          .add("knowing", loop_verdict(*x->delay_aware));
-      aware.items.push_back(std::move(item));
-    }
+    if (x && x->delay_aware)
+      aware.designs.push_back({d.spec.id, loop_verdict(x->discrete_delay1), loop_verdict(*x->delay_aware)});
   }
-  const auto n = static_cast<std::int64_t>(r.designs.size());
-  Finding summary = at_ts(FindingKind::kDigitalSummary, r.ts);
-  summary.values.add("designs", n)
-      .add("continuous_stable", count(continuous_stable))
-      .add("sampled_stable", count(sampled_stable))
-      .add("delay_stable", count(delay_stable));
-  out.push_back(std::move(summary));
-  if (!lost.items.empty()) out.push_back(std::move(lost));
-  if (!delay_lost.items.empty()) out.push_back(std::move(delay_lost));
-  if (!too_fast.items.empty()) {
-    too_fast.values.add("nyquist", nyquist).add("sampling_frequency", 1.0 / r.ts);
-    out.push_back(std::move(too_fast));
-  }
-  redesigns.values.add("designs", n)
-      .add("redesigned", count(redesigned))
-      .add("pids", count(pids))
-      .add("redesign_stable", count(redesign_stable));
-  out.push_back(std::move(redesigns));
-  if (!aware.items.empty()) out.push_back(std::move(aware));
+  out.push_back(at_ts(r.ts, summary));
+  if (!lost.designs.empty()) out.push_back(at_ts(r.ts, std::move(lost)));
+  if (!delay_lost.designs.empty()) out.push_back(at_ts(r.ts, std::move(delay_lost)));
+  if (!too_fast.designs.empty()) out.push_back(at_ts(r.ts, std::move(too_fast)));
+  out.push_back(at_ts(r.ts, std::move(redesigns)));
+  if (!aware.designs.empty()) out.push_back(at_ts(r.ts, std::move(aware)));
   return out;
 }
 

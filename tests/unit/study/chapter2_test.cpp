@@ -43,18 +43,19 @@ TEST(Chapter2, KitParametersDifferWhereTheThesisUsedOtherParameters) {
   ASSERT_GE(r.chapter2.findings.size(), 3u);
   // The findings are data: the provenance carries appendix .1's disc inertia m_w R^2 / 2 (R = 0.05 m)
   // and the count of entries off for Table 2.1; the A(3,3) finding the value the printed B implies.
-  const Finding& provenance = r.chapter2.findings[0];
-  EXPECT_EQ(provenance.kind, FindingKind::kPrintedProvenance);
-  EXPECT_DOUBLE_EQ(provenance.values.number("I_w_C"), 0.5 * 0.0695 * 0.05 * 0.05);
-  EXPECT_GT(provenance.values.count("table.off"), 0);
-  EXPECT_EQ(provenance.values.count("appendix.off"), 0);
-  EXPECT_EQ(provenance.values.text("table.worst.quantity"), "B(3)");
-  const Finding& a33 = r.chapter2.findings[1];
-  EXPECT_EQ(a33.kind, FindingKind::kA33Inconsistent);
-  EXPECT_EQ(a33.values.text("printed_A33"), "-0.667");
+  const auto* provenance = r.chapter2.findings[0].get<finding::PrintedProvenance>();
+  ASSERT_NE(provenance, nullptr);
+  EXPECT_DOUBLE_EQ(provenance->I_w_C, 0.5 * 0.0695 * 0.05 * 0.05);
+  EXPECT_GT(provenance->table_off, 0);
+  EXPECT_EQ(provenance->appendix_off, 0);
+  ASSERT_TRUE(provenance->table_worst);
+  EXPECT_EQ(provenance->table_worst->quantity, "B(3)");
+  EXPECT_FALSE(provenance->appendix_worst);  // nothing beyond rounding
+  const auto* a33 = r.chapter2.findings[1].get<finding::A33Inconsistent>();
+  ASSERT_NE(a33, nullptr);
+  EXPECT_EQ(a33->printed_A33, "-0.667");
   // A(3,3) = -(A_1/I_w^C) A(2,3) with A_1/I_w^C = -B(3)/B(2), from the printed appendix .2.
-  EXPECT_NEAR(a33.values.number("implied_A33"), 34.7743 / -1.0235 * 0.0194, 1e-12);
-  EXPECT_TRUE(a33.text.empty());  // phrased by report, not written here
+  EXPECT_NEAR(a33->implied_A33, 34.7743 / -1.0235 * 0.0194, 1e-12);
 }
 
 TEST(Chapter2, AppendixGeometryReproducesTheMatricesButNotA33) {

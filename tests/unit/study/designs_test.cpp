@@ -18,12 +18,19 @@ namespace {
 using testing::matrix_of;
 using testing::rel_diff;
 
-// The findings of `r` (chapters 3-5) of one kind, in order.
-std::vector<const Finding*> of_kind(const Reproduction& r, FindingKind kind) {
+// The findings of `r` (chapters 3-5) of kind T, in order.
+template <class T>
+std::vector<const Finding*> of_kind(const Reproduction& r) {
   std::vector<const Finding*> out;
   for (const Finding& f : r.findings)
-    if (f.kind == kind) out.push_back(&f);
+    if (f.get<T>() != nullptr) out.push_back(&f);
   return out;
+}
+
+// The data of `f`, of kind T.
+template <class T>
+const T& data(const Finding* f) {
+  return *f->get<T>();
 }
 
 class DesignOracle : public ::testing::TestWithParam<std::string> {};
@@ -121,51 +128,49 @@ TEST(StudyDesigns, DesignFindingsCarryTheirNumbers) {
   const Reproduction r =
       reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
                 builtin_thesis_study(), "built-in");
-  const auto zn = of_kind(r, FindingKind::kZieglerNichols);
+  const auto zn = of_kind<finding::ZieglerNichols>(r);
   ASSERT_EQ(zn.size(), 1u);
-  const Finding& z = *zn[0];
-  EXPECT_EQ(z.values.text("printed_Ku"), "-7760");
-  EXPECT_EQ(z.values.text("printed_Pu"), "0.07");
+  const finding::ZieglerNichols& z = data<finding::ZieglerNichols>(zn[0]);
+  EXPECT_EQ(z.printed_Ku, "-7760");
+  EXPECT_EQ(z.printed_Pu, "0.07");
   const Matrix& A = r.model.sys.A();
   const double G0 = (-r.model.sys.C() * A.inverse() * r.model.sys.B())(0, 0);
-  ASSERT_GE(z.items.size(), 2u);
-  EXPECT_EQ(z.items[0].id, "crossing.1");
-  EXPECT_NEAR(z.items[0].values.number("gain"), -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
-  EXPECT_EQ(z.items[0].values.number("frequency"), 0.0);
-  size_t boundary = 0;
-  for (const FindingItem& item : z.items) {
-    if (item.id.rfind("stabilizing.", 0) == 0) {  // (-inf, Ku)
-      EXPECT_EQ(item.values.number("lower"), -INFINITY);
-      EXPECT_NEAR(item.values.number("upper"), -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
-    }
-    if (item.id.rfind("boundary_pole.", 0) != 0) continue;
-    ++boundary;
-    const Complex s = item.values.complex("s");
+  ASSERT_GE(z.crossings.size(), 1u);
+  EXPECT_NEAR(z.crossings[0].gain, -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
+  EXPECT_EQ(z.crossings[0].frequency, 0.0);
+  ASSERT_GE(z.stabilizing.size(), 1u);
+  for (const auto& g : z.stabilizing) {  // (-inf, Ku)
+    EXPECT_EQ(g.lower, -INFINITY);
+    EXPECT_NEAR(g.upper, -1.0 / G0, 1e-6 * std::abs(1.0 / G0));
+  }
+  ASSERT_TRUE(z.boundary_period);
+  for (const Complex s : z.boundary_poles) {
     if (s.imag() > 1) {
-      EXPECT_NEAR(z.values.number("boundary_period"), 2 * M_PI / s.imag(), 1e-12);
+      EXPECT_NEAR(*z.boundary_period, 2 * M_PI / s.imag(), 1e-12);
     }
   }
-  EXPECT_EQ(boundary, 3u);
-  EXPECT_NEAR(z.values.number("boundary_period"), 0.0709, 1e-4);  // the thesis measured 0.07
+  EXPECT_EQ(z.boundary_poles.size(), 3u);
+  EXPECT_NEAR(*z.boundary_period, 0.0709, 1e-4);  // the thesis measured 0.07
   // pd.tuned: the s = 0 pole of the print moved right (the PD test above), not stable.
   bool pd_tuned = false;
-  for (const Finding* f : of_kind(r, FindingKind::kNotStable)) {
+  for (const Finding* f : of_kind<finding::NotStable>(r)) {
     if (f->where.rfind("pd.tuned (", 0) != 0) continue;
     pd_tuned = true;
-    EXPECT_EQ(f->values.text("stability"), "unstable");
-    EXPECT_NEAR(f->values.complex("rightmost").real(), 0.020642, 1e-6);
-    EXPECT_FALSE(f->values.flag("integrator_meets_zero"));
-    EXPECT_EQ(f->items.size(), 3u);
+    const auto& v = data<finding::NotStable>(f);
+    EXPECT_EQ(v.stability, analysis::Stability::kUnstable);
+    EXPECT_NEAR(v.rightmost.real(), 0.020642, 1e-6);
+    EXPECT_FALSE(v.integrator_meets_zero);
+    EXPECT_EQ(v.poles.size(), 3u);
     EXPECT_EQ(f->refs, std::vector<std::string>{"§3.1.2.2, Figure 3.4"});
   }
   EXPECT_TRUE(pd_tuned);
   // The slow poles: time constant 1 / |Re p| of a closed-loop pole slower than 0.05 1/s.
-  const auto slow = of_kind(r, FindingKind::kSlowPole);
+  const auto slow = of_kind<finding::SlowPole>(r);
   EXPECT_EQ(slow.size(), 3u);
   for (const Finding* f : slow) {
-    const Complex p = f->values.complex("pole");
+    const Complex p = data<finding::SlowPole>(f).pole;
     EXPECT_LT(std::abs(p.real()), 0.05);
-    EXPECT_NEAR(f->values.number("time_constant") * std::abs(p.real()), 1.0, 1e-12);
+    EXPECT_NEAR(data<finding::SlowPole>(f).time_constant * std::abs(p.real()), 1.0, 1e-12);
   }
   // Each design with values beyond rounding has its count, which is counted here again.
   size_t designs_off = 0;
@@ -175,30 +180,33 @@ TEST(StudyDesigns, DesignFindingsCarryTheirNumbers) {
     if (off == 0) continue;
     ++designs_off;
     const std::string where = d.spec.id + " (";
-    for (const Finding* f : of_kind(r, FindingKind::kNotReproduced)) {
+    for (const Finding* f : of_kind<finding::NotReproduced>(r)) {
       if (f->where.rfind(where, 0) != 0) continue;
-      EXPECT_EQ(f->values.count("off"), off) << d.spec.id;
-      EXPECT_EQ(f->values.count("count"), static_cast<std::int64_t>(d.comparisons.size())) << d.spec.id;
+      EXPECT_EQ(data<finding::NotReproduced>(f).off, off) << d.spec.id;
+      EXPECT_EQ(data<finding::NotReproduced>(f).count, static_cast<std::int64_t>(d.comparisons.size()))
+          << d.spec.id;
     }
   }
-  EXPECT_EQ(of_kind(r, FindingKind::kNotReproduced).size(), designs_off);
+  EXPECT_EQ(of_kind<finding::NotReproduced>(r).size(), designs_off);
   // Bryson (4.24)-(4.27): Q = diag(1 / 0.1^2, 1 / 2^2, 1 / 300^2), R = 1 / 12^2; used as printed.
-  const auto rounded = of_kind(r, FindingKind::kBrysonRounded);
-  const auto hand = of_kind(r, FindingKind::kBrysonHandR);
+  const auto rounded = of_kind<finding::BrysonRounded>(r);
+  const auto hand = of_kind<finding::BrysonHandR>(r);
   ASSERT_EQ(rounded.size(), 1u);
   ASSERT_EQ(hand.size(), 1u);
-  for (const Finding* f : {rounded[0], hand[0]}) {
-    EXPECT_DOUBLE_EQ(f->values.number("rule.Q11"), 100.0);
-    EXPECT_DOUBLE_EQ(f->values.number("rule.Q22"), 0.25);
-    EXPECT_DOUBLE_EQ(f->values.number("rule.Q33"), 1.0 / 90000.0);
-    EXPECT_EQ(f->values.number("Q33"), 1e-5);
+  const auto& br = data<finding::BrysonRounded>(rounded[0]);
+  const auto& bh = data<finding::BrysonHandR>(hand[0]);
+  for (const auto* rule_Q : {&br.rule_Q, &bh.rule_Q}) {
+    EXPECT_DOUBLE_EQ((*rule_Q)[0], 100.0);
+    EXPECT_DOUBLE_EQ((*rule_Q)[1], 0.25);
+    EXPECT_DOUBLE_EQ((*rule_Q)[2], 1.0 / 90000.0);
   }
-  EXPECT_DOUBLE_EQ(rounded[0]->values.number("rule.R"), 1.0 / 144.0);
-  EXPECT_EQ(rounded[0]->values.number("R"), 0.0069);
-  EXPECT_FALSE(hand[0]->values.has("rule.R"));
-  EXPECT_EQ(hand[0]->values.number("R"), 0.000069);
+  EXPECT_EQ(br.Q[2], 1e-5);
+  EXPECT_EQ(bh.Q[2], 1e-5);
+  EXPECT_DOUBLE_EQ(br.rule_R, 1.0 / 144.0);
+  EXPECT_EQ(br.R, 0.0069);
+  EXPECT_EQ(bh.R, 0.000069);
   EXPECT_EQ(hand[0]->where.rfind("lqr.case3 (", 0), 0u);
-  EXPECT_EQ(of_kind(r, FindingKind::kFactorOfTen).size(), 0u);
+  EXPECT_EQ(of_kind<finding::FactorOfTen>(r).size(), 0u);
 }
 
 // A printed value ten times the computed one is named as a misplaced decimal point.
@@ -210,11 +218,11 @@ TEST(StudyDesigns, AFactorOfTenIsAFinding) {
   const Reproduction r =
       reproduce(plant::builtin_robot(),
                 pid + "[design.printed]\n\"impulse.theta.max\" = \"" + printed + "\"\n", "s.toml");
-  const auto tens = of_kind(r, FindingKind::kFactorOfTen);
+  const auto tens = of_kind<finding::FactorOfTen>(r);
   ASSERT_EQ(tens.size(), 1u);
-  EXPECT_EQ(tens[0]->values.text("printed"), printed);
-  EXPECT_EQ(tens[0]->values.number("computed"), peak);
-  EXPECT_NEAR(tens[0]->values.number("ratio"), 0.1, 1e-4);
+  EXPECT_EQ(data<finding::FactorOfTen>(tens[0]).printed, printed);
+  EXPECT_EQ(data<finding::FactorOfTen>(tens[0]).computed, peak);
+  EXPECT_NEAR(data<finding::FactorOfTen>(tens[0]).ratio, 0.1, 1e-4);
   EXPECT_TRUE(tens[0]->refs.empty());  // the design names no place in the thesis
 }
 
@@ -295,29 +303,26 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
   // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
   bool said = false, said_101 = false;
   for (const Finding& f : r.findings) {
-    if (f.where.rfind("compensator.lqr.case1.x5", 0) == 0 && f.kind == FindingKind::kPrintedPolesObserver) {
-      said = f.values.flag("L_reproduced");
-      EXPECT_EQ(f.values.number("factor"), 5.0);
+    if (const auto* o = f.get<finding::PrintedPolesObserver>();
+        o != nullptr && f.where.rfind("compensator.lqr.case1.x5", 0) == 0) {
+      said = o->L_reproduced;
+      EXPECT_EQ(o->factor, 5.0);
       // L.i: the variant's L, the design's, and their ratio, as computed here.
       const auto& typed = std::get<CompensatorDesign>(
           std::find_if(r.designs.begin(), r.designs.end(), [](const DesignResult& x) {
             return x.spec.id == "compensator.lqr.case1.x5";
           })->design);
-      int n = 0;
-      for (const FindingItem& item : f.items) {
-        if (item.id.rfind("L.", 0) != 0) continue;
-        const double a = item.values.number("printed_poles"), b = item.values.number("design");
-        EXPECT_EQ(a, typed.printed_poles->observer.L(n));
-        EXPECT_NEAR(item.values.number("relative"), b / a - 1.0, 1e-15);
-        ++n;
+      ASSERT_EQ(o->L.size(), 3u);
+      for (Eigen::Index n = 0; n < 3; ++n) {
+        const auto& x = o->L[static_cast<size_t>(n)];
+        EXPECT_EQ(x.printed_poles, typed.printed_poles->observer.L(n));
+        EXPECT_NEAR(x.relative, x.design / x.printed_poles - 1.0, 1e-15);
       }
-      EXPECT_EQ(n, 3);
     }
-    if (f.where.rfind("compensator.lqr.case3.x5", 0) == 0 && f.kind == FindingKind::kPrintedPolesNotNTimes) {
-      for (const FindingItem& item : f.items) {  // Table 4.14 prints -101 for 5 x -20.3
-        if (item.id.rfind("off.", 0) == 0 &&
-            std::abs(item.values.complex("n_times") - Complex(-101.5, 0)) < 1e-9 &&
-            std::abs(item.values.complex("printed") - Complex(-101, 0)) < 1e-12)
+    if (const auto* g = f.get<finding::PrintedPolesNotNTimes>();
+        g != nullptr && f.where.rfind("compensator.lqr.case3.x5", 0) == 0) {
+      for (const auto& x : g->off) {  // Table 4.14 prints -101 for 5 x -20.3
+        if (std::abs(x.n_times - Complex(-101.5, 0)) < 1e-9 && std::abs(x.printed - Complex(-101, 0)) < 1e-12)
           said_101 = true;
       }
     }
@@ -394,7 +399,7 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
       reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
                 builtin_thesis_study(), "built-in");
   // 2.95 rad = 169.0°, -0.0299 rad = -1.713°, 0.801 rad = 45.89°; every other degree cell agrees.
-  const auto contradictions = of_kind(r, FindingKind::kDegreeCell);
+  const auto contradictions = of_kind<finding::DegreeCell>(r);
   ASSERT_EQ(contradictions.size(), 3u);
   const struct {
     const char* where;
@@ -407,22 +412,23 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
                   {"compensator.place.case3.x8", "impulse.theta.max", "45.3", "0.801", 0.801, 0.0005}};
   for (size_t i = 0; i < 3; ++i) {
     const Finding& f = *contradictions[i];
+    const auto& v = data<finding::DegreeCell>(&f);
     const auto& e = expected[i];
     EXPECT_EQ(f.where.rfind(std::string(e.where) + " (", 0), 0u) << f.where;
-    EXPECT_EQ(f.values.text("quantity"), e.quantity);
-    EXPECT_EQ(f.values.text("printed_deg"), e.deg);
-    EXPECT_EQ(f.values.text("printed_rad"), e.rad);
-    EXPECT_NEAR(f.values.number("rad_in_deg"), e.rad_value * 180 / M_PI, 1e-12);
-    EXPECT_NEAR(f.values.number("deg_lo"), (e.rad_value - e.half_unit) * 180 / M_PI, 1e-12);
-    EXPECT_NEAR(f.values.number("deg_hi"), (e.rad_value + e.half_unit) * 180 / M_PI, 1e-12);
+    EXPECT_EQ(v.quantity, e.quantity);
+    EXPECT_EQ(v.printed_deg, e.deg);
+    EXPECT_EQ(v.printed_rad, e.rad);
+    EXPECT_NEAR(v.rad_in_deg, e.rad_value * 180 / M_PI, 1e-12);
+    EXPECT_NEAR(v.deg_lo, (e.rad_value - e.half_unit) * 180 / M_PI, 1e-12);
+    EXPECT_NEAR(v.deg_hi, (e.rad_value + e.half_unit) * 180 / M_PI, 1e-12);
     EXPECT_FALSE(f.refs.empty());
   }
-  const auto rise = of_kind(r, FindingKind::kRiseTimeIsPeakTime);
+  const auto rise = of_kind<finding::RiseTimeIsPeakTime>(r);
   ASSERT_EQ(rise.size(), 1u);
   EXPECT_EQ(rise[0]->where.rfind("pd.zn (", 0), 0u);
-  EXPECT_EQ(rise[0]->values.text("response"), "impulse.theta");
-  EXPECT_EQ(rise[0]->values.text("printed"), "0.02");
-  EXPECT_EQ(rise[0]->values.number("peak_time"), 0.02);
+  EXPECT_EQ(data<finding::RiseTimeIsPeakTime>(rise[0]).response, "impulse.theta");
+  EXPECT_EQ(data<finding::RiseTimeIsPeakTime>(rise[0]).printed, "0.02");
+  EXPECT_EQ(data<finding::RiseTimeIsPeakTime>(rise[0]).peak_time, 0.02);
   size_t finals = 0, degrees = 0, settled = 0;
   for (const DesignResult& d : r.designs) {
     for (const Comparison& c : d.comparisons) {
@@ -450,7 +456,7 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
           EXPECT_NEAR(c.computed, t90 - t10, 1e-12);
         }
       }
-      EXPECT_NEAR(rise[0]->values.number("rise_time"), t90 - t10, 1e-12);
+      EXPECT_NEAR(data<finding::RiseTimeIsPeakTime>(rise[0]).rise_time, t90 - t10, 1e-12);
     }
     if (d.spec.kind() == DesignKind::kPlace || d.spec.kind() == DesignKind::kLqr) {
       for (const Comparison& c : d.comparisons) {
@@ -479,17 +485,17 @@ TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
                 "s.toml");
   ASSERT_EQ(r.designs[0].stability, analysis::Stability::kMarginal);
   ASSERT_TRUE(r.designs[0].comparisons[0].within_rounding);
-  const auto hidden = of_kind(r, FindingKind::kFinalValueHidesLoop);
+  const auto hidden = of_kind<finding::FinalValueHidesLoop>(r);
   ASSERT_EQ(hidden.size(), 1u);
-  EXPECT_EQ(hidden[0]->values.text("stability"), "marginal");
-  EXPECT_EQ(hidden[0]->values.number("window"), 3.0);
-  ASSERT_EQ(hidden[0]->items.size(), 1u);
-  EXPECT_EQ(hidden[0]->items[0].id, "impulse.theta");
+  EXPECT_EQ(data<finding::FinalValueHidesLoop>(hidden[0]).stability, analysis::Stability::kMarginal);
+  EXPECT_EQ(data<finding::FinalValueHidesLoop>(hidden[0]).window, 3.0);
+  EXPECT_EQ(data<finding::FinalValueHidesLoop>(hidden[0]).responses,
+            std::vector<std::string>{"impulse.theta"});
   // The marginal pole is the integrator on the plant's zero at s = 0, and it is said so.
-  const auto not_stable = of_kind(r, FindingKind::kNotStable);
+  const auto not_stable = of_kind<finding::NotStable>(r);
   ASSERT_EQ(not_stable.size(), 1u);
-  EXPECT_TRUE(not_stable[0]->values.flag("integrator_meets_zero"));
-  EXPECT_LT(std::abs(not_stable[0]->values.complex("rightmost")), 1e-9);
+  EXPECT_TRUE(data<finding::NotStable>(not_stable[0]).integrator_meets_zero);
+  EXPECT_LT(std::abs(data<finding::NotStable>(not_stable[0]).rightmost), 1e-9);
 }
 
 // Inputs the thesis does not state are marked as inferred, with the reason: pidtune's targets and

@@ -172,9 +172,10 @@ TEST(DigitalThesis, EquationsThreeSixAndSevenAndWhatTheyShow) {
   EXPECT_EQ(pid.spec.thesis_verdict, "unstable");
   bool stated = false;
   for (const Finding& f : r.digital_findings) {
-    stated = stated || (f.kind == FindingKind::kThesisC2d && f.where == "§3.2, eq. (3.7)" &&
-                        !f.values.flag("thesis_holds") && f.values.text("thesis_verdict") == "unstable" &&
-                        f.values.loop("sampled").stability == analysis::Stability::kStable);
+    const auto* t = f.get<finding::ThesisC2d>();
+    stated =
+        stated || (t != nullptr && f.where == "§3.2, eq. (3.7)" && !t->thesis_holds &&
+                   t->thesis_verdict == "unstable" && t->sampled.stability == analysis::Stability::kStable);
   }
   EXPECT_TRUE(stated);
   // With another study Ts the verdict on the thesis's claim is still the one at 0.01 s.
@@ -225,11 +226,12 @@ TEST(DigitalThesis, RedesignsHitTheMappedPolesAndStartAtB) {
   // A continuous loop with poles beyond the Nyquist frequency is named with its numbers.
   bool named = false;
   for (const Finding& f : r.digital_findings) {
-    if (f.kind != FindingKind::kBeyondNyquist) continue;
-    EXPECT_DOUBLE_EQ(f.values.number("nyquist"), M_PI / r.ts);
-    for (const FindingItem& item : f.items) {
-      EXPECT_GT(item.values.number("fastest_pole"), M_PI / r.ts) << item.id;
-      named = named || item.id == "lqr.case1";
+    const auto* b = f.get<finding::BeyondNyquist>();
+    if (b == nullptr) continue;
+    EXPECT_DOUBLE_EQ(b->nyquist, M_PI / r.ts);
+    for (const auto& d : b->designs) {
+      EXPECT_GT(d.fastest_pole, M_PI / r.ts) << d.id;
+      named = named || d.id == "lqr.case1";
     }
   }
   EXPECT_TRUE(named);
