@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <utility>
 
 #include "support/oracle.hpp"
 
@@ -178,7 +179,7 @@ TEST(ReportFindings, ZieglerNicholsFromItsCrossingsAndBoundaryPoles) {
   EXPECT_EQ(j["kind"], "design.ziegler_nichols");
   EXPECT_EQ(j["items"][0]["id"], "crossing.1");
   EXPECT_EQ(j["items"][2]["id"], "stabilizing.1");
-  EXPECT_TRUE(j["items"][2]["values"]["lower"].is_null());  // -inf
+  EXPECT_EQ(j["items"][2]["values"]["lower"].dump(), "null");  // -inf, written as null
   EXPECT_EQ(j["items"][4]["id"], "boundary_pole.2");
   EXPECT_EQ(j["items"][4]["values"]["s"], nlohmann::json::array({-0.3335, 88.5882}));
   EXPECT_FALSE(j["values"].contains("error"));
@@ -235,7 +236,7 @@ TEST(ReportFindings, PrintedValuesOffDegreeCellsAndRiseTime) {
   EXPECT_EQ(finding_text(f),
             "1 of 1 printed values are not reproduced within rounding; the largest difference is "
             "impulse.theta settling_time: printed 0.37, computed none (does not settle).");
-  EXPECT_TRUE(finding_json(Finding{"x", f})["values"]["worst.computed"].is_null());
+  EXPECT_EQ(finding_json(Finding{"x", f})["values"]["worst.computed"].dump(), "null");
   const finding::FactorOfTen ten{
       .quantity = "K(1,3)", .printed = "-0.37", .computed = -0.0371234, .ratio = 0.100334};
   EXPECT_EQ(
@@ -311,6 +312,12 @@ TEST(ReportFindings, ChapterTwoWorstEntriesWhenThereAreSome) {
   EXPECT_EQ(finding_json(Finding{"x", d})["values"]["group"], "eq_2_14");
 }
 
+// A finding of every kind, its data default-made, as JSON: {where, text, kind, refs, values, items}.
+template <std::size_t... I>
+std::vector<nlohmann::json> every_kind_json(std::index_sequence<I...>) {
+  return {finding_json(Finding{"x", std::variant_alternative_t<I, study::FindingData>{}})...};
+}
+
 // Every kind has its own id, and the ids are the schema's list of kinds (a kind added to the
 // variant without its schema entry, or the other way round, fails here).
 TEST(ReportFindings, KindIdsAreTheSchemasList) {
@@ -324,6 +331,15 @@ TEST(ReportFindings, KindIdsAreTheSchemasList) {
   std::vector<std::string> ours(ids.begin(), ids.end());
   EXPECT_EQ(ours, listed);
   EXPECT_EQ(std::set<std::string>(ours.begin(), ours.end()).size(), ours.size());
+  // Each kind writes its own id and the keys of the schema's finding, its values an object.
+  const auto all = every_kind_json(std::make_index_sequence<std::variant_size_v<study::FindingData>>());
+  ASSERT_EQ(all.size(), ids.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(all[i]["kind"], ours[i]);
+    EXPECT_EQ(all[i].size(), 6u) << ours[i];
+    EXPECT_TRUE(all[i]["values"].is_object()) << ours[i];
+    EXPECT_TRUE(all[i]["items"].is_array()) << ours[i];
+  }
 }
 
 }  // namespace
