@@ -49,6 +49,16 @@ LinearMatrices Motorcycle::linearize() const {
   return m;
 }
 
+const std::array<std::string_view, Motorcycle::kStates>& state_names() {
+  static constexpr std::array<std::string_view, Motorcycle::kStates> names{"theta", "theta_dot", "omega"};
+  return names;
+}
+
+const std::array<std::string_view, Motorcycle::kOutputs>& output_names() {
+  static constexpr std::array<std::string_view, Motorcycle::kOutputs> names{"theta"};
+  return names;
+}
+
 lti::StateSpace plant_model(const LinearMatrices& m) { return lti::StateSpace(m.A, m.B, m.C, m.D); }
 
 lti::StateSpace full_state_model(const LinearMatrices& m) {

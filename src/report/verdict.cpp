@@ -184,8 +184,9 @@ json verdict_json(const study::Verdict& v) {
       j["worst_scenario"] =
           !run ? json(nullptr) : json(d.worst_scenario ? v.scenarios[*d.worst_scenario].name : "nominal");
     }
-    if (d.controller.K.size() > 0) j["K"] = to_json(d.controller.K);
-    if (d.controller.L.size() > 0) j["L"] = to_json(d.controller.L);
+    const design::StateGains gains = design::state_gains(d.controller);
+    if (gains.K.size() > 0) j["K"] = to_json(gains.K);
+    if (gains.L.size() > 0) j["L"] = to_json(gains.L);
     designs.push_back(std::move(j));
   }
   json skipped = json::array();

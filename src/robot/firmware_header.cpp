@@ -6,97 +6,99 @@
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
-#include "motobalance/robot/embedded_params.hpp"
-#include "motobalance/robot/robot_controller.hpp"
+#include "motobalance/plant/motorcycle.hpp"
 
 namespace motobalance::robot {
 
 namespace {
 
-constexpr int kStates = 3;
-
-// A float literal that reads back as exactly this float (9 significant digits).
-std::string f(float x) {
-  std::string s = fmt::format("{:.9g}", x);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s + "f";
-}
-
-// `p.NAME[i] = ...;` lines of a vector of n floats.
-std::string vector(const char* name, const float* v, int n) {
+// "y = [theta, theta_dot, omega]" of the names the controller measures (the plant's states or
+// its outputs).
+std::string measured_names(int measured, bool full) {
+  const auto& states = plant::state_names();
+  const auto& outputs = plant::output_names();
   std::string out;
-  for (int i = 0; i < n; ++i) out += fmt::format("  p.{}[{}] = {};\n", name, i, f(v[i]));
-  return out;
-}
-
-// `p.NAME[i][j] = ...;` lines of a row-major rows x cols matrix.
-std::string matrix(const char* name, const float* v, int rows, int cols) {
-  std::string out;
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j)
-      out += fmt::format("  p.{}[{}][{}] = {};\n", name, i, j, f(v[i * cols + j]));
-  return out;
-}
-
-struct Body {
-  std::string includes, controller, params;
-};
-
-Body body(const design::DigitalController& c, double v_max) {
-  Body b;
-  switch (c.form) {
-    case design::DigitalForm::kStateFeedback: {
-      const auto p = robot::embedded_state_feedback<float, kStates>(c, v_max);
-      b.includes = "motobalance/embedded/state_feedback.hpp";
-      b.controller = "motobalance::embedded::StateFeedback<float, 3>";
-      b.params = vector("K", p.K, kStates) + fmt::format("  p.v_max = {};\n", f(p.v_max));
-      return b;
-    }
-    case design::DigitalForm::kDelayAwareStateFeedback: {
-      const auto p = robot::embedded_delay_aware_state_feedback<float, kStates>(c, v_max);
-      b.includes = "motobalance/embedded/state_feedback.hpp";
-      b.controller = "motobalance::embedded::DelayAwareStateFeedback<float, 3>";
-      b.params =
-          vector("Kx", p.Kx, kStates) + fmt::format("  p.Ku = {};\n  p.v_max = {};\n", f(p.Ku), f(p.v_max));
-      return b;
-    }
-    case design::DigitalForm::kPid: {
-      const auto p = robot::embedded_pid<float>(c, v_max);
-      b.includes = "motobalance/embedded/pid.hpp";
-      b.controller = "motobalance::embedded::Pid<float>";
-      b.params = fmt::format(
-          "  p.kp = {};\n  p.ci0 = {};\n  p.ci1 = {};\n  p.ad = {};\n  p.bd = {};\n  p.v_max = {};\n"
-          "  p.anti_windup = {};\n",
-          f(p.kp), f(p.ci0), f(p.ci1), f(p.ad), f(p.bd), f(p.v_max), p.anti_windup ? "true" : "false");
-      return b;
-    }
-    case design::DigitalForm::kObserverCompensator: {
-      const auto p = robot::embedded_observer_compensator<float, kStates, 1>(c, v_max);
-      b.includes = "motobalance/embedded/observer_compensator.hpp";
-      b.controller = "motobalance::embedded::ObserverCompensator<float, 3, 1>";
-      b.params = matrix("F", &p.F[0][0], kStates, kStates) + matrix("Ly", &p.Ly[0][0], kStates, 1) +
-                 vector("G", p.G, kStates) + vector("Kz", p.Kz, kStates) + vector("Ky", p.Ky, 1) +
-                 fmt::format("  p.v_max = {};\n", f(p.v_max));
-      return b;
-    }
-    case design::DigitalForm::kEmulation: {
-      if (c.law.nx() != kStates) {
-        throw InvalidArgument(fmt::format(
-            "export: the emulated controller {} has {} states; the firmware runs 3", c.method, c.law.nx()));
-      }
-      const auto p = robot::embedded_state_space_law<float, kStates, 1>(c, v_max);
-      b.includes = "motobalance/embedded/state_space_law.hpp";
-      b.controller = "motobalance::embedded::StateSpaceLaw<float, 3, 1>";
-      b.params = matrix("A", &p.A[0][0], kStates, kStates) + matrix("B", &p.B[0][0], kStates, 1) +
-                 vector("C", p.C, kStates) + vector("D", p.D, 1) +
-                 fmt::format("  p.v_max = {};\n", f(p.v_max));
-      return b;
-    }
+  for (int i = 0; i < measured; ++i) {
+    out += i > 0 ? ", " : "";
+    out += full ? states[static_cast<size_t>(i)] : outputs[static_cast<size_t>(i)];
   }
-  throw InvalidArgument("export: unknown digital form");
+  return "y = [" + out + "]";
+}
+
+// The start() of the header: the estimate as it is, or the bound law's map to its own state.
+std::string start_function(const std::optional<design::EmulationStart>& start) {
+  const int n = kRobotStates;
+  std::string out = fmt::format("static inline void start(const float x0[{}], float z0[{}]) {{\n", n, n);
+  if (!start) return out + fmt::format("  for (int i = 0; i < {}; ++i) z0[i] = x0[i];\n}}\n", n);
+  for (Eigen::Index i = 0; i < start->M.rows(); ++i) {
+    out += fmt::format("  z0[{}] =", i);
+    for (Eigen::Index j = 0; j < start->M.cols(); ++j)
+      out += fmt::format(" {} * x0[{}] +", float_literal(static_cast<float>(start->M(i, j))), j);
+    out += fmt::format(" {} * x0[0];\n", float_literal(static_cast<float>(start->N(i))));
+  }
+  return out + "}\n";
 }
 
 }  // namespace
+
+namespace detail {
+
+std::string header_text(const design::DigitalCommon& c, double v_max, const FirmwareSource& s,
+                        const BoundText& b) {
+  const double us = c.Ts() * 1e6;
+  std::string out =
+      "// Generated by `motobalance export`: the gains of one design for the firmware. Do not edit;\n"
+      "// export again instead. The same inputs give the same bytes.\n";
+  out += fmt::format("// robot:  {} (FNV-1a {:016x})\n", s.robot, s.robot_hash);
+  out += fmt::format("// study:  {} (FNV-1a {:016x})\n", s.study, s.study_hash);
+  out += fmt::format("// design: {} ({} gains, {}), Ts = {} s, V_max = {} V\n", s.design, s.gains, c.method,
+                     fmt::format("{:.9g}", c.Ts()), fmt::format("{:.9g}", v_max));
+  out += "#ifndef MOTOBALANCE_GAINS_H\n#define MOTOBALANCE_GAINS_H\n\n";
+  out += fmt::format("#include \"{}\"\n\n", b.header);
+  out += "namespace motobalance_gains {\n\n";
+  out += fmt::format("typedef {} Controller;\n\n", b.type);
+  out += fmt::format("static const char* const kDesign = \"{}\";\n", s.design);
+  out += fmt::format("static const char* const kGains = \"{}\";\n", s.gains);
+  out += fmt::format("static const char* const kMethod = \"{}\";\n", c.method);
+  out += fmt::format("static const float kTs = {};  // s\n", float_literal(static_cast<float>(c.Ts())));
+  out += fmt::format("static const unsigned long kTsMicros = {}UL;\n",
+                     static_cast<unsigned long>(std::round(us)));
+  out += fmt::format("static const float kVMax = {};  // V\n", float_literal(static_cast<float>(v_max)));
+  out += fmt::format("static const int kMeasured = {};  // {}\n", b.measured,
+                     measured_names(b.measured, b.full_state));
+  out += fmt::format("static const bool kDelayAware = {};  // the command is the one for the next tick\n\n",
+                     b.delay_aware ? "true" : "false");
+  out += "static inline Controller::Params params() {\n  Controller::Params p;\n" + b.params +
+         "  return p;\n}\n\n";
+  // The initial controller state from the estimate x0 = [theta0, 0, 0] (what the simulator does).
+  out +=
+      "// The state reset() takes: the plant-state estimate for observers, the previous measurement for\n"
+      "// a PID, the law's own state for an emulated compensator (start() maps the estimate to it).\n";
+  out += start_function(b.start);
+  out += "\n}  // namespace motobalance_gains\n\n#endif  // MOTOBALANCE_GAINS_H\n";
+  return out;
+}
+
+void check_firmware_period(double Ts) {
+  // kTsMicros is the firmware's period: a Ts it does not hold exactly would run other gains' rate.
+  const double us = Ts * 1e6;
+  if (!(std::abs(us - std::round(us)) <= 1e-6 * std::max(1.0, us)) || std::round(us) < 1.0) {
+    throw InvalidArgument(
+        fmt::format("firmware header: Ts = {} s is not a whole number of microseconds (kTsMicros)", Ts));
+  }
+}
+
+void check_firmware_state(const design::DigitalCommon& c,
+                          const std::optional<design::EmulationStart>& start) {
+  // start() writes the firmware's reset state of kRobotStates values.
+  if (start && start->M.rows() != kRobotStates) {
+    throw InvalidArgument(
+        fmt::format("export: the emulated controller {} has {} states; the firmware runs {}", c.method,
+                    start->M.rows(), kRobotStates));
+  }
+}
+
+}  // namespace detail
 
 std::uint64_t content_hash(std::string_view text) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -108,58 +110,7 @@ std::uint64_t content_hash(std::string_view text) {
 }
 
 std::string firmware_header(const design::DigitalController& c, double v_max, const FirmwareSource& s) {
-  const robot::RobotController check(c, v_max);  // the same refusals as the simulator
-  // kTsMicros is the firmware's period: a Ts it does not hold exactly would run other gains' rate.
-  const double us = c.Ts() * 1e6;
-  if (!(std::abs(us - std::round(us)) <= 1e-6 * std::max(1.0, us)) || std::round(us) < 1.0) {
-    throw InvalidArgument(
-        fmt::format("firmware header: Ts = {} s is not a whole number of microseconds (kTsMicros)", c.Ts()));
-  }
-  const Body b = body(c, v_max);
-  std::string out =
-      "// Generated by `motobalance export`: the gains of one design for the firmware. Do not edit;\n"
-      "// export again instead. The same inputs give the same bytes.\n";
-  out += fmt::format("// robot:  {} (FNV-1a {:016x})\n", s.robot, s.robot_hash);
-  out += fmt::format("// study:  {} (FNV-1a {:016x})\n", s.study, s.study_hash);
-  out += fmt::format("// design: {} ({} gains, {}), Ts = {} s, V_max = {} V\n", s.design, s.gains, c.method,
-                     fmt::format("{:.9g}", c.Ts()), fmt::format("{:.9g}", v_max));
-  out += "#ifndef MOTOBALANCE_GAINS_H\n#define MOTOBALANCE_GAINS_H\n\n";
-  out += fmt::format("#include \"{}\"\n\n", b.includes);
-  out += "namespace motobalance_gains {\n\n";
-  out += fmt::format("typedef {} Controller;\n\n", b.controller);
-  out += fmt::format("static const char* const kDesign = \"{}\";\n", s.design);
-  out += fmt::format("static const char* const kGains = \"{}\";\n", s.gains);
-  out += fmt::format("static const char* const kMethod = \"{}\";\n", c.method);
-  out += fmt::format("static const float kTs = {};  // s\n", f(static_cast<float>(c.Ts())));
-  out += fmt::format("static const unsigned long kTsMicros = {}UL;\n",
-                     static_cast<unsigned long>(std::round(us)));
-  out += fmt::format("static const float kVMax = {};  // V\n", f(static_cast<float>(v_max)));
-  out += fmt::format("static const int kMeasured = {};  // {}\n", c.full_state ? 3 : 1,
-                     c.full_state ? "y = [theta, theta_dot, omega]" : "y = [theta]");
-  out += fmt::format("static const bool kDelayAware = {};  // the command is the one for the next tick\n\n",
-                     c.form == design::DigitalForm::kDelayAwareStateFeedback ? "true" : "false");
-  out += "static inline Controller::Params params() {\n  Controller::Params p;\n" + b.params +
-         "  return p;\n}\n\n";
-  // The initial controller state from the estimate x0 = [theta0, 0, 0] (what the simulator does).
-  out +=
-      "// The state reset() takes: the plant-state estimate for observers, the previous measurement for\n"
-      "// a PID, the law's own state for an emulated compensator (start() maps the estimate to it).\n";
-  if (c.form == design::DigitalForm::kEmulation) {
-    const robot::EmulationStart e = robot::emulation_start(c);
-    out += "static inline void start(const float x0[3], float z0[3]) {\n";
-    for (int i = 0; i < kStates; ++i) {
-      out += fmt::format("  z0[{}] = {} * x0[0] + {} * x0[1] + {} * x0[2] + {} * x0[0];\n", i,
-                         f(static_cast<float>(e.M(i, 0))), f(static_cast<float>(e.M(i, 1))),
-                         f(static_cast<float>(e.M(i, 2))), f(static_cast<float>(e.N(i))));
-    }
-    out += "}\n";
-  } else {
-    out +=
-        "static inline void start(const float x0[3], float z0[3]) {\n  for (int i = 0; i < 3; ++i) z0[i] = "
-        "x0[i];\n}\n";
-  }
-  out += "\n}  // namespace motobalance_gains\n\n#endif  // MOTOBALANCE_GAINS_H\n";
-  return out;
+  return std::visit([&](const auto& law) { return firmware_header(c, law, v_max, s); }, c.form);
 }
 
 }  // namespace motobalance::robot

@@ -87,11 +87,12 @@ SampledLoop sampled_loop(const lti::StateSpace& plant, const lti::StateSpace& co
 }
 
 SampledLoop sampled_loop(const lti::StateSpace& plant, const design::DigitalController& c) {
-  if (c.form == design::DigitalForm::kDelayAwareStateFeedback && c.delay != ComputationDelay::kOneSample) {
+  if (std::holds_alternative<design::DelayAwareStateFeedbackLaw>(c.form) &&
+      c.delay != ComputationDelay::kOneSample) {
     throw InvalidArgument(fmt::format(
         "sampled_loop: {} is designed for one sample of computation delay and runs only with it", c.method));
   }
-  if (!c.full_state) return sampled_loop(plant, c.law, c.delay);
+  if (!c.full_state()) return sampled_loop(plant, c.law, c.delay);
   const Eigen::Index n = plant.nx(), m = plant.nu();
   const lti::StateSpace full(plant.A(), plant.B(), Matrix::Identity(n, n), Matrix::Zero(n, m),
                              plant.timebase());
@@ -102,9 +103,9 @@ lti::StateSpace plant_input_loop(const lti::StateSpace& plant, const design::Dig
   lti::require_siso(plant, "plant_input_loop");
   const lti::StateSpace Pd = zoh_model(plant, c.Ts());
   const Eigen::Index n = Pd.nx();
-  const lti::StateSpace measured = c.full_state ? lti::StateSpace(Pd.A(), Pd.B(), Matrix::Identity(n, n),
-                                                                  Matrix::Zero(n, 1), Pd.timebase())
-                                                : Pd;
+  const lti::StateSpace measured = c.full_state() ? lti::StateSpace(Pd.A(), Pd.B(), Matrix::Identity(n, n),
+                                                                    Matrix::Zero(n, 1), Pd.timebase())
+                                                  : Pd;
   lti::StateSpace L = lti::series(measured, c.law);
   if (c.delay == ComputationDelay::kOneSample) {
     const lti::StateSpace hold(Matrix::Zero(1, 1), Matrix::Identity(1, 1), Matrix::Identity(1, 1),

@@ -4,7 +4,9 @@
 // stepping simulator and by the gains exporter, so that all three use the same numbers.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <variant>
 
 #include "motobalance/core/types.hpp"
 #include "motobalance/design/compensator.hpp"
@@ -24,58 +26,148 @@ enum class ComputationDelay {
   kOneSample,
 };
 
-/// The structure of a digital controller, which decides what its numbers mean.
-enum class DigitalForm {
-  /// v[k] = K x[k] from the measured state (K m x n).
-  kStateFeedback,
-  /// State feedback that knows its one-sample delay (K = [K_x, K_u], m x (n + m)): the
-  /// controller keeps its previous output c[k] = v[k-1] and computes v[k] = K_x x[k] - K_u c[k].
-  kDelayAwareStateFeedback,
-  /// The parallel PID Kp + Ki F_I(z) + Kd / (Tf + F_D(z)) on the measured output (design::discrete_pid).
-  kPid,
-  /// An observer on the discrete plant model with v = K x̂ (design::compensator, predictor or
-  /// current estimate).
-  kObserverCompensator,
-  /// A continuous controller discretized by lti::c2d (Tustin or ZOH emulation).
-  kEmulation,
+/// The forms of a digital controller: one law type per form, each holding only the numbers of
+/// its form, computed once by its realize_* function. Every law type says which signal it
+/// measures (`kFullState`: the plant state x, else the plant output y) and how its form is named
+/// in messages (`kName`). The embedded class that runs a law on the robot is its binding
+/// (robot::Binding, include/motobalance/robot/controller_binding.hpp).
+
+/// v[k] = K x[k] from the measured state.
+struct StateFeedbackLaw {
+  static constexpr bool kFullState = true;
+  static constexpr const char* kName = "state feedback";
+  Matrix K;  ///< m x n
 };
 
-/// A discrete controller from the measurement to v, closed as u = r - v (negative feedback, as
-/// lti::feedback(plant, controller)).
-///
-/// - `form`, `method`: the structure and its name in the study's results (docs/contract.md
-///   "discrete": "state_feedback_zoh", "pid_backward_euler", "compensator_tustin", "dlqr", ...).
-/// - `delay`: the computation delay it runs with (kOneSample for kDelayAwareStateFeedback).
-/// - `full_state`: the measurement is the plant state x (state-feedback forms), otherwise the
-///   plant output y.
+/// State feedback that knows its one-sample delay (K = [K_x, K_u], m x (n + m)): the controller
+/// keeps its previous output c[k] = v[k-1] and computes v[k] = K_x x[k] - K_u c[k]; it runs only
+/// with ComputationDelay::kOneSample.
+struct DelayAwareStateFeedbackLaw {
+  static constexpr bool kFullState = true;
+  static constexpr const char* kName = "delay-aware state feedback";
+  Matrix Kx;  ///< m x n, the gain on the measured state
+  Matrix Ku;  ///< m x m, the gain on the held command
+  /// The designed gain [K_x, K_u].
+  Matrix K() const;
+};
+
+/// The recursion a PID runs: I[k] = I[k-1] + ci0 y[k] + ci1 y[k-1],
+/// D[k] = ad D[k-1] + bd (y[k] - y[k-1]), v = kp y + I + D. From design::discrete_pid of each
+/// term alone: the integral Ki F_I(z) = (n0 z + n1) / (z - 1) gives ci0 = n0, ci1 = n1; the
+/// derivative Kd (z - 1) / (a z + b) gives bd = Kd / a, ad = -b / a.
+struct PidRecursion {
+  double kp = 0.0, ci0 = 0.0, ci1 = 0.0, ad = 0.0, bd = 0.0;
+};
+
+/// The parallel PID Kp + Ki F_I(z) + Kd / (Tf + F_D(z)) on the measured output
+/// (design::discrete_pid).
+struct PidLaw {
+  static constexpr bool kFullState = false;
+  static constexpr const char* kName = "PID";
+  Pid pid{};
+  DiscretePidOptions options{};
+  PidRecursion recursion{};
+};
+
+/// The observer recursion of an observer compensator: v = Kz z + Ky y, z+ = F z + Ly y + G u
+/// (sizes n x n, n x p, n x m, m x n, m x p), u the input the plant got:
+/// predictor F = A - LC, Ly = L, G = B - LD, Kz = K, Ky = 0;
+/// current estimate (L is M) F = A (I - MC), Ly = A M, G = B, Kz = K (I - MC), Ky = K M.
+struct ObserverRecursion {
+  Matrix F, Ly, G, Kz, Ky;
+};
+
+/// An observer on the discrete plant model with v = K x̂ (design::compensator, predictor or
+/// current estimate).
+/// - `model`: the discrete plant model (A, B, C, D) the observer runs.
+/// - `K`, `L`: the state-feedback gain (m x n) and the observer gain (predictor L or current M,
+///   n x p).
+/// - `recursion`: the recursion above; empty for the current estimate of a model with D != 0
+///   (its measurement update would need the input it computes), which only the analysis runs.
+struct ObserverCompensatorLaw {
+  static constexpr bool kFullState = false;
+  static constexpr const char* kName = "observer compensator";
+  lti::StateSpace model{Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), lti::Timebase{}};
+  Matrix K, L;
+  EstimatorForm estimator = EstimatorForm::kPredictor;
+  std::optional<ObserverRecursion> recursion;
+};
+
+/// The initial state of an emulated compensator's law from the plant-state estimate x̂_0 and the
+/// first measurement y_0: z_0 = M x̂_0 + N y_0 (one measurement). lti::c2d's Tustin realization
+/// holds z = ((I - αA) x - α B y) / √(2α), α = Ts/2, its ZOH one z = x.
+struct EmulationStart {
+  Matrix M;  ///< nc x n
+  Vector N;  ///< nc
+};
+
+/// The gains of the continuous observer compensator an emulation discretizes, and the map to its
+/// law's initial state (empty for a compensator of more than one measurement).
+struct EmulatedCompensator {
+  Matrix K, L;
+  std::optional<EmulationStart> start;
+};
+
+/// A continuous controller discretized by lti::c2d (Tustin or ZOH emulation).
+/// - `continuous`, `method`: the continuous controller and the c2d method.
+/// - `compensator`: when it is the continuous observer compensator of the plant
+///   (realize_emulated_compensator, one measurement), its gains and the map to its initial state.
+struct EmulationLaw {
+  static constexpr bool kFullState = false;
+  static constexpr const char* kName = "emulated controller";
+  lti::StateSpace continuous{Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), lti::Timebase{}};
+  lti::C2dMethod method = lti::C2dMethod::kTustin;
+  std::optional<EmulatedCompensator> compensator;
+};
+
+/// Two laws of one form are equal when every number they hold is equal bit for bit (matrices of
+/// other sizes are different).
+bool operator==(const StateFeedbackLaw& a, const StateFeedbackLaw& b);
+bool operator==(const DelayAwareStateFeedbackLaw& a, const DelayAwareStateFeedbackLaw& b);
+bool operator==(const PidLaw& a, const PidLaw& b);
+bool operator==(const ObserverCompensatorLaw& a, const ObserverCompensatorLaw& b);
+bool operator==(const EmulationLaw& a, const EmulationLaw& b);
+
+/// The form of a digital controller, which decides what its numbers mean.
+using DigitalForm =
+    std::variant<StateFeedbackLaw, DelayAwareStateFeedbackLaw, PidLaw, ObserverCompensatorLaw, EmulationLaw>;
+
+/// What every digital controller has, whatever its form: a controller from the measurement to v,
+/// closed as u = r - v (negative feedback, as lti::feedback(plant, controller)).
+/// - `method`: its name in the study's results (docs/contract.md "discrete":
+///   "state_feedback_zoh", "pid_backward_euler", "compensator_tustin", "dlqr", ...).
+/// - `delay`: the computation delay it runs with.
 /// - `law`: the controller as a discrete state-space model on the timebase Ts, from the
-///   measurement to v; every form is this model, the fields below are its parameters.
-/// - `K`: the state-feedback gain (both state-feedback forms, the observer compensator).
-/// - `L`: the observer gain (predictor L, or current-estimate M), n x p.
-/// - `model`: kObserverCompensator: the discrete plant model (Ad, Bd, C, D) the observer runs.
-/// - `estimator`: kObserverCompensator: predictor or current estimate.
-/// - `pid`, `pid_options`: kPid: the gains and the discretization of each term.
-/// - `continuous`, `emulation`: kEmulation: the continuous controller and the c2d method.
-struct DigitalController {
-  DigitalForm form = DigitalForm::kStateFeedback;
+///   measurement to v: every form is this model (what sim::sampled_loop analyses).
+struct DigitalCommon {
   std::string method;
   ComputationDelay delay = ComputationDelay::kNone;
-  bool full_state = false;
   lti::StateSpace law{Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), lti::Timebase{}};
-  Matrix K, L;
-  lti::StateSpace model{Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), lti::Timebase{}};
-  EstimatorForm estimator = EstimatorForm::kPredictor;
-  Pid pid{};
-  DiscretePidOptions pid_options{};
-  lti::StateSpace continuous{Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), Matrix(0, 0), lti::Timebase{}};
-  lti::C2dMethod emulation = lti::C2dMethod::kTustin;
 
   /// The sampling period (s).
   double Ts() const { return law.ts(); }
+};
+
+/// A discrete controller: the common part and its form's law.
+struct DigitalController : DigitalCommon {
+  DigitalForm form;
+
+  /// The measurement is the plant state x (the state-feedback forms), otherwise the plant output y.
+  bool full_state() const;
+  /// The form's name in messages ("state feedback", "PID", ...).
+  const char* form_name() const;
   /// The same controller run with another computation delay (InvalidArgument for a
   /// delay-aware controller without its delay).
   DigitalController with_delay(ComputationDelay d) const;
 };
+
+/// The state-feedback and observer gains of a controller, empty where its form has none:
+/// K of both state-feedback forms ([K_x, K_u] for the delay-aware one), K and L of an observer
+/// compensator and of an emulated compensator; none for a PID or another emulated controller.
+struct StateGains {
+  Matrix K, L;
+};
+StateGains state_gains(const DigitalController& c);
 
 /// State feedback v[k] = K x[k] at Ts: a continuous design's gain sampled and held, or a
 /// discrete design's gain (method names it: "state_feedback_zoh", "dlqr", "place_mapped_poles").
@@ -101,9 +193,9 @@ DigitalController realize_delay_aware_state_feedback(const MatrixRef& K, Eigen::
 /// Throws as design::discrete_pid.
 lti::StateSpace pid_realization(const Pid& pid, double Ts, const DiscretePidOptions& options = {});
 
-/// The PID run digitally (form kPid, law pid_realization). `method` "pid_<rule>" when both terms
-/// use one rule ("pid_backward_euler"), else "pid_<integral rule>_<derivative rule>".
-/// Throws as design::discrete_pid.
+/// The PID run digitally (PidLaw with its recursion, law pid_realization). `method` "pid_<rule>" when both
+/// terms use one rule ("pid_backward_euler"), else "pid_<integral rule>_<derivative rule>". Throws as
+/// design::discrete_pid.
 DigitalController realize_pid(const Pid& pid, double Ts, const DiscretePidOptions& options = {},
                               ComputationDelay delay = ComputationDelay::kNone);
 

@@ -1,6 +1,9 @@
 // The reaction-wheel motorcycle as an inverted pendulum: nonlinear dynamics and linearization.
 #pragma once
 
+#include <array>
+#include <string_view>
+
 #include "motobalance/lti/state_space.hpp"
 #include "motobalance/plant/robot.hpp"
 
@@ -9,6 +12,12 @@ namespace motobalance::plant {
 /// State x = [θ, θ̇, ω] (ω: wheel speed relative to the body), input V_m, disturbance d.
 class Motorcycle {
  public:
+  /// The number of states of the model, x = [θ, θ̇, ω] (a compile-time size: the embedded
+  /// controllers the robot runs take it as a template argument).
+  static constexpr int kStates = 3;
+  /// The number of measured outputs of the SISO plant, y = θ.
+  static constexpr int kOutputs = 1;
+
   /// Throws InvalidArgument for invalid parameters.
   explicit Motorcycle(RobotParameters p);
 
@@ -31,6 +40,12 @@ class Motorcycle {
  private:
   RobotParameters p_;
 };
+
+/// The names of the states in code, files and the firmware ("theta", "theta_dot", "omega"), in
+/// the order of x.
+const std::array<std::string_view, Motorcycle::kStates>& state_names();
+/// The names of the measured outputs of the SISO plant ("theta").
+const std::array<std::string_view, Motorcycle::kOutputs>& output_names();
 
 /// The SISO plant u -> θ of (2.14)-(2.15).
 lti::StateSpace plant_model(const LinearMatrices& m);

@@ -2,10 +2,14 @@
 // digital controller (design::DigitalController): the numbers the simulator runs in float and
 // the firmware exporter prints, so that none is typed in by hand.
 //
-// Each controller kind has a function in double (Eigen) that checks the form and the sizes and
-// computes the combined matrices the embedded step uses, and a template that rounds them into
-// the embedded Params<T, N, P>. The voltage limit v_max is the robot's (plant::RobotSource::V_max).
+// The numbers are the law's own (design::DigitalForm: each form's numbers computed once by its
+// realize_* function); here they are checked against the embedded template's sizes and rounded
+// into its Params<T, N, P>. Which class runs which law is robot::Binding
+// (controller_binding.hpp). The voltage limit v_max is the robot's (plant::RobotSource::V_max).
 #pragma once
+
+#include <string>
+#include <variant>
 
 #include "motobalance/core/types.hpp"
 #include "motobalance/design/digital_controller.hpp"
@@ -18,55 +22,35 @@
 
 namespace motobalance::robot {
 
-/// The gains of a delay-aware state feedback: K = [K_x, K_u].
-struct DelayAwareGains {
-  Matrix Kx;  ///< 1 x n
-  double Ku = 0.0;
-};
-
-/// The recursion of embedded::Pid: I[k] = I[k-1] + ci0 y[k] + ci1 y[k-1],
-/// D[k] = ad D[k-1] + bd (y[k] - y[k-1]), v = kp y + I + D.
-struct PidCoefficients {
-  double kp = 0.0, ci0 = 0.0, ci1 = 0.0, ad = 0.0, bd = 0.0;
-};
-
-/// The recursion of embedded::ObserverCompensator / embedded::Observer:
-/// v = Kz z + Ky y, z+ = F z + Ly y + G u (sizes n x n, n x p, n x 1, 1 x n, 1 x p).
-struct ObserverCompensatorMatrices {
-  Matrix F, Ly, G, Kz, Ky;
-};
-
-/// The gain K (1 x n) of a kStateFeedback controller. Throws InvalidArgument for another form,
-/// DimensionError when K is not 1 x n ("the state feedback has 4 states, the embedded controller 3").
-Matrix state_feedback_gain(const design::DigitalController& c, Eigen::Index n);
-
-/// K_x (1 x n) and K_u of a kDelayAwareStateFeedback controller (K = [K_x, K_u]). Throws
-/// InvalidArgument for another form, DimensionError when K is not 1 x (n + 1).
-DelayAwareGains delay_aware_gains(const design::DigitalController& c, Eigen::Index n);
-
-/// The recursion of a kPid controller, from design::discrete_pid of each term alone (the terms of
-/// design::pid_realization): the integral Ki F_I(z) = (n0 z + n1) / (z - 1) gives ci0 = n0,
-/// ci1 = n1; the derivative Kd (z - 1) / (a z + b) gives bd = Kd / a, ad = -b / a.
-/// Throws InvalidArgument for another form, and as design::discrete_pid.
-PidCoefficients pid_coefficients(const design::DigitalController& c);
-
-/// The observer recursion of a kObserverCompensator controller on its model (A, B, C, D) with
-/// gains K (1 x n) and L (n x p):
-/// predictor F = A - LC, Ly = L, G = B - LD, Kz = K, Ky = 0;
-/// current estimate (L is M) F = A (I - MC), Ly = A M, G = B, Kz = K (I - MC), Ky = K M.
-/// Throws InvalidArgument for another form or for the current form with D != 0 (the
-/// measurement update would depend on the saturated input it computes), DimensionError unless the
-/// model has n states, p outputs and one input ("the observer compensator has 3 states, the
-/// embedded controller 4").
-ObserverCompensatorMatrices observer_compensator_matrices(const design::DigitalController& c, Eigen::Index n,
-                                                          Eigen::Index p);
-
-/// The controller's law (A, B, C, D) for embedded::StateSpaceLaw (any form; meant for kEmulation).
-/// Throws DimensionError unless it has n states, p inputs and one output.
-lti::StateSpace state_space_law(const design::DigitalController& c, Eigen::Index n, Eigen::Index p);
-
 /// Throws InvalidArgument unless v_max is finite and > 0.
 void check_voltage_limit(double v_max);
+
+/// Throws InvalidArgument: `function`: the controller `method` is a `have`, not a `want`.
+[[noreturn]] void wrong_form(const char* function, const std::string& method, const char* have,
+                             const char* want);
+
+/// The law of a controller of form Law (InvalidArgument naming `function` for another form).
+template <class Law>
+const Law& law_of(const design::DigitalController& c, const char* function) {
+  if (const Law* law = std::get_if<Law>(&c.form)) return *law;
+  wrong_form(function, c.method, c.form_name(), Law::kName);
+}
+
+/// The checks of a law's sizes against the embedded template's N (states) and P (measurements),
+/// in double: DimensionError naming the controller's sizes and the template's ("the observer
+/// compensator has 3 states, the embedded controller 4"), or more than one input.
+/// The gain K (1 x n) of a state feedback.
+const Matrix& checked_gain(const design::StateFeedbackLaw& law, Eigen::Index n);
+/// A delay-aware state feedback with K_x 1 x n and K_u 1 x 1.
+void check_sizes(const design::DelayAwareStateFeedbackLaw& law, Eigen::Index n);
+/// The observer recursion of a compensator on a model with n states, p outputs and one input;
+/// InvalidArgument when it has none (the current form with D != 0).
+const design::ObserverRecursion& checked_recursion(const design::DigitalCommon& c,
+                                                   const design::ObserverCompensatorLaw& law, Eigen::Index n,
+                                                   Eigen::Index p);
+/// The controller's law (A, B, C, D) with n states, p inputs and one output (any form; meant for
+/// an emulation).
+const lti::StateSpace& state_space_law(const design::DigitalCommon& c, Eigen::Index n, Eigen::Index p);
 
 namespace detail {
 template <typename T>
@@ -75,39 +59,35 @@ void copy(const MatrixRef& m, T* out) {
 }
 }  // namespace detail
 
-/// embedded::StateFeedback<T, N>::Params of a kStateFeedback controller (throws as
-/// state_feedback_gain and check_voltage_limit).
+/// The Params of each embedded controller from a law: sizes checked as above, numbers rounded to T.
 template <typename T, int N>
-typename embedded::StateFeedback<T, N>::Params embedded_state_feedback(const design::DigitalController& c,
-                                                                       double v_max) {
+typename embedded::StateFeedback<T, N>::Params state_feedback_params(const design::StateFeedbackLaw& law,
+                                                                     double v_max) {
   check_voltage_limit(v_max);
-  const Matrix K = state_feedback_gain(c, N);
   typename embedded::StateFeedback<T, N>::Params p{};
-  detail::copy(K, p.K);
+  detail::copy(checked_gain(law, N), p.K);
   p.v_max = static_cast<T>(v_max);
   return p;
 }
 
-/// embedded::DelayAwareStateFeedback<T, N>::Params of a kDelayAwareStateFeedback controller.
 template <typename T, int N>
-typename embedded::DelayAwareStateFeedback<T, N>::Params embedded_delay_aware_state_feedback(
-    const design::DigitalController& c, double v_max) {
+typename embedded::DelayAwareStateFeedback<T, N>::Params delay_aware_params(
+    const design::DelayAwareStateFeedbackLaw& law, double v_max) {
   check_voltage_limit(v_max);
-  const DelayAwareGains g = delay_aware_gains(c, N);
+  check_sizes(law, N);
   typename embedded::DelayAwareStateFeedback<T, N>::Params p{};
-  detail::copy(g.Kx, p.Kx);
-  p.Ku = static_cast<T>(g.Ku);
+  detail::copy(law.Kx, p.Kx);
+  p.Ku = static_cast<T>(law.Ku(0, 0));
   p.v_max = static_cast<T>(v_max);
   return p;
 }
 
-/// embedded::Pid<T>::Params of a kPid controller, with conditional integration unless
-/// `anti_windup` is false.
+/// With conditional integration unless `anti_windup` is false.
 template <typename T>
-typename embedded::Pid<T>::Params embedded_pid(const design::DigitalController& c, double v_max,
-                                               bool anti_windup = true) {
+typename embedded::Pid<T>::Params pid_params(const design::PidLaw& law, double v_max,
+                                             bool anti_windup = true) {
   check_voltage_limit(v_max);
-  const PidCoefficients q = pid_coefficients(c);
+  const design::PidRecursion& q = law.recursion;
   typename embedded::Pid<T>::Params p{};
   p.kp = static_cast<T>(q.kp);
   p.ci0 = static_cast<T>(q.ci0);
@@ -119,13 +99,11 @@ typename embedded::Pid<T>::Params embedded_pid(const design::DigitalController& 
   return p;
 }
 
-/// embedded::ObserverCompensator<T, N, P>::Params of a kObserverCompensator controller (an LQG
-/// controller when L is a steady-state Kalman gain).
 template <typename T, int N, int P>
-typename embedded::ObserverCompensator<T, N, P>::Params embedded_observer_compensator(
-    const design::DigitalController& c, double v_max) {
+typename embedded::ObserverCompensator<T, N, P>::Params observer_compensator_params(
+    const design::DigitalCommon& c, const design::ObserverCompensatorLaw& law, double v_max) {
   check_voltage_limit(v_max);
-  const ObserverCompensatorMatrices m = observer_compensator_matrices(c, N, P);
+  const design::ObserverRecursion& m = checked_recursion(c, law, N, P);
   typename embedded::ObserverCompensator<T, N, P>::Params p{};
   detail::copy(m.F, &p.F[0][0]);
   detail::copy(m.Ly, &p.Ly[0][0]);
@@ -136,24 +114,11 @@ typename embedded::ObserverCompensator<T, N, P>::Params embedded_observer_compen
   return p;
 }
 
-/// embedded::Observer<T, N, P>::Params: the observer of a kObserverCompensator controller alone.
 template <typename T, int N, int P>
-typename embedded::Observer<T, N, P>::Params embedded_observer(const design::DigitalController& c) {
-  const ObserverCompensatorMatrices m = observer_compensator_matrices(c, N, P);
-  typename embedded::Observer<T, N, P>::Params p{};
-  detail::copy(m.F, &p.F[0][0]);
-  detail::copy(m.Ly, &p.Ly[0][0]);
-  detail::copy(m.G, p.G);
-  return p;
-}
-
-/// embedded::StateSpaceLaw<T, N, P>::Params of a controller's law (kEmulation: a continuous
-/// controller discretized by Tustin or ZOH).
-template <typename T, int N, int P>
-typename embedded::StateSpaceLaw<T, N, P>::Params embedded_state_space_law(const design::DigitalController& c,
-                                                                           double v_max) {
+typename embedded::StateSpaceLaw<T, N, P>::Params state_space_law_params(const design::DigitalCommon& c,
+                                                                         double v_max) {
   check_voltage_limit(v_max);
-  const lti::StateSpace law = state_space_law(c, N, P);
+  const lti::StateSpace& law = state_space_law(c, N, P);
   typename embedded::StateSpaceLaw<T, N, P>::Params p{};
   detail::copy(law.A(), &p.A[0][0]);
   detail::copy(law.B(), &p.B[0][0]);
@@ -161,6 +126,58 @@ typename embedded::StateSpaceLaw<T, N, P>::Params embedded_state_space_law(const
   detail::copy(law.D(), p.D);
   p.v_max = static_cast<T>(v_max);
   return p;
+}
+
+/// The same from a digital controller, which must have the form (InvalidArgument otherwise).
+/// embedded::StateFeedback<T, N>::Params of a state feedback.
+template <typename T, int N>
+typename embedded::StateFeedback<T, N>::Params embedded_state_feedback(const design::DigitalController& c,
+                                                                       double v_max) {
+  return state_feedback_params<T, N>(law_of<design::StateFeedbackLaw>(c, "embedded_state_feedback"), v_max);
+}
+
+/// embedded::DelayAwareStateFeedback<T, N>::Params of a delay-aware state feedback.
+template <typename T, int N>
+typename embedded::DelayAwareStateFeedback<T, N>::Params embedded_delay_aware_state_feedback(
+    const design::DigitalController& c, double v_max) {
+  return delay_aware_params<T, N>(
+      law_of<design::DelayAwareStateFeedbackLaw>(c, "embedded_delay_aware_state_feedback"), v_max);
+}
+
+/// embedded::Pid<T>::Params of a PID.
+template <typename T>
+typename embedded::Pid<T>::Params embedded_pid(const design::DigitalController& c, double v_max,
+                                               bool anti_windup = true) {
+  return pid_params<T>(law_of<design::PidLaw>(c, "embedded_pid"), v_max, anti_windup);
+}
+
+/// embedded::ObserverCompensator<T, N, P>::Params of an observer compensator (an LQG controller
+/// when L is a steady-state Kalman gain).
+template <typename T, int N, int P>
+typename embedded::ObserverCompensator<T, N, P>::Params embedded_observer_compensator(
+    const design::DigitalController& c, double v_max) {
+  return observer_compensator_params<T, N, P>(
+      c, law_of<design::ObserverCompensatorLaw>(c, "embedded_observer_compensator"), v_max);
+}
+
+/// embedded::Observer<T, N, P>::Params: the observer of an observer compensator alone.
+template <typename T, int N, int P>
+typename embedded::Observer<T, N, P>::Params embedded_observer(const design::DigitalController& c) {
+  const design::ObserverRecursion& m =
+      checked_recursion(c, law_of<design::ObserverCompensatorLaw>(c, "embedded_observer"), N, P);
+  typename embedded::Observer<T, N, P>::Params p{};
+  detail::copy(m.F, &p.F[0][0]);
+  detail::copy(m.Ly, &p.Ly[0][0]);
+  detail::copy(m.G, p.G);
+  return p;
+}
+
+/// embedded::StateSpaceLaw<T, N, P>::Params of a controller's law (an emulation: a continuous
+/// controller discretized by Tustin or ZOH).
+template <typename T, int N, int P>
+typename embedded::StateSpaceLaw<T, N, P>::Params embedded_state_space_law(const design::DigitalController& c,
+                                                                           double v_max) {
+  return state_space_law_params<T, N, P>(c, v_max);
 }
 
 /// embedded::ComplementaryFilter<T>::Params for the time constant tau (s) at Ts (s):

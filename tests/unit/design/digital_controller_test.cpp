@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <variant>
 #include <vector>
 
 #include "motobalance/analysis/poles_zeros.hpp"
@@ -71,8 +73,8 @@ TEST(DigitalController, PidLawIsDiscretePid) {
         DiscretizationMethod::kTustin}) {
     const DiscretePidOptions o{mi, DiscretizationMethod::kBackwardEuler};
     const DigitalController c = realize_pid(pid, 0.01, o);
-    EXPECT_EQ(c.form, DigitalForm::kPid);
-    EXPECT_FALSE(c.full_state);
+    ASSERT_TRUE(std::holds_alternative<PidLaw>(c.form));
+    EXPECT_FALSE(c.full_state());
     EXPECT_DOUBLE_EQ(c.Ts(), 0.01);
     const lti::StateSpace ref = lti::ss(discrete_pid(pid, 0.01, o).controller);
     for (const Complex z : {Complex(0.3, 0.4), Complex(-0.7, 0.1), Complex(1.5, -0.2)}) {
@@ -91,9 +93,12 @@ TEST(DigitalController, ObserverCompensatorKeepsItsNumbers) {
   const lti::StateSpace Pd = lti::c2d(random_plant(rng, 3, 1, 1, false), 0.01, lti::C2dMethod::kZoh);
   const Matrix K = Matrix::Random(1, 3), L = Matrix::Random(3, 1);
   const DigitalController c = realize_observer_compensator(Pd, K, L, "compensator_mapped_poles");
-  EXPECT_EQ(c.K, K);
-  EXPECT_EQ(c.L, L);
-  EXPECT_EQ(c.model.A(), Pd.A());
+  const ObserverCompensatorLaw& o = std::get<ObserverCompensatorLaw>(c.form);
+  EXPECT_EQ(o.K, K);
+  EXPECT_EQ(o.L, L);
+  EXPECT_EQ(o.model.A(), Pd.A());
+  EXPECT_EQ(state_gains(c).K, K);
+  EXPECT_EQ(state_gains(c).L, L);
   // Predictor form (4.40): Ac = A - BK - LC, Bc = L, Cc = K.
   EXPECT_LT((c.law.A() - (Pd.A() - Pd.B() * K - L * Pd.C())).norm(), 1e-14);
   EXPECT_EQ(c.law.B(), L);
@@ -108,7 +113,9 @@ TEST(DigitalController, DelayAwareRunsOnlyWithItsDelay) {
   const Matrix Kxi{{5.0, 2.0, 0.3}};
   const DigitalController c = realize_delay_aware_state_feedback(Kxi, 2, 0.01);
   EXPECT_EQ(c.delay, ComputationDelay::kOneSample);
-  EXPECT_TRUE(c.full_state);
+  EXPECT_TRUE(c.full_state());
+  EXPECT_EQ(std::get<DelayAwareStateFeedbackLaw>(c.form).K(), Kxi);
+  EXPECT_EQ(state_gains(c).K, Kxi);
   EXPECT_THROW(c.with_delay(ComputationDelay::kNone), InvalidArgument);
   DigitalController wrong = c;
   wrong.delay = ComputationDelay::kNone;
@@ -139,7 +146,8 @@ TEST(DigitalController, SampledLoopIsTheControllerSteppedByHand) {
   };
   for (const DigitalController& base : forms) {
     for (const ComputationDelay delay : {ComputationDelay::kNone, ComputationDelay::kOneSample}) {
-      if (base.form == DigitalForm::kDelayAwareStateFeedback && delay == ComputationDelay::kNone) continue;
+      if (std::holds_alternative<DelayAwareStateFeedbackLaw>(base.form) && delay == ComputationDelay::kNone)
+        continue;
       const DigitalController c = base.with_delay(delay);
       const sim::SampledLoop loop = sim::sampled_loop(P, c);
       const Eigen::Index n = 3, nc = c.law.nx(), N = loop.closed_loop.nx();
@@ -148,7 +156,7 @@ TEST(DigitalController, SampledLoopIsTheControllerSteppedByHand) {
       Vector x = z.head(n), xc = z.segment(n, nc), w = z.tail(N - n - nc);
       Vector zl = z;
       for (int k = 0; k < 25; ++k) {
-        const Vector meas = c.full_state ? x : Vector(Pd.C() * x);
+        const Vector meas = c.full_state() ? x : Vector(Pd.C() * x);
         const Vector v = c.law.C() * xc + c.law.D() * meas;
         const Vector u = delay == ComputationDelay::kNone ? Vector(-v) : Vector(-w);
         xc = c.law.A() * xc + c.law.B() * meas;
@@ -164,6 +172,86 @@ TEST(DigitalController, SampledLoopIsTheControllerSteppedByHand) {
       }
     }
   }
+}
+
+// The PID's recursion (PidLaw::recursion, what the embedded PID runs) is its law: stepped in
+// double on one measurement sequence, both give the same v, for every pair of rules.
+TEST(DigitalController, PidRecursionIsItsLaw) {
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 0.05);
+  std::vector<double> y(200);
+  for (double& v : y) v = g(rng);
+  const std::vector<DiscretizationMethod> rules{DiscretizationMethod::kForwardEuler,
+                                                DiscretizationMethod::kBackwardEuler,
+                                                DiscretizationMethod::kTustin};
+  for (const DiscretizationMethod mi : rules) {
+    for (const DiscretizationMethod md : rules) {
+      const DigitalController c = realize_pid(Pid{-280.0, -60.0, -23.0, 0.02}, 0.01, {mi, md});
+      const PidRecursion& q = std::get<PidLaw>(c.form).recursion;
+      Vector xc = Vector::Zero(c.law.nx());
+      double I = 0.0, D = 0.0, y_prev = 0.0, worst = 0.0, scale = 0.0;
+      for (const double yk : y) {
+        const Vector meas = Vector::Constant(1, yk);
+        const double v_law = (c.law.C() * xc + c.law.D() * meas)(0);
+        xc = c.law.A() * xc + c.law.B() * meas;
+        I += q.ci0 * yk + q.ci1 * y_prev;
+        D = q.ad * D + q.bd * (yk - y_prev);
+        y_prev = yk;
+        worst = std::max(worst, std::abs(q.kp * yk + I + D - v_law));
+        scale = std::max(scale, std::abs(v_law));
+      }
+      EXPECT_LT(worst, 1e-12 * scale) << c.method;
+    }
+  }
+}
+
+// The observer recursion (ObserverCompensatorLaw::recursion) closed with its own command u = -v
+// is the compensator's law: z+ = (F - G Kz) z + (Ly - G Ky) y, v = Kz z + Ky y has the law's
+// transfer function, for both estimators; the current form of a model with D != 0 has none.
+TEST(DigitalController, ObserverRecursionIsTheLaw) {
+  std::mt19937 rng(17);
+  const lti::StateSpace Pd = lti::c2d(random_plant(rng, 3, 1, 1, false), 0.01, lti::C2dMethod::kZoh);
+  const Matrix K = Matrix::Random(1, 3), L = Matrix::Random(3, 1);
+  for (const EstimatorForm form : {EstimatorForm::kPredictor, EstimatorForm::kCurrent}) {
+    const DigitalController c = realize_observer_compensator(Pd, K, L, "x", form);
+    const ObserverRecursion& r = *std::get<ObserverCompensatorLaw>(c.form).recursion;
+    const lti::StateSpace closed(r.F - r.G * r.Kz, r.Ly - r.G * r.Ky, r.Kz, r.Ky, Pd.timebase());
+    for (const Complex z : {Complex(0.3, 0.4), Complex(-0.7, 0.1), Complex(1.5, -0.2)}) {
+      const Complex a = frequency_response(closed, z)(0, 0), b = frequency_response(c.law, z)(0, 0);
+      EXPECT_LT(std::abs(a - b), 1e-12 * std::abs(b));
+    }
+  }
+  const lti::StateSpace PdD(Pd.A(), Pd.B(), Pd.C(), Matrix::Constant(1, 1, 0.1), Pd.timebase());
+  const DigitalController cur = realize_observer_compensator(PdD, K, L, "x", EstimatorForm::kCurrent);
+  EXPECT_FALSE(std::get<ObserverCompensatorLaw>(cur.form).recursion.has_value());
+  EXPECT_TRUE(std::get<ObserverCompensatorLaw>(realize_observer_compensator(PdD, K, L, "x").form).recursion);
+}
+
+// An emulated compensator keeps its gains and the map to its law's initial state: the Tustin law
+// state of a continuous state x̂ with the measurement y is M x̂ + N y (lti::c2d's Tustin
+// realization, z = ((I - αA) x - αB y) / √(2α)); the map is the identity for ZOH; a plain
+// emulation has no compensator.
+TEST(DigitalController, EmulatedCompensatorKeepsItsGainsAndStart) {
+  std::mt19937 rng(19);
+  const double Ts = 0.02;
+  const lti::StateSpace P = random_plant(rng, 3, 1, 1, false);
+  const Matrix K = Matrix::Random(1, 3), L = Matrix::Random(3, 1);
+  const DigitalController t = realize_emulated_compensator(P, K, L, Ts, lti::C2dMethod::kTustin);
+  const EmulationLaw& e = std::get<EmulationLaw>(t.form);
+  ASSERT_TRUE(e.compensator && e.compensator->start);
+  EXPECT_EQ(state_gains(t).K, K);
+  EXPECT_EQ(state_gains(t).L, L);
+  const Matrix& A = e.continuous.A();
+  const double alpha = Ts / 2.0;
+  EXPECT_LT((e.compensator->start->M - (Matrix::Identity(3, 3) - alpha * A) / std::sqrt(Ts)).norm(), 1e-14);
+  EXPECT_LT((e.compensator->start->N + alpha * e.continuous.B().col(0) / std::sqrt(Ts)).norm(), 1e-14);
+  const DigitalController z = realize_emulated_compensator(P, K, L, Ts, lti::C2dMethod::kZoh);
+  EXPECT_EQ(std::get<EmulationLaw>(z.form).compensator->start->M, Matrix::Identity(3, 3));
+  const DigitalController plain = realize_emulation(e.continuous, Ts, lti::C2dMethod::kTustin, "plain");
+  EXPECT_FALSE(std::get<EmulationLaw>(plain.form).compensator);
+  EXPECT_EQ(state_gains(plain).K.size(), 0);
+  EXPECT_TRUE(std::get<EmulationLaw>(plain.form) == std::get<EmulationLaw>(plain.form));
+  EXPECT_FALSE(std::get<EmulationLaw>(plain.form) == e);  // the same law, but no compensator
 }
 
 TEST(DigitalController, BadInput) {

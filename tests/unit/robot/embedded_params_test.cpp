@@ -70,7 +70,7 @@ std::vector<double> library_loop(const lti::StateSpace& plant, const DigitalCont
   double held = 0.0;
   std::vector<double> u(kSteps);
   for (int k = 0; k < kSteps; ++k) {
-    const Vector meas = c.full_state ? x : Vector(Pd.C() * x);
+    const Vector meas = c.full_state() ? x : Vector(Pd.C() * x);
     const double v = (c.law.C() * xc + c.law.D() * meas)(0);
     xc = c.law.A() * xc + c.law.B() * meas;
     u[k] = c.delay == ComputationDelay::kNone ? -v : held;
@@ -91,7 +91,7 @@ std::vector<double> embedded_loop(const lti::StateSpace& plant, const DigitalCon
   double held = 0.0;
   std::vector<double> u(kSteps);
   for (int k = 0; k < kSteps; ++k) {
-    const Vector meas = c.full_state ? x : Vector(Pd.C() * x);
+    const Vector meas = c.full_state() ? x : Vector(Pd.C() * x);
     T y[8];
     for (Eigen::Index i = 0; i < meas.size(); ++i) y[i] = static_cast<T>(meas(i));
     const double command = static_cast<double>(ctl.step(y));

@@ -393,25 +393,16 @@ TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
 // is the same bit for bit.
 void expect_same_controller(const design::DigitalController& a, const design::DigitalController& b,
                             const std::string& what) {
-  EXPECT_EQ(a.form, b.form) << what;
+  EXPECT_EQ(a.form.index(), b.form.index()) << what;
+  EXPECT_TRUE(a.form == b.form) << what;  // every number of the form's law (design::operator==)
   EXPECT_EQ(a.method, b.method) << what;
   EXPECT_EQ(a.delay, b.delay) << what;
-  EXPECT_EQ(a.full_state, b.full_state) << what;
+  EXPECT_EQ(a.full_state(), b.full_state()) << what;
   EXPECT_EQ(a.Ts(), b.Ts()) << what;
-  for (const auto& [x, y] :
-       {std::pair{&a.law, &b.law}, std::pair{&a.model, &b.model}, std::pair{&a.continuous, &b.continuous}}) {
-    EXPECT_EQ(x->A(), y->A()) << what;
-    EXPECT_EQ(x->B(), y->B()) << what;
-    EXPECT_EQ(x->C(), y->C()) << what;
-    EXPECT_EQ(x->D(), y->D()) << what;
-  }
-  EXPECT_EQ(a.K, b.K) << what;
-  EXPECT_EQ(a.L, b.L) << what;
-  EXPECT_EQ(a.estimator, b.estimator) << what;
-  EXPECT_EQ(a.pid.Kp, b.pid.Kp) << what;
-  EXPECT_EQ(a.pid.Ki, b.pid.Ki) << what;
-  EXPECT_EQ(a.pid.Kd, b.pid.Kd) << what;
-  EXPECT_EQ(a.emulation, b.emulation) << what;
+  EXPECT_EQ(a.law.A(), b.law.A()) << what;
+  EXPECT_EQ(a.law.B(), b.law.B()) << what;
+  EXPECT_EQ(a.law.C(), b.law.C()) << what;
+  EXPECT_EQ(a.law.D(), b.law.D()) << what;
 }
 
 // digital_controllers, from the design results alone, gives each design's controllers as the
