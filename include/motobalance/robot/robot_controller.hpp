@@ -18,7 +18,7 @@ namespace motobalance::robot {
 /// - a delay-aware state feedback: embedded::DelayAwareStateFeedback;
 /// - a PID: embedded::Pid on θ (conditional-integration anti-windup);
 /// - an observer compensator: embedded::ObserverCompensator on θ (predictor or current estimate);
-/// - an emulation: embedded::StateSpaceLaw on θ (a compensator of up to 3 states emulated by
+/// - an emulation: embedded::StateSpaceLaw on θ (a law of up to kRobotStates states emulated by
 ///   Tustin or ZOH).
 /// The shape simulate_robot expects: reset(x̂_0) then step(y) -> u, u already saturated to
 /// ±v_max. reset takes the plant-state estimate x̂_0 = [θ_0, 0, 0] (docs/contract.md, "Verdict"):
@@ -29,7 +29,7 @@ namespace motobalance::robot {
 class RobotController {
  public:
   /// Throws InvalidArgument for a form or size the robot cannot run (a controller for another
-  /// number of states, an emulated law with more than 3 states) and for v_max not finite and > 0.
+  /// number of states, an emulated law with more states than the robot) and for v_max not finite and > 0.
   RobotController(const design::DigitalController& c, double v_max);
   /// The embedded controller of a law bound as Binding<Law> binds it (any law with a binding; the
   /// constructor above is this for the law of c).
