@@ -11,7 +11,7 @@ namespace detail {
 /// -ffast-math (-ffinite-math-only) the compiler may assume the test away.
 template <typename T>
 inline bool finite(T x) {
-  return x - x == T(0);
+  return x - x == T(0);  // NOLINT(misc-redundant-expression): the point of the test
 }
 
 /// True when the n values at p are all finite.
