@@ -9,8 +9,9 @@ namespace motobalance::report {
 using nlohmann::json;
 
 json controller_json(const study::DesignResult& c) {
-  if (std::holds_alternative<study::GivenGain>(c.design)) {
-    return {{"id", "given"}, {"K", to_json(c.K)}, {"controller_poles", to_json(c.controller_poles)}};
+  if (c.spec.is<study::GainSpec>()) {
+    const study::DesignSummary s = c.summary();
+    return {{"id", "given"}, {"K", to_json(s.K)}, {"controller_poles", to_json(s.controller_poles)}};
   }
   return design_json(c);
 }

@@ -76,14 +76,15 @@ std::string metrics_text(const std::string& title, const std::vector<study::Resp
 
 Lines pid_lines(const study::DesignResult& d) {
   const design::Pid& c = d.spec.get<study::PidSpec>().pid;
+  const study::DesignSummary s = d.summary();
   Lines lines{{"Kp", num(c.Kp, 6)},
               {"Ki", num(c.Ki, 6)},
               {"Kd", num(c.Kd, 6)},
               {"Tf", num(c.Tf, 6)},
-              {"closed-loop poles", pole_list(d.closed_loop_poles)}};
-  if (d.margins) {
-    const auto& pm = d.margins->phase_margin;
-    const auto& gm = d.margins->gain_margin;
+              {"closed-loop poles", pole_list(s.closed_loop_poles)}};
+  if (s.margins) {
+    const auto& pm = s.margins->phase_margin;
+    const auto& gm = s.margins->gain_margin;
     lines.push_back(
         {"phase margin", pm ? fmt::format("{} deg at {} rad/s", num(pm->phase_deg, 4), num(pm->frequency, 5))
                             : "none (|L| never crosses 1)"});
@@ -95,18 +96,19 @@ Lines pid_lines(const study::DesignResult& d) {
 }
 
 Lines controller_lines(const study::DesignResult& c) {
-  if (std::holds_alternative<study::GivenGain>(c.design))
-    return {{"controller", "the given state feedback"}, {"K", matrix(c.K, 5)}};
-  if (c.spec.kind() == study::DesignKind::kPlace) {
+  const study::DesignSummary s = c.summary();
+  if (c.spec.is<study::GainSpec>())
+    return {{"controller", "the given state feedback"}, {"K", matrix(s.K, 5)}};
+  if (c.spec.is<study::PlaceSpec>()) {
     return {{"controller", "pole placement"},
             {"requested poles", pole_list(c.spec.get<study::PlaceSpec>().poles)},
-            {"K", matrix(c.K, 5)}};
+            {"K", matrix(s.K, 5)}};
   }
   return {{"controller", "LQR"},
-          {"Q", weights(c.Q)},
-          {"R", weights(c.R)},
-          {"K", matrix(c.K, 5)},
-          {"Riccati residual", num(c.design_error, 3) + " (relative)"}};
+          {"Q", weights(s.Q)},
+          {"R", weights(s.R)},
+          {"K", matrix(s.K, 5)},
+          {"Riccati residual", num(s.design_error, 3) + " (relative)"}};
 }
 
 std::string digital_text(const study::DigitalResult& g) {
@@ -139,77 +141,92 @@ std::string digital_text(const study::DigitalResult& g) {
                      num(g.Ts, 6), aligned(lines));
 }
 
+namespace {
+
+// The title, the lines and the caption of the responses of one kind of design (design_text).
+struct DesignLines {
+  std::string title;
+  Lines lines;
+  const char* responses = "Response of every state to an impulse at the plant input u";
+};
+
+// One overload per kind's spec: what `motobalance design` prints of it.
+struct KindText {
+  const study::DesignResult& d;
+  const study::DesignSummary& s;
+  const study::DesignResult* controller;
+
+  DesignLines operator()(const study::PidSpec&) const {
+    return {"PID controller C(s) = Kp + Ki/s + Kd s/(Tf s + 1), loop feedback(G, C) (thesis §3.1)",
+            pid_lines(d), "Response of theta to an impulse at the plant input u"};
+  }
+  DesignLines operator()(const study::PlaceSpec& p) const {
+    return {"pole placement u = -K x (thesis §4.4)",
+            {{"requested poles", pole_list(p.poles)},
+             {"K", matrix(s.K, 5)},
+             {"closed-loop poles", pole_list(s.closed_loop_poles)},
+             {"placement error", num(s.design_error, 3) + " (largest relative pole error)"}}};
+  }
+  DesignLines operator()(const study::LqrSpec&) const {
+    return {"linear-quadratic regulator u = -K x (thesis §4.5)",
+            {{"Q", weights(s.Q)},
+             {"R", weights(s.R)},
+             {"K", matrix(s.K, 5)},
+             {"closed-loop poles", pole_list(s.closed_loop_poles)},
+             {"Riccati residual", num(s.design_error, 3) + " (relative)"}}};
+  }
+  DesignLines operator()(const study::CompensatorSpec& c) const {
+    DesignLines out{
+        "Luenberger observer and state feedback u = -K x_hat (thesis §4.6-4.7)", controller_part(), {}};
+    out.lines.push_back({"observer factor", num(c.observer_factor, 6)});
+    out.lines.push_back({"observer poles", pole_list(s.observer_poles)});
+    out.lines.push_back({"L", matrix(s.L, 5)});
+    out.lines.push_back({"observer error", num(s.design_error, 3) + " (largest relative pole error)"});
+    out.lines.push_back({"closed-loop poles", pole_list(s.closed_loop_poles)});
+    return out;
+  }
+  DesignLines operator()(const study::LqgSpec& g) const {
+    DesignLines out{"LQG: Kalman filter and state feedback u = -K x_hat (thesis §5.2-5.3)", controller_part(),
+                    "Initial response of [x; e] from [x0; e0]"};
+    out.lines.push_back({"Qn", weights(g.Qn)});
+    out.lines.push_back({"Rn", weights(g.Rn)});
+    out.lines.push_back({"L", matrix(s.L, 5)});
+    out.lines.push_back({"estimator poles", pole_list(s.observer_poles)});
+    out.lines.push_back({"Riccati residual", num(s.design_error, 3) + " (relative, filter)"});
+    out.lines.push_back({"x0", matrix(Matrix(g.x0.transpose()), 6)});
+    out.lines.push_back({"e0", matrix(Matrix(g.e0.transpose()), 6)});
+    out.lines.push_back({"closed-loop poles", pole_list(s.closed_loop_poles)});
+    return out;
+  }
+  DesignLines operator()(const study::GainSpec&) const {
+    return {"the given state feedback u = -K x",
+            {{"K", matrix(s.K, 5)}, {"closed-loop poles", pole_list(s.closed_loop_poles)}}};
+  }
+  // An observer's or LQG's controller, then its poles.
+  Lines controller_part() const {
+    if (controller == nullptr) throw InvalidArgument("design_text: an observer or LQG needs its controller");
+    Lines lines = controller_lines(*controller);
+    lines.push_back({"controller poles", pole_list(s.controller_poles)});
+    return lines;
+  }
+};
+
+}  // namespace
+
 std::string design_text(const study::DesignResult& d, const study::DesignResult* controller,
                         const plant::RobotSource& source, double dt) {
-  const auto& s = d.spec;
-  const study::DesignKind kind = s.kind();
-  Lines lines;
-  std::string title;
-  switch (kind) {
-    case study::DesignKind::kPid:
-      title = "PID controller C(s) = Kp + Ki/s + Kd s/(Tf s + 1), loop feedback(G, C) (thesis §3.1)";
-      lines = pid_lines(d);
-      break;
-    case study::DesignKind::kPlace:
-      title = "pole placement u = -K x (thesis §4.4)";
-      lines = {{"requested poles", pole_list(s.get<study::PlaceSpec>().poles)},
-               {"K", matrix(d.K, 5)},
-               {"closed-loop poles", pole_list(d.closed_loop_poles)},
-               {"placement error", num(d.design_error, 3) + " (largest relative pole error)"}};
-      break;
-    case study::DesignKind::kLqr:
-      title = "linear-quadratic regulator u = -K x (thesis §4.5)";
-      lines = {{"Q", weights(d.Q)},
-               {"R", weights(d.R)},
-               {"K", matrix(d.K, 5)},
-               {"closed-loop poles", pole_list(d.closed_loop_poles)},
-               {"Riccati residual", num(d.design_error, 3) + " (relative)"}};
-      break;
-    case study::DesignKind::kCompensator:
-    case study::DesignKind::kLqg: {
-      if (controller == nullptr)
-        throw InvalidArgument("design_text: an observer or LQG needs its controller");
-      title = kind == study::DesignKind::kCompensator
-                  ? "Luenberger observer and state feedback u = -K x_hat (thesis §4.6-4.7)"
-                  : "LQG: Kalman filter and state feedback u = -K x_hat (thesis §5.2-5.3)";
-      lines = controller_lines(*controller);
-      lines.push_back({"controller poles", pole_list(d.controller_poles)});
-      if (kind == study::DesignKind::kCompensator) {
-        lines.push_back({"observer factor", num(s.get<study::CompensatorSpec>().observer_factor, 6)});
-        lines.push_back({"observer poles", pole_list(d.observer_poles)});
-        lines.push_back({"L", matrix(d.L, 5)});
-        lines.push_back({"observer error", num(d.design_error, 3) + " (largest relative pole error)"});
-      } else {
-        const study::LqgSpec& g = s.get<study::LqgSpec>();
-        lines.push_back({"Qn", weights(g.Qn)});
-        lines.push_back({"Rn", weights(g.Rn)});
-        lines.push_back({"L", matrix(d.L, 5)});
-        lines.push_back({"estimator poles", pole_list(d.observer_poles)});
-        lines.push_back({"Riccati residual", num(d.design_error, 3) + " (relative, filter)"});
-        lines.push_back({"x0", matrix(Matrix(g.x0.transpose()), 6)});
-        lines.push_back({"e0", matrix(Matrix(g.e0.transpose()), 6)});
-      }
-      lines.push_back({"closed-loop poles", pole_list(d.closed_loop_poles)});
-      break;
-    }
-    case study::DesignKind::kGain:
-      title = "the given state feedback u = -K x";
-      lines = {{"K", matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
-      break;
-  }
-  lines.push_back({"stability", analysis::to_string(d.stability)});
-  std::string out = robot_line(source) + "Design: " + title + "\n" + aligned(lines) + "\n";
-  const char* what = kind == study::DesignKind::kLqg ? "Initial response of [x; e] from [x0; e0]"
-                     : kind == study::DesignKind::kPid
-                         ? "Response of theta to an impulse at the plant input u"
-                         : "Response of every state to an impulse at the plant input u";
-  out += metrics_text(what, d.responses, s.window, dt);
+  const study::DesignSummary s = d.summary();
+  DesignLines text = std::visit(KindText{d, s, controller}, d.spec.parameters);
+  text.lines.push_back({"stability", analysis::to_string(s.stability)});
+  std::string out = robot_line(source) + "Design: " + text.title + "\n" + aligned(text.lines) + "\n";
+  out += metrics_text(text.responses, d.responses, d.spec.window, dt);
   return out;
 }
 
 std::string simulation_text(const study::DesignResult& d, const std::optional<Vector>& x0,
                             const plant::RobotSource& source, double window, double dt) {
-  const bool pid = d.spec.kind() == study::DesignKind::kPid;
+  const bool pid = d.spec.is<study::PidSpec>();
+  const study::DesignSummary s = d.summary();
   Lines lines;
   std::string title;
   if (pid) {
@@ -217,10 +234,10 @@ std::string simulation_text(const study::DesignResult& d, const std::optional<Ve
     lines = pid_lines(d);
   } else {
     title = "state feedback u = -K x, x' = (A - BK) x";
-    lines = {{"K", matrix(d.K, 5)}, {"closed-loop poles", pole_list(d.closed_loop_poles)}};
+    lines = {{"K", matrix(s.K, 5)}, {"closed-loop poles", pole_list(s.closed_loop_poles)}};
     if (x0) lines.push_back({"x0", matrix(Matrix(x0->transpose()), 6)});
   }
-  lines.push_back({"stability", analysis::to_string(d.stability)});
+  lines.push_back({"stability", analysis::to_string(s.stability)});
   const char* what = pid  ? "Response of theta to an impulse at the plant input u"
                      : x0 ? "Free response of every state from x0 (u = 0)"
                           : "Response of every state to an impulse at the plant input u";

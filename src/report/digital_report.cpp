@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <utility>
 
@@ -230,9 +231,10 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
     const auto& g = r.digital[i];
     const study::ResponseResult* c = headline(d.responses);
     const study::ResponseResult* x = g.redesign ? headline(g.redesign->discrete.responses) : nullptr;
-    const std::string cont = analysis::to_string(d.stability);
+    const analysis::Stability stability = d.summary().stability;
+    const std::string cont = analysis::to_string(stability);
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} / {} |\n", d.spec.id,
-                      d.stability == analysis::Stability::kStable ? cont : "**" + cont + "**",
+                      stability == analysis::Stability::kStable ? cont : "**" + cont + "**",
                       num(g.fastest_pole, 4), verdict(g.discrete), verdict(g.discrete_delay1),
                       ts_max(g.discrete), ts_max(g.discrete_delay1),
                       g.redesign ? verdict(g.redesign->discrete) : "—",
@@ -243,7 +245,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   bool notes = false;
   for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
-    if (g.redesign || r.designs[i].spec.kind() == study::DesignKind::kPid) continue;
+    if (g.redesign || r.designs[i].spec.is<study::PidSpec>()) continue;
     if (!notes) md += "Not redesigned:\n\n";
     notes = true;
     md += fmt::format("- {}: {}\n", g.id, g.redesign_note);
@@ -384,23 +386,30 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
     curves.rho = Matrix::Ones(static_cast<Eigen::Index>(r.designs.size()), 2);
   }
   const Vector& grid = curves.Ts;
+  // A compensator's panel is its controller's (place or LQR); a controller not in the study counts
+  // as a placement.
+  const auto lqr_controller = [&](const study::DesignResult& d) {
+    for (const auto& c : r.designs)
+      if (c.spec.id == d.spec.controller()) return c.spec.is<study::LqrSpec>();
+    return false;
+  };
   struct Panel {
     const char* title;
-    std::vector<study::DesignKind> kinds;
-    std::optional<study::DesignKind> controller;  // compensators: only those with a controller of this kind
+    std::function<bool(const study::DesignResult&)> holds;
   };
   const std::vector<Panel> panels{
-      {"PID, PD (backward Euler)", {study::DesignKind::kPid}, std::nullopt},
-      {"state feedback (ZOH)", {study::DesignKind::kPlace, study::DesignKind::kLqr}, std::nullopt},
-      {"place + observer (Tustin)", {study::DesignKind::kCompensator}, study::DesignKind::kPlace},
-      {"LQR + observer, LQG (Tustin)",
-       {study::DesignKind::kCompensator, study::DesignKind::kLqg},
-       study::DesignKind::kLqr}};
-  const auto controller_kind = [&](const study::DesignResult& d) {
-    for (const auto& c : r.designs)
-      if (c.spec.id == d.spec.controller()) return c.spec.kind();
-    return study::DesignKind::kPlace;
-  };
+      {"PID, PD (backward Euler)", [](const study::DesignResult& d) { return d.spec.is<study::PidSpec>(); }},
+      {"state feedback (ZOH)",
+       [](const study::DesignResult& d) {
+         return d.spec.is<study::PlaceSpec>() || d.spec.is<study::LqrSpec>();
+       }},
+      {"place + observer (Tustin)",
+       [&](const study::DesignResult& d) {
+         return d.spec.is<study::CompensatorSpec>() && !lqr_controller(d);
+       }},
+      {"LQR + observer, LQG (Tustin)", [&](const study::DesignResult& d) {
+         return (d.spec.is<study::CompensatorSpec>() && lqr_controller(d)) || d.spec.is<study::LqgSpec>();
+       }}};
   const char* colours[] = {"#0050c0", "#c00000", "#00a050", "#a000a0", "#c08000",
                            "#404040", "#00a0c0", "#8080ff", "#c06080", "#60a000"};
   Plot first;
@@ -422,11 +431,7 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
     int c = 0;
     for (size_t i = 0; i < r.designs.size(); ++i) {
       const study::DesignResult& d = r.designs[i];
-      bool in = false;
-      for (auto kind : panels[k].kinds) in = in || d.spec.kind() == kind;
-      if (d.spec.kind() == study::DesignKind::kCompensator)
-        in = in && controller_kind(d) == panels[k].controller;
-      if (!in) continue;
+      if (!panels[k].holds(d)) continue;
       Matrix m(grid.size(), 2);
       m.col(0) = grid;
       m.col(1) = curves.rho.row(static_cast<Eigen::Index>(i)).transpose().cwiseMin(1.99);

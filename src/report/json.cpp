@@ -124,28 +124,29 @@ json responses_json(const std::vector<study::ResponseResult>& responses) {
 // The inputs of each kind of design, as loop_json writes them.
 struct InputsJson {
   const study::DesignResult& d;
+  const study::DesignSummary& sum;
   json& j;
   void operator()(const study::PidSpec& s) const {
     j["Kp"] = s.pid.Kp;
     j["Ki"] = s.pid.Ki;
     j["Kd"] = s.pid.Kd;
     j["Tf"] = s.pid.Tf;
-    if (d.margins) j["margins"] = margins_json(*d.margins);
-    if (d.pidtune_gains) {
-      j["pidtune"] = {{"wc", s.pidtune->first},    {"pm_deg", s.pidtune->second},
-                      {"Kp", d.pidtune_gains->Kp}, {"Ki", d.pidtune_gains->Ki},
-                      {"Kd", d.pidtune_gains->Kd}, {"margins", margins_json(*d.pidtune_margins)}};
+    if (sum.margins) j["margins"] = margins_json(*sum.margins);
+    if (sum.pidtune_gains) {
+      j["pidtune"] = {{"wc", s.pidtune->first},      {"pm_deg", s.pidtune->second},
+                      {"Kp", sum.pidtune_gains->Kp}, {"Ki", sum.pidtune_gains->Ki},
+                      {"Kd", sum.pidtune_gains->Kd}, {"margins", margins_json(*sum.pidtune_margins)}};
     }
   }
   void operator()(const study::PlaceSpec& s) const { j["poles"] = to_json(s.poles); }
   void operator()(const study::LqrSpec&) const {
-    j["Q"] = to_json(d.Q);
-    j["R"] = to_json(d.R);
+    j["Q"] = to_json(sum.Q);
+    j["R"] = to_json(sum.R);
   }
   void operator()(const study::CompensatorSpec& s) const {
     j["controller"] = s.controller;
     j["observer_factor"] = s.observer_factor;
-    j["observer_poles"] = to_json(d.observer_poles);
+    j["observer_poles"] = to_json(sum.observer_poles);
     j["printed_poles_variant"] = s.printed_poles_variant;
     if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
       j["printed_poles_observer"] = {{"observer_poles", to_json(c->printed_poles->poles)},
@@ -159,20 +160,21 @@ struct InputsJson {
     j["Rn"] = to_json(s.Rn);
     j["x0"] = to_json(Matrix(s.x0));
     j["e0"] = to_json(Matrix(s.e0));
-    j["estimator_poles"] = to_json(d.observer_poles);
+    j["estimator_poles"] = to_json(sum.observer_poles);
   }
   void operator()(const study::GainSpec&) const {}  // a gain given as it is: no design inputs
 };
 
 json loop_json(const study::DesignResult& d) {
   const auto& s = d.spec;
-  json j{{"id", s.id}, {"kind", study::to_string(s.kind())}, {"window", s.window}};
-  std::visit(InputsJson{d, j}, s.parameters);
-  if (d.K.size() > 0) j["K"] = to_json(d.K);
-  if (d.L.size() > 0) j["L"] = to_json(d.L);
-  if (d.controller_poles.size() > 0) j["controller_poles"] = to_json(d.controller_poles);
-  j["closed_loop_poles"] = to_json(d.closed_loop_poles);
-  j["stability"] = analysis::to_string(d.stability);
+  const study::DesignSummary sum = d.summary();
+  json j{{"id", s.id}, {"kind", s.kind_name()}, {"window", s.window}};
+  std::visit(InputsJson{d, sum, j}, s.parameters);
+  if (sum.K.size() > 0) j["K"] = to_json(sum.K);
+  if (sum.L.size() > 0) j["L"] = to_json(sum.L);
+  if (sum.controller_poles.size() > 0) j["controller_poles"] = to_json(sum.controller_poles);
+  j["closed_loop_poles"] = to_json(sum.closed_loop_poles);
+  j["stability"] = analysis::to_string(sum.stability);
   j["responses"] = responses_json(d.responses);
   return j;
 }
@@ -181,7 +183,7 @@ json design_json(const study::DesignResult& d) {
   json j = loop_json(d);
   j["thesis"] = d.spec.thesis;
   if (!d.spec.inferred.empty()) j["inferred"] = d.spec.inferred;
-  j["design_error"] = d.design_error;
+  j["design_error"] = d.summary().design_error;
   json cmp = json::array();
   for (const auto& c : d.comparisons) cmp.push_back(comparison_json(c));
   j["comparisons"] = std::move(cmp);

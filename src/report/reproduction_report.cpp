@@ -80,6 +80,7 @@ std::string metric(const std::optional<double>& v) { return v ? num(*v, 4) : std
 // The inputs that define a design, in a sentence.
 struct Inputs {
   const study::DesignResult& d;
+  const study::DesignSummary& sum;
   std::string operator()(const study::PidSpec& s) const {
     return fmt::format("PID, parallel form, closed as feedback(G, C): Kp = {}, Ki = {}, Kd = {}{}",
                        num(s.pid.Kp), num(s.pid.Ki), num(s.pid.Kd),
@@ -89,7 +90,7 @@ struct Inputs {
     return fmt::format("pole placement at {}", roots_list(s.poles));
   }
   std::string operator()(const study::LqrSpec&) const {
-    return fmt::format("LQR with Q = {}, R = {}", matrix(d.Q, 4), matrix(d.R, 4));
+    return fmt::format("LQR with Q = {}, R = {}", matrix(sum.Q, 4), matrix(sum.R, 4));
   }
   std::string operator()(const study::CompensatorSpec& s) const {
     if (s.printed_poles_variant)
@@ -111,7 +112,9 @@ struct Inputs {
   }
 };
 
-std::string inputs_of(const study::DesignResult& d) { return std::visit(Inputs{d}, d.spec.parameters); }
+std::string inputs_of(const study::DesignResult& d) {
+  return std::visit(Inputs{d, d.summary()}, d.spec.parameters);
+}
 
 std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   if (r.designs.empty()) return "";
@@ -123,15 +126,16 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
       "| design | thesis | stability | rightmost pole | printed values reproduced "
       "|\n|---|---|---|---:|---:|\n";
   for (const auto& d : r.designs) {
+    const study::DesignSummary sum = d.summary();
     Complex worst(-1e300, 0);
-    for (auto p : d.closed_loop_poles)
+    for (auto p : sum.closed_loop_poles)
       if (p.real() > worst.real()) worst = p;
     size_t ok = 0;
     for (const auto& c : d.comparisons) ok += (c.within_rounding || c.truncated) ? 1 : 0;
     md += fmt::format("| {} | {} | {} | {} | {} |\n", d.spec.id, d.spec.thesis,
-                      d.stability == analysis::Stability::kStable
+                      sum.stability == analysis::Stability::kStable
                           ? std::string("stable")
-                          : "**" + analysis::to_string(d.stability) + "**",
+                          : "**" + analysis::to_string(sum.stability) + "**",
                       complex(worst, 5),
                       d.comparisons.empty() ? std::string("none printed")
                                             : fmt::format("{} of {}", ok, d.comparisons.size()));
@@ -146,33 +150,34 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
     }
   }
   for (const auto& d : r.designs) {
+    const study::DesignSummary sum = d.summary();
     md += fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
     md += inputs_of(d) + ".\n\n";
     for (const auto& [key, why] : d.spec.inferred) {
       md += fmt::format("- *inferred* (the thesis does not state it): {}{}: {}\n", key,
                         key == "window" ? fmt::format(" = {} s", num(d.spec.window)) : std::string(), why);
     }
-    if (d.K.size() > 0) md += fmt::format("- K = {}\n", matrix(d.K, 6));
-    if (d.L.size() > 0) md += fmt::format("- L = {}\n", matrix(d.L.transpose(), 6));
-    if (d.observer_poles.size() > 0)
-      md += fmt::format("- observer poles: {}\n", roots_list(d.observer_poles));
+    if (sum.K.size() > 0) md += fmt::format("- K = {}\n", matrix(sum.K, 6));
+    if (sum.L.size() > 0) md += fmt::format("- L = {}\n", matrix(sum.L.transpose(), 6));
+    if (sum.observer_poles.size() > 0)
+      md += fmt::format("- observer poles: {}\n", roots_list(sum.observer_poles));
     if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
       md += fmt::format("- the thesis's computation (observer at its printed poles {}): L = {}\n",
                         roots_list(c->printed_poles->poles),
                         matrix(c->printed_poles->observer.L.transpose(), 6));
     }
-    md += fmt::format("- closed-loop poles: {}\n", roots_list(d.closed_loop_poles));
-    md += fmt::format("- stability: **{}**\n", analysis::to_string(d.stability));
-    if (d.margins && d.margins->phase_margin) {
-      md +=
-          fmt::format("- loop crossover {} rad/s, phase margin {} deg\n",
-                      num(d.margins->phase_margin->frequency, 5), num(d.margins->phase_margin->phase_deg, 4));
+    md += fmt::format("- closed-loop poles: {}\n", roots_list(sum.closed_loop_poles));
+    md += fmt::format("- stability: **{}**\n", analysis::to_string(sum.stability));
+    if (sum.margins && sum.margins->phase_margin) {
+      md += fmt::format("- loop crossover {} rad/s, phase margin {} deg\n",
+                        num(sum.margins->phase_margin->frequency, 5),
+                        num(sum.margins->phase_margin->phase_deg, 4));
     }
-    if (d.pidtune_gains) {
+    if (sum.pidtune_gains) {
       md += fmt::format("- motobalance's pidtune for wc = {} rad/s, PM = {} deg: Kp = {}, Ki = {}, Kd = {}\n",
                         num(d.spec.get<study::PidSpec>().pidtune->first),
-                        num(d.spec.get<study::PidSpec>().pidtune->second), num(d.pidtune_gains->Kp, 6),
-                        num(d.pidtune_gains->Ki, 6), num(d.pidtune_gains->Kd, 6));
+                        num(d.spec.get<study::PidSpec>().pidtune->second), num(sum.pidtune_gains->Kp, 6),
+                        num(sum.pidtune_gains->Ki, 6), num(sum.pidtune_gains->Kd, 6));
     }
     md += "\n| response | min | max | peak time (s) | settling time (s) |\n|---|---:|---:|---:|---:|\n";
     for (const auto& x : d.responses) {
@@ -225,11 +230,10 @@ std::string chapter_summaries(const study::Reproduction& r) {
     zn += r.printed.contains(std::string("zn.") + key) ? 1 : 0;
   chapters[3].add(r.zn_comparisons, zn);
   for (const auto& d : r.designs) {
-    const auto k = d.spec.kind();
-    const int chapter = k == study::DesignKind::kPid ? 3 : k == study::DesignKind::kLqg ? 5 : 4;
+    const int chapter = d.spec.thesis_chapter();
     size_t printed = 0;
     for (const auto& [key, m] : d.spec.printed) printed += key.ends_with("poles") ? 2 * m.size() : cells(m);
-    if (k != study::DesignKind::kGain) chapters[chapter].add(d.comparisons, printed);
+    if (chapter > 0) chapters[chapter].add(d.comparisons, printed);
   }
   for (const auto& g : r.digital)
     if (g.thesis_c2d)

@@ -106,13 +106,15 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
         .add("variant_theta_min", v.theta.metrics.min)
         .add("variant_theta_max", v.theta.metrics.max);
   }
-  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i)
-    f.items.push_back({fmt::format("pole.{}", i + 1), FindingValues().add("design", d.observer_poles(i))});
-  for (Eigen::Index i = 0; i < d.L.size(); ++i) {
-    f.items.push_back({fmt::format("L.{}", i + 1), FindingValues()
-                                                       .add("printed_poles", v.observer.L(i))
-                                                       .add("design", d.L(i))
-                                                       .add("relative", d.L(i) / v.observer.L(i) - 1.0)});
+  for (Eigen::Index i = 0; i < d.summary().observer_poles.size(); ++i)
+    f.items.push_back(
+        {fmt::format("pole.{}", i + 1), FindingValues().add("design", d.summary().observer_poles(i))});
+  for (Eigen::Index i = 0; i < d.summary().L.size(); ++i) {
+    f.items.push_back(
+        {fmt::format("L.{}", i + 1), FindingValues()
+                                         .add("printed_poles", v.observer.L(i))
+                                         .add("design", d.summary().L(i))
+                                         .add("relative", d.summary().L(i) / v.observer.L(i) - 1.0)});
   }
   out.push_back(std::move(f));
   const DesignResult* ctrl = nullptr;
@@ -211,13 +213,14 @@ std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string
 // stay. Values: window (s), stability (the loop's verdict). Items: the responses that end within
 // the 2 % band (by name, no values).
 std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
-  if (d.stability == analysis::Stability::kStable) return {};
+  if (d.summary().stability == analysis::Stability::kStable) return {};
   Finding f = about(d, where, FindingKind::kFinalValueHidesLoop);
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
       f.items.push_back(FindingItem{cmp.quantity.substr(0, cmp.quantity.find(" final value"))});
   if (f.items.empty()) return {};
-  f.values.add("window", d.spec.window).add("stability", std::string(analysis::to_string(d.stability)));
+  f.values.add("window", d.spec.window)
+      .add("stability", std::string(analysis::to_string(d.summary().stability)));
   return {f};
 }
 
@@ -225,25 +228,25 @@ std::vector<Finding> final_value_findings(const DesignResult& d, const std::stri
 // part), integrator_meets_zero (a PID's integrator pole at s = 0 on the plant's zero at s = 0).
 // Items: p<n> (s: every closed-loop pole).
 Finding not_stable_finding(const Reproduction& r, const DesignResult& d, const std::string& where) {
-  Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
-  for (auto p : d.closed_loop_poles)
+  Complex worst = d.summary().closed_loop_poles.size() ? d.summary().closed_loop_poles(0) : Complex();
+  for (auto p : d.summary().closed_loop_poles)
     if (p.real() > worst.real()) worst = p;
   double scale = 1.0;
-  for (auto p : d.closed_loop_poles) scale = std::max(scale, std::abs(p));
+  for (auto p : d.summary().closed_loop_poles) scale = std::max(scale, std::abs(p));
   bool origin = false;
-  for (auto p : d.closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
+  for (auto p : d.summary().closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
   bool plant_zero_at_origin = false;
   for (auto z : r.model.zeros) plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
-  const bool integrator = origin && plant_zero_at_origin && d.spec.kind() == DesignKind::kPid &&
-                          d.spec.get<PidSpec>().pid.Ki != 0;
+  const bool integrator =
+      origin && plant_zero_at_origin && d.spec.is<PidSpec>() && d.spec.get<PidSpec>().pid.Ki != 0;
   Finding f = about(d, where, FindingKind::kNotStable);
   if (integrator) f.refs.push_back("chapter 2");
-  f.values.add("stability", std::string(analysis::to_string(d.stability)))
+  f.values.add("stability", std::string(analysis::to_string(d.summary().stability)))
       .add("rightmost", worst)
       .add("integrator_meets_zero", integrator);
-  for (Eigen::Index i = 0; i < d.closed_loop_poles.size(); ++i) {
+  for (Eigen::Index i = 0; i < d.summary().closed_loop_poles.size(); ++i) {
     FindingItem item{fmt::format("p{}", i + 1)};
-    item.values.add("s", d.closed_loop_poles(i));
+    item.values.add("s", d.summary().closed_loop_poles(i));
     f.items.push_back(std::move(item));
   }
   return f;
@@ -295,14 +298,18 @@ std::vector<Finding> bryson_findings(const DesignResult& d, const std::string& w
   const bool hand_r = lqr->bryson_u_max.size() == 0;
   // Bryson's Q with a hand-chosen R: only Q comes from the rule.
   const design::BrysonWeights w =
-      design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.R.rows()) : lqr->bryson_u_max);
-  if (!hand_r && (w.Q - d.Q).norm() <= 1e-12 * w.Q.norm() && (w.R - d.R).norm() <= 1e-12 * w.R.norm())
+      design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.summary().R.rows()) : lqr->bryson_u_max);
+  if (!hand_r && (w.Q - d.summary().Q).norm() <= 1e-12 * w.Q.norm() &&
+      (w.R - d.summary().R).norm() <= 1e-12 * w.R.norm())
     return {};
   Finding f = about(d, where, hand_r ? FindingKind::kBrysonHandR : FindingKind::kBrysonRounded);
   f.refs.push_back(hand_r ? "eq. (4.28)" : "eqs. (4.26)-(4.28)");
   f.values.add("rule.Q11", w.Q(0, 0)).add("rule.Q22", w.Q(1, 1)).add("rule.Q33", w.Q(2, 2));
   if (!hand_r) f.values.add("rule.R", w.R(0, 0));
-  f.values.add("Q11", d.Q(0, 0)).add("Q22", d.Q(1, 1)).add("Q33", d.Q(2, 2)).add("R", d.R(0, 0));
+  f.values.add("Q11", d.summary().Q(0, 0))
+      .add("Q22", d.summary().Q(1, 1))
+      .add("Q33", d.summary().Q(2, 2))
+      .add("R", d.summary().R(0, 0));
   return {f};
 }
 
@@ -315,11 +322,11 @@ std::vector<Finding> design_findings(const Reproduction& r) {
   };
   for (const DesignResult& d : r.designs) {
     const std::string where = fmt::format("{} ({})", d.spec.id, d.spec.thesis);
-    if (d.stability != analysis::Stability::kStable) {
+    if (d.summary().stability != analysis::Stability::kStable) {
       out.push_back(not_stable_finding(r, d, where));
     } else {
       // Values: pole, time_constant (1 / |Re|), window.
-      for (auto p : d.closed_loop_poles) {
+      for (auto p : d.summary().closed_loop_poles) {
         if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
         Finding f = about(d, where, FindingKind::kSlowPole);
         f.values.add("pole", p).add("time_constant", 1.0 / std::abs(p.real())).add("window", d.spec.window);

@@ -90,7 +90,7 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
   for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
     const DesignResult& d = r.designs[i];
     const DigitalResult& g = r.digital[i];
-    const bool cs = d.stability == analysis::Stability::kStable;
+    const bool cs = d.summary().stability == analysis::Stability::kStable;
     continuous_stable += cs;
     sampled_stable += g.discrete.stability == analysis::Stability::kStable;
     delay_stable += g.discrete_delay1.stability == analysis::Stability::kStable;
@@ -108,11 +108,11 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
       item.values.add("fastest_pole", g.fastest_pole).add("pole_Ts", g.fastest_pole * r.ts);
       too_fast.items.push_back(std::move(item));
     }
-    pids += d.spec.kind() == DesignKind::kPid;
+    pids += d.spec.is<PidSpec>();
     if (g.redesign) {
       ++redesigned;
       redesign_stable += g.redesign->discrete.stability == analysis::Stability::kStable;
-    } else if (d.spec.kind() != DesignKind::kPid) {
+    } else if (!d.spec.is<PidSpec>()) {
       FindingItem item{d.spec.id};
       item.values.add("note", g.redesign_note);
       redesigns.items.push_back(std::move(item));

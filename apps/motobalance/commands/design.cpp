@@ -9,7 +9,6 @@
 
 #include "commands.hpp"
 #include "design_options.hpp"
-#include "motobalance/design/kalman.hpp"
 #include "motobalance/report/command_json.hpp"
 #include "motobalance/report/design_text.hpp"
 #include "motobalance/report/json.hpp"
@@ -37,16 +36,14 @@ void run_kalman(const Options& o) {
   // nearly all of the cost for a large [model] (a 200-state one took 90 s).
   const study::ModelAnalysis model =
       study::analyze_model(load_robot(o.common.robot), study::RootLocusPolicy::kSkip);
-  const Matrix& A = model.sys.A();
-  const Matrix& C = model.sys.C();
-  const Eigen::Index n = A.rows(), p = C.rows();
+  const Eigen::Index n = model.sys.nx(), p = model.sys.ny();
   const Vector qn = parse_numbers("--Qn", o.Qn, n);
   const Vector rn = parse_numbers("--Rn", o.Rn, p);
   require_positive("--Qn", qn, false);
   require_positive("--Rn", rn, true);
   const Matrix Qn = diagonal_matrix(qn), Rn = diagonal_matrix(rn);
   const design::LqeResult k =
-      in_context("design kalman", [&] { return design::lqe(A, Matrix::Identity(n, n), C, Qn, Rn); });
+      in_context("design kalman", [&] { return study::kalman_filter(model.sys, Qn, Rn); });
   const analysis::Stability stability = analysis::classify(k.estimator_poles, model.sys.timebase());
   std::cout << (o.common.json ? report::dump(report::kalman_json(k, Qn, Rn, stability, model.source))
                               : report::kalman_text(k, Qn, Rn, stability, model.source));

@@ -5,9 +5,6 @@
 
 #include <map>
 
-#include "motobalance/analysis/poles_zeros.hpp"
-#include "motobalance/design/bryson.hpp"
-#include "motobalance/design/digital_controller.hpp"
 #include "options.hpp"
 
 namespace motobalance::cli {
@@ -105,14 +102,12 @@ study::DesignSpec lqr_spec(const WeightOptions& o, Eigen::Index n, Eigen::Index 
   if (!o.bryson_x_max.empty()) {
     const Vector x_max = parse_numbers("--bryson-x-max", o.bryson_x_max, n);
     require_positive("--bryson-x-max", x_max, true);
+    // Bryson's rule gives Q, and R when --bryson-u-max is given (study::lqr_weights applies it,
+    // as for a study file's `bryson`).
+    s.bryson_x_max = x_max;
     if (!o.bryson_u_max.empty()) {
-      // Both limits: Bryson's rule gives Q and R (study::run_design applies it).
-      s.bryson_x_max = x_max;
       s.bryson_u_max = parse_numbers("--bryson-u-max", o.bryson_u_max, m);
       require_positive("--bryson-u-max", s.bryson_u_max, true);
-    } else {
-      // Q from Bryson's rule with the explicit R (its R part is not used).
-      s.Q = design::bryson(x_max, Vector::Ones(m)).Q;
     }
   }
   study::DesignSpec spec;
@@ -134,14 +129,8 @@ study::DesignResult state_feedback(const std::string& K_text, const std::string&
   const Eigen::Index n = A.rows(), m = B.cols();
   if (!K_text.empty()) {
     if (m != 1) throw InvalidArgument(fmt::format("--K: takes a 1 x n gain, the model has {} inputs", m));
-    study::DesignResult c;
-    c.spec.id = "given";
-    c.K = parse_numbers("--K", K_text, n).transpose();
-    c.spec.parameters = study::GainSpec{c.K};
-    c.design = study::GivenGain{c.K};
-    c.controller_poles = analysis::pole(design::state_feedback_loop(model.sys, c.K));
-    c.closed_loop_poles = c.controller_poles;
-    return c;
+    const Matrix K = parse_numbers("--K", K_text, n).transpose();
+    return in_context("--K", [&] { return study::given_gain(K, model, grid.window, grid.dt); });
   }
   study::DesignSpec s;
   if (!poles_text.empty()) {

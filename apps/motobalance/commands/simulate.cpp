@@ -6,13 +6,10 @@
 
 #include "commands.hpp"
 #include "design_options.hpp"
-#include "motobalance/analysis/poles_zeros.hpp"
-#include "motobalance/design/digital_controller.hpp"
 #include "motobalance/report/command_json.hpp"
 #include "motobalance/report/design_text.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/sim/metrics.hpp"
-#include "motobalance/sim/response.hpp"
 #include "options.hpp"
 #include "output.hpp"
 
@@ -27,36 +24,6 @@ struct Options {
   std::string x0;
   bool impulse = false, initial = false;
 };
-
-// The response names of docs/contract.md for the states, x<i> beyond the motorcycle's three.
-std::string state_name(Eigen::Index i) {
-  static const char* names[] = {"theta", "theta_dot", "omega"};
-  return i < 3 ? names[i] : fmt::format("x{}", i + 1);
-}
-
-// x' = (A - BK) x + B u, y = x: an impulse at u, or the free response from x0 (u = 0).
-study::DesignResult simulate_state_feedback(const study::ModelAnalysis& model, const Matrix& K,
-                                            const std::optional<Vector>& x0, const Grid& grid) {
-  const Eigen::Index n = model.sys.nx();
-  study::DesignResult d;
-  d.spec.id = "simulate";
-  d.spec.parameters = study::GainSpec{K};
-  d.spec.window = grid.window;
-  d.K = K;
-  d.design = study::GivenGain{K};
-  const lti::StateSpace cl = design::state_feedback_loop(model.sys, K);
-  d.controller_poles = analysis::pole(cl);
-  d.closed_loop_poles = d.controller_poles;
-  d.stability = analysis::classify(d.closed_loop_poles, cl.timebase());
-  const sim::Response r =
-      x0 ? sim::initial(cl, *x0, grid.window, grid.dt) : sim::impulse(cl, grid.window, grid.dt);
-  const std::string prefix = x0 ? "initial." : "impulse.";
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Vector y = r.output(i);
-    d.responses.push_back(study::response_result(prefix + state_name(i), r.t, y));
-  }
-  return d;
-}
 
 void run(const Options& o) {
   const bool pid = !o.pid.Kp.empty() || !o.pid.Ki.empty() || !o.pid.Kd.empty() || !o.pid.Tf.empty();
@@ -82,22 +49,23 @@ void run(const Options& o) {
   const study::ModelAnalysis model =
       study::analyze_model(load_robot(o.common.robot), study::RootLocusPolicy::kSkip);
   const Eigen::Index n = model.sys.nx();
-  study::DesignResult d;
   std::optional<Vector> x0;
+  study::DesignSpec spec;
+  spec.id = "simulate";
+  spec.window = grid.window;
   if (pid) {
-    study::DesignSpec spec;
-    spec.id = "simulate";
-    spec.window = grid.window;
     spec.parameters = study::PidSpec{parse_pid(o.pid)};
-    d = in_context("simulate pid", [&] { return study::run_design(spec, model, {}, grid.dt); });
   } else {
     if (model.sys.nu() != 1) {
       throw InvalidArgument(fmt::format("--K: takes a 1 x n gain, the model has {} inputs", model.sys.nu()));
     }
     const Matrix K = parse_numbers("--K", o.K, n).transpose();
     if (initial) x0 = parse_numbers("--x0", o.x0, n);
-    d = in_context("simulate", [&] { return simulate_state_feedback(model, K, x0, grid); });
+    // x' = (A - BK) x + B u, y = x: an impulse at u, or the free response from x0 (u = 0).
+    spec.parameters = study::GainSpec{K, x0};
   }
+  const study::DesignResult d = in_context(pid ? "simulate pid" : "simulate",
+                                           [&] { return study::run_design(spec, model, {}, grid.dt); });
   const std::optional<study::DigitalResult> digital =
       digital_of(o.common, d, nullptr, model, pid ? "simulate pid" : "simulate");
   const std::string out =

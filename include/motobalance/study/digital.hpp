@@ -20,73 +20,6 @@
 
 namespace motobalance::study {
 
-/// One sampled-data closed loop at Ts (docs/contract.md `discrete`): plant behind a ZOH, the
-/// controller as the microcontroller runs it.
-struct SampledResult {
-  double Ts = 0;
-  /// The discrete form used: "pid_backward_euler", "state_feedback_zoh", "compensator_tustin"
-  /// (continuous designs run digitally); "dlqr", "place_mapped_poles",
-  /// "compensator_mapped_poles", "lqg_kalmd", "dlqr_delay_aware" (redesigns).
-  std::string method;
-  /// False when the controller cannot be built at this Ts (e.g. the Tustin image of a compensator
-  /// pole at s = 2 / Ts is z = infinity): `note` says why, the loop counts as unstable and
-  /// `spectral_radius` is NaN.
-  bool realizable = true;
-  std::string note;
-  CVector poles;  ///< every pole of the loop (plant, controller and delay states), z-plane
-  double spectral_radius = 0;
-  analysis::Stability stability = analysis::Stability::kUnstable;
-  /// The largest Ts in [ts_lo, ts_hi] (sim::TsMaxOptions) below which the loop stays stable
-  /// (sim::ts_max): ts_hi when stable over the whole range; nullopt when not stable at ts_lo
-  /// already, or not searched (redesigns).
-  std::optional<double> Ts_max;
-  bool Ts_max_searched = false;
-  double ts_lo = 0, ts_hi = 0;  ///< the range searched (when Ts_max_searched)
-  /// The loop's responses (no delay only) at t = k Ts: metrics over every sample of the window,
-  /// `t`/`y` thinned to at most 2001 samples (every sample when window / Ts <= 2000); see
-  /// sim::initial_summary.
-  std::vector<ResponseResult> responses;
-};
-
-/// The discrete redesign of a design on the ZOH model at Ts (same Q and R, mapped poles
-/// z = e^{s Ts}, Kalman filter from the same noise intensities).
-struct RedesignResult {
-  /// The redesigned controller as it runs at Ts (no delay): state feedback, or the predictor
-  /// observer compensator on the ZOH model; its gains are K and L below.
-  design::DigitalController controller;
-  Matrix K;                       ///< 1 x n discrete state-feedback gain
-  Matrix L;                       ///< n x 1 predictor observer / Kalman gain (compensators, LQG)
-  CVector controller_poles;       ///< eig(Ad - Bd K)
-  CVector observer_poles;         ///< eig(Ad - L C)
-  double design_error = 0;        ///< placement error or Riccati residual
-  SampledResult discrete;         ///< the redesign's loop at Ts (no delay), with its responses
-  SampledResult discrete_delay1;  ///< the same gains run with one sample of delay they ignore
-  /// LQR designs: dlqr on the ZOH model augmented with the one-sample delay
-  /// (design::redesign_lqr_delayed), K_ξ = [K_x, K_u] (1 x (n + 1)), and its loop with the delay
-  /// (sim::sampled_delay_aware_state_feedback, method "dlqr_delay_aware").
-  Matrix K_delay_aware;
-  std::optional<design::DigitalController> delay_aware_controller;
-  std::optional<SampledResult> delay_aware;
-  std::string delay_aware_note;  ///< why there is no delay-aware redesign of an LQR design
-};
-
-/// Thesis §3.2: H(z) = c2d(feedback(G, C), Ts, 'zoh') of a PID design, as printed.
-struct ThesisC2dResult {
-  ThesisC2dSpec spec;
-  lti::TransferFunction H{Vector::Ones(1), Vector::Ones(1)};  ///< the discrete closed loop, on spec.Ts
-  CVector poles, zeros;                                       ///< of H(z)
-  Vector pole_magnitudes;                                     ///< |poles|, in the order of `poles`
-  CVector continuous_poles;             ///< of feedback(G, C): poles = e^{continuous_poles Ts}
-  std::vector<Comparison> comparisons;  ///< num and den beside the printed coefficients
-  /// impulse(H) (MATLAB: unit-area pulse 1/Ts), for Figures 3.9 / 3.11; metrics and trace as
-  /// SampledResult::responses.
-  ResponseResult impulse;
-  std::string note;  ///< why printed coefficients were not compared ("" if they were)
-  /// The same PID run as the robot would run it at the thesis's Ts (backward Euler, ZOH plant, no
-  /// delay), the correct analysis of the thesis's claim.
-  SampledResult sampled;
-};
-
 /// Everything the digital chapter says about one design.
 struct DigitalResult {
   std::string id;
@@ -165,9 +98,9 @@ inline constexpr double kMaxSamplingPeriod = 1.0;
 /// Throws InvalidArgument naming `what` unless kMinSamplingPeriod <= Ts <= kMaxSamplingPeriod.
 void check_sampling_period(const std::string& what, double Ts);
 
-/// A continuous design as the digital controller that runs its gains at Ts: PIDs in backward
-/// Euler form (design::realize_pid), state feedback sampled and held
-/// (design::realize_state_feedback), compensators and LQG regulators emulated by Tustin
+/// A continuous design as the digital controller that runs its gains at Ts (its kind's
+/// digital_controller): PIDs in backward Euler form (design::realize_pid), state feedback sampled
+/// and held (design::realize_state_feedback), compensators and LQG regulators emulated by Tustin
 /// (design::realize_emulated_compensator). Throws as those functions (NoSolution: not
 /// realizable at this Ts).
 design::DigitalController digital_controller(const DesignResult& d, const ModelAnalysis& model, double Ts,
@@ -200,8 +133,16 @@ sim::SpectralRadiusCurve spectral_radius_curve(const DesignResult& d, const Mode
                                                const VectorRef& Ts_grid,
                                                sim::ComputationDelay delay = sim::ComputationDelay::kNone);
 
-/// The method name of sampled_design_loop for a design kind ("pid_backward_euler", ...).
-std::string sampled_method(DesignKind kind);
+/// The method name of sampled_design_loop for a design's kind ("pid_backward_euler", ...).
+std::string sampled_method(const DesignSpec& spec);
+
+/// The discrete redesign of design `d` at Ts (its kind's `redesign`), or the reason there is none:
+/// the kind has no redesign rule, the controller a compensator or LQG takes K from has no redesign
+/// at Ts, or the redesign fails at Ts (NoSolution, e.g. a placement the ZOH model cannot take).
+/// `earlier` holds the digital results at Ts of the designs before it (only the redesign and its
+/// note of the controller design are read).
+RedesignOutcome redesign_at(const DesignResult& d, const ModelAnalysis& model,
+                            const std::map<std::string, DigitalResult>& earlier, double Ts);
 
 /// The digital implementation of design `d` at Ts: its sampled-data loops (with Ts_max searched
 /// with `ts_max_options`), its redesign (`earlier` holds the digital results of the designs
