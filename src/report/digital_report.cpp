@@ -163,6 +163,67 @@ json digital_json(const study::DigitalResult& g) {
   return j;
 }
 
+namespace {
+
+// §3.2 as printed: one design's c2d(feedback(G, C), Ts, 'zoh'), its poles and the loop as run.
+std::string thesis_c2d_section(const study::DigitalResult& g, const std::string& id) {
+  const auto& t = *g.thesis_c2d;
+  std::string md = fmt::format("### §3.2, eq. {}: c2d(feedback(G, C), {} s, 'zoh') for {}\n\n",
+                               t.spec.equation, num(t.spec.Ts, 4), id);
+  md += fmt::format("```\nH(z) = {}\n```\n\n", transfer_function(t.H, 5));
+  if (!t.comparisons.empty()) md += comparison_rows(t.comparisons);
+  if (!t.note.empty()) md += fmt::format("*{}*\n\n", t.note);
+  md +=
+      "| pole of H(z) | abs(z) | abs(z) - 1 | continuous closed-loop pole s | e^(s Ts) |\n"
+      "|---:|---:|---:|---:|---:|\n";
+  for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
+    Eigen::Index best = 0;
+    for (Eigen::Index j = 1; j < t.continuous_poles.size(); ++j) {
+      if (std::abs(std::exp(t.continuous_poles(j) * t.spec.Ts) - t.poles(k)) <
+          std::abs(std::exp(t.continuous_poles(best) * t.spec.Ts) - t.poles(k)))
+        best = j;
+    }
+    md += fmt::format("| {} | {:.9f} | {:+.3g} | {} | {} |\n", complex(t.poles(k), 6), t.pole_magnitudes(k),
+                      t.pole_magnitudes(k) - 1.0, complex(t.continuous_poles(best), 5),
+                      complex(std::exp(t.continuous_poles(best) * t.spec.Ts), 6));
+  }
+  md += fmt::format(
+      "\nThe thesis calls this loop *{}*. The loop as the robot runs it (`{}`) at the thesis's Ts = {} s: "
+      "ρ = {}. At the study's Ts = {} s: ρ = {} without delay, ρ = {} with one sample of delay; Ts_max "
+      "(s): "
+      "{} (with delay {}; none: not stable at the smallest period searched, {} s).\n\n",
+      t.spec.thesis_verdict, t.sampled.method, num(t.spec.Ts, 4), verdict(t.sampled), num(g.Ts, 6),
+      verdict(g.discrete), verdict(g.discrete_delay1), ts_max(g.discrete), ts_max(g.discrete_delay1),
+      num(g.discrete.ts_lo, 3));
+  return md;
+}
+
+// The designs not redesigned (PIDs aside) and why, and the redesigned gains.
+std::string redesign_notes(const study::Reproduction& r, size_t count) {
+  std::string md;
+  bool notes = false;
+  for (size_t i = 0; i < count; ++i) {
+    const auto& g = r.digital[i];
+    if (g.redesign || r.designs[i].spec.is<study::PidSpec>()) continue;
+    if (!notes) md += "Not redesigned:\n\n";
+    notes = true;
+    md += fmt::format("- {}: {}\n", g.id, g.redesign_note);
+  }
+  if (notes) md += "\n";
+  md += "Redesigned gains (discrete, for the ZOH model at Ts):\n\n";
+  for (size_t i = 0; i < count; ++i) {
+    const auto& g = r.digital[i];
+    if (!g.redesign) continue;
+    md += fmt::format("- {}: K = {}", g.id, matrix(g.redesign->K, 6));
+    if (g.redesign->L.size() > 0) md += fmt::format(", L = {}", matrix(g.redesign->L.transpose(), 6));
+    md += fmt::format("; loop poles {}\n", roots(g.redesign->discrete.poles, 4));
+  }
+  md += "\n";
+  return md;
+}
+
+}  // namespace
+
 std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   if (r.digital.empty()) return "";
   const size_t count = std::min(r.designs.size(), r.digital.size());
@@ -190,34 +251,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   for (size_t i = 0; i < count; ++i) {
     const auto& g = r.digital[i];
     if (!g.thesis_c2d) continue;
-    const auto& t = *g.thesis_c2d;
-    md += fmt::format("### §3.2, eq. {}: c2d(feedback(G, C), {} s, 'zoh') for {}\n\n", t.spec.equation,
-                      num(t.spec.Ts, 4), r.designs[i].spec.id);
-    md += fmt::format("```\nH(z) = {}\n```\n\n", transfer_function(t.H, 5));
-    if (!t.comparisons.empty()) md += comparison_rows(t.comparisons);
-    if (!t.note.empty()) md += fmt::format("*{}*\n\n", t.note);
-    md +=
-        "| pole of H(z) | abs(z) | abs(z) - 1 | continuous closed-loop pole s | e^(s Ts) |\n"
-        "|---:|---:|---:|---:|---:|\n";
-    for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
-      Eigen::Index best = 0;
-      for (Eigen::Index j = 1; j < t.continuous_poles.size(); ++j) {
-        if (std::abs(std::exp(t.continuous_poles(j) * t.spec.Ts) - t.poles(k)) <
-            std::abs(std::exp(t.continuous_poles(best) * t.spec.Ts) - t.poles(k)))
-          best = j;
-      }
-      md += fmt::format("| {} | {:.9f} | {:+.3g} | {} | {} |\n", complex(t.poles(k), 6), t.pole_magnitudes(k),
-                        t.pole_magnitudes(k) - 1.0, complex(t.continuous_poles(best), 5),
-                        complex(std::exp(t.continuous_poles(best) * t.spec.Ts), 6));
-    }
-    md += fmt::format(
-        "\nThe thesis calls this loop *{}*. The loop as the robot runs it (`{}`) at the thesis's Ts = {} s: "
-        "ρ = {}. At the study's Ts = {} s: ρ = {} without delay, ρ = {} with one sample of delay; Ts_max "
-        "(s): "
-        "{} (with delay {}; none: not stable at the smallest period searched, {} s).\n\n",
-        t.spec.thesis_verdict, t.sampled.method, num(t.spec.Ts, 4), verdict(t.sampled), num(g.Ts, 6),
-        verdict(g.discrete), verdict(g.discrete_delay1), ts_max(g.discrete), ts_max(g.discrete_delay1),
-        num(g.discrete.ts_lo, 3));
+    md += thesis_c2d_section(g, r.designs[i].spec.id);
   }
 
   md += "### Every design as a digital controller\n\n";
@@ -242,24 +276,7 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
                       c ? settle(c->metrics.settling_time) : "—", x ? settle(x->metrics.settling_time) : "—");
   }
   md += "\n";
-  bool notes = false;
-  for (size_t i = 0; i < count; ++i) {
-    const auto& g = r.digital[i];
-    if (g.redesign || r.designs[i].spec.is<study::PidSpec>()) continue;
-    if (!notes) md += "Not redesigned:\n\n";
-    notes = true;
-    md += fmt::format("- {}: {}\n", g.id, g.redesign_note);
-  }
-  if (notes) md += "\n";
-  md += "Redesigned gains (discrete, for the ZOH model at Ts):\n\n";
-  for (size_t i = 0; i < count; ++i) {
-    const auto& g = r.digital[i];
-    if (!g.redesign) continue;
-    md += fmt::format("- {}: K = {}", g.id, matrix(g.redesign->K, 6));
-    if (g.redesign->L.size() > 0) md += fmt::format(", L = {}", matrix(g.redesign->L.transpose(), 6));
-    md += fmt::format("; loop poles {}\n", roots(g.redesign->discrete.poles, 4));
-  }
-  md += "\n";
+  md += redesign_notes(r, count);
   if (with_figures) {
     md += "### Figures\n\n";
     for (const auto& f : digital_figures(r, false)) {
@@ -272,107 +289,141 @@ std::string digital_markdown(const study::Reproduction& r, bool with_figures) {
   return md + "\n";
 }
 
-std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool with_data) {
-  std::vector<DesignFigure> out;
-  const size_t count = std::min(r.designs.size(), r.digital.size());
-  int extra = 0;  // figures of thesis_c2d entries other than the thesis's (3.6) and (3.7)
-  for (size_t i = 0; i < count; ++i) {
-    const auto& g = r.digital[i];
-    if (!g.thesis_c2d) continue;
-    const auto& d = r.designs[i];
-    const auto& t = *g.thesis_c2d;
-    const design::Pid& pid = d.spec.get<study::PidSpec>().pid;
-    const std::string gains = fmt::format("K_p={}, K_i={}, K_d={}", num(pid.Kp), num(pid.Ki), num(pid.Kd));
-    // Pole-zero map of H(z) with the unit circle: Figures 3.8 / 3.10 for (3.6) / (3.7).
-    std::string pz_number, im_number;
-    if (t.spec.equation == "(3.6)") {
-      pz_number = "3.8", im_number = "3.9";
-    } else if (t.spec.equation == "(3.7)") {
-      pz_number = "3.10", im_number = "3.11";
-    } else {
-      ++extra;
-      pz_number = fmt::format("C.{}", 2 * extra - 1), im_number = fmt::format("C.{}", 2 * extra);
-    }
-    const auto stem = [](std::string number) {
-      std::replace(number.begin(), number.end(), '.', '_');
-      return "fig" + number;
-    };
-    Plot pz;
-    pz.stem = stem(pz_number);
-    pz.title =
-        fmt::format("Figure {}: pole-zero map of H(z), eq. {} ({})", pz_number, t.spec.equation, gains);
-    pz.xlabel = "Real axis";
-    pz.ylabel = "Imaginary axis";
-    pz.equal_axes = true;
-    pz.unit_circle = true;
-    double reach = 1.2;
-    for (auto z : t.zeros) reach = std::max(reach, 1.1 * std::abs(z));
-    for (auto z : t.poles) reach = std::max(reach, 1.1 * std::abs(z));
-    pz.xmin = -reach;
-    pz.xmax = reach;
-    pz.ymin = -reach;
-    pz.ymax = reach;
-    pz.series.push_back(Series{"poles", points(t.poles), "points pt 2 ps 2.5 lw 2 lc rgb '#c00000'", {}});
-    if (t.zeros.size() > 0)
-      pz.series.push_back(Series{"zeros", points(t.zeros), "points pt 6 ps 2.5 lw 2 lc rgb '#0050c0'", {}});
-    // A zoom on z = 1, where the poles that decide stability sit.
-    double w = 1e-4;
-    for (auto z : t.poles)
-      if (std::abs(z - 1.0) < 0.01) w = std::max(w, 2.5 * std::abs(z - 1.0));
-    Plot zoom;
-    zoom.title = fmt::format("zoom on z = 1 (±{:.2g})", w);
-    zoom.xlabel = "Real axis";
-    zoom.ylabel = "Imaginary axis";
-    zoom.equal_axes = true;
-    zoom.xmin = 1.0 - w;
-    zoom.xmax = 1.0 + w;
-    zoom.ymin = -w;
-    zoom.ymax = w;
-    zoom.series = pz.series;
-    for (auto& x : zoom.series) x.title.clear();  // the legend is the top panel's
-    // The unit circle as data: gnuplot's circle object is a coarse polygon at this scale.
-    const int arc_points = 201;
-    const double half = 1.5 * std::asin(std::min(1.0, w));
-    Matrix arc(arc_points, 2);
-    for (int k = 0; k < arc_points; ++k) {
-      const double a = -half + 2.0 * half * k / (arc_points - 1);
-      arc.row(k) << std::cos(a), std::sin(a);
-    }
-    zoom.series.insert(zoom.series.begin(), Series{"", arc, "lines lw 1 dt 2 lc rgb '#808080'", {}});
-    zoom.xtic_step = w / 2;
-    Matrix lab(t.poles.size(), 2);
-    std::vector<std::string> text;
-    for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
-      lab.row(k) << t.poles(k).real(), t.poles(k).imag() + 0.12 * w;
-      text.push_back(fmt::format("|z| = {:.6f}", t.pole_magnitudes(k)));
-    }
-    zoom.series.push_back(Series{"", lab, "labels font ',10' tc rgb '#c00000'", text});
-    pz.below.push_back(zoom);
-    pz.panel_height = 480;
-    out.push_back(DesignFigure{pz_number, pz.title, pz});
-    // Impulse responses: continuous, the thesis's c2d, and the loop the robot would run.
-    Plot im;
-    im.stem = stem(im_number);
-    im.title = fmt::format("Figure {}: impulse response of θ ({})", im_number, gains);
-    im.xlabel = "Time (s)";
-    im.ylabel = "θ (rad)";
-    im.key = "inside right bottom";
-    if (const auto* c = find(d.responses, "impulse.theta"))
-      im.series.push_back(Series{"continuous", trace(c->t, c->y), "lines lw 2 lc rgb '#0050c0'", {}});
-    im.series.push_back(Series{fmt::format("thesis: c2d(feedback(G, C)), Ts = {} s", num(t.spec.Ts)),
-                               trace(t.impulse.t, t.impulse.y),
-                               "steps lw 1.5 lc rgb '#c00000'",
-                               {}});
-    if (const auto* s = find(g.discrete.responses, "impulse.theta")) {
-      im.series.push_back(Series{fmt::format("sampled-data loop, Ts = {} s", num(r.ts)),
-                                 trace(s->t, s->y),
-                                 "points pt 7 ps 0.5 lc rgb '#00a050'",
-                                 {}});
-    }
-    out.push_back(DesignFigure{im_number, im.title, im});
+namespace {
+
+// "3.8" -> "fig3_8".
+std::string figure_stem(std::string number) {
+  std::replace(number.begin(), number.end(), '.', '_');
+  return "fig" + number;
+}
+
+// The zoom on z = 1 of a pole-zero map, where the poles that decide stability sit.
+Plot zoom_on_one(const study::ThesisC2dResult& t, const std::vector<Series>& series) {
+  double w = 1e-4;
+  for (auto z : t.poles)
+    if (std::abs(z - 1.0) < 0.01) w = std::max(w, 2.5 * std::abs(z - 1.0));
+  Plot zoom;
+  zoom.title = fmt::format("zoom on z = 1 (±{:.2g})", w);
+  zoom.xlabel = "Real axis";
+  zoom.ylabel = "Imaginary axis";
+  zoom.equal_axes = true;
+  zoom.xmin = 1.0 - w;
+  zoom.xmax = 1.0 + w;
+  zoom.ymin = -w;
+  zoom.ymax = w;
+  zoom.series = series;
+  for (auto& x : zoom.series) x.title.clear();  // the legend is the top panel's
+  // The unit circle as data: gnuplot's circle object is a coarse polygon at this scale.
+  const int arc_points = 201;
+  const double half = 1.5 * std::asin(std::min(1.0, w));
+  Matrix arc(arc_points, 2);
+  for (int k = 0; k < arc_points; ++k) {
+    const double a = -half + 2.0 * half * k / (arc_points - 1);
+    arc.row(k) << std::cos(a), std::sin(a);
   }
-  // Spectral radius of every design's sampled-data loop against the sampling period: the
-  // study's curves (computed when the figures were asked for, ReproduceOptions::curves).
+  zoom.series.insert(zoom.series.begin(), Series{"", arc, "lines lw 1 dt 2 lc rgb '#808080'", {}});
+  zoom.xtic_step = w / 2;
+  Matrix lab(t.poles.size(), 2);
+  std::vector<std::string> text;
+  for (Eigen::Index k = 0; k < t.poles.size(); ++k) {
+    lab.row(k) << t.poles(k).real(), t.poles(k).imag() + 0.12 * w;
+    text.push_back(fmt::format("|z| = {:.6f}", t.pole_magnitudes(k)));
+  }
+  zoom.series.push_back(Series{"", lab, "labels font ',10' tc rgb '#c00000'", text});
+  return zoom;
+}
+
+// Pole-zero map of H(z) with the unit circle: Figures 3.8 / 3.10 for (3.6) / (3.7).
+DesignFigure pole_zero_figure(const study::ThesisC2dResult& t, const std::string& pz_number,
+                              const std::string& gains) {
+  Plot pz;
+  pz.stem = figure_stem(pz_number);
+  pz.title = fmt::format("Figure {}: pole-zero map of H(z), eq. {} ({})", pz_number, t.spec.equation, gains);
+  pz.xlabel = "Real axis";
+  pz.ylabel = "Imaginary axis";
+  pz.equal_axes = true;
+  pz.unit_circle = true;
+  double reach = 1.2;
+  for (auto z : t.zeros) reach = std::max(reach, 1.1 * std::abs(z));
+  for (auto z : t.poles) reach = std::max(reach, 1.1 * std::abs(z));
+  pz.xmin = -reach;
+  pz.xmax = reach;
+  pz.ymin = -reach;
+  pz.ymax = reach;
+  pz.series.push_back(Series{"poles", points(t.poles), "points pt 2 ps 2.5 lw 2 lc rgb '#c00000'", {}});
+  if (t.zeros.size() > 0)
+    pz.series.push_back(Series{"zeros", points(t.zeros), "points pt 6 ps 2.5 lw 2 lc rgb '#0050c0'", {}});
+  pz.below.push_back(zoom_on_one(t, pz.series));
+  pz.panel_height = 480;
+  return DesignFigure{pz_number, pz.title, pz};
+}
+
+// Impulse responses: continuous, the thesis's c2d, and the loop the robot would run.
+DesignFigure c2d_impulse_figure(const study::DesignResult& d, const study::DigitalResult& g,
+                                const std::string& im_number, const std::string& gains, double ts) {
+  const study::ThesisC2dResult& t = *g.thesis_c2d;
+  Plot im;
+  im.stem = figure_stem(im_number);
+  im.title = fmt::format("Figure {}: impulse response of θ ({})", im_number, gains);
+  im.xlabel = "Time (s)";
+  im.ylabel = "θ (rad)";
+  im.key = "inside right bottom";
+  if (const auto* c = find(d.responses, "impulse.theta"))
+    im.series.push_back(Series{"continuous", trace(c->t, c->y), "lines lw 2 lc rgb '#0050c0'", {}});
+  im.series.push_back(Series{fmt::format("thesis: c2d(feedback(G, C)), Ts = {} s", num(t.spec.Ts)),
+                             trace(t.impulse.t, t.impulse.y),
+                             "steps lw 1.5 lc rgb '#c00000'",
+                             {}});
+  if (const auto* s = find(g.discrete.responses, "impulse.theta")) {
+    im.series.push_back(Series{fmt::format("sampled-data loop, Ts = {} s", num(ts)),
+                               trace(s->t, s->y),
+                               "points pt 7 ps 0.5 lc rgb '#00a050'",
+                               {}});
+  }
+  return DesignFigure{im_number, im.title, im};
+}
+
+// One panel of Figure D.1: the curves of the designs `holds` accepts (none: no series).
+Plot rho_panel(const study::Reproduction& r, const study::SpectralRadiusCurves& curves,
+               const std::function<bool(const study::DesignResult&)>& holds, const char* title, bool top,
+               bool bottom) {
+  const Vector& grid = curves.Ts;
+  const char* colours[] = {"#0050c0", "#c00000", "#00a050", "#a000a0", "#c08000",
+                           "#404040", "#00a0c0", "#8080ff", "#c06080", "#60a000"};
+  Plot p;
+  p.title = top ? fmt::format("Figure D.1: ρ of the sampled-data loops (dotted: ρ = 1, dashed: Ts = {} s)",
+                              num(r.ts))
+                : "";
+  p.xlabel = bottom ? "sampling period Ts (s)" : "";
+  p.ylabel = fmt::format("ρ, {}", title);
+  p.logx = true;
+  p.zero_axes = false;
+  p.xmin = grid(0);
+  p.xmax = grid(grid.size() - 1);
+  p.ymin = 0.6;
+  p.ymax = 2.0;
+  int c = 0;
+  for (size_t i = 0; i < r.designs.size(); ++i) {
+    const study::DesignResult& d = r.designs[i];
+    if (!holds(d)) continue;
+    Matrix m(grid.size(), 2);
+    m.col(0) = grid;
+    m.col(1) = curves.rho.row(static_cast<Eigen::Index>(i)).transpose().cwiseMin(1.99);
+    const std::string dash = c >= 10 ? " dt 2" : "";
+    const std::string label = d.spec.id.starts_with("compensator.")
+                                  ? d.spec.id.substr(std::string("compensator.").size())
+                                  : d.spec.id;
+    p.series.push_back(
+        Series{label, m, fmt::format("lines lw 1.5 lc rgb '{}'{}", colours[c % 10], dash), {}});
+    ++c;
+  }
+  return p;
+}
+
+// Figure D.1: the spectral radius of every design's sampled-data loop against the sampling period,
+// from the study's curves (computed when the figures were asked for, ReproduceOptions::curves);
+// nullopt when no panel has a design.
+std::optional<DesignFigure> spectral_radius_figure(const study::Reproduction& r, bool with_data) {
   study::SpectralRadiusCurves curves;
   if (with_data) {
     if (!r.rho_curves) {
@@ -385,7 +436,6 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
     curves.Ts = Vector::LinSpaced(2, r.ts_max_options.ts_lo, r.ts_max_options.ts_hi);
     curves.rho = Matrix::Ones(static_cast<Eigen::Index>(r.designs.size()), 2);
   }
-  const Vector& grid = curves.Ts;
   // A compensator's panel is its controller's (place or LQR); a controller not in the study counts
   // as a placement.
   const auto lqr_controller = [&](const study::DesignResult& d) {
@@ -410,40 +460,12 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
       {"LQR + observer, LQG (Tustin)", [&](const study::DesignResult& d) {
          return (d.spec.is<study::CompensatorSpec>() && lqr_controller(d)) || d.spec.is<study::LqgSpec>();
        }}};
-  const char* colours[] = {"#0050c0", "#c00000", "#00a050", "#a000a0", "#c08000",
-                           "#404040", "#00a0c0", "#8080ff", "#c06080", "#60a000"};
   Plot first;
   int panels_drawn = 0;
   for (size_t k = 0; k < panels.size(); ++k) {
-    Plot p;
-    p.title = k == 0
-                  ? fmt::format("Figure D.1: ρ of the sampled-data loops (dotted: ρ = 1, dashed: Ts = {} s)",
-                                num(r.ts))
-                  : "";
-    p.xlabel = k + 1 == panels.size() ? "sampling period Ts (s)" : "";
-    p.ylabel = fmt::format("ρ, {}", panels[k].title);
-    p.logx = true;
-    p.zero_axes = false;
-    p.xmin = grid(0);
-    p.xmax = grid(grid.size() - 1);
-    p.ymin = 0.6;
-    p.ymax = 2.0;
-    int c = 0;
-    for (size_t i = 0; i < r.designs.size(); ++i) {
-      const study::DesignResult& d = r.designs[i];
-      if (!panels[k].holds(d)) continue;
-      Matrix m(grid.size(), 2);
-      m.col(0) = grid;
-      m.col(1) = curves.rho.row(static_cast<Eigen::Index>(i)).transpose().cwiseMin(1.99);
-      const std::string dash = c >= 10 ? " dt 2" : "";
-      const std::string label = d.spec.id.starts_with("compensator.")
-                                    ? d.spec.id.substr(std::string("compensator.").size())
-                                    : d.spec.id;
-      p.series.push_back(
-          Series{label, m, fmt::format("lines lw 1.5 lc rgb '{}'{}", colours[c % 10], dash), {}});
-      ++c;
-    }
-    if (c == 0) continue;
+    Plot p = rho_panel(r, curves, panels[k].holds, panels[k].title, k == 0, k + 1 == panels.size());
+    if (p.series.empty()) continue;
+    const Vector& grid = curves.Ts;
     Matrix one(2, 2);
     one << grid(0), 1.0, grid(grid.size() - 1), 1.0;
     p.series.push_back(Series{"", one, "lines lw 1 dt 3 lc rgb 'black'", {}});
@@ -457,13 +479,40 @@ std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool wit
     }
     ++panels_drawn;
   }
-  if (panels_drawn > 0) {
-    first.stem = "fig_digital_spectral_radius";
-    out.push_back(DesignFigure{"D.1",
-                               "Figure D.1: spectral radius of every design's sampled-data loop against "
-                               "the sampling period (clipped at 2)",
-                               first});
+  if (panels_drawn == 0) return std::nullopt;
+  first.stem = "fig_digital_spectral_radius";
+  return DesignFigure{"D.1",
+                      "Figure D.1: spectral radius of every design's sampled-data loop against the "
+                      "sampling period (clipped at 2)",
+                      first};
+}
+
+}  // namespace
+
+std::vector<DesignFigure> digital_figures(const study::Reproduction& r, bool with_data) {
+  std::vector<DesignFigure> out;
+  const size_t count = std::min(r.designs.size(), r.digital.size());
+  int extra = 0;  // figures of thesis_c2d entries other than the thesis's (3.6) and (3.7)
+  for (size_t i = 0; i < count; ++i) {
+    const auto& g = r.digital[i];
+    if (!g.thesis_c2d) continue;
+    const auto& d = r.designs[i];
+    const auto& t = *g.thesis_c2d;
+    const design::Pid& pid = d.spec.get<study::PidSpec>().pid;
+    const std::string gains = fmt::format("K_p={}, K_i={}, K_d={}", num(pid.Kp), num(pid.Ki), num(pid.Kd));
+    std::string pz_number, im_number;
+    if (t.spec.equation == "(3.6)") {
+      pz_number = "3.8", im_number = "3.9";
+    } else if (t.spec.equation == "(3.7)") {
+      pz_number = "3.10", im_number = "3.11";
+    } else {
+      ++extra;
+      pz_number = fmt::format("C.{}", 2 * extra - 1), im_number = fmt::format("C.{}", 2 * extra);
+    }
+    out.push_back(pole_zero_figure(t, pz_number, gains));
+    out.push_back(c2d_impulse_figure(d, g, im_number, gains, r.ts));
   }
+  if (std::optional<DesignFigure> rho = spectral_radius_figure(r, with_data)) out.push_back(std::move(*rho));
   return out;
 }
 

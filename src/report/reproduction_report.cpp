@@ -116,6 +116,47 @@ std::string inputs_of(const study::DesignResult& d) {
   return std::visit(Inputs{d, d.summary()}, d.spec.parameters);
 }
 
+// One design's section: its inputs, gains, poles, responses and printed values.
+std::string design_section(const study::DesignResult& d) {
+  const study::DesignSummary sum = d.summary();
+  std::string md = fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
+  md += inputs_of(d) + ".\n\n";
+  for (const auto& [key, why] : d.spec.inferred) {
+    md += fmt::format("- *inferred* (the thesis does not state it): {}{}: {}\n", key,
+                      key == "window" ? fmt::format(" = {} s", num(d.spec.window)) : std::string(), why);
+  }
+  if (sum.K.size() > 0) md += fmt::format("- K = {}\n", matrix(sum.K, 6));
+  if (sum.L.size() > 0) md += fmt::format("- L = {}\n", matrix(sum.L.transpose(), 6));
+  if (sum.observer_poles.size() > 0)
+    md += fmt::format("- observer poles: {}\n", roots_list(sum.observer_poles));
+  if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
+    md +=
+        fmt::format("- the thesis's computation (observer at its printed poles {}): L = {}\n",
+                    roots_list(c->printed_poles->poles), matrix(c->printed_poles->observer.L.transpose(), 6));
+  }
+  md += fmt::format("- closed-loop poles: {}\n", roots_list(sum.closed_loop_poles));
+  md += fmt::format("- stability: **{}**\n", analysis::to_string(sum.stability));
+  if (sum.margins && sum.margins->phase_margin) {
+    md += fmt::format("- loop crossover {} rad/s, phase margin {} deg\n",
+                      num(sum.margins->phase_margin->frequency, 5),
+                      num(sum.margins->phase_margin->phase_deg, 4));
+  }
+  if (sum.pidtune_gains) {
+    md += fmt::format("- motobalance's pidtune for wc = {} rad/s, PM = {} deg: Kp = {}, Ki = {}, Kd = {}\n",
+                      num(d.spec.get<study::PidSpec>().pidtune->first),
+                      num(d.spec.get<study::PidSpec>().pidtune->second), num(sum.pidtune_gains->Kp, 6),
+                      num(sum.pidtune_gains->Ki, 6), num(sum.pidtune_gains->Kd, 6));
+  }
+  md += "\n| response | min | max | peak time (s) | settling time (s) |\n|---|---:|---:|---:|---:|\n";
+  for (const auto& x : d.responses) {
+    md += fmt::format("| {} | {} | {} | {} | {} |\n", x.name, num(x.metrics.min, 4), num(x.metrics.max, 4),
+                      num(x.metrics.peak_time, 3), metric(x.metrics.settling_time));
+  }
+  md += "\n";
+  if (!d.comparisons.empty()) md += comparison_rows(d.comparisons);
+  return md;
+}
+
 std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
   if (r.designs.empty()) return "";
   std::string md = "## Chapters 3-5: the controllers\n\n";
@@ -149,44 +190,7 @@ std::string designs_markdown(const study::Reproduction& r, bool with_figures) {
       figure_of[f.plot.stem] = f.number;
     }
   }
-  for (const auto& d : r.designs) {
-    const study::DesignSummary sum = d.summary();
-    md += fmt::format("### {} ({})\n\n", d.spec.id, d.spec.thesis);
-    md += inputs_of(d) + ".\n\n";
-    for (const auto& [key, why] : d.spec.inferred) {
-      md += fmt::format("- *inferred* (the thesis does not state it): {}{}: {}\n", key,
-                        key == "window" ? fmt::format(" = {} s", num(d.spec.window)) : std::string(), why);
-    }
-    if (sum.K.size() > 0) md += fmt::format("- K = {}\n", matrix(sum.K, 6));
-    if (sum.L.size() > 0) md += fmt::format("- L = {}\n", matrix(sum.L.transpose(), 6));
-    if (sum.observer_poles.size() > 0)
-      md += fmt::format("- observer poles: {}\n", roots_list(sum.observer_poles));
-    if (const auto* c = std::get_if<study::CompensatorDesign>(&d.design); c != nullptr && c->printed_poles) {
-      md += fmt::format("- the thesis's computation (observer at its printed poles {}): L = {}\n",
-                        roots_list(c->printed_poles->poles),
-                        matrix(c->printed_poles->observer.L.transpose(), 6));
-    }
-    md += fmt::format("- closed-loop poles: {}\n", roots_list(sum.closed_loop_poles));
-    md += fmt::format("- stability: **{}**\n", analysis::to_string(sum.stability));
-    if (sum.margins && sum.margins->phase_margin) {
-      md += fmt::format("- loop crossover {} rad/s, phase margin {} deg\n",
-                        num(sum.margins->phase_margin->frequency, 5),
-                        num(sum.margins->phase_margin->phase_deg, 4));
-    }
-    if (sum.pidtune_gains) {
-      md += fmt::format("- motobalance's pidtune for wc = {} rad/s, PM = {} deg: Kp = {}, Ki = {}, Kd = {}\n",
-                        num(d.spec.get<study::PidSpec>().pidtune->first),
-                        num(d.spec.get<study::PidSpec>().pidtune->second), num(sum.pidtune_gains->Kp, 6),
-                        num(sum.pidtune_gains->Ki, 6), num(sum.pidtune_gains->Kd, 6));
-    }
-    md += "\n| response | min | max | peak time (s) | settling time (s) |\n|---|---:|---:|---:|---:|\n";
-    for (const auto& x : d.responses) {
-      md += fmt::format("| {} | {} | {} | {} | {} |\n", x.name, num(x.metrics.min, 4), num(x.metrics.max, 4),
-                        num(x.metrics.peak_time, 3), metric(x.metrics.settling_time));
-    }
-    md += "\n";
-    if (!d.comparisons.empty()) md += comparison_rows(d.comparisons);
-  }
+  for (const auto& d : r.designs) md += design_section(d);
   if (with_figures) {
     md += "### Figures\n\n";
     for (const auto& f : design_figures(r)) {

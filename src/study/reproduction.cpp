@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "motobalance/core/check.hpp"
 #include "motobalance/core/error.hpp"
@@ -64,50 +65,132 @@ void check_study_keys(const toml::table& root, const std::string& origin) {
 
 }  // namespace
 
-Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
-                       const std::string& origin, const ReproduceOptions& options) {
-  const std::string text(study_text);
-  const toml::table root = detail::parse_toml(text, origin);
-  check_study_keys(root, origin);
-  const std::string where = origin + ": [study]";
+namespace {
+
+// The [study] table and the [[design]] entries, checked; the model of the robot.
+struct StudyInput {
+  std::string name;
   double grid = 0.01;
-  std::string name = origin;
+  double ts = 0.01;
+  PrintedValues printed;
+  std::vector<DesignSpec> specs;
+};
+
+// [study] name, grid and ts (options.ts overrides ts).
+void read_study_table(const toml::table& root, const std::string& origin, const ReproduceOptions& options,
+                      StudyInput& in) {
+  const std::string where = origin + ": [study]";
   if (const toml::table* study = root["study"].as_table()) {
     detail::in_file(where, [&] {
-      if (const toml::node* n = study->get("name")) name = detail::string(*n, "name");
+      if (const toml::node* n = study->get("name")) in.name = detail::string(*n, "name");
       if (const toml::node* g = study->get("grid")) {
-        grid = detail::number(*g, "grid");
-        check::positive("grid", grid);
+        in.grid = detail::number(*g, "grid");
+        check::positive("grid", in.grid);
       }
     });
   }
-  double ts = 0.01;
   if (const toml::node* t = root["study"]["ts"].node()) {
     detail::in_file(where, [&] {
-      ts = detail::number(*t, "ts");
-      check_sampling_period("ts", ts);
+      in.ts = detail::number(*t, "ts");
+      check_sampling_period("ts", in.ts);
     });
   }
   if (options.ts) {
     check_sampling_period("--ts", *options.ts);
-    ts = *options.ts;
+    in.ts = *options.ts;
   }
-  const PrintedValues printed = PrintedValues::parse(text, origin);
-  const std::vector<DesignSpec> specs = parse_designs(text, origin);
-  for (const DesignSpec& spec : specs) {
-    if (spec.window < grid) {
+}
+
+StudyInput read_study(std::string_view study_text, const std::string& origin,
+                      const ReproduceOptions& options) {
+  const std::string text(study_text);
+  const toml::table root = detail::parse_toml(text, origin);
+  check_study_keys(root, origin);
+  StudyInput in;
+  in.name = origin;
+  read_study_table(root, origin, options, in);
+  in.printed = PrintedValues::parse(text, origin);
+  in.specs = parse_designs(text, origin);
+  for (const DesignSpec& spec : in.specs) {
+    if (spec.window < in.grid) {
       throw ParseError(
           fmt::format("{}: design '{}': window is {} s: it must be at least the grid step, [study] "
                       "grid = {} s",
-                      origin, spec.id, spec.window, grid));
+                      origin, spec.id, spec.window, in.grid));
     }
-    if (spec.window / grid + 1 > sim::kMaxGridPoints) {
+    if (spec.window / in.grid + 1 > sim::kMaxGridPoints) {
       throw ParseError(fmt::format(
           "{}: design '{}': window is {} s with [study] grid = {} s: {:.4g} grid points, more than the "
           "{:g} a response may have; use a larger grid or a shorter window",
-          origin, spec.id, spec.window, grid, spec.window / grid + 1, sim::kMaxGridPoints));
+          origin, spec.id, spec.window, in.grid, spec.window / in.grid + 1, sim::kMaxGridPoints));
     }
   }
+  return in;
+}
+
+// Every design in study order; a compensator or LQG sees the designs before it.
+std::vector<DesignResult> run_specs(const std::vector<DesignSpec>& specs, const ModelAnalysis& model,
+                                    double grid, const std::string& origin) {
+  std::vector<DesignResult> out;
+  std::map<std::string, DesignResult> done;
+  for (const DesignSpec& spec : specs) {
+    DesignResult d = in_context(fmt::format("{}: design '{}'", origin, spec.id),
+                                [&] { return run_design(spec, model, done, grid); });
+    done.emplace(spec.id, d);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// Ts_max is searched over [1e-6, 0.1] s, and beyond the study's Ts when that is larger.
+sim::TsMaxOptions ts_max_options_for(double ts) {
+  sim::TsMaxOptions o;
+  o.ts_hi = std::max(o.ts_hi, 2.0 * ts);
+  return o;
+}
+
+}  // namespace
+
+StudyDesigns run_designs(const plant::RobotSource& robot, std::string_view study_text,
+                         const std::string& origin, const ReproduceOptions& options) {
+  const StudyInput in = read_study(study_text, origin, options);
+  StudyDesigns s{origin, in.grid, in.ts, ts_max_options_for(in.ts),
+                 analyze_model(robot, options.curves ? RootLocusPolicy::kCompute : RootLocusPolicy::kSkip)};
+  s.designs = run_specs(in.specs, s.model, s.grid, origin);
+  return s;
+}
+
+namespace {
+
+// The digital result of designs[i] at ts and, first, of the controller design it takes K from.
+DigitalResult digital_of(const StudyDesigns& s, std::size_t i) {
+  const DesignResult& d = s.designs[i];
+  std::map<std::string, DigitalResult> earlier;
+  const std::string controller = d.spec.controller();
+  for (std::size_t k = 0; k < i && !controller.empty(); ++k)
+    if (s.designs[k].spec.id == controller) earlier.emplace(controller, digital_of(s, k));
+  return in_context(fmt::format("{}: design '{}': at Ts = {} s", s.study_origin, d.spec.id, s.ts),
+                    [&] { return digital_implementation(d, s.model, earlier, s.ts, s.ts_max_options); });
+}
+
+}  // namespace
+
+DigitalResult design_digital(const StudyDesigns& s, const std::string& id) {
+  std::string ids;
+  for (std::size_t i = 0; i < s.designs.size(); ++i) {
+    if (s.designs[i].spec.id == id) return digital_of(s, i);
+    ids += (ids.empty() ? "" : ", ") + s.designs[i].spec.id;
+  }
+  throw InvalidArgument(
+      fmt::format("--design: '{}' is not a design of {} (one of: {})", id, s.study_origin, ids));
+}
+
+Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_text,
+                       const std::string& origin, const ReproduceOptions& options) {
+  const StudyInput in = read_study(study_text, origin, options);
+  const std::string& name = in.name;
+  const double grid = in.grid, ts = in.ts;
+  const PrintedValues& printed = in.printed;
   // The root locus is Figure 2.5's alone: computed with the figures' curves.
   ModelAnalysis model =
       analyze_model(robot, options.curves ? RootLocusPolicy::kCompute : RootLocusPolicy::kSkip);
@@ -141,17 +224,10 @@ Reproduction reproduce(const plant::RobotSource& robot, std::string_view study_t
         r.zn_comparisons.push_back(compare(row.first, printed.at(key)[0][0], row.second));
     }
   }
-  std::map<std::string, DesignResult> done;
-  for (const DesignSpec& spec : specs) {
-    DesignResult d = in_context(fmt::format("{}: design '{}'", origin, spec.id),
-                                [&] { return run_design(spec, r.model, done, r.grid); });
-    done.emplace(spec.id, d);
-    r.designs.push_back(std::move(d));
-  }
+  r.designs = run_specs(in.specs, r.model, r.grid, origin);
   r.findings = design_findings(r);
   r.ts = ts;
-  // Ts_max is searched over [1e-6, 0.1] s, and beyond the study's Ts when that is larger.
-  r.ts_max_options.ts_hi = std::max(r.ts_max_options.ts_hi, 2.0 * ts);
+  r.ts_max_options = ts_max_options_for(ts);
   // The Ts_max searches (two per design, most of the digital chapter's work) depend on the design
   // alone: they run on the worker threads while this one computes the rest in design order.
   const std::size_t n = r.designs.size();

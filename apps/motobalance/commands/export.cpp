@@ -88,6 +88,66 @@ void check_stable(const study::DigitalResult& d, study::Gains gains, double ts, 
       d.id, study::to_string(gains), ts, s.spectral_radius, instead));
 }
 
+struct Options {
+  std::string robot, study, design, gains, out, profile = "kit";
+  double ts = 0.01;
+  bool allow_unstable = false;
+};
+
+// The controller of the chosen design at --ts (the verdict's recommendation without --design).
+void run_export(const Options& o) {
+  const io::OutputFile out("--out", o.out);
+  check_not_inputs(out, {{"--robot", o.robot}, {"--study", o.study}});
+  std::optional<study::Gains> gains;
+  if (!o.gains.empty()) gains = study::gains_option(o.gains);
+  const auto [text, origin] = load_study(o.study);
+  const plant::RobotSource robot = load_robot(o.robot);
+  if (!robot.robot) {
+    throw InvalidArgument(
+        fmt::format("{}: export needs a [robot] table (the firmware's voltage limit and the "
+                    "verdict's nonlinear model); this file gives a [model]",
+                    robot.origin));
+  }
+  check_firmware_period(o.ts, robot);
+  check_whole_microseconds(o.ts);
+  // Without --design the verdict has every design at --ts: the controller is selected there, not
+  // computed again. With --design only that design (and the controller it takes K from) is
+  // implemented at --ts, not the whole reproduction.
+  std::optional<study::DigitalResult> chosen;
+  const study::DigitalResult* d = nullptr;
+  std::string id = o.design;
+  if (id.empty()) {
+    study::VerdictOptions vo;
+    vo.ts = o.ts;
+    vo.profile = o.profile;
+    const study::Verdict v = study::verdict(robot, text, origin, vo);
+    if (!v.recommended) throw NoSolution(fmt::format("export: the verdict recommends no design ({})", v.why));
+    id = v.designs[*v.recommended].id;
+    if (!gains) gains = v.designs[*v.recommended].gains;
+    for (const auto& x : v.digital)
+      if (x.id == id) chosen = x;
+  } else {
+    study::ReproduceOptions ro;
+    ro.ts = o.ts;
+    chosen = study::design_digital(study::run_designs(robot, text, origin, ro), id);
+  }
+  if (!chosen) throw InvalidArgument(fmt::format("export: the verdict has no digital result of {}", id));
+  d = &*chosen;
+  if (!gains) gains = study::default_gains(*d);
+  const design::DigitalController* c = &study::select_controller(*d, *gains);
+  if (!o.allow_unstable) check_stable(*d, *gains, o.ts, robot.hardware.timing.computation_delay);
+  robot::FirmwareSource s{robot.origin,
+                          origin,
+                          id,
+                          study::to_string(*gains),
+                          robot::content_hash(robot_text(robot, o.robot)),
+                          robot::content_hash(text)};
+  io::PendingFile header = out.stage(robot::firmware_header(*c, robot.robot->V_max, s));
+  io::finish(fmt::format("motobalance: wrote {} ({} {} gains, {})\n", o.out, id, study::to_string(*gains),
+                         c->method),
+             {&header});
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& app) {
@@ -97,11 +157,6 @@ void add_export_command(CLI::App& app) {
       "  motobalance export --out gains.h                          # the verdict's recommended design\n"
       "  motobalance export --design lqr.case2 --gains redesign --out "
       "firmware/MotoBalance/examples/Balance/gains.h");
-  struct Options {
-    std::string robot, study, design, gains, out, profile = "kit";
-    double ts = 0.01;
-    bool allow_unstable = false;
-  };
   auto o = std::make_shared<Options>();
   cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
       ->check(CLI::ExistingFile);
@@ -124,64 +179,7 @@ void add_export_command(CLI::App& app) {
                 "write the header even when the linear sampled-data loop at --ts is unstable (spectral "
                 "radius >= 1): for bench experiments, never to balance the robot");
   cmd->add_option("--out", o->out, "the header to write (e.g. gains.h)")->required();
-  cmd->callback([o] {
-    const io::OutputFile out("--out", o->out);
-    check_not_inputs(out, {{"--robot", o->robot}, {"--study", o->study}});
-    std::optional<study::Gains> gains;
-    if (!o->gains.empty()) gains = study::gains_option(o->gains);
-    const auto [text, origin] = load_study(o->study);
-    const plant::RobotSource robot = load_robot(o->robot);
-    if (!robot.robot) {
-      throw InvalidArgument(
-          fmt::format("{}: export needs a [robot] table (the firmware's voltage limit and the "
-                      "verdict's nonlinear model); this file gives a [model]",
-                      robot.origin));
-    }
-    check_firmware_period(o->ts, robot);
-    check_whole_microseconds(o->ts);
-    // Without --design the verdict's reproduction has every design at --ts: the controller is
-    // selected there, not computed again.
-    std::optional<study::Verdict> v;
-    std::optional<study::Reproduction> r;
-    std::string id = o->design;
-    if (id.empty()) {
-      study::VerdictOptions vo;
-      vo.ts = o->ts;
-      vo.profile = o->profile;
-      v = study::verdict(robot, text, origin, vo);
-      if (!v->recommended)
-        throw NoSolution(fmt::format("export: the verdict recommends no design ({})", v->why));
-      id = v->designs[*v->recommended].id;
-      if (!gains) gains = v->designs[*v->recommended].gains;
-    } else {
-      study::ReproduceOptions ro;
-      ro.ts = o->ts;
-      r = study::reproduce(robot, text, origin, ro);
-    }
-    const std::vector<study::DigitalResult>& digital = v ? v->digital : r->digital;
-    const study::DigitalResult* d = nullptr;
-    std::string ids;
-    for (const auto& x : digital) {
-      if (x.id == id) d = &x;
-      ids += (ids.empty() ? "" : ", ") + x.id;
-    }
-    if (d == nullptr)
-      throw InvalidArgument(
-          fmt::format("--design: '{}' is not a design of {} (one of: {})", id, origin, ids));
-    if (!gains) gains = study::default_gains(*d);
-    const design::DigitalController* c = &study::select_controller(*d, *gains);
-    if (!o->allow_unstable) check_stable(*d, *gains, o->ts, robot.hardware.timing.computation_delay);
-    robot::FirmwareSource s{robot.origin,
-                            origin,
-                            id,
-                            study::to_string(*gains),
-                            robot::content_hash(robot_text(robot, o->robot)),
-                            robot::content_hash(text)};
-    io::PendingFile header = out.stage(robot::firmware_header(*c, robot.robot->V_max, s));
-    io::finish(fmt::format("motobalance: wrote {} ({} {} gains, {})\n", o->out, id, study::to_string(*gains),
-                           c->method),
-               {&header});
-  });
+  cmd->callback([o] { run_export(*o); });
 }
 
 }  // namespace motobalance::cli

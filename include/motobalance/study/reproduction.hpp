@@ -69,6 +69,28 @@ std::vector<Finding> design_findings(const Reproduction& r);
 /// The findings of §3.2 and of the digital implementation (computed, with numbers).
 std::vector<Finding> digital_findings(const Reproduction& r);
 
+/// A study's designs run on a robot, without chapter 2, the findings or the digital chapter: what a
+/// caller that needs one design's controllers (export --design) computes instead of a reproduction.
+struct StudyDesigns {
+  std::string study_origin;
+  double grid = 0.01;  ///< s, time grid of every response
+  double ts = 0.01;    ///< s, the study's sampling period (or ReproduceOptions::ts)
+  sim::TsMaxOptions ts_max_options{};
+  ModelAnalysis model;
+  std::vector<DesignResult> designs{};  ///< in study order, as Reproduction::designs
+};
+
+/// Parses the study and runs its designs on `robot`, as reproduce does (the same checks, the same
+/// results). Throws as reproduce.
+StudyDesigns run_designs(const plant::RobotSource& robot, std::string_view study_text,
+                         const std::string& origin, const ReproduceOptions& options = {});
+
+/// The digital implementation of design `id` at s.ts, as in a reproduction at that Ts
+/// (Reproduction::digital, Ts_max searched): only that design and the controller design it takes
+/// K from are computed. Throws InvalidArgument "--design: 'ID' is not a design of ORIGIN (one of:
+/// ...)" for an id not in s.designs.
+DigitalResult design_digital(const StudyDesigns& s, const std::string& id);
+
 /// Runs the study in `study_text` (TOML; `origin` names it in messages) on `robot`.
 /// Throws ParseError for a malformed study.
 /// Throws ParseError for a malformed study, InvalidArgument for a bad options.ts.

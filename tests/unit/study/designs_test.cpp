@@ -43,14 +43,14 @@ TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
     const auto at = [&](const char* group, const std::string& key) {
       return design[group].contains(key) ? design[group][key] : nlohmann::json();
     };
-    if (d.spec.kind() == DesignKind::kPlace) ref = at("place", short_id);
-    if (d.spec.kind() == DesignKind::kLqr) ref = at("lqr", short_id);
-    if (d.spec.kind() == DesignKind::kCompensator) ref = at("observers", short_id);
-    if (d.spec.kind() == DesignKind::kLqg) ref = at("kalman", id);
+    if (d.spec.is<PlaceSpec>()) ref = at("place", short_id);
+    if (d.spec.is<LqrSpec>()) ref = at("lqr", short_id);
+    if (d.spec.is<CompensatorSpec>()) ref = at("observers", short_id);
+    if (d.spec.is<LqgSpec>()) ref = at("kalman", id);
     if (ref.is_null()) continue;
-    EXPECT_LT(rel_diff(d.K, matrix_of(ref["K"])), 1e-9) << id;
+    EXPECT_LT(rel_diff(d.summary().K, matrix_of(ref["K"])), 1e-9) << id;
     // The oracle places observers at N x the computed controller poles, as the designs do.
-    const Matrix& L = d.L;
+    const Matrix L = d.summary().L;
     if (L.size() > 0) {
       // The fastest observers have gains ~1e9; placement there agrees to ~1e-10 relative.
       EXPECT_LT(rel_diff(L, matrix_of(ref["L"])), 1e-8) << id;
@@ -88,7 +88,7 @@ TEST(StudyDesigns, ThesisPrintedReproducesTheLqrAndPlacementGains) {
       reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
                 builtin_thesis_study(), "built-in");
   for (const DesignResult& d : r.designs) {
-    if (d.spec.kind() != DesignKind::kLqr && d.spec.id != "place.case1") continue;
+    if (!d.spec.is<LqrSpec>() && d.spec.id != "place.case1") continue;
     for (const Comparison& c : d.comparisons) {
       if (c.quantity.rfind("K", 0) == 0) {
         EXPECT_TRUE(c.within_rounding || c.truncated) << d.spec.id << " " << c.quantity;
@@ -103,11 +103,12 @@ TEST(StudyDesigns, PdLoopsAreUnstableAndPidHasThePrintedPoles) {
                 builtin_thesis_study(), "built-in");
   for (const DesignResult& d : r.designs) {
     if (d.spec.id == "pd.tuned") {
-      EXPECT_EQ(d.stability, analysis::Stability::kUnstable);
-      EXPECT_NEAR(d.closed_loop_poles(0).real(), 0.020642, 1e-6);  // the s = 0 pole of the print moved right
+      EXPECT_EQ(d.summary().stability, analysis::Stability::kUnstable);
+      EXPECT_NEAR(d.summary().closed_loop_poles(0).real(), 0.020642,
+                  1e-6);  // the s = 0 pole of the print moved right
     }
     if (d.spec.id == "pid.trial") {
-      EXPECT_EQ(d.stability, analysis::Stability::kStable);
+      EXPECT_EQ(d.summary().stability, analysis::Stability::kStable);
     }
   }
   // Ku is the gain of the real root's crossing at s = 0 (printed -7760).
@@ -225,7 +226,7 @@ TEST(StudyDesigns, ExactKitModelHasAMarginalPidAndNoStabilizingProportionalGain)
   for (const DesignResult& d : r.designs) {
     // The plant's zero at s = 0 meets the integrator: a closed-loop pole at the origin.
     if (d.spec.id == "pid.zn") {
-      EXPECT_EQ(d.stability, analysis::Stability::kMarginal);
+      EXPECT_EQ(d.summary().stability, analysis::Stability::kMarginal);
     }
   }
 }
@@ -283,13 +284,13 @@ TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
     }
     EXPECT_EQ(rows, 3) << k.id;
     // The design: N x the computed controller poles.
-    const Matrix exact_by_hand = observer_gain_by_coefficients(A, 5.0 * d->controller_poles);
+    const Matrix exact_by_hand = observer_gain_by_coefficients(A, 5.0 * d->summary().controller_poles);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(d->L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
-      const double rel = d->L(i) / Lp(i) - 1.0;
+      EXPECT_NEAR(d->summary().L(i), exact_by_hand(i), 1e-9 * std::abs(exact_by_hand(i)));
+      const double rel = d->summary().L(i) / Lp(i) - 1.0;
       EXPECT_GT(rel, 0.001) << k.id;  // the computed poles are faster: the design's L is larger
       EXPECT_LT(rel, 0.02) << k.id;
-      EXPECT_GT(std::abs(d->L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
+      EXPECT_GT(std::abs(d->summary().L(i) - k.L[i]), k.half[i]) << k.id;  // not the print
     }
   }
   // Octave, place(A', C', N * printed poles)' (this thesis-printed model): 1831.03, 168988, 2.03307e8.
@@ -338,7 +339,8 @@ TEST(StudyDesigns, PrintedPolesVariantWithoutPrintedPolesIsLeftOut) {
   ASSERT_EQ(r.designs.size(), 2u);
   const auto& typed = std::get<CompensatorDesign>(r.designs[1].design);
   EXPECT_FALSE(typed.printed_poles.has_value());
-  EXPECT_LT((r.designs[1].observer_poles - 5.0 * r.designs[1].controller_poles).norm(), 1e-9);
+  EXPECT_LT((r.designs[1].summary().observer_poles - 5.0 * r.designs[1].summary().controller_poles).norm(),
+            1e-9);
 }
 
 // §4.7.1-§4.7.2 and appendix .5: the slower observers the thesis also ran, with the angles it
@@ -374,15 +376,16 @@ TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
   appendix << Complex(-694, 0), Complex(-19.34, 0.28), Complex(-19.34, -0.28);
   const Matrix by_hand = observer_gain_by_coefficients(r.model.sys.A(), appendix);
   EXPECT_LT((variant->observer.L - by_hand).norm(), 1e-9 * by_hand.norm());
-  const Matrix design_by_hand = observer_gain_by_coefficients(r.model.sys.A(), 2.0 * lqr.controller_poles);
-  EXPECT_LT((lqr.L - design_by_hand).norm(), 1e-9 * design_by_hand.norm());
+  const Matrix design_by_hand =
+      observer_gain_by_coefficients(r.model.sys.A(), 2.0 * lqr.summary().controller_poles);
+  EXPECT_LT((lqr.summary().L - design_by_hand).norm(), 1e-9 * design_by_hand.norm());
   // Observers 1x and 2x as fast as the controller: N x the controller poles.
   const DesignResult& x1 = find("compensator.place.case3.x1");
   for (Eigen::Index i = 0; i < 3; ++i)
-    EXPECT_NEAR(std::abs(x1.observer_poles(i) - x1.controller_poles(i)), 0, 1e-12);
+    EXPECT_NEAR(std::abs(x1.summary().observer_poles(i) - x1.summary().controller_poles(i)), 0, 1e-12);
   for (const char* id : {"compensator.place.case4.x2", "compensator.place.case3.x2",
                          "compensator.place.case3.x1", "compensator.lqr.case1.x2"}) {
-    EXPECT_EQ(find(id).stability, analysis::Stability::kStable) << id;
+    EXPECT_EQ(find(id).summary().stability, analysis::Stability::kStable) << id;
     EXPECT_FALSE(find(id).comparisons.empty()) << id;
   }
 }
@@ -452,7 +455,7 @@ TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
       }
       EXPECT_NEAR(rise[0]->values.number("rise_time"), t90 - t10, 1e-12);
     }
-    if (d.spec.kind() == DesignKind::kPlace || d.spec.kind() == DesignKind::kLqr) {
+    if (d.spec.is<PlaceSpec>() || d.spec.is<LqrSpec>()) {
       for (const Comparison& c : d.comparisons) {
         if (c.quantity == "impulse.theta_dot peak_time") {
           EXPECT_EQ(c.computed, 0.0) << d.spec.id;
@@ -477,7 +480,7 @@ TEST(StudyDesigns, AFinalValueOfAMarginalLoopIsAFinding) {
                 "[[design]]\nid = \"p\"\nkind = \"pid\"\nKp = -4657\nKi = -130000\n"
                 "Kd = -41.3\nwindow = 3.0\n[design.printed]\n\"impulse.theta.final\" = \"0\"\n",
                 "s.toml");
-  ASSERT_EQ(r.designs[0].stability, analysis::Stability::kMarginal);
+  ASSERT_EQ(r.designs[0].summary().stability, analysis::Stability::kMarginal);
   ASSERT_TRUE(r.designs[0].comparisons[0].within_rounding);
   const auto hidden = of_kind(r, FindingKind::kFinalValueHidesLoop);
   ASSERT_EQ(hidden.size(), 1u);
@@ -498,7 +501,7 @@ TEST(StudyDesigns, InferredInputsAreMarked) {
   const std::vector<DesignSpec> specs = parse_designs(std::string(builtin_thesis_study()), "built-in");
   size_t windows = 0;
   for (const DesignSpec& d : specs) {
-    const bool unstated_window = d.kind() == DesignKind::kPlace || d.kind() == DesignKind::kCompensator;
+    const bool unstated_window = d.is<PlaceSpec>() || d.is<CompensatorSpec>();
     EXPECT_EQ(d.inferred.count("window"), unstated_window ? 1u : 0u) << d.id;
     windows += d.inferred.count("window");
     EXPECT_EQ(d.inferred.count("pidtune"), d.id == "pid.pidtune" ? 1u : 0u) << d.id;
@@ -549,18 +552,19 @@ TEST(StudyDesigns, KindFollowsTheParametersAndAGivenGainIsItsLoop) {
   DesignSpec place;
   place.id = "p";
   place.parameters = PlaceSpec{(CVector(3) << Complex(-30, 0), Complex(-5, 4), Complex(-5, -4)).finished()};
-  EXPECT_EQ(place.kind(), DesignKind::kPlace);
+  EXPECT_TRUE(place.is<PlaceSpec>());
   EXPECT_EQ(place.controller(), "");
   const DesignResult p = run_design(place, m, {}, 0.01);
   DesignSpec given;
   given.id = "g";
-  given.parameters = GainSpec{p.K};
-  EXPECT_EQ(given.kind(), DesignKind::kGain);
-  EXPECT_EQ(to_string(given.kind()), "state_feedback");
+  given.parameters = GainSpec{p.summary().K};
+  EXPECT_TRUE(given.is<GainSpec>());
+  EXPECT_EQ(given.kind_name(), "state_feedback");
   const DesignResult g = run_design(given, m, {}, 0.01);
   EXPECT_TRUE(std::holds_alternative<GivenGain>(g.design));
-  ASSERT_EQ(g.controller_poles.size(), 3);
-  for (Eigen::Index i = 0; i < 3; ++i) EXPECT_EQ(g.controller_poles(i), p.controller_poles(i));
+  ASSERT_EQ(g.summary().controller_poles.size(), 3);
+  for (Eigen::Index i = 0; i < 3; ++i)
+    EXPECT_EQ(g.summary().controller_poles(i), p.summary().controller_poles(i));
   ASSERT_EQ(g.responses.size(), p.responses.size());
   EXPECT_EQ(g.responses[0].metrics.max, p.responses[0].metrics.max);
   DesignSpec bad = given;

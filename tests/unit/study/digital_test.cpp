@@ -276,7 +276,7 @@ TEST(DigitalThesis, MicrosecondSamplingMeasuresEverySampleAndKeepsThinTraces) {
   const DigitalResult g = digital_implementation(*e.design, r.model, {}, 1e-6, r.ts_max_options);
   const Matrix& A = r.model.sys.A();
   const Matrix& B = r.model.sys.B();
-  const lti::StateSpace cl(A - B * e.design->K, B, Matrix::Identity(3, 3), Matrix::Zero(3, 1));
+  const lti::StateSpace cl(A - B * e.design->summary().K, B, Matrix::Identity(3, 3), Matrix::Zero(3, 1));
   const sim::Response fine = sim::impulse(cl, e.design->spec.window, 1e-4);
   for (const std::vector<ResponseResult>* responses :
        {&g.discrete.responses, &g.redesign->discrete.responses}) {

@@ -122,8 +122,8 @@ TEST(StudyFile, PrintedValuesAreOptional) {
   EXPECT_TRUE(r.zn_comparisons.empty());
   ASSERT_EQ(r.designs.size(), 1u);
   EXPECT_TRUE(r.designs[0].comparisons.empty());
-  EXPECT_EQ(r.designs[0].K.cols(), 3);
-  EXPECT_EQ(r.designs[0].stability, analysis::Stability::kStable);
+  EXPECT_EQ(r.designs[0].summary().K.cols(), 3);
+  EXPECT_EQ(r.designs[0].summary().stability, analysis::Stability::kStable);
 }
 
 // Values that pass the positivity check but overflow the model: the message names them. I_w_C =
