@@ -470,5 +470,57 @@ TEST(DigitalControllers, GainsWordsAreTheContracts) {
   }
 }
 
+// export --design's path (run_designs + design_digital) computes one design and its controller
+// design only; its result is the reproduction's entry for that design, number for number.
+TEST(DigitalControllers, DesignDigitalIsTheReproductionsEntry) {
+  const plant::RobotSource robot =
+      plant::load_robot_file(testing::kSourceDir + "/robots/arduino-kit-rev2.toml");
+  ReproduceOptions o;
+  o.ts = 0.004;
+  const Reproduction r = reproduce(robot, builtin_thesis_study(), "built-in", o);
+  const StudyDesigns s = run_designs(robot, builtin_thesis_study(), "built-in", o);
+  ASSERT_EQ(s.designs.size(), r.designs.size());
+  for (const DigitalResult& want : r.digital) {
+    const DigitalResult got = design_digital(s, want.id);
+    EXPECT_EQ(got.discrete.spectral_radius, want.discrete.spectral_radius) << want.id;
+    EXPECT_EQ(got.discrete.Ts_max, want.discrete.Ts_max) << want.id;
+    EXPECT_EQ(got.discrete_delay1.Ts_max, want.discrete_delay1.Ts_max) << want.id;
+    ASSERT_EQ(got.redesign.has_value(), want.redesign.has_value()) << want.id;
+    EXPECT_EQ(got.redesign_note, want.redesign_note) << want.id;
+    if (want.redesign) {
+      EXPECT_EQ(got.redesign->K, want.redesign->K) << want.id;
+      EXPECT_EQ(got.redesign->L, want.redesign->L) << want.id;
+    }
+  }
+  try {
+    design_digital(s, "lqr.case9");
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_TRUE(
+        std::string(e.what()).starts_with("--design: 'lqr.case9' is not a design of built-in (one of: "))
+        << e.what();
+  }
+}
+
+// The redesign of one design on its own: a PID says why it has none; a compensator whose
+// controller's redesign is not given says which one it lacks; an LQR's is dlqr's.
+TEST(DigitalControllers, RedesignAtNamesWhyThereIsNone) {
+  const Reproduction r = run("arduino-kit-rev2");
+  for (const DesignResult& d : r.designs) {
+    const RedesignOutcome x = redesign_at(d, r.model, {}, 0.01);
+    if (d.spec.is<PidSpec>()) {
+      ASSERT_TRUE(std::holds_alternative<std::string>(x)) << d.spec.id;
+      EXPECT_TRUE(std::get<std::string>(x).starts_with("a PID has no discrete redesign rule")) << d.spec.id;
+    } else if (d.spec.is<CompensatorSpec>() || d.spec.is<LqgSpec>()) {
+      ASSERT_TRUE(std::holds_alternative<std::string>(x)) << d.spec.id;
+      EXPECT_EQ(std::get<std::string>(x),
+                fmt::format("the controller {} has no digital result to take K from", d.spec.controller()));
+    } else if (d.spec.is<LqrSpec>()) {
+      ASSERT_TRUE(std::holds_alternative<RedesignResult>(x)) << d.spec.id;
+      EXPECT_EQ(std::get<RedesignResult>(x).discrete.method, "dlqr");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motobalance::study
