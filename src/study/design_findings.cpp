@@ -82,10 +82,12 @@ std::vector<Finding> printed_poles_findings(const Reproduction& r, const DesignR
                .variant_theta_min = v.theta.metrics.min,
                .variant_theta_max = v.theta.metrics.max};
   }
-  for (Eigen::Index i = 0; i < d.observer_poles.size(); ++i) o.poles.push_back(d.observer_poles(i));
-  for (Eigen::Index i = 0; i < d.L.size(); ++i)
-    o.L.push_back(
-        {.printed_poles = v.observer.L(i), .design = d.L(i), .relative = d.L(i) / v.observer.L(i) - 1.0});
+  for (Eigen::Index i = 0; i < d.summary().observer_poles.size(); ++i)
+    o.poles.push_back(d.summary().observer_poles(i));
+  for (Eigen::Index i = 0; i < d.summary().L.size(); ++i)
+    o.L.push_back({.printed_poles = v.observer.L(i),
+                   .design = d.summary().L(i),
+                   .relative = d.summary().L(i) / v.observer.L(i) - 1.0});
   out.push_back(about(d, where, std::move(o)));
   out.back().refs.push_back("Tables 4.12, 4.14");
   const DesignResult* ctrl = nullptr;
@@ -176,8 +178,8 @@ std::vector<Finding> rise_time_findings(const DesignResult& d, const std::string
 // Tables 4.2-5.3, "Stability at: 0" of a loop that is not stable: the window ends near 0, the loop does not
 // stay: the responses that end within the 2 % band.
 std::vector<Finding> final_value_findings(const DesignResult& d, const std::string& where) {
-  if (d.stability == analysis::Stability::kStable) return {};
-  finding::FinalValueHidesLoop f{.window = d.spec.window, .stability = d.stability};
+  if (d.summary().stability == analysis::Stability::kStable) return {};
+  finding::FinalValueHidesLoop f{.window = d.spec.window, .stability = d.summary().stability};
   for (const Comparison& cmp : d.comparisons)
     if (cmp.quantity.find("final value") != std::string::npos && cmp.within_rounding)
       f.responses.push_back(cmp.quantity.substr(0, cmp.quantity.find(" final value")));
@@ -188,19 +190,20 @@ std::vector<Finding> final_value_findings(const DesignResult& d, const std::stri
 // A closed loop that is not stable: its rightmost pole, whether it is a PID's integrator pole at s = 0
 // on the plant's zero at s = 0, and every closed-loop pole.
 Finding not_stable_finding(const Reproduction& r, const DesignResult& d, const std::string& where) {
-  Complex worst = d.closed_loop_poles.size() ? d.closed_loop_poles(0) : Complex();
-  for (auto p : d.closed_loop_poles)
+  Complex worst = d.summary().closed_loop_poles.size() ? d.summary().closed_loop_poles(0) : Complex();
+  for (auto p : d.summary().closed_loop_poles)
     if (p.real() > worst.real()) worst = p;
   double scale = 1.0;
-  for (auto p : d.closed_loop_poles) scale = std::max(scale, std::abs(p));
+  for (auto p : d.summary().closed_loop_poles) scale = std::max(scale, std::abs(p));
   bool origin = false;
-  for (auto p : d.closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
+  for (auto p : d.summary().closed_loop_poles) origin = origin || std::abs(p) <= 1e-12 * scale;
   bool plant_zero_at_origin = false;
   for (auto z : r.model.zeros) plant_zero_at_origin = plant_zero_at_origin || std::abs(z) <= 1e-12 * scale;
-  const bool integrator = origin && plant_zero_at_origin && d.spec.kind() == DesignKind::kPid &&
-                          d.spec.get<PidSpec>().pid.Ki != 0;
-  finding::NotStable v{.stability = d.stability, .rightmost = worst, .integrator_meets_zero = integrator};
-  for (auto p : d.closed_loop_poles) v.poles.push_back(p);
+  const bool integrator =
+      origin && plant_zero_at_origin && d.spec.is<PidSpec>() && d.spec.get<PidSpec>().pid.Ki != 0;
+  finding::NotStable v{
+      .stability = d.summary().stability, .rightmost = worst, .integrator_meets_zero = integrator};
+  for (auto p : d.summary().closed_loop_poles) v.poles.push_back(p);
   Finding f = about(d, where, std::move(v));
   if (integrator) f.refs.push_back("chapter 2");
   return f;
@@ -251,12 +254,13 @@ std::vector<Finding> bryson_findings(const DesignResult& d, const std::string& w
   const bool hand_r = lqr->bryson_u_max.size() == 0;
   // Bryson's Q with a hand-chosen R: only Q comes from the rule.
   const design::BrysonWeights w =
-      design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.R.rows()) : lqr->bryson_u_max);
-  if (!hand_r && (w.Q - d.Q).norm() <= 1e-12 * w.Q.norm() && (w.R - d.R).norm() <= 1e-12 * w.R.norm())
+      design::bryson(lqr->bryson_x_max, hand_r ? Vector::Ones(d.summary().R.rows()) : lqr->bryson_u_max);
+  if (!hand_r && (w.Q - d.summary().Q).norm() <= 1e-12 * w.Q.norm() &&
+      (w.R - d.summary().R).norm() <= 1e-12 * w.R.norm())
     return {};
   const std::array<double, 3> rule_Q{w.Q(0, 0), w.Q(1, 1), w.Q(2, 2)};
-  const std::array<double, 3> Q{d.Q(0, 0), d.Q(1, 1), d.Q(2, 2)};
-  const double R = d.R(0, 0);
+  const std::array<double, 3> Q{d.summary().Q(0, 0), d.summary().Q(1, 1), d.summary().Q(2, 2)};
+  const double R = d.summary().R(0, 0);
   Finding f =
       hand_r ? about(d, where, finding::BrysonHandR{.rule_Q = rule_Q, .Q = Q, .R = R})
              : about(d, where, finding::BrysonRounded{.rule_Q = rule_Q, .rule_R = w.R(0, 0), .Q = Q, .R = R});
@@ -273,10 +277,10 @@ std::vector<Finding> design_findings(const Reproduction& r) {
   };
   for (const DesignResult& d : r.designs) {
     const std::string where = fmt::format("{} ({})", d.spec.id, d.spec.thesis);
-    if (d.stability != analysis::Stability::kStable) {
+    if (d.summary().stability != analysis::Stability::kStable) {
       out.push_back(not_stable_finding(r, d, where));
     } else {
-      for (auto p : d.closed_loop_poles) {
+      for (auto p : d.summary().closed_loop_poles) {
         if (p.imag() < 0 || std::abs(p.real()) >= 0.05) continue;
         out.push_back(
             about(d, where,

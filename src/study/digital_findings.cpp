@@ -76,7 +76,7 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
   for (size_t i = 0; i < r.designs.size() && i < r.digital.size(); ++i) {
     const DesignResult& d = r.designs[i];
     const DigitalResult& g = r.digital[i];
-    const bool cs = d.stability == analysis::Stability::kStable;
+    const bool cs = d.summary().stability == analysis::Stability::kStable;
     summary.continuous_stable += cs;
     summary.sampled_stable += g.discrete.stability == analysis::Stability::kStable;
     summary.delay_stable += g.discrete_delay1.stability == analysis::Stability::kStable;
@@ -87,11 +87,11 @@ std::vector<Finding> digital_findings(const Reproduction& r) {
     }
     if (g.fastest_pole > too_fast.nyquist)
       too_fast.designs.push_back({d.spec.id, g.fastest_pole, g.fastest_pole * r.ts});
-    redesigns.pids += d.spec.kind() == DesignKind::kPid;
+    redesigns.pids += d.spec.is<PidSpec>();
     if (g.redesign) {
       ++redesigns.redesigned;
       redesigns.redesign_stable += g.redesign->discrete.stability == analysis::Stability::kStable;
-    } else if (d.spec.kind() != DesignKind::kPid) {
+    } else if (!d.spec.is<PidSpec>()) {
       redesigns.not_redesigned.push_back({d.spec.id, g.redesign_note});
     }
     const auto& x = g.redesign;
