@@ -164,7 +164,7 @@ TEST(ToyKind, GoesThroughTheTable) {
   EXPECT_LT((ToyKinds::loop_of(design, model).A() - (A - B * s.K)).norm(), 1e-9 * A.norm());
   // Its digital controller holds the same gain.
   const design::DigitalController c = ToyKinds::realize(design, model, 0.01, sim::ComputationDelay::kNone);
-  EXPECT_LT((c.K - s.K).norm(), 1e-12 * s.K.norm());
+  EXPECT_LT((design::state_gains(c).K - s.K).norm(), 1e-12 * s.K.norm());
   EXPECT_EQ(ToyKinds::method_of(*p), "state_feedback_zoh");
   const RedesignContext xc{model, 0.01, 1.0,
                            [](const std::string&, std::string&) -> const RedesignResult* { return nullptr; }};
