@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "motobalance/report/format.hpp"
@@ -149,55 +150,8 @@ struct Spec {
   std::vector<const char*> labels;
 };
 
-}  // namespace
-
-std::vector<DesignFigure> design_figures(const study::Reproduction& r) {
-  const std::vector<Spec> single{
-      {"3.2", "Impulse response, PID by Ziegler-Nichols (K_p=-4657, K_i=-130000, K_d=-41.3)", {"pid.zn"}, {}},
-      {"3.3", "Impulse response, PD by Ziegler-Nichols (K_p=-6209, K_d=-55.1)", {"pd.zn"}, {}},
-      {"3.4", "Impulse response, PD with K_p=-2209, K_d=-70", {"pd.tuned"}, {}},
-      {"3.5", "Impulse response, PID from pidtune (K_p=-256, K_i=-733, K_d=-22.4)", {"pid.pidtune"}, {}},
-      {"3.6", "Impulse response, PID by trial and error (K_p=-280, K_i=-60, K_d=-23)", {"pid.trial"}, {}},
-      {"4.2", "Impulse response of θ, pole placement case 1", {"place.case1"}, {}},
-      {"4.3", "Impulse response of θ, pole placement case 2", {"place.case2"}, {}},
-      {"4.4", "Impulse response of θ, pole placement case 3", {"place.case3"}, {}},
-      {"4.5", "Impulse response of θ, pole placement case 4", {"place.case4"}, {}},
-      {"4.6", "Impulse response of θ, pole placement case 5", {"place.case5"}, {}},
-      {"4.7", "Impulse response of θ, LQR with Q = I, r = 0.01", {"lqr.case1"}, {}},
-      {"4.8", "Impulse response of θ, LQR by Bryson's rule, r = 0.0069", {"lqr.case2"}, {}},
-      {"4.9", "Impulse response of θ, LQR by Bryson's rule, r = 0.000069", {"lqr.case3"}, {}},
-      {"4.12",
-       "Impulse response of θ: placement case 1 with Luenberger observers",
-       {"compensator.place.case1.x5", "compensator.place.case1.x8", "compensator.place.case1.x10"},
-       {"observer 5x faster", "observer 8x faster", "observer 10x faster"}},
-      {"4.13",
-       "Impulse response of θ: LQR case 3 with Luenberger observers",
-       {"compensator.lqr.case3.x5", "compensator.lqr.case3.x8", "compensator.lqr.case3.x10"},
-       {"observer 5x faster", "observer 8x faster", "observer 10x faster"}},
-  };
-  std::vector<DesignFigure> out;
-  for (const Spec& s : single) {
-    Plot p;
-    p.stem = fmt::format("fig{}", std::string(s.number).replace(std::string(s.number).find('.'), 1, "_"));
-    p.title = fmt::format("Figure {}: {}", s.number, s.title);
-    p.xlabel = "Time (s)";
-    p.ylabel = "θ (rad)";
-    bool complete = true;
-    for (size_t k = 0; k < s.ids.size(); ++k) {
-      const study::DesignResult* d = find_design(r, s.ids[k]);
-      const study::ResponseResult* resp = d ? find_response(*d, "impulse.theta") : nullptr;
-      if (resp == nullptr) {
-        complete = false;
-        break;
-      }
-      p.series.push_back(Series{k < s.labels.size() ? s.labels[k] : "θ(t), impulse at V_m",
-                                trace(*resp),
-                                fmt::format("lines lw 2 lc rgb '{}'", kColours[k % 4]),
-                                {}});
-    }
-    if (complete) out.push_back(DesignFigure{s.number, p.title, p});
-  }
-  // Figures 5.3-5.6: the LQG states and estimation errors, one panel each.
+// Figures 5.3-5.6: the LQG states and estimation errors, one panel each.
+void add_lqg_figures(const study::Reproduction& r, std::vector<DesignFigure>& out) {
   struct Lqg {
     const char* id;
     const char* states_fig;
@@ -237,10 +191,65 @@ std::vector<DesignFigure> design_figures(const study::Reproduction& r) {
       }
       if (!ok) continue;
       const std::string number = which == 0 ? g.states_fig : g.errors_fig;
-      first.stem = fmt::format("fig{}", std::string(number).replace(1, 1, "_"));
+      std::string stem = number;
+      std::replace(stem.begin(), stem.end(), '.', '_');
+      first.stem = "fig" + stem;
       out.push_back(DesignFigure{number, first.title, first});
     }
   }
+}
+
+}  // namespace
+
+std::vector<DesignFigure> design_figures(const study::Reproduction& r) {
+  const std::vector<Spec> single{
+      {"3.2", "Impulse response, PID by Ziegler-Nichols (K_p=-4657, K_i=-130000, K_d=-41.3)", {"pid.zn"}, {}},
+      {"3.3", "Impulse response, PD by Ziegler-Nichols (K_p=-6209, K_d=-55.1)", {"pd.zn"}, {}},
+      {"3.4", "Impulse response, PD with K_p=-2209, K_d=-70", {"pd.tuned"}, {}},
+      {"3.5", "Impulse response, PID from pidtune (K_p=-256, K_i=-733, K_d=-22.4)", {"pid.pidtune"}, {}},
+      {"3.6", "Impulse response, PID by trial and error (K_p=-280, K_i=-60, K_d=-23)", {"pid.trial"}, {}},
+      {"4.2", "Impulse response of θ, pole placement case 1", {"place.case1"}, {}},
+      {"4.3", "Impulse response of θ, pole placement case 2", {"place.case2"}, {}},
+      {"4.4", "Impulse response of θ, pole placement case 3", {"place.case3"}, {}},
+      {"4.5", "Impulse response of θ, pole placement case 4", {"place.case4"}, {}},
+      {"4.6", "Impulse response of θ, pole placement case 5", {"place.case5"}, {}},
+      {"4.7", "Impulse response of θ, LQR with Q = I, r = 0.01", {"lqr.case1"}, {}},
+      {"4.8", "Impulse response of θ, LQR by Bryson's rule, r = 0.0069", {"lqr.case2"}, {}},
+      {"4.9", "Impulse response of θ, LQR by Bryson's rule, r = 0.000069", {"lqr.case3"}, {}},
+      {"4.12",
+       "Impulse response of θ: placement case 1 with Luenberger observers",
+       {"compensator.place.case1.x5", "compensator.place.case1.x8", "compensator.place.case1.x10"},
+       {"observer 5x faster", "observer 8x faster", "observer 10x faster"}},
+      {"4.13",
+       "Impulse response of θ: LQR case 3 with Luenberger observers",
+       {"compensator.lqr.case3.x5", "compensator.lqr.case3.x8", "compensator.lqr.case3.x10"},
+       {"observer 5x faster", "observer 8x faster", "observer 10x faster"}},
+  };
+  std::vector<DesignFigure> out;
+  for (const Spec& s : single) {
+    Plot p;
+    std::string stem = s.number;
+    std::replace(stem.begin(), stem.end(), '.', '_');  // "4.12" -> fig4_12
+    p.stem = "fig" + stem;
+    p.title = fmt::format("Figure {}: {}", s.number, s.title);
+    p.xlabel = "Time (s)";
+    p.ylabel = "θ (rad)";
+    bool complete = true;
+    for (size_t k = 0; k < s.ids.size(); ++k) {
+      const study::DesignResult* d = find_design(r, s.ids[k]);
+      const study::ResponseResult* resp = d ? find_response(*d, "impulse.theta") : nullptr;
+      if (resp == nullptr) {
+        complete = false;
+        break;
+      }
+      p.series.push_back(Series{k < s.labels.size() ? s.labels[k] : "θ(t), impulse at V_m",
+                                trace(*resp),
+                                fmt::format("lines lw 2 lc rgb '{}'", kColours[k % 4]),
+                                {}});
+    }
+    if (complete) out.push_back(DesignFigure{s.number, p.title, p});
+  }
+  add_lqg_figures(r, out);
   return out;
 }
 

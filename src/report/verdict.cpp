@@ -147,6 +147,29 @@ json hardware_json(const study::Verdict& v) {
 
 }  // namespace
 
+// A design's runs under the verdict's scenarios and its worst case, into its JSON object `j`.
+void add_scenarios_json(const study::Verdict& v, const study::VerdictDesign& d, json& j) {
+  json runs = json::array();
+  for (const study::ScenarioRun& r : d.scenarios) {
+    if (!r.run) {
+      runs.push_back(nullptr);
+      continue;
+    }
+    json x{{"roa_deg", r.roa.roa / kDeg},
+           {"first_failure_deg", r.roa.first_failure / kDeg},
+           {"from_2deg", robot_summary_json(r.from_2deg)}};
+    if (r.monte_carlo) x["monte_carlo"] = monte_carlo_json(*r.monte_carlo);
+    runs.push_back(std::move(x));
+  }
+  j["scenarios"] = runs;
+  j["scenarios_note"] = d.scenarios_note;
+  const bool run = !d.scenarios.empty();
+  j["worst_roa_deg"] = run ? json(d.worst_roa / kDeg) : json(nullptr);
+  j["worst_complete"] = run && d.scenarios_complete;
+  j["worst_scenario"] =
+      !run ? json(nullptr) : json(d.worst_scenario ? v.scenarios[*d.worst_scenario].name : "nominal");
+}
+
 json verdict_json(const study::Verdict& v) {
   json designs = json::array();
   for (const study::VerdictDesign& d : v.designs) {
@@ -163,27 +186,7 @@ json verdict_json(const study::Verdict& v) {
            {"from_2deg", robot_summary_json(d.from_2deg)},
            {"margins", margins_json(d)}};
     if (d.monte_carlo) j["monte_carlo"] = monte_carlo_json(*d.monte_carlo);
-    if (!v.scenarios.empty()) {
-      json runs = json::array();
-      for (const study::ScenarioRun& r : d.scenarios) {
-        if (!r.run) {
-          runs.push_back(nullptr);
-          continue;
-        }
-        json x{{"roa_deg", r.roa.roa / kDeg},
-               {"first_failure_deg", r.roa.first_failure / kDeg},
-               {"from_2deg", robot_summary_json(r.from_2deg)}};
-        if (r.monte_carlo) x["monte_carlo"] = monte_carlo_json(*r.monte_carlo);
-        runs.push_back(std::move(x));
-      }
-      j["scenarios"] = runs;
-      j["scenarios_note"] = d.scenarios_note;
-      const bool run = !d.scenarios.empty();
-      j["worst_roa_deg"] = run ? json(d.worst_roa / kDeg) : json(nullptr);
-      j["worst_complete"] = run && d.scenarios_complete;
-      j["worst_scenario"] =
-          !run ? json(nullptr) : json(d.worst_scenario ? v.scenarios[*d.worst_scenario].name : "nominal");
-    }
+    if (!v.scenarios.empty()) add_scenarios_json(v, d, j);
     const design::StateGains gains = design::state_gains(d.controller);
     if (gains.K.size() > 0) j["K"] = to_json(gains.K);
     if (gains.L.size() > 0) j["L"] = to_json(gains.L);
@@ -443,6 +446,24 @@ std::string mc_cell(const std::optional<robot::MonteCarloResult>& mc) {
 }
 
 // The scenarios: their limits, then every variant run under them.
+// The Monte Carlo of the recommended variant by initial lean (the scenarios section's last table).
+std::string lean_bins_table(const study::Verdict& v) {
+  std::string md;
+  md +=
+      "\nThe Monte Carlo's robots start from rest at a lean uniform in ±max(2°, the variant's nominal "
+      "ROA); by initial lean, for the recommended variant (nominal robot):\n\n";
+  if (v.recommended && v.designs[*v.recommended].monte_carlo) {
+    md += "| initial \\|θ\\| | robots | stayed up | 95 % interval |\n|---|---:|---:|---|\n";
+    for (const LeanBin& b : lean_bins(*v.designs[*v.recommended].monte_carlo)) {
+      if (b.robots == 0) continue;
+      md += fmt::format("| [{:.0f}°, {}) | {} | {} | [{:.1f} %, {:.1f} %] |\n", b.lo / kDeg,
+                        b.hi >= 89.0 * kDeg ? std::string("ROA") : fmt::format("{:.0f}°", b.hi / kDeg),
+                        b.robots, b.up, 100.0 * b.interval.low, 100.0 * b.interval.high);
+    }
+  }
+  return md;
+}
+
 std::string scenario_section(const study::Verdict& v) {
   if (v.scenarios.empty()) return {};
   std::string md =
@@ -507,20 +528,7 @@ std::string scenario_section(const study::Verdict& v) {
       "run under the scenarios because their nominal region of attraction, which bounds their worst case, "
       "was already below the best worst case (`--all-scenarios` runs them all).\n",
       ineligible, pruned);
-  if (mc) {
-    md +=
-        "\nThe Monte Carlo's robots start from rest at a lean uniform in ±max(2°, the variant's nominal "
-        "ROA); by initial lean, for the recommended variant (nominal robot):\n\n";
-    if (v.recommended && v.designs[*v.recommended].monte_carlo) {
-      md += "| initial \\|θ\\| | robots | stayed up | 95 % interval |\n|---|---:|---:|---|\n";
-      for (const LeanBin& b : lean_bins(*v.designs[*v.recommended].monte_carlo)) {
-        if (b.robots == 0) continue;
-        md += fmt::format("| [{:.0f}°, {}) | {} | {} | [{:.1f} %, {:.1f} %] |\n", b.lo / kDeg,
-                          b.hi >= 89.0 * kDeg ? std::string("ROA") : fmt::format("{:.0f}°", b.hi / kDeg),
-                          b.robots, b.up, 100.0 * b.interval.low, 100.0 * b.interval.high);
-      }
-    }
-  }
+  if (mc) md += lean_bins_table(v);
   return md;
 }
 
