@@ -45,21 +45,29 @@ struct Line {
   long t_ms, theta_mdeg, rate_mdps, omega_mrad_s, u_mv, duty, battery_mv, state, reason, drops;
 };
 
-// Reads the complete lines of serial_out after `from`, leaving a partial line.
-void parse_lines(std::string& out, std::vector<Line>& lines) {
+// Hands each complete line of serial_out (without its newline) to `on_line` and removes it,
+// leaving a partial line for the next read.
+template <class OnLine>
+void take_complete_lines(std::string& out, OnLine on_line) {
   size_t start = 0;
   for (;;) {
     const size_t end = out.find('\n', start);
     if (end == std::string::npos) break;
-    const std::string s = out.substr(start, end - start);
+    on_line(out.substr(start, end - start));
     start = end + 1;
+  }
+  out.erase(0, start);
+}
+
+// Reads the complete lines of serial_out after `from`, leaving a partial line.
+void parse_lines(std::string& out, std::vector<Line>& lines) {
+  take_complete_lines(out, [&](const std::string& s) {
     Line l{};
     if (std::sscanf(s.c_str(), "%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld", &l.t_ms, &l.theta_mdeg,
                     &l.rate_mdps, &l.omega_mrad_s, &l.u_mv, &l.duty, &l.battery_mv, &l.state, &l.reason,
                     &l.drops) >= 9)
       lines.push_back(l);
-  }
-  out.erase(0, start);
+  });
 }
 
 // One identification telemetry line (the raw words).
@@ -71,12 +79,7 @@ struct RawLine {
 // Reads the complete identification lines of serial_out, leaving a partial line; the header
 // lines (and anything else that is not 9 integers) are not samples.
 void parse_raw_lines(std::string& out, std::vector<RawLine>& lines) {
-  size_t start = 0;
-  for (;;) {
-    const size_t end = out.find('\n', start);
-    if (end == std::string::npos) break;
-    const std::string s = out.substr(start, end - start);
-    start = end + 1;
+  take_complete_lines(out, [&](const std::string& s) {
     RawLine l{};
     int used = 0;
     if (std::sscanf(s.c_str(), "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld%n", &l.t_us, &l.tilt, &l.rate,
@@ -85,8 +88,7 @@ void parse_raw_lines(std::string& out, std::vector<RawLine>& lines) {
       l.bytes = s.size() + 1;
       lines.push_back(l);
     }
-  }
-  out.erase(0, start);
+  });
 }
 
 int16_t lsb(double rad) {
@@ -329,9 +331,15 @@ void print(const char* name, const Result& r) {
   std::printf(" max ping gap=%.2f s\n", r.max_ping_gap_us / 1e6);
 }
 
+// Runs the scenario and prints its summary line under `name`.
+Result run_and_print(const char* name, const Scenario& sc) {
+  Result r = run(sc);
+  print(name, r);
+  return r;
+}
+
 TEST(FirmwareSil, BalancesFromTwoDegreesForSixtySeconds) {
-  const Result r = run(Scenario{});
-  print("2 deg, 60 s", r);
+  const Result r = run_and_print("2 deg, 60 s", Scenario{});
   ASSERT_TRUE(r.armed);
   ASSERT_TRUE(r.run);
   EXPECT_EQ(r.run->summary.outcome, motobalance::robot::RobotOutcome::kBalanced);
@@ -367,18 +375,21 @@ void expect_safe_stop_at(const Result& r, long reason, double after, double befo
   EXPECT_EQ(r.final_duty, 0);
 }
 
+// A push: `rate_deg_s` added to the lean rate once, at the first sample instant from t = 3 s on.
+std::function<double(double t, shim::World&)> push_at_3s(double rate_deg_s) {
+  return [rate_deg_s, pushed = false](double t, shim::World&) mutable {
+    if (t < 3.0 || pushed) return 0.0;
+    pushed = true;
+    return rate_deg_s * kDeg;
+  };
+}
+
 TEST(FirmwareSil, PushPastTheLeanLimitSwitchesTheMotorOff) {
   Scenario sc;
   sc.horizon = 6.0;
   sc.fall_angle_deg = 45.0;
-  bool pushed = false;
-  sc.inject = [&](double t, shim::World&) {
-    if (t < 3.0 || pushed) return 0.0;
-    pushed = true;
-    return 150.0 * kDeg;  // a shove of 150°/s at t = 3 s
-  };
-  const Result r = run(sc);
-  print("push 150 deg/s at 3 s", r);
+  sc.inject = push_at_3s(150.0);
+  const Result r = run_and_print("push 150 deg/s at 3 s", sc);
   ASSERT_TRUE(r.trip_t);
   EXPECT_EQ(r.trip_reason, 1);  // kLean
   EXPECT_GT(*r.trip_t, 3.0);
@@ -392,14 +403,8 @@ TEST(FirmwareSil, PushPastTheLeanLimitSwitchesTheMotorOff) {
 TEST(FirmwareSil, RecoversFromASmallPush) {
   Scenario sc;
   sc.horizon = 10.0;
-  bool pushed = false;
-  sc.inject = [&](double t, shim::World&) {
-    if (t < 3.0 || pushed) return 0.0;
-    pushed = true;
-    return 20.0 * kDeg;  // 20°/s at t = 3 s
-  };
-  const Result r = run(sc);
-  print("push 20 deg/s at 3 s", r);
+  sc.inject = push_at_3s(20.0);
+  const Result r = run_and_print("push 20 deg/s at 3 s", sc);
   ASSERT_TRUE(r.run);
   EXPECT_FALSE(r.trip_t);
   EXPECT_FALSE(r.fell);
@@ -415,8 +420,7 @@ TEST(FirmwareSil, LowBatterySwitchesTheMotorOff) {
     if (t >= 2.0) set_battery(3.0);  // below the 3.3 V cutoff from t = 2 s (the motor keeps its 12 V rail)
     return 0.0;
   };
-  const Result r = run(sc);
-  print("battery 3.0 V at 2 s", r);
+  const Result r = run_and_print("battery 3.0 V at 2 s", sc);
   ASSERT_TRUE(r.trip_t);
   EXPECT_EQ(r.trip_reason, 4);  // kBattery
   // The battery is read every 0.1 s and must stay low for 0.3 s.
@@ -435,8 +439,7 @@ TEST(FirmwareSil, LoopOverrunSwitchesTheMotorOff) {
     if (std::abs(t - 2.0) < 1e-9) w.now_us += 15000;
     return 0.0;
   };
-  const Result r = run(sc);
-  print("sketch stalled 15 ms at 2 s", r);
+  const Result r = run_and_print("sketch stalled 15 ms at 2 s", sc);
   ASSERT_TRUE(r.trip_t);
   EXPECT_EQ(r.trip_reason, 5);  // kOverrun
   EXPECT_TRUE(r.duty_zero_after_trip);
@@ -454,8 +457,7 @@ TEST(FirmwareSil, SlowI2cTransactionIsAFailedRead) {
     if (std::abs(t - 2.0) < 1e-9) w.i2c_stall_us = 25000;
     return 0.0;
   };
-  const Result r = run(sc);
-  print("I2C transaction 25 ms at 2 s", r);
+  const Result r = run_and_print("I2C transaction 25 ms at 2 s", sc);
   expect_safe_stop_at(r, 6, 1.99, 2.02);  // kImu, at the stalled tick itself
   EXPECT_EQ(r.watchdog_resets, 0);
 }
@@ -472,8 +474,7 @@ TEST(FirmwareSil, HungBusEndsInAWatchdogReset) {
     if (std::abs(t - 3.0) < 1e-9) w.i2c_stall_us = 2000000;  // 2 s: "for good"
     return 0.0;
   };
-  const Result r = run(sc);
-  print("I2C hangs at 3 s", r);
+  const Result r = run_and_print("I2C hangs at 3 s", sc);
   EXPECT_EQ(r.watchdog_resets, 1);
   ASSERT_TRUE(r.reset_t);
   EXPECT_GT(*r.reset_t, 3.0);
@@ -514,14 +515,7 @@ void expect_within_v_max(const Result& r) {
 }
 // A safe stop: tripped for `reason`, duty 0 on every line after the trip and at the end.
 void expect_safe_stop(const Result& r, long reason, double after, double before) {
-  ASSERT_TRUE(r.trip_t);
-  EXPECT_EQ(r.trip_reason, reason);
-  // The line's time is in whole milliseconds, the release in microseconds: a trip at `after` can
-  // read up to 1 ms earlier.
-  EXPECT_GE(*r.trip_t, after - 1e-3);
-  EXPECT_LT(*r.trip_t, before);
-  EXPECT_TRUE(r.duty_zero_after_trip);
-  EXPECT_EQ(r.final_duty, 0);
+  expect_safe_stop_at(r, reason, after, before);
   expect_within_v_max(r);
 }
 void expect_balanced(const Result& r, double horizon) {
@@ -534,67 +528,66 @@ void expect_balanced(const Result& r, double horizon) {
 }
 bool at(double t, double t0) { return std::abs(t - t0) < 1e-9; }
 
-// One burst read with a wrong lean of 40° (a corrupted Euler word): the lean limit sees it.
-TEST(FirmwareSil, ImuAngleSpikeTripsOnTheLeanLimit) {
+// A fault injected at 3 s that must end in a safe stop: 2 s more, the robot free to fall to 45°
+// after the trip (the motor is off, so nothing holds it).
+Scenario stopping_fault(std::function<void(double t, shim::World&)> corrupt) {
   Scenario sc;
   sc.fault_t = 3.0;
   sc.horizon = 5.0;
   sc.fall_angle_deg = 45.0;
-  sc.corrupt = [](double t, shim::World&) {
-    if (at(t, 3.0)) set_imu(40.0 * kDeg, 0.0);
-  };
-  const Result r = run(sc);
-  print("IMU lean spike 40 deg, 1 sample at 3 s", r);
+  sc.corrupt = std::move(corrupt);
+  return sc;
+}
+// A fault injected at 3 s that the robot must ride: 5 s more to show it balances again.
+Scenario ridden_fault(std::function<void(double t, shim::World&)> corrupt) {
+  Scenario sc;
+  sc.fault_t = 3.0;
+  sc.horizon = 8.0;
+  sc.corrupt = std::move(corrupt);
+  return sc;
+}
+
+// One burst read with a wrong lean of 40° (a corrupted Euler word): the lean limit sees it.
+TEST(FirmwareSil, ImuAngleSpikeTripsOnTheLeanLimit) {
+  const Result r =
+      run_and_print("IMU lean spike 40 deg, 1 sample at 3 s", stopping_fault([](double t, shim::World&) {
+                      if (at(t, 3.0)) set_imu(40.0 * kDeg, 0.0);
+                    }));
   expect_safe_stop(r, 1, 2.99, 3.02);
 }
 
 // Three burst reads with a lean rate of +500 °/s (the lean itself plausible): the state feedback
 // saturates at the duty limit for those ticks, and the robot recovers.
 TEST(FirmwareSil, ImuRateSpikeSaturatesBrieflyAndBalances) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 8.0;
   double theta = 0;
-  sc.corrupt = [&](double t, shim::World& w) {
-    if (t > 2.995 && t < 3.025) {
-      theta = int16_t(w.bno_regs[0x1C] | (w.bno_regs[0x1D] << 8)) / 16.0 * kDeg;
-      set_imu(theta, 500.0 * kDeg);
-    }
-  };
-  const Result r = run(sc);
-  print("IMU rate spike 500 deg/s, 3 samples at 3 s", r);
+  const Result r =
+      run_and_print("IMU rate spike 500 deg/s, 3 samples at 3 s", ridden_fault([&](double t, shim::World& w) {
+                      if (t > 2.995 && t < 3.025) {
+                        theta = int16_t(w.bno_regs[0x1C] | (w.bno_regs[0x1D] << 8)) / 16.0 * kDeg;
+                        set_imu(theta, 500.0 * kDeg);
+                      }
+                    }));
   expect_balanced(r, 8.0);
 }
 
 // The BNO055 keeps returning the registers of t = 3 s (a hung fusion core, a bus repeating the last
 // bytes) for 0.3 s: nothing else is wrong with the reads, so only the freshness check sees it.
 TEST(FirmwareSil, FrozenImuSwitchesTheMotorOff) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 5.0;
-  sc.fall_angle_deg = 45.0;
   uint8_t frozen[128];
-  sc.corrupt = [&](double t, shim::World& w) {
-    if (at(t, 3.0)) std::copy(w.bno_regs, w.bno_regs + 128, frozen);
-    if (t > 3.0 && t < 3.3) std::copy(frozen, frozen + 128, w.bno_regs);
-  };
-  const Result r = run(sc);
-  print("IMU frozen 0.3 s at 3 s", r);
+  const Result r = run_and_print("IMU frozen 0.3 s at 3 s", stopping_fault([&](double t, shim::World& w) {
+                                   if (at(t, 3.0)) std::copy(w.bno_regs, w.bno_regs + 128, frozen);
+                                   if (t > 3.0 && t < 3.3) std::copy(frozen, frozen + 128, w.bno_regs);
+                                 }));
   expect_safe_stop(r, 7, 3.09, 3.11);  // 0.1 s of identical samples
 }
 
 // A 50 ms freeze (5 repeated reads) is below the 0.1 s bound: the robot keeps balancing.
 TEST(FirmwareSil, ShortImuFreezeIsRidden) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 8.0;
   uint8_t frozen[128];
-  sc.corrupt = [&](double t, shim::World& w) {
-    if (at(t, 3.0)) std::copy(w.bno_regs, w.bno_regs + 128, frozen);
-    if (t > 3.0 && t < 3.045) std::copy(frozen, frozen + 128, w.bno_regs);
-  };
-  const Result r = run(sc);
-  print("IMU frozen 50 ms at 3 s", r);
+  const Result r = run_and_print("IMU frozen 50 ms at 3 s", ridden_fault([&](double t, shim::World& w) {
+                                   if (at(t, 3.0)) std::copy(w.bno_regs, w.bno_regs + 128, frozen);
+                                   if (t > 3.0 && t < 3.045) std::copy(frozen, frozen + 128, w.bno_regs);
+                                 }));
   expect_balanced(r, 8.0);
 }
 
@@ -602,14 +595,10 @@ TEST(FirmwareSil, ShortImuFreezeIsRidden) {
 // far beyond the wheel's 632 rad/s no-load speed. That tick keeps the previous ω; the next count
 // confirms the jump, which becomes the new baseline. No tick sees the jump.
 TEST(FirmwareSil, EncoderJumpIsIgnoredAndBalances) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 8.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (t > 2.995) w.encoder_count += 5000;
-  };
-  const Result r = run(sc);
-  print("encoder jump +5000 counts at 3 s", r);
+  const Result r =
+      run_and_print("encoder jump +5000 counts at 3 s", ridden_fault([](double t, shim::World& w) {
+                      if (t > 2.995) w.encoder_count += 5000;
+                    }));
   expect_balanced(r, 8.0);
   EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
 }
@@ -617,29 +606,18 @@ TEST(FirmwareSil, EncoderJumpIsIgnoredAndBalances) {
 // One failed carrier read at 3 s: the library returns garbage (the shim's arbitrary 32-bit value)
 // for the count. The count is rejected, ω is held for that tick, and the robot balances on.
 TEST(FirmwareSil, FailedCarrierReadIsIgnored) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 8.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (at(t, 3.0)) w.carrier_fail_reads = 1;
-  };
-  const Result r = run(sc);
-  print("carrier read fails once at 3 s", r);
+  const Result r = run_and_print("carrier read fails once at 3 s", ridden_fault([](double t, shim::World& w) {
+                                   if (at(t, 3.0)) w.carrier_fail_reads = 1;
+                                 }));
   expect_balanced(r, 8.0);
   EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
 }
 
 // Every carrier read fails from 3 s: three ticks without a usable count stop the motor (reason 8).
 TEST(FirmwareSil, FailingCarrierSwitchesTheMotorOff) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 5.0;
-  sc.fall_angle_deg = 45.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (at(t, 3.0)) w.carrier_fail_reads = -1;
-  };
-  const Result r = run(sc);
-  print("carrier reads fail from 3 s", r);
+  const Result r = run_and_print("carrier reads fail from 3 s", stopping_fault([](double t, shim::World& w) {
+                                   if (at(t, 3.0)) w.carrier_fail_reads = -1;
+                                 }));
   expect_safe_stop(r, 8, 3.01, 3.04);
   EXPECT_LT(r.max_abs_omega_mrad_s, 1263000);
 }
@@ -647,12 +625,9 @@ TEST(FirmwareSil, FailingCarrierSwitchesTheMotorOff) {
 // The host stops reading the serial port from 3 s to 4 s: the USB buffer fills, and a blocking
 // write would stall the loop for 70 ms. The lines are dropped and counted; the robot balances.
 TEST(FirmwareSil, HostThatStopsReadingNeverBlocksTheLoop) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 8.0;
-  sc.corrupt = [](double t, shim::World& w) { w.serial_host_reading = !(t >= 3.0 && t < 4.0); };
-  const Result r = run(sc);
-  print("host stops reading 1 s at 3 s", r);
+  const Result r = run_and_print("host stops reading 1 s at 3 s", ridden_fault([](double t, shim::World& w) {
+                                   w.serial_host_reading = !(t >= 3.0 && t < 4.0);
+                                 }));
   expect_balanced(r, 8.0);
   EXPECT_EQ(r.serial_blocked, 0);
   EXPECT_EQ(r.watchdog_resets, 0);
@@ -809,43 +784,26 @@ TEST(FirmwareSil, ImuModeAndCalibrationKeptInFlash) {
 // The registers are integers, so the bus cannot deliver a NaN: it is injected where they become
 // floats (the sketch's MOTOBALANCE_MEASUREMENT_HOOK sets θ = NaN for one sample).
 TEST(FirmwareSil, NonFiniteMeasurementSwitchesTheMotorOff) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 5.0;
-  sc.fall_angle_deg = 45.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (at(t, 3.0)) w.measurement_nan = 1;
-  };
-  const Result r = run(sc);
-  print("NaN lean, 1 sample at 3 s", r);
+  const Result r = run_and_print("NaN lean, 1 sample at 3 s", stopping_fault([](double t, shim::World& w) {
+                                   if (at(t, 3.0)) w.measurement_nan = 1;
+                                 }));
   expect_safe_stop(r, 2, 2.99, 3.02);
 }
 
 // One failed burst read (requestFrom returns 0 bytes, a NACK or timeout) trips at once.
 TEST(FirmwareSil, FailedImuReadSwitchesTheMotorOff) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 5.0;
-  sc.fall_angle_deg = 45.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (at(t, 3.0)) w.i2c_fail_reads = 1;
-  };
-  const Result r = run(sc);
-  print("I2C read fails once at 3 s", r);
+  const Result r = run_and_print("I2C read fails once at 3 s", stopping_fault([](double t, shim::World& w) {
+                                   if (at(t, 3.0)) w.i2c_fail_reads = 1;
+                                 }));
   expect_safe_stop(r, 6, 2.99, 3.02);
 }
 
 // One failed register-pointer write (endTransmission returns 4, a bus timeout) trips at once too.
 TEST(FirmwareSil, FailedImuAddressWriteSwitchesTheMotorOff) {
-  Scenario sc;
-  sc.fault_t = 3.0;
-  sc.horizon = 5.0;
-  sc.fall_angle_deg = 45.0;
-  sc.corrupt = [](double t, shim::World& w) {
-    if (at(t, 3.0)) w.i2c_fail_tx = 1;
-  };
-  const Result r = run(sc);
-  print("I2C endTransmission fails once at 3 s", r);
+  const Result r =
+      run_and_print("I2C endTransmission fails once at 3 s", stopping_fault([](double t, shim::World& w) {
+                      if (at(t, 3.0)) w.i2c_fail_tx = 1;
+                    }));
   expect_safe_stop(r, 6, 2.99, 3.02);
 }
 

@@ -18,6 +18,8 @@
 
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
+#include "support/studies.hpp"
+#include "support/temp_dir_test.hpp"
 
 namespace {
 
@@ -26,12 +28,7 @@ using motobalance::testing::CliRun;
 
 CliRun run(const std::string& args) { return motobalance::testing::run_cli(args); }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return motobalance::testing::read_text(p); }
 
 std::vector<std::string> names(const fs::path& dir) {
   std::vector<std::string> out;
@@ -40,42 +37,20 @@ std::vector<std::string> names(const fs::path& dir) {
   return out;
 }
 
-class CliOutput : public ::testing::Test {
+class CliOutput : public motobalance::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = motobalance::testing::fresh_temp_dir(
-        "cli_output", ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  CliOutput() : TempDirTest("cli_output") {}
   std::string at(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 const std::string kLqr = "design lqr --Q 1,1,1 --R 0.01 ";
 
 // A small study (one LQR), so that the commands that run a whole study are quick.
-const char* kStudy = R"(
-[study]
-name = "output test"
-grid = 0.01
-ts = 0.01
-
-[[design]]
-id = "lqr.case2"
-kind = "lqr"
-Q = [[100, 0, 0], [0, 0.25, 0], [0, 0, 1e-5]]
-R = [[0.0069]]
-)";
+const std::string kStudy = motobalance::testing::lqr_case2_study("output test");
 
 // Runs the CLI with its standard output on /dev/full; returns the status and the standard error.
 CliRun run_to_full(const std::string& args) {
-  const std::string cmd = std::string(MOTOBALANCE_CLI) + " " + args + " 2>&1 >/dev/full";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string err;
-  char buf[512];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) err.append(buf, n);
-  const int rc = pclose(p);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, err};
+  return motobalance::testing::run_cli_redirected(args, "2>&1 >/dev/full");
 }
 
 // Every file under `dir` with its content, by relative path.

@@ -19,6 +19,7 @@
 #include "motobalance/study/verdict.hpp"
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
+#include "support/studies.hpp"
 
 namespace {
 
@@ -184,18 +185,7 @@ TEST(CliRun, BadOptionsExitTwoAndWriteNothing) {
 // The verdict's own run from 2° (its `from_2deg`), under the kit profile with its noise: run_variant
 // with the same study, profile, period, horizon and seed gives the same run, variant by variant.
 TEST(RunVariant, RepeatsTheVerdictsRunFromTwoDegrees) {
-  const char* study_text = R"(
-[study]
-name = "run test"
-grid = 0.01
-ts = 0.01
-
-[[design]]
-id = "lqr.case2"
-kind = "lqr"
-Q = [[100, 0, 0], [0, 0.25, 0], [0, 0, 1e-5]]
-R = [[0.0069]]
-)";
+  const std::string study_text = motobalance::testing::lqr_case2_study("run test");
   const plant::RobotSource robot = plant::builtin_robot();
   study::VerdictOptions vo;
   vo.profile = "kit";

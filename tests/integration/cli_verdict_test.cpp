@@ -17,6 +17,7 @@
 #include "motobalance/study/verdict.hpp"
 #include "support/cli_runner.hpp"
 #include "support/oracle.hpp"
+#include "support/studies.hpp"
 
 namespace {
 
@@ -27,18 +28,7 @@ using motobalance::testing::CliRun;
 constexpr double kDeg = 0.017453292519943295;
 
 // Two designs of the thesis study: the LQR of §4.5 (printed weights) and a placement.
-const char* kStudy = R"(
-[study]
-name = "verdict test"
-grid = 0.01
-ts = 0.01
-
-[[design]]
-id = "lqr.case2"
-kind = "lqr"
-Q = [[100, 0, 0], [0, 0.25, 0], [0, 0, 1e-5]]
-R = [[0.0069]]
-
+const std::string kStudy = motobalance::testing::lqr_case2_study("verdict test") + R"(
 [[design]]
 id = "place.case1"
 kind = "place"

@@ -18,18 +18,14 @@
 #include <thread>
 
 #include "support/cli_runner.hpp"
+#include "support/temp_dir_test.hpp"
 
 namespace motobalance::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return motobalance::testing::read_text(p); }
 
 void put(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
@@ -50,14 +46,9 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
-class OutputTest : public ::testing::Test {
+class OutputTest : public motobalance::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = motobalance::testing::fresh_temp_dir(
-        "io", ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  OutputTest() : TempDirTest("io") {}
 };
 
 TEST_F(OutputTest, NewAndExistingRegularFilesAreReplacedWhole) {
