@@ -28,12 +28,7 @@ using namespace motobalance;
 
 constexpr double kDeg = 0.017453292519943295;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return motobalance::testing::read_text(p); }
 
 std::vector<std::vector<double>> csv_rows(const std::string& text, std::string* header) {
   std::istringstream in(text);

@@ -8,18 +8,14 @@
 
 #include "../design/thesis_plant.hpp"
 #include "motobalance/core/error.hpp"
+#include "support/polynomial.hpp"
 
 namespace motobalance::analysis {
 namespace {
 
 using lti::Polynomial;
 
-Polynomial poly(std::initializer_list<double> c) {
-  Polynomial p(static_cast<Eigen::Index>(c.size()));
-  Eigen::Index i = 0;
-  for (double v : c) p(i++) = v;
-  return p;
-}
+using motobalance::testing::poly;
 
 TEST(Frequency, FirstOrderLagIsAnalytic) {
   const auto g = lti::tf(poly({2.0}), poly({1.0, 1.0}));  // 2 / (s + 1)

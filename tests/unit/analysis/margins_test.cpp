@@ -10,6 +10,7 @@
 #include "../design/thesis_plant.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/interconnect.hpp"
+#include "support/polynomial.hpp"
 
 namespace motobalance::analysis {
 namespace {
@@ -17,12 +18,7 @@ namespace {
 using lti::Polynomial;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-Polynomial poly(std::initializer_list<double> c) {
-  Polynomial p(static_cast<Eigen::Index>(c.size()));
-  Eigen::Index i = 0;
-  for (double v : c) p(i++) = v;
-  return p;
-}
+using motobalance::testing::poly;
 
 TEST(Margin, ThirdOrderWithIntegrator) {
   // L = K / (s (s + 1)(s + 2)): phase -180 at w = sqrt(2), where |L| = K / 6.

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "motobalance/core/error.hpp"
+#include "support/polynomial.hpp"
 #include "thesis_plant.hpp"
 
 namespace motobalance::design {
@@ -16,12 +17,7 @@ namespace {
 using lti::Polynomial;
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-Polynomial poly(std::initializer_list<double> c) {
-  Polynomial p(static_cast<Eigen::Index>(c.size()));
-  Eigen::Index i = 0;
-  for (double v : c) p(i++) = v;
-  return p;
-}
+using motobalance::testing::poly;
 
 // |L(j wc)| = 1 and arg(-L(j wc)) = PM, evaluated independently of the tuner's own report.
 void expect_targets(const lti::TransferFunction& G, const PidtuneResult& r, double wc, double pm) {

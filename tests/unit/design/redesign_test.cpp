@@ -11,6 +11,7 @@
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/c2d.hpp"
 #include "support/oracle.hpp"
+#include "thesis_plant.hpp"
 
 namespace motobalance::design {
 namespace {
@@ -82,17 +83,9 @@ TEST(Redesign, MapPoles) {
   EXPECT_THROW(map_poles(Vector(Vector::Constant(1, INFINITY)), 0.01), InvalidArgument);
 }
 
-lti::StateSpace thesis_plant() {
-  Matrix A(3, 3), B(3, 1), C(1, 3);
-  A << 0.0, 1.0, 0.0, 96.524, 0.0, 0.0194, -96.524, 0.0, -0.667;
-  B << 0.0, -1.0235, 34.7743;
-  C << 1.0, 0.0, 0.0;
-  return lti::ss(A, B, C, Matrix::Zero(1, 1));
-}
-
 TEST(Redesign, DlqrTendsToTheContinuousGain) {
   // Same Q, R: K_d(Ts) = K_c + O(Ts).
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   Matrix Q = Matrix::Zero(3, 3);
   Q.diagonal() << 100.0, 0.25, 1e-5;
   const Matrix R = Matrix::Constant(1, 1, 0.000069);
@@ -105,7 +98,7 @@ TEST(Redesign, DlqrTendsToTheContinuousGain) {
 }
 
 TEST(Redesign, ZohWithInputDelay) {
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   const double Ts = 0.01;
   const lti::StateSpace Pd = lti::c2d(P, Ts);
   const lti::StateSpace Pa = zoh_with_input_delay(P, Ts);
@@ -128,7 +121,7 @@ TEST(Redesign, ZohWithInputDelay) {
 }
 
 TEST(Redesign, ObserversPlaceTheMappedPoles) {
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   const CVector s = (CVector(3) << -98.35, -98.16, -6.475).finished();
   // Two observer poles 2e-4 apart in z make the eigenvalues sensitive (about 1e4 eps ||A||).
   for (double Ts : {0.001, 0.01}) {
@@ -161,7 +154,7 @@ TEST(DiscreteProcessNoise, ScalarClosedForm) {
 }
 
 TEST(DiscreteProcessNoise, MatrixPropertiesAndLimits) {
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   const Matrix Qn = Matrix::Identity(3, 3) * 0.01;
   // Ts -> 0: Qd = G Qn G' Ts + O(Ts^2).
   const double Ts = 1e-6;
@@ -182,7 +175,7 @@ TEST(DiscreteProcessNoise, MatrixPropertiesAndLimits) {
 TEST(Kalmd, TendsToTheContinuousFilter) {
   // Qd ~ Qn Ts and Rd = Rn / Ts make the sampled filter's poles e^{s Ts} with s -> the
   // continuous lqe poles (thesis eq. (5.17): Qn = diag(1e-5, 1e-4, 1e-4), Rn = 1e-7).
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   Matrix Qn = Matrix::Zero(3, 3);
   Qn.diagonal() << 1e-5, 1e-4, 1e-4;
   const Matrix Rn = Matrix::Constant(1, 1, 1e-7);
@@ -203,7 +196,7 @@ TEST(Kalmd, TendsToTheContinuousFilter) {
 }
 
 TEST(Redesign, Errors) {
-  const lti::StateSpace P = thesis_plant();
+  const lti::StateSpace P = testing::thesis_plant_ss();
   const lti::StateSpace Pd = lti::c2d(P, 0.01);
   const Matrix Q = Matrix::Identity(3, 3), R = Matrix::Constant(1, 1, 0.01);
   const CVector poles = (CVector(3) << -1.0, -2.0, -3.0).finished();

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "motobalance/core/error.hpp"
+#include "support/polynomial.hpp"
 #include "thesis_plant.hpp"
 
 namespace motobalance::design {
@@ -16,12 +17,7 @@ namespace {
 using lti::Polynomial;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Polynomial poly(std::initializer_list<double> c) {
-  Polynomial p(static_cast<Eigen::Index>(c.size()));
-  Eigen::Index i = 0;
-  for (double v : c) p(i++) = v;
-  return p;
-}
+using motobalance::testing::poly;
 
 TEST(ZieglerNichols, Table32Rules) {
   const double Ku = -10.0, Pu = 2.0;

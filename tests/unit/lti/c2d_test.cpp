@@ -12,6 +12,7 @@
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/lti/interconnect.hpp"
 #include "support/oracle.hpp"
+#include "support/polynomial.hpp"
 
 namespace motobalance::lti {
 namespace {
@@ -19,12 +20,7 @@ namespace {
 using testing::load_oracle;
 using testing::matrix_of;
 
-Polynomial poly(std::initializer_list<double> c) {
-  Polynomial p(static_cast<Eigen::Index>(c.size()));
-  Eigen::Index i = 0;
-  for (double v : c) p(i++) = v;
-  return p;
-}
+using motobalance::testing::poly;
 
 // Coefficients of num/den after normalizing to a monic denominator, compared entrywise.
 void expect_tf_near(const TransferFunction& g, const Polynomial& num, const Polynomial& den, double tol) {
