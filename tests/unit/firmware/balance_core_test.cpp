@@ -322,14 +322,20 @@ LoopInput tick(uint32_t t, int16_t roll_lsb, int32_t count = 0, float vb = 3.7f)
   return in;
 }
 
+// The loop of the tests below: u = 1000 θ (saturates at once) on the kit's 10 ms tick and 12 V
+// limit, the start copied from the measurement; `ramp_us` 0 is no soft start.
+BalanceLoop<Sf> saturating_loop(const SensorConfig& sc, uint32_t ramp_us = 0, bool delay_aware = false) {
+  const GainsInfo g{0.01f, 10000, 12.0f, 3, delay_aware, &copy_start};
+  const Sf::Params p{{-1000.0f, 0.0f, 0.0f}, 12.0f};
+  SafetyConfig c;
+  c.ramp_us = ramp_us;
+  return BalanceLoop<Sf>(g, p, c, sc);
+}
+
 TEST(FirmwareBalanceLoop, SoftStartSaturationAndDuty) {
-  const GainsInfo g{0.01f, 10000, 12.0f, 3, false, &copy_start};
-  Sf::Params p{{-1000.0f, 0.0f, 0.0f}, 12.0f};  // u = 1000 θ: saturates at once
   SensorConfig sc;
   sc.motor_sign = -1;
-  SafetyConfig c;
-  c.ramp_us = 500000;
-  BalanceLoop<Sf> loop(g, p, c, sc);
+  BalanceLoop<Sf> loop = saturating_loop(sc, 500000);
   uint32_t t = 0;
   LoopOutput out{};
   for (; !out.armed; t += 10000) out = loop.step(tick(t, 16));  // θ = 1°
@@ -359,16 +365,12 @@ TEST(FirmwareBalanceLoop, SoftStartSaturationAndDuty) {
 // the count as the carrier returned it and the duty as M3 got it (motor_sign applied); a failed
 // burst keeps the previous burst's words.
 TEST(FirmwareBalanceLoop, RawTelemetryIsWhatTheBoardReadAndWrote) {
-  const GainsInfo g{0.01f, 10000, 12.0f, 3, false, &copy_start};
-  Sf::Params p{{-1000.0f, 0.0f, 0.0f}, 12.0f};
   SensorConfig sc;
   sc.lean_euler_index = 2;  // pitch
   sc.lean_sign = -1;
   sc.rate_gyro_index = 0;  // X
   sc.motor_sign = -1;
-  SafetyConfig c;
-  c.ramp_us = 0;
-  BalanceLoop<Sf> loop(g, p, c, sc);
+  BalanceLoop<Sf> loop = saturating_loop(sc);
   uint32_t t = 0;
   LoopOutput out{};
   auto in_at = [](uint32_t t, int16_t pitch, int16_t gyro_x, int32_t count) {
@@ -403,11 +405,7 @@ TEST(FirmwareBalanceLoop, RawTelemetryIsWhatTheBoardReadAndWrote) {
 }
 
 TEST(FirmwareBalanceLoop, DelayAwareCommandGoesOutAtTheNextTick) {
-  const GainsInfo g{0.01f, 10000, 12.0f, 3, true, &copy_start};
-  Sf::Params p{{-1000.0f, 0.0f, 0.0f}, 12.0f};
-  SafetyConfig c;
-  c.ramp_us = 0;
-  BalanceLoop<Sf> loop(g, p, c, SensorConfig());
+  BalanceLoop<Sf> loop = saturating_loop(SensorConfig(), 0, /*delay_aware=*/true);
   uint32_t t = 0;
   LoopOutput out{};
   for (; !out.armed; t += 10000) out = loop.step(tick(t, 0));
@@ -423,11 +421,7 @@ TEST(FirmwareBalanceLoop, DelayAwareCommandGoesOutAtTheNextTick) {
 // The same 12 bytes every tick (tick() without its toggling word): the loop tells the supervisor,
 // which stops the motor when the sample read at the first running step is still read 0.1 s later.
 TEST(FirmwareBalanceLoop, FrozenImuSampleTrips) {
-  const GainsInfo g{0.01f, 10000, 12.0f, 3, false, &copy_start};
-  Sf::Params p{{-1000.0f, 0.0f, 0.0f}, 12.0f};
-  SafetyConfig c;
-  c.ramp_us = 0;
-  BalanceLoop<Sf> loop(g, p, c, SensorConfig());
+  BalanceLoop<Sf> loop = saturating_loop(SensorConfig());
   uint32_t t = 0;
   LoopOutput out{};
   for (; !out.armed; t += 10000) out = loop.step(tick(t, 16));

@@ -9,34 +9,16 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/motorcycle.hpp"
+#include "support/robot_file.hpp"
 
 namespace motobalance::plant {
 namespace {
 
 const std::string kRoot = MOTOBALANCE_SOURCE_DIR;
 
-std::string message_of(const std::string& text) {
-  try {
-    parse_robot_file(text, "test.toml");
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string message_of(const std::string& text) { return testing::robot_file_error(text, "test.toml"); }
 
-const char* kGood = R"([robot]
-m_r = 0.2948
-m_w = 0.0695
-l_AB = 0.065
-l_AC = 0.13
-I_r_B = 4.46e-4
-I_w_C = 8.68e-5
-K_e = 0.019
-K_t = 0.019
-R_m = 6.48
-g = 9.81
-V_max = 12
-)";
+const std::string& kGood = testing::kKitRobotTable;
 
 TEST(RobotFile, ShippedKitFileEqualsBuiltIn) {
   const RobotSource s = load_robot_file(kRoot + "/robots/arduino-kit-rev2.toml");
