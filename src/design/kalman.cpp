@@ -27,12 +27,19 @@ void check_noise(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, con
                              "Qn", "Rn", "Nn");
 }
 
-// The filter's Riccati equation is the regulator's on (A', C'); its failure is told in the
-// filter's terms, since "(A, B)" in the regulator's message would mean (A', C').
-template <class Solve>
-RiccatiResult dual_riccati(const MatrixRef& A, const MatrixRef& C, Solve&& solve) {
+// care or dare with the cross weight: the regulator's equation the filter's is the dual of.
+using RegulatorEquation = RiccatiResult (*)(const MatrixRef&, const MatrixRef&, const MatrixRef&,
+                                            const MatrixRef&, const MatrixRef&);
+
+// The filter's Riccati equation is the regulator's on (A', C') with the weights G Qn G', Rn and
+// G Nn; its failure is told in the filter's terms, since "(A, B)" in the regulator's message would
+// mean (A', C').
+RiccatiResult dual_riccati(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
+                           const MatrixRef& Rn, const MatrixRef& Nn, RegulatorEquation solve) {
+  check_noise(A, G, C, Qn, Rn, Nn);
+  const Matrix GQG = detail::symmetrize(G * Qn * G.transpose());
   try {
-    return solve();
+    return solve(A.transpose(), C.transpose(), GQG, Rn, G * Nn);
   } catch (const NoSolution& e) {
     if (!analysis::is_controllable(A.transpose(), C.transpose())) {
       throw NoSolution(
@@ -44,6 +51,18 @@ RiccatiResult dual_riccati(const MatrixRef& A, const MatrixRef& C, Solve&& solve
   }
 }
 
+// The filter (LqeResult or DlqeResult) whose gain and covariance are the dual regulator's
+// solution `r`: L = K', P = S, with the estimator's poles eig(A - L C).
+template <class Filter>
+Filter filter_of(const MatrixRef& A, const MatrixRef& C, const RiccatiResult& r) {
+  Filter out;
+  out.L = r.K.transpose();
+  out.P = r.S;
+  out.estimator_poles = detail::eigenvalues(A - out.L * C);
+  out.residual = r.residual;
+  return out;
+}
+
 }  // namespace
 
 LqeResult lqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
@@ -53,16 +72,7 @@ LqeResult lqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const 
 
 LqeResult lqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
               const MatrixRef& Rn, const MatrixRef& Nn) {
-  check_noise(A, G, C, Qn, Rn, Nn);
-  const Matrix GQG = detail::symmetrize(G * Qn * G.transpose());
-  const RiccatiResult r =
-      dual_riccati(A, C, [&] { return care(A.transpose(), C.transpose(), GQG, Rn, G * Nn); });
-  LqeResult out;
-  out.L = r.K.transpose();
-  out.P = r.S;
-  out.estimator_poles = detail::eigenvalues(A - out.L * C);
-  out.residual = r.residual;
-  return out;
+  return filter_of<LqeResult>(A, C, dual_riccati(A, G, C, Qn, Rn, Nn, &care));
 }
 
 DlqeResult dlqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
@@ -72,19 +82,11 @@ DlqeResult dlqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, cons
 
 DlqeResult dlqe(const MatrixRef& A, const MatrixRef& G, const MatrixRef& C, const MatrixRef& Qn,
                 const MatrixRef& Rn, const MatrixRef& Nn) {
-  check_noise(A, G, C, Qn, Rn, Nn);
-  const Matrix GQG = detail::symmetrize(G * Qn * G.transpose());
-  const RiccatiResult r =
-      dual_riccati(A, C, [&] { return dare(A.transpose(), C.transpose(), GQG, Rn, G * Nn); });
-  DlqeResult out;
-  out.P = r.S;
-  out.L = r.K.transpose();
+  DlqeResult out = filter_of<DlqeResult>(A, C, dual_riccati(A, G, C, Qn, Rn, Nn, &dare));
   const Matrix W = detail::symmetrize(C * out.P * C.transpose() + Rn);
   // M = P C' W^{-1}  <=>  W M' = C P.
   out.M = W.ldlt().solve(C * out.P).transpose();
   out.Z = detail::symmetrize(out.P - out.M * C * out.P);
-  out.estimator_poles = detail::eigenvalues(A - out.L * C);
-  out.residual = r.residual;
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -422,28 +423,70 @@ Candidate care_schur(const Scaled& s) {
   return Candidate{s, solution_from_basis(U.leftCols(n), "care", boundary), boundary};
 }
 
+// The result in the original coordinates from the solution S in the scaled ones `s` (dare's
+// equation when `discrete`, else care's): its gain, the closed loop's poles and the residual of
+// the original equation, refused (require_solution) unless the closed loop is stable.
+RiccatiResult checked_result(const Scaled& s, const Matrix& S, bool discrete, const MatrixRef& A,
+                             const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R, const MatrixRef& N,
+                             std::string_view what, const std::string& boundary) {
+  RiccatiResult out;
+  out.K = unscale_gain(s, discrete ? gain_d(s.A, s.B, s.R, s.N, S) : gain_c(s.B, s.R, s.N, S));
+  out.S = unscale_solution(s, S);
+  out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
+  out.residual = (discrete ? residual_d(A, B, Q, R, N, out.S) : residual_c(A, B, Q, R, N, out.S)).relative();
+  require_solution(out, discrete, what, boundary);
+  return out;
+}
+
+// Checks the data (detail::check_riccati_data); the result of the problem without states (a 0 x 0
+// S, an m x 0 K), or nothing when there is an equation to solve.
+std::optional<RiccatiResult> checked_empty(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q,
+                                           const MatrixRef& R, const MatrixRef& N) {
+  detail::check_riccati_data(A, B, Q, R, N);
+  if (A.rows() != 0) return std::nullopt;
+  return RiccatiResult{Matrix(0, 0), Matrix(B.cols(), 0), CVector(0), 0.0};
+}
+
+// How a pencil's refusal is told: "<what>: no stabilizing solution: <pencil> has k eigenvalues
+// <region>, not n<hint>; <boundary>".
+struct PencilNames {
+  std::string_view what, pencil, region, hint;
+};
+
+// A solution in the scaled coordinates and the eigenvalue nearest the stability boundary.
+struct PencilSolution {
+  Matrix S;
+  std::string boundary;
+};
+
+// The stabilizing solution of the pencil `build` makes of `s` by ordered QZ, the eigenvalues
+// `select` picks (the stable ones, n of them when a solution exists) first, S = Z21 Z11^-1.
+PencilSolution solve_pencil(const Scaled& s, Eigen::Index n, PencilBuilder build, LAPACK_D_SELECT3 select,
+                            bool discrete, const PencilNames& names) {
+  Matrix F2, E2;
+  build(s, F2, E2);
+  const OrderedQz q =
+      ordered_qz(std::move(F2), std::move(E2), select, fmt::format("{}: {}", names.what, names.pencil));
+  const lapack_int sdim = q.selected;
+  std::string boundary = describe(nearest_to_boundary(q.ar, q.ai, q.be, discrete), discrete);
+  if (sdim != static_cast<lapack_int>(n)) {
+    throw NoSolution(fmt::format("{}: no stabilizing solution: {} has {} eigenvalues {}, not {}{}; {}",
+                                 names.what, names.pencil, sdim, names.region, n, names.hint, boundary));
+  }
+  Matrix S = solution_from_basis(q.Z.leftCols(n), names.what, boundary);
+  return PencilSolution{std::move(S), std::move(boundary)};
+}
+
 // The same subspace from the compressed extended pencil (hamiltonian_pencil) by ordered QZ
 // (dgges, left half-plane first), S = Z21 Z11^-1; the states scaled by the symplectic part of
 // dggbal's balance of the pencil, the inputs not scaled (an input scaling that brings a tiny R
 // to 1 inflates B and costs the small eigenvalues the accuracy the pencil is there to keep).
 Candidate care_pencil(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                       const MatrixRef& N) {
-  const Eigen::Index n = A.rows();
   const Scaled s = balance_pencil(hamiltonian_pencil, A, B, Q, R, N, Vector::Ones(B.cols()));
-  Matrix F2, E2;
-  hamiltonian_pencil(s, F2, E2);
-  const OrderedQz q =
-      ordered_qz(std::move(F2), std::move(E2), select_left_half_plane, "care: the Hamiltonian pencil");
-  const lapack_int sdim = q.selected;
-  const std::string boundary = describe(nearest_to_boundary(q.ar, q.ai, q.be, false), false);
-  if (sdim != static_cast<lapack_int>(n)) {
-    throw NoSolution(
-        fmt::format("care: no stabilizing solution: the Hamiltonian pencil has {} eigenvalues in the open "
-                    "left half-plane, "
-                    "not {}; {}",
-                    sdim, n, boundary));
-  }
-  return Candidate{s, solution_from_basis(q.Z.leftCols(n), "care", boundary), boundary};
+  PencilSolution p = solve_pencil(s, A.rows(), hamiltonian_pencil, select_left_half_plane, false,
+                                  {"care", "the Hamiltonian pencil", "in the open left half-plane", ""});
+  return Candidate{s, std::move(p.S), std::move(p.boundary)};
 }
 
 }  // namespace
@@ -464,9 +507,8 @@ RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
 
 RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                    const MatrixRef& N) {
-  detail::check_riccati_data(A, B, Q, R, N);
-  const Eigen::Index n = A.rows(), m = B.cols();
-  if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(m, 0), CVector(0), 0.0};
+  if (std::optional<RiccatiResult> none = checked_empty(A, B, Q, R, N)) return *std::move(none);
+  const Eigen::Index n = A.rows();
   const lapack_int n2 = static_cast<lapack_int>(2 * n);
 
   // Scaling: inputs to a unit-diagonal R, then the symplectic part of LAPACK's balance of H.
@@ -493,13 +535,7 @@ RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
         [&](const Matrix& X, const Matrix& res) {
           return detail::lyapunov_continuous(s.A - s.B * gain_c(s.B, s.R, s.N, X), -res);
         });
-    RiccatiResult out;
-    out.K = unscale_gain(s, gain_c(s.B, s.R, s.N, S));
-    out.S = unscale_solution(s, S);
-    out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
-    out.residual = residual_c(A, B, Q, R, N, out.S).relative();
-    require_solution(out, false, "care", c.boundary);
-    return out;
+    return checked_result(s, S, false, A, B, Q, R, N, "care", c.boundary);
   };
   try {
     return finish(care_schur(s));
@@ -522,27 +558,18 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
 
 RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                    const MatrixRef& N) {
-  detail::check_riccati_data(A, B, Q, R, N);
-  const Eigen::Index n = A.rows(), m = B.cols();
-  if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(m, 0), CVector(0), 0.0};
+  if (std::optional<RiccatiResult> none = checked_empty(A, B, Q, R, N)) return *std::move(none);
+  const Eigen::Index n = A.rows();
 
   // Scaling: inputs to a unit-diagonal R, then the symplectic part of LAPACK's balance of the
   // compressed pencil (its right scaling, which acts on [x; lambda]).
   const Scaled s = balance_pencil(symplectic_pencil, A, B, Q, R, N, input_scale(R));
-  Matrix F2, E2;
-  symplectic_pencil(s, F2, E2);
-  const OrderedQz q =
-      ordered_qz(std::move(F2), std::move(E2), select_inside_unit_circle, "dare: the symplectic pencil");
-  const lapack_int sdim = q.selected;
-  const std::string boundary = describe(nearest_to_boundary(q.ar, q.ai, q.be, true), true);
-  if (sdim != static_cast<lapack_int>(n)) {
-    throw NoSolution(
-        fmt::format("dare: no stabilizing solution: the symplectic pencil has {} eigenvalues inside the unit "
-                    "circle, not {} "
-                    "((A, B) has an uncontrollable or (A, Q) an unobservable mode on the circle); {}",
-                    sdim, n, boundary));
-  }
-  Matrix S = solution_from_basis(q.Z.leftCols(n), "dare", boundary);
+  PencilSolution p =
+      solve_pencil(s, n, symplectic_pencil, select_inside_unit_circle, true,
+                   {"dare", "the symplectic pencil", "inside the unit circle",
+                    " ((A, B) has an uncontrollable or (A, Q) an unobservable mode on the circle)"});
+  Matrix S = std::move(p.S);
+  const std::string& boundary = p.boundary;
 
   // Newton (Hewer) refinement: Ac' dS Ac - dS = -Res(S), mapped by the Cayley transform
   // F = (Ac - I)(Ac + I)^{-1} to the Lyapunov equation F' dS + dS F = -2 (Ac + I)^{-T} Res (Ac + I)^{-1}.
@@ -556,13 +583,7 @@ RiccatiResult dare(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, c
         return detail::lyapunov_continuous((Ac - I) * Minv, -2.0 * Minv.transpose() * res * Minv);
       });
 
-  RiccatiResult out;
-  out.K = unscale_gain(s, gain_d(s.A, s.B, s.R, s.N, S));
-  out.S = unscale_solution(s, S);
-  out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
-  out.residual = residual_d(A, B, Q, R, N, out.S).relative();
-  require_solution(out, true, "dare", boundary);
-  return out;
+  return checked_result(s, S, true, A, B, Q, R, N, "dare", boundary);
 }
 
 }  // namespace motobalance::design
