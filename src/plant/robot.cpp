@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/keys.hpp"
 #include "motobalance/plant/toml_read.hpp"
@@ -294,11 +295,8 @@ Provenance provenance(const RobotSource& robot, std::string_view key) {
 }
 
 RobotSource load_robot_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(fmt::format("{}: cannot open the robot file", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_robot_file(ss.str(), path.string());
+  std::ifstream in = detail::open_input(path, "robot file");
+  return parse_robot_file(detail::rest_of(in), path.string());
 }
 
 }  // namespace motobalance::plant

@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::plant {
@@ -239,12 +240,10 @@ TelemetryCapture read_telemetry(std::string_view text, const std::string& name) 
 }
 
 TelemetryCapture read_telemetry_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(fmt::format("{}: cannot open the telemetry capture", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::ifstream in = detail::open_input(path, "telemetry capture");
+  const std::string text = detail::rest_of(in);
   if (in.bad()) throw ParseError(fmt::format("{}: cannot read the telemetry capture", path.string()));
-  return read_telemetry(ss.str(), path.string());
+  return read_telemetry(text, path.string());
 }
 
 }  // namespace motobalance::plant
