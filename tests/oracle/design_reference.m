@@ -15,8 +15,7 @@ function design_reference ()
   c = thesis_cases ();
   for name = robot_list ()
     name = name{1};
-    rel = ["robots/" name ".toml"];
-    m = robot_model (read_robot (fullfile (root, rel)));
+    [m, rel] = robot_case (root, name);
     A = m.A; B = m.B; C = m.C; D = m.D;
     n = rows (A);
 

@@ -16,8 +16,7 @@ function response_reference ()
   t4 = (0:400)' * 0.01;           # 0:0.01:4 (LQG)
   for name = robot_list ()
     name = name{1};
-    rel = ["robots/" name ".toml"];
-    m = robot_model (read_robot (fullfile (root, rel)));
+    [m, rel] = robot_case (root, name);
     A = m.A; B = m.B; C = m.C; D = m.D;
     n = rows (A);
     Cy = [1, 0, 0; 0, 1, 0];       # theta, theta_dot

@@ -22,8 +22,7 @@ function sampled_reference ()
   pid = struct ("Kp", -280, "Ki", -60, "Kd", -23);     # §3.1.3
   for name = robot_list ()
     name = name{1};
-    rel = ["robots/" name ".toml"];
-    m = robot_model (read_robot (fullfile (root, rel)));
+    [m, rel] = robot_case (root, name);
     A = m.A; B = m.B; C = m.C; D = m.D;
     n = rows (A);
     G = ss (A, B, C, D);
