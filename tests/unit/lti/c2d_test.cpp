@@ -7,7 +7,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <string>
+#include <utility>
 
+#include "../design/thesis_plant.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/lti/interconnect.hpp"
@@ -41,13 +44,17 @@ void expect_printed(double actual, double printed, int digits) {
 }
 
 // The thesis's rounded matrices (appendix .2; robots/thesis-printed.toml).
-StateSpace thesis_plant() {
-  Matrix A(3, 3), B(3, 1), C(1, 3), D(1, 1);
-  A << 0, 1, 0, 96.524, 0, 0.0194, -96.524, 0, -0.667;
-  B << 0, -1.0235, 34.7743;
-  C << 1, 0, 0;
-  D << 0;
-  return ss(A, B, C, D);
+using testing::thesis_plant_ss;
+
+// The coefficients of `p` from index `first` on against their printed values (value, significant
+// figures), in order.
+void expect_printed_coefficients(const Polynomial& p, Eigen::Index first,
+                                 std::initializer_list<std::pair<double, int>> printed) {
+  Eigen::Index i = first;
+  for (const auto& [value, digits] : printed) {
+    SCOPED_TRACE("coefficient " + std::to_string(i));
+    expect_printed(p(i++), value, digits);
+  }
 }
 
 TEST(C2d, ZohFirstOrderIsExact) {
@@ -107,22 +114,28 @@ TEST(C2d, FohIsExactForRampInputs) {
   }
 }
 
-// The first-order-hold case of Octave's control package self-tests (@lti/c2d.m, control 3.4.0),
-// printed there to 4 decimals.
-TEST(C2d, FohMatchesOctaveSelfTest) {
+// The 2 x 2 system of Octave's control package self-tests of c2d and d2c (@lti/c2d.m, control 3.4.0).
+StateSpace octave_selftest_system() {
   Matrix A(2, 2), B(2, 2), C(2, 2), D(2, 2);
   A << 1.0, 0.5, 0.5, 1.0;
   B << 0.0, -1.0, 1.0, 0.0;
   C << -1.0, 0.0, 0.0, 1.0;
   D << 1.0, 0.0, 0.0, -1.0;
-  const StateSpace d = c2d(ss(A, B, C, D), 2.0, C2dMethod::kFoh);
+  return ss(A, B, C, D);
+}
+
+// The first-order-hold case of Octave's control package self-tests (@lti/c2d.m, control 3.4.0),
+// printed there to 4 decimals.
+TEST(C2d, FohMatchesOctaveSelfTest) {
+  const StateSpace sys = octave_selftest_system();
+  const StateSpace d = c2d(sys, 2.0, C2dMethod::kFoh);
   Matrix Ae(2, 2), Be(2, 2), De(2, 2);
   Ae << 11.4019, 8.6836, 8.6836, 11.4019;
   Be << 37.5206, -43.4256, 43.4256, -37.5206;
   De << -0.0690, 2.5056, 2.5056, -2.0690;
   EXPECT_LE((d.A() - Ae).cwiseAbs().maxCoeff(), 0.5e-4);
   EXPECT_LE((d.B() - Be).cwiseAbs().maxCoeff(), 0.5e-4);
-  EXPECT_EQ(d.C(), C);
+  EXPECT_EQ(d.C(), sys.C());
   EXPECT_LE((d.D() - De).cwiseAbs().maxCoeff(), 0.5e-4);
 }
 
@@ -211,20 +224,16 @@ TEST(C2d, MatchedNeedsSiso) {
 // Thesis §3.2.1, eq. (3.6): c2d(feedback(G, C), 0.01, 'zoh') with the PD C(s) = Kd s + Kp,
 // Kp = -2209, Kd = -70, printed with 4 significant figures.
 TEST(C2d, ThesisPdClosedLoopEq36) {
-  const TransferFunction G = tf(thesis_plant());
+  const TransferFunction G = tf(thesis_plant_ss());
   const TransferFunction pd = tf(poly({-70, -2209}), poly({1}));
   const TransferFunction H = feedback(G, pd);
   ASSERT_EQ(H.order(), 3);
   const TransferFunction Hd = tf(c2d(ss(H), 0.01, C2dMethod::kZoh));
   ASSERT_EQ(Hd.den().size(), 4);
   ASSERT_EQ(Hd.num().size(), 3);
-  expect_printed(Hd.num()(0), -4.009e-5, 4);
-  expect_printed(Hd.num()(1), 8.608e-6, 4);
-  expect_printed(Hd.num()(2), 3.148e-5, 4);
+  expect_printed_coefficients(Hd.num(), 0, {{-4.009e-5, 4}, {8.608e-6, 4}, {3.148e-5, 4}});
   EXPECT_EQ(Hd.den()(0), 1.0);
-  expect_printed(Hd.den()(1), -2.334, 4);
-  expect_printed(Hd.den()(2), 1.819, 4);
-  expect_printed(Hd.den()(3), -0.4852, 4);
+  expect_printed_coefficients(Hd.den(), 1, {{-2.334, 4}, {1.819, 4}, {-0.4852, 4}});
   // The tf overload gives the same function.
   const TransferFunction Hd2 = c2d(H, 0.01);
   for (Eigen::Index i = 0; i < 4; ++i) EXPECT_NEAR(Hd2.den()(i), Hd.den()(i), 1e-12);
@@ -232,21 +241,15 @@ TEST(C2d, ThesisPdClosedLoopEq36) {
 
 // Thesis §3.2.2, eq. (3.7): the PID C(s) = (Kd s^2 + Kp s + Ki) / s, Kp = -280, Ki = -60, Kd = -23.
 TEST(C2d, ThesisPidClosedLoopEq37) {
-  const TransferFunction G = tf(thesis_plant());
+  const TransferFunction G = tf(thesis_plant_ss());
   const TransferFunction pid = tf(poly({-23, -280, -60}), poly({1, 0}));
   const TransferFunction H = feedback(G, pid);
   ASSERT_EQ(H.order(), 4);
   const TransferFunction Hd = tf(c2d(ss(H), 0.01, C2dMethod::kZoh));
   ASSERT_EQ(Hd.den().size(), 5);
   ASSERT_EQ(Hd.num().size(), 4);
-  expect_printed(Hd.num()(0), -4.721e-5, 4);
-  expect_printed(Hd.num()(1), 5.087e-5, 4);
-  expect_printed(Hd.num()(2), 3.989e-5, 4);
-  expect_printed(Hd.num()(3), -4.355e-5, 4);
-  expect_printed(Hd.den()(1), -3.768, 4);
-  expect_printed(Hd.den()(2), 5.321, 4);
-  expect_printed(Hd.den()(3), -3.338, 4);
-  expect_printed(Hd.den()(4), 0.785, 3);
+  expect_printed_coefficients(Hd.num(), 0, {{-4.721e-5, 4}, {5.087e-5, 4}, {3.989e-5, 4}, {-4.355e-5, 4}});
+  expect_printed_coefficients(Hd.den(), 1, {{-3.768, 4}, {5.321, 4}, {-3.338, 4}, {0.785, 3}});
 }
 
 TEST(D2c, ZohRoundTrip) {
@@ -274,18 +277,13 @@ TEST(D2c, ZohRoundTripWithIntegrators) {
 }
 
 TEST(D2c, TustinRoundTripWithAndWithoutPrewarp) {
-  Matrix A(2, 2), B(2, 2), C(2, 2), D(2, 2);
-  A << 1.0, 0.5, 0.5, 1.0;
-  B << 0.0, -1.0, 1.0, 0.0;
-  C << -1.0, 0.0, 0.0, 1.0;
-  D << 1.0, 0.0, 0.0, -1.0;
-  const StateSpace s = ss(A, B, C, D);
+  const StateSpace s = octave_selftest_system();
   for (double w0 : {0.0, 1.0}) {
     const StateSpace back = d2c(c2d(s, 0.2, C2dMethod::kTustin, w0), C2dMethod::kTustin, w0);
-    EXPECT_LT((back.A() - A).norm(), 1e-13);
-    EXPECT_LT((back.B() - B).norm(), 1e-13);
-    EXPECT_LT((back.C() - C).norm(), 1e-13);
-    EXPECT_LT((back.D() - D).norm(), 1e-13);
+    EXPECT_LT((back.A() - s.A()).norm(), 1e-13);
+    EXPECT_LT((back.B() - s.B()).norm(), 1e-13);
+    EXPECT_LT((back.C() - s.C()).norm(), 1e-13);
+    EXPECT_LT((back.D() - s.D()).norm(), 1e-13);
   }
 }
 
@@ -309,7 +307,7 @@ TEST(D2c, NoRealLogarithm) {
 }
 
 TEST(C2d, Errors) {
-  const StateSpace s = thesis_plant();
+  const StateSpace s = thesis_plant_ss();
   const StateSpace sd = c2d(s, 0.01);
   EXPECT_THROW(c2d(sd, 0.01), TimebaseError);
   EXPECT_THROW(d2c(s), TimebaseError);
