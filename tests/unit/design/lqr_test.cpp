@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 #include "design_fixtures.hpp"
 #include "motobalance/core/error.hpp"
@@ -37,6 +39,17 @@ TEST(LqrContinuous, DoubleIntegratorClosedForm) {
   }
 }
 
+// The gains of a one-row K against their printed values, each within its tolerance (printed
+// value, tolerance).
+void expect_printed_gain(const Matrix& K, std::initializer_list<std::pair<double, double>> printed) {
+  ASSERT_EQ(K.cols(), static_cast<Eigen::Index>(printed.size()));
+  Eigen::Index i = 0;
+  for (const auto& [value, tolerance] : printed) {
+    EXPECT_NEAR(K(0, i), value, tolerance) << "K(0, " << i << ")";
+    ++i;
+  }
+}
+
 // Thesis §4.5: eq. (4.23) (Q = I, r = 0.01), (4.29) (Bryson, r = 0.0069), (4.30) (r = 0.000069),
 // gains and closed-loop poles as printed (each within one unit of its last printed digit; the
 // printed poles are truncated, e.g. -347 for -347.90).
@@ -44,23 +57,17 @@ TEST(LqrContinuous, ThesisPrintedGains) {
   const Motorcycle mc;
   const Matrix Qb = Vector{{100.0, 0.25, 1e-5}}.asDiagonal();
   const LqrResult c1 = lqr(mc.A, mc.B, Matrix::Identity(3, 3), Matrix::Constant(1, 1, 0.01));
-  EXPECT_NEAR(c1.K(0, 0), -6758.2, 0.1);
-  EXPECT_NEAR(c1.K(0, 1), -698, 1);
-  EXPECT_NEAR(c1.K(0, 2), -10, 1);
+  expect_printed_gain(c1.K, {{-6758.2, 0.1}, {-698, 1}, {-10, 1}});
   EXPECT_NEAR(c1.closed_loop_poles(2).real(), -347, 1);
   EXPECT_NEAR(c1.closed_loop_poles(0).real(), -9.67, 0.01);
   EXPECT_NEAR(std::abs(c1.closed_loop_poles(0).imag()), 0.14, 0.01);
   const LqrResult c2 = lqr(mc.A, mc.B, Qb, Matrix::Constant(1, 1, 0.0069));
-  EXPECT_NEAR(c2.K(0, 0), -267.93, 0.01);
-  EXPECT_NEAR(c2.K(0, 1), -25.13, 0.01);
-  EXPECT_NEAR(c2.K(0, 2), -0.0612, 0.0001);
+  expect_printed_gain(c2.K, {{-267.93, 0.01}, {-25.13, 0.01}, {-0.0612, 0.0001}});
   EXPECT_NEAR(c2.closed_loop_poles(0).real(), -0.88, 0.01);
   EXPECT_NEAR(c2.closed_loop_poles(1).real(), -11, 1);
   EXPECT_NEAR(std::abs(c2.closed_loop_poles(1).imag()), 4.53, 0.01);
   const LqrResult c3 = lqr(mc.A, mc.B, Qb, Matrix::Constant(1, 1, 0.000069));
-  EXPECT_NEAR(c3.K(0, 0), -1391.8, 0.1);
-  EXPECT_NEAR(c3.K(0, 1), -93.5, 0.1);
-  EXPECT_NEAR(c3.K(0, 2), -0.4, 0.1);
+  expect_printed_gain(c3.K, {{-1391.8, 0.1}, {-93.5, 0.1}, {-0.4, 0.1}});
   EXPECT_NEAR(c3.closed_loop_poles(0).real(), -0.99, 0.01);
   EXPECT_NEAR(c3.closed_loop_poles(1).real(), -20.3, 0.1);
   EXPECT_NEAR(c3.closed_loop_poles(2).real(), -61.2, 0.1);
