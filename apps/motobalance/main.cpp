@@ -53,7 +53,9 @@ std::string check_command_words(CLI::App& app, int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// An exception before the try below is a defect of the command table, not of the input: it
+// terminates loudly, as it should.
+int main(int argc, char** argv) {    // NOLINT(bugprone-exception-escape)
   motobalance::set_blas_threads(1);  // small matrices: BLAS threads would only spin
   CLI::App app{"motobalance: model, design and verify the controllers of a self-balancing motorcycle"};
   app.footer("Run 'motobalance <command> --help' for a command's options and examples.");

@@ -67,7 +67,10 @@ void parallel_for(long n, long chunk, int threads, const std::function<void(long
   long done = 0, finished = 0;  // items and chunks, under the mutex
   // threads workers and the caller, which only reports: ParallelJobs counts the caller as one.
   ParallelJobs jobs(static_cast<std::size_t>(chunks), std::max(threads, 1) + 1, [&](std::size_t c) {
-    const auto [begin, end] = range(c);
+    // Plain variables, not a structured binding: the lambda below captures them, which clang 14
+    // (clang-tidy's front end) does not accept for bindings.
+    const std::pair<long, long> r = range(c);
+    const long begin = r.first, end = r.second;
     const auto count = [&] {
       const std::lock_guard<std::mutex> lock(mutex);
       done += end - begin;

@@ -52,6 +52,43 @@ std::vector<double> real_roots(double alpha, double beta, double gamma) {
   return r;
 }
 
+// The PID gains that give the controller response c at wc (a = wc² Tf / (1 + wc² Tf²),
+// b = wc / (1 + wc² Tf²)): two equations, the third freedom fixed by options.freedom.
+void solve_pid(Pid& pid, Complex c, double wc, double a, double b, double Tf, const PidtuneOptions& options) {
+  if (options.freedom == PidFreedom::kIntegralCorner) {
+    const double rho = options.corner_ratio;
+    // [1 a; -1/rho b] [Kp; Kd] = [Re c; Im c].
+    const double det = b + a / rho;
+    pid.Kp = (b * c.real() - a * c.imag()) / det;
+    pid.Kd = (c.imag() + c.real() / rho) / det;
+    pid.Ki = pid.Kp * wc / rho;
+    if (!(pid.Kd * pid.Kp > 0.0)) {
+      throw NoSolution(
+          fmt::format("pidtune: with the integral corner at wc / {} the derivative time would be {:.6g} s "
+                      "(not positive); use PidFreedom::kTiOverTd or a PI",
+                      rho, pid.Kd / pid.Kp));
+    }
+  } else {
+    const double q = options.ti_over_td * wc;
+    // Of the roots with Td = Kd / Kp > 0, the one with the smaller derivative gain.
+    double kd = std::numeric_limits<double>::quiet_NaN(), kp = 0.0;
+    for (double x : real_roots(b - a * a / q, 2.0 * a * c.real() / q - c.imag(), -c.real() * c.real() / q)) {
+      const double p = c.real() - a * x;
+      if (p * x > 0.0 && (std::isnan(kd) || std::abs(x) < std::abs(kd))) {
+        kd = x;
+        kp = p;
+      }
+    }
+    if (std::isnan(kd)) {
+      throw NoSolution(fmt::format("pidtune: no PID with Ti = {} Td > 0 and Tf = {} meets the targets",
+                                   options.ti_over_td, Tf));
+    }
+    pid.Kd = kd;
+    pid.Kp = kp;
+    pid.Ki = kp * kp / (options.ti_over_td * kd);
+  }
+}
+
 }  // namespace
 
 PidtuneResult pidtune(const lti::TransferFunction& G, double wc, double pm, PidForm form,
@@ -95,39 +132,7 @@ PidtuneResult pidtune(const lti::TransferFunction& G, double wc, double pm, PidF
       }
       break;
     case PidForm::kPID:
-      if (options.freedom == PidFreedom::kIntegralCorner) {
-        const double rho = options.corner_ratio;
-        // [1 a; -1/rho b] [Kp; Kd] = [Re c; Im c].
-        const double det = b + a / rho;
-        pid.Kp = (b * c.real() - a * c.imag()) / det;
-        pid.Kd = (c.imag() + c.real() / rho) / det;
-        pid.Ki = pid.Kp * wc / rho;
-        if (!(pid.Kd * pid.Kp > 0.0)) {
-          throw NoSolution(fmt::format(
-              "pidtune: with the integral corner at wc / {} the derivative time would be {:.6g} s "
-              "(not positive); use PidFreedom::kTiOverTd or a PI",
-              rho, pid.Kd / pid.Kp));
-        }
-      } else {
-        const double q = options.ti_over_td * wc;
-        // Of the roots with Td = Kd / Kp > 0, the one with the smaller derivative gain.
-        double kd = std::numeric_limits<double>::quiet_NaN(), kp = 0.0;
-        for (double x :
-             real_roots(b - a * a / q, 2.0 * a * c.real() / q - c.imag(), -c.real() * c.real() / q)) {
-          const double p = c.real() - a * x;
-          if (p * x > 0.0 && (std::isnan(kd) || std::abs(x) < std::abs(kd))) {
-            kd = x;
-            kp = p;
-          }
-        }
-        if (std::isnan(kd)) {
-          throw NoSolution(fmt::format("pidtune: no PID with Ti = {} Td > 0 and Tf = {} meets the targets",
-                                       options.ti_over_td, Tf));
-        }
-        pid.Kd = kd;
-        pid.Kp = kp;
-        pid.Ki = kp * kp / (options.ti_over_td * kd);
-      }
+      solve_pid(pid, c, wc, a, b, Tf, options);
       break;
   }
 

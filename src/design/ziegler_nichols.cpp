@@ -105,6 +105,7 @@ std::vector<AxisCrossing> axis_crossings(const lti::TransferFunction& G) {
 std::vector<GainInterval> stabilizing_gains(const lti::TransferFunction& G) {
   const std::vector<AxisCrossing> crossings = axis_crossings(G);
   std::vector<double> b;
+  b.reserve(crossings.size() + 1);
   for (const auto& c : crossings) b.push_back(c.gain);
   if (lti::poly_degree(G.num()) == lti::poly_degree(G.den())) b.push_back(-1.0 / lti::poly_trim(G.num())(0));
   std::sort(b.begin(), b.end());

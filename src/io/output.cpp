@@ -616,6 +616,7 @@ void die_of(int signal) {
 ProgramRun run_program(const std::vector<std::string>& argv, const fs::path& log, const fs::path& dir) {
   check_interrupted();
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   posix_spawn_file_actions_t actions;

@@ -10,7 +10,8 @@
 
 namespace motobalance::lti {
 
-TransferFunction::TransferFunction(Polynomial num, Polynomial den, Timebase timebase) : timebase_(timebase) {
+TransferFunction::TransferFunction(const Polynomial& num, const Polynomial& den, Timebase timebase)
+    : timebase_(timebase) {
   check::finite("num", num);
   check::finite("den", den);
   if (den.size() == 0 || den.cwiseAbs().maxCoeff() == 0.0) {

@@ -137,6 +137,48 @@ void to_si(TelemetrySample& s, const TelemetryScales& c) {
                                   : static_cast<double>(s.battery_raw) / c.battery_lsb_per_v;
 }
 
+// The step from the previous sample to `s` (raw time raw_t, line `number`): time must increase
+// (modulo the 2^32 wrap of micros(), counted in `wraps`) and the drop counter must not decrease;
+// a step of more than 1.5 periods is a gap.
+void check_step(TelemetryCapture& cap, const TelemetrySample& s, std::uint32_t raw_t,
+                std::uint32_t last_raw_t, std::int64_t& wraps, const std::string& where, std::size_t number) {
+  const TelemetrySample& prev = cap.samples.back();
+  // The board's micros() wraps at 2^32: a forward step is the difference modulo 2^32.
+  const std::uint32_t step = raw_t - last_raw_t;
+  if (step == 0 || step >= 0x80000000u) {
+    throw ParseError(fmt::format("{}: t_us {} does not come after {} (line {}): time must increase", where,
+                                 raw_t, last_raw_t, prev.line));
+  }
+  if (raw_t < last_raw_t) ++wraps;
+  if (s.drops < prev.drops) {
+    throw ParseError(fmt::format("{}: drops {} is below {} (line {}): the counter never decreases", where,
+                                 s.drops, prev.drops, prev.line));
+  }
+  const std::int64_t ts = cap.scales.ts_us;
+  // More than 1.5 periods: the lines of the ticks in between are missing.
+  if (2 * static_cast<std::int64_t>(step) > 3 * ts) {
+    TelemetryGap g;
+    g.line = number;
+    g.missing = (static_cast<std::int64_t>(step) + ts / 2) / ts - 1;
+    g.dropped = static_cast<std::int64_t>(s.drops) - static_cast<std::int64_t>(prev.drops);
+    cap.gaps.push_back(g);
+  }
+}
+
+// The capture's duration and what it lost: lines missing in gaps, dropped by the board, garbled.
+void count_losses(TelemetryCapture& cap) {
+  const TelemetrySample& first = cap.samples.front();
+  const TelemetrySample& last = cap.samples.back();
+  cap.duration = static_cast<double>(last.t_us - first.t_us) / 1e6;
+  for (const TelemetryGap& g : cap.gaps) cap.missing_lines += g.missing;
+  cap.dropped_lines = static_cast<std::int64_t>(last.drops) - static_cast<std::int64_t>(first.drops);
+  for (std::size_t l : cap.garbled) {
+    if (l > first.line && l < last.line) ++cap.garbled_between;
+  }
+  cap.unexplained_missing = std::max<std::int64_t>(
+      0, cap.missing_lines - cap.dropped_lines - static_cast<std::int64_t>(cap.garbled_between));
+}
+
 }  // namespace
 
 TelemetryCapture read_telemetry(std::string_view text, const std::string& name) {
@@ -185,29 +227,7 @@ TelemetryCapture read_telemetry(std::string_view text, const std::string& name) 
     }
     s->line = number;
     const auto raw_t = static_cast<std::uint32_t>(s->t_us);
-    if (!cap.samples.empty()) {
-      const TelemetrySample& prev = cap.samples.back();
-      // The board's micros() wraps at 2^32: a forward step is the difference modulo 2^32.
-      const std::uint32_t step = raw_t - last_raw_t;
-      if (step == 0 || step >= 0x80000000u) {
-        throw ParseError(fmt::format("{}: t_us {} does not come after {} (line {}): time must increase",
-                                     where, raw_t, last_raw_t, prev.line));
-      }
-      if (raw_t < last_raw_t) ++wraps;
-      if (s->drops < prev.drops) {
-        throw ParseError(fmt::format("{}: drops {} is below {} (line {}): the counter never decreases", where,
-                                     s->drops, prev.drops, prev.line));
-      }
-      const std::int64_t ts = cap.scales.ts_us;
-      // More than 1.5 periods: the lines of the ticks in between are missing.
-      if (2 * static_cast<std::int64_t>(step) > 3 * ts) {
-        TelemetryGap g;
-        g.line = number;
-        g.missing = (static_cast<std::int64_t>(step) + ts / 2) / ts - 1;
-        g.dropped = static_cast<std::int64_t>(s->drops) - static_cast<std::int64_t>(prev.drops);
-        cap.gaps.push_back(g);
-      }
-    }
+    if (!cap.samples.empty()) check_step(cap, *s, raw_t, last_raw_t, wraps, where, number);
     last_raw_t = raw_t;
     s->t_us = wraps * (std::int64_t{1} << 32) + raw_t;
     to_si(*s, cap.scales);
@@ -226,16 +246,7 @@ TelemetryCapture read_telemetry(std::string_view text, const std::string& name) 
   }
   if (cap.samples.empty())
     throw ParseError(fmt::format("{}: no sample after the header (line {})", name, scales_line + 1));
-  const TelemetrySample& first = cap.samples.front();
-  const TelemetrySample& last = cap.samples.back();
-  cap.duration = static_cast<double>(last.t_us - first.t_us) / 1e6;
-  for (const TelemetryGap& g : cap.gaps) cap.missing_lines += g.missing;
-  cap.dropped_lines = static_cast<std::int64_t>(last.drops) - static_cast<std::int64_t>(first.drops);
-  for (std::size_t l : cap.garbled) {
-    if (l > first.line && l < last.line) ++cap.garbled_between;
-  }
-  cap.unexplained_missing = std::max<std::int64_t>(
-      0, cap.missing_lines - cap.dropped_lines - static_cast<std::int64_t>(cap.garbled_between));
+  count_losses(cap);
   return cap;
 }
 

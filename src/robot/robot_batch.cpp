@@ -126,12 +126,14 @@ MOTOBALANCE_INLINE void stages(const Coefs& c, const RobotBatch::Lanes& x, const
 }
 
 // The weighted sums of lane j, w = h / 6.
-#define MOTOBALANCE_RK4_SUMS(x, st, w, j)                                                             \
-  const double d_theta = w * (x.theta_dot[j] + 2.0 * (st.s2.thd[j] + st.s3.thd[j]) + st.s4.thd[j]);   \
-  const double d_theta_dot =                                                                          \
-      w * (st.s1.k_thd[j] + 2.0 * (st.s2.k_thd[j] + st.s3.k_thd[j]) + st.s4.k_thd[j]);                \
-  const double d_omega = w * (st.s1.k_om[j] + 2.0 * (st.s2.k_om[j] + st.s3.k_om[j]) + st.s4.k_om[j]); \
-  const double d_phi = w * (x.omega[j] + 2.0 * (st.s2.om[j] + st.s3.om[j]) + st.s4.om[j])
+#define MOTOBALANCE_RK4_SUMS(x, st, w, j)                                                                \
+  const double d_theta =                                                                                 \
+      (w) * ((x).theta_dot[(j)] + 2.0 * ((st).s2.thd[(j)] + (st).s3.thd[(j)]) + (st).s4.thd[(j)]);       \
+  const double d_theta_dot =                                                                             \
+      (w) * ((st).s1.k_thd[(j)] + 2.0 * ((st).s2.k_thd[(j)] + (st).s3.k_thd[(j)]) + (st).s4.k_thd[(j)]); \
+  const double d_omega =                                                                                 \
+      (w) * ((st).s1.k_om[(j)] + 2.0 * ((st).s2.k_om[(j)] + (st).s3.k_om[(j)]) + (st).s4.k_om[(j)]);     \
+  const double d_phi = (w) * ((x).omega[(j)] + 2.0 * ((st).s2.om[(j)] + (st).s3.om[(j)]) + (st).s4.om[(j)])
 
 template <bool Check>
 MOTOBALANCE_INLINE void increments_body(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h,
@@ -208,6 +210,9 @@ MOTOBALANCE_INLINE void advance_body(const Coefs& c, Work& w, long n, double h, 
   }
 }
 
+// `attributes` is a list of function attributes (target(...)), not an expression: it cannot be
+// parenthesized.
+// NOLINTNEXTLINE(bugprone-macro-parentheses)
 #define MOTOBALANCE_KERNELS(suffix, attributes, check)                                                       \
   attributes void increments_##suffix(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h, \
                                       Increments& d) {                                                       \

@@ -14,7 +14,7 @@ namespace motobalance::lti {
 class TransferFunction {
  public:
   /// Throws InvalidArgument for a zero or non-finite denominator or a non-finite numerator.
-  TransferFunction(Polynomial num, Polynomial den, Timebase timebase = {});
+  TransferFunction(const Polynomial& num, const Polynomial& den, Timebase timebase = {});
 
   const Polynomial& num() const { return num_; }
   const Polynomial& den() const { return den_; }
