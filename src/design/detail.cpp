@@ -35,7 +35,7 @@ Matrix lyapunov_continuous(const MatrixRef& F, const MatrixRef& C) {
   if (n == 0) return Matrix(0, 0);
   const Eigen::RealSchur<Matrix> schur(F);
   const Matrix& U = schur.matrixU();
-  const Matrix T = schur.matrixT();
+  const Matrix& T = schur.matrixT();
   // F = U T U': F'X + XF = C becomes T'Y + YT = U'CU with X = U Y U'.
   Matrix Y = U.transpose() * C * U;
   double scale = 1.0;

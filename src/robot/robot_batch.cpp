@@ -212,7 +212,7 @@ MOTOBALANCE_INLINE void advance_body(const Coefs& c, Work& w, long n, double h, 
 
 // `attributes` is a list of function attributes (target(...)), not an expression: it cannot be
 // parenthesized.
-// NOLINTNEXTLINE(bugprone-macro-parentheses)
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define MOTOBALANCE_KERNELS(suffix, attributes, check)                                                       \
   attributes void increments_##suffix(const Coefs& c, const RobotBatch::Lanes& x, const double* V, double h, \
                                       Increments& d) {                                                       \
@@ -222,6 +222,7 @@ MOTOBALANCE_INLINE void advance_body(const Coefs& c, Work& w, long n, double h, 
                                    bool window) {                                                            \
     advance_body<check>(c, w, n, h, t, fall, window);                                                        \
   }
+// NOLINTEND(bugprone-macro-parentheses)
 
 MOTOBALANCE_KERNELS(baseline, , false)
 #if MOTOBALANCE_BATCH_X86

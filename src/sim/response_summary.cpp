@@ -75,6 +75,7 @@ double sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-function-size): 127 lines, not split yet (docs/architecture.md, "Habits").
 std::vector<ResponseSummary> initial_summary(const MatrixRef& F, const MatrixRef& Cy, const VectorRef& x0,
                                              double t_final, double dt, Eigen::Index max_trace_points,
                                              double overflow_limit) {

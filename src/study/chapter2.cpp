@@ -97,7 +97,7 @@ Finding provenance(const PrintedValues& printed) {
   const auto b_only = [](const std::vector<Comparison>& rows) {
     std::vector<Comparison> r;
     for (const auto& c : rows) {
-      if (c.quantity.rfind("B", 0) == 0 || c.quantity == "A(2,1)" || c.quantity == "A(3,1)") r.push_back(c);
+      if (c.quantity.rfind('B', 0) == 0 || c.quantity == "A(2,1)" || c.quantity == "A(3,1)") r.push_back(c);
     }
     return r;
   };

@@ -93,8 +93,8 @@ void check_design_keys(const toml::table& t, const std::vector<std::string>& kin
   printed.insert(printed.end(), printed_keys.begin(), printed_keys.end());
   for (const auto& r : responses) {
     for (const auto& m : metric_names()) {
-      printed.push_back(r + "." + m);
-      printed.push_back(r + "." + m + "_deg");
+      printed.push_back(fmt::format("{}.{}", r, m));
+      printed.push_back(fmt::format("{}.{}_deg", r, m));
     }
   }
   const toml::table& pr = detail::table(t, "printed", "[design.printed]: values as the thesis printed them");

@@ -107,7 +107,11 @@ PrintedValues PrintedValues::parse(const std::string& toml_text, const std::stri
   for (const auto& [id, node] : *printed) {
     const toml::table* t = node.as_table();
     if (t == nullptr) throw ParseError(fmt::format("{}: [printed]: {} must be a table", origin, id.str()));
-    for (const auto& [key, v] : *t) {
+    for (const auto& entry : *t) {
+      // Not a structured binding: the lambda below captures the key and the node, which clang 14
+      // (clang-tidy's front end) does not accept for bindings.
+      const toml::key& key = entry.first;
+      const toml::node& v = entry.second;
       out.values_[fmt::format("{}.{}", id.str(), key.str())] =
           detail::in_file(fmt::format("{}: [printed.{}]", origin, id.str()),
                           [&] { return detail::printed(v, std::string(key.str())); });

@@ -322,6 +322,7 @@ std::string recommendation_rule() {
          "one alone otherwise); ties go to the lower RMS voltage from 2°";
 }
 
+// NOLINTNEXTLINE(readability-function-size): 230 lines, not split yet (docs/architecture.md, "Habits").
 Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
                 const VerdictOptions& options) {
   check_options(options);

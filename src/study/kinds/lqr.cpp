@@ -24,7 +24,7 @@ LqrSpec LqrSpec::parse(const toml::table& t, const ParseContext&) {
     keys::require_known("bryson", b, {"x_max", "u_max"});
     const auto limits = [&](const char* key, const char* what) {
       const std::string k = fmt::format("bryson.{}", key);
-      const Vector v = detail::vector(detail::required(b, key, what), k);
+      Vector v = detail::vector(detail::required(b, key, what), k);
       for (Eigen::Index i = 0; i < v.size(); ++i) check::positive(fmt::format("{}[{}]", k, i + 1), v(i));
       return v;
     };

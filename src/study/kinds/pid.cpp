@@ -41,7 +41,7 @@ std::optional<ThesisC2dSpec> parse_thesis_c2d(const toml::table& t) {
   keys::require_known("thesis_c2d", ct, {"equation", "Ts", "num", "den", "thesis_verdict"});
   ThesisC2dSpec c;
   const auto nonempty = [&](const char* key) {
-    const std::string v =
+    std::string v =
         detail::string(detail::required(ct, key, "thesis_c2d"), fmt::format("thesis_c2d.{}", key));
     if (v.empty()) throw ParseError(fmt::format("thesis_c2d.{} must be a non-empty string", key));
     return v;
