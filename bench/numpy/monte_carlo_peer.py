@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Monte Carlo a NumPy user would write instead of sim::monte_carlo, vectorized across robots.
+"""The Monte Carlo a NumPy user would write instead of robot::monte_carlo, vectorized across robots.
 
 The same problem as BM_MonteCarloIdeal in bench/robot_batch_bench.cpp (ideal profile): N robots
 (default 10^4) of the kit (thesis Table 2.1) with m_r, m_w, l_AB, l_AC, I_r_B, I_w_C, K_e = K_t
@@ -24,7 +24,7 @@ M_R, M_W, L_AB, L_AC, I_RB, I_WC, K_M, R_M, G, V_MAX = (
 
 
 def coefficients(m_r, m_w, l_ab, l_ac, i_rb, i_wc, k, r_m):
-    """km = K_t / R_m, ke = K_e, g B_1 / J, 1 / J, 1 / I_w with J = A_1 - I_w (sim::RobotPlant)."""
+    """km = K_t / R_m, ke = K_e, g B_1 / J, 1 / J, 1 / I_w with J = A_1 - I_w (robot::RobotPlant)."""
     a1 = m_r * l_ab**2 + m_w * l_ac**2 + i_rb + i_wc
     b1 = m_r * l_ab + m_w * l_ac
     j = a1 - i_wc
