@@ -3,6 +3,7 @@
 // warnings as errors, the way the robot's firmware compiles it (Arduino SAMD: GCC 7, gnu++11).
 #include "motobalance/embedded/common.hpp"
 #include "motobalance/embedded/complementary_filter.hpp"
+#include "motobalance/embedded/experiment.hpp"
 #include "motobalance/embedded/observer.hpp"
 #include "motobalance/embedded/observer_compensator.hpp"
 #include "motobalance/embedded/pid.hpp"
@@ -51,4 +52,11 @@ motobalance::embedded::ObserverCompensator<float, 3, 1> lqg(kLqg);
 extern "C" float motobalance_embedded_control_step(float theta) {
   const float y[1] = {theta};
   return lqg.step(y);
+}
+
+// An experiment's schedule as the firmware runs it (balance_core's experiment mode).
+extern "C" float motobalance_embedded_experiment_command(unsigned k) {
+  static motobalance::embedded::ExperimentSchedule schedule(motobalance::embedded::ExperimentKind::kWheel,
+                                                            motobalance::embedded::ExperimentPlan(), 0.01f);
+  return schedule.command(k);
 }
