@@ -21,16 +21,6 @@ Stability classify(const CVector& poles, const lti::Timebase& timebase, double t
   return Stability::kStable;
 }
 
-std::string to_string(Stability s) {
-  switch (s) {
-    case Stability::kStable:
-      return "stable";
-    case Stability::kMarginal:
-      return "marginal";
-    case Stability::kUnstable:
-      return "unstable";
-  }
-  return "unstable";
-}
+std::string to_string(Stability s) { return name_of(kStabilityNames, s); }
 
 }  // namespace motobalance::analysis

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "motobalance/core/check.hpp"
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/conversions.hpp"
 #include "motobalance/lti/interconnect.hpp"
@@ -18,15 +19,11 @@ namespace motobalance::design {
 namespace {
 
 const char* rule_name(DiscretizationMethod m) {
-  switch (m) {
-    case DiscretizationMethod::kForwardEuler:
-      return "forward_euler";
-    case DiscretizationMethod::kBackwardEuler:
-      return "backward_euler";
-    case DiscretizationMethod::kTustin:
-      return "tustin";
-  }
-  return "unknown";
+  static constexpr EnumNames<DiscretizationMethod, 3> kNames{
+      {{DiscretizationMethod::kForwardEuler, "forward_euler"},
+       {DiscretizationMethod::kBackwardEuler, "backward_euler"},
+       {DiscretizationMethod::kTustin, "tustin"}}};
+  return name_of(kNames, m);
 }
 
 // Each term of the PID on its own (discrete_pid of that term alone): the integral and the

@@ -10,6 +10,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "motobalance/core/eig.hpp"
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/core/expm.hpp"
 #include "motobalance/lti/conversions.hpp"
@@ -192,17 +193,11 @@ StateSpace d2c_tustin(const StateSpace& sys, double prewarp_rad_s) {
 }  // namespace
 
 const char* to_string(C2dMethod method) {
-  switch (method) {
-    case C2dMethod::kZoh:
-      return "zoh";
-    case C2dMethod::kFoh:
-      return "foh";
-    case C2dMethod::kTustin:
-      return "tustin";
-    case C2dMethod::kMatched:
-      return "matched";
-  }
-  return "unknown";
+  static constexpr EnumNames<C2dMethod, 4> kNames{{{C2dMethod::kZoh, "zoh"},
+                                                   {C2dMethod::kFoh, "foh"},
+                                                   {C2dMethod::kTustin, "tustin"},
+                                                   {C2dMethod::kMatched, "matched"}}};
+  return name_of(kNames, method);
 }
 
 StateSpace c2d(const StateSpace& sys, double Ts, C2dMethod method, double prewarp_rad_s) {

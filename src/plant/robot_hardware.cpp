@@ -6,21 +6,22 @@
 
 #include <cmath>
 
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::plant {
 
 RobotHardware kit_hardware() { return RobotHardware{}; }
 
-const char* to_string(DriverOvercurrent o) {
-  switch (o) {
-    case DriverOvercurrent::kLimit:
-      return "limit";
-    case DriverOvercurrent::kShutdown:
-      return "shutdown";
-  }
-  return "?";
-}
+namespace {
+
+// The words of [power] driver_overcurrent: the file's choices and to_string's names.
+constexpr EnumNames<DriverOvercurrent, 2> kDriverOvercurrentNames{
+    {{DriverOvercurrent::kLimit, "limit"}, {DriverOvercurrent::kShutdown, "shutdown"}}};
+
+}  // namespace
+
+const char* to_string(DriverOvercurrent o) { return name_of(kDriverOvercurrentNames, o); }
 
 const std::vector<HardwareKey>& hardware_keys() {
   using R = HardwareRule;
@@ -84,14 +85,13 @@ const std::vector<HardwareKey>& hardware_keys() {
 
 const std::vector<HardwareChoiceKey>& hardware_choice_keys() {
   static const std::vector<HardwareChoiceKey> keys{
-      {"power",
-       "driver_overcurrent",
+      {"power", "driver_overcurrent",
        "what the motor driver does at its current limit: \"limit\" (regulates the current at it) or "
        "\"shutdown\" (turns the bridge off and retries after driver_retry_time)",
-       {"limit", "shutdown"},
-       [](const RobotHardware& h) { return static_cast<std::size_t>(h.power.driver_overcurrent); },
+       words_of(kDriverOvercurrentNames),
+       [](const RobotHardware& h) { return index_of(kDriverOvercurrentNames, h.power.driver_overcurrent); },
        [](RobotHardware& h, std::size_t i) {
-         h.power.driver_overcurrent = static_cast<DriverOvercurrent>(i);
+         h.power.driver_overcurrent = kDriverOvercurrentNames.at(i).value;
        }},
   };
   return keys;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::robot {
@@ -36,17 +37,11 @@ PlantOptions plant_options(const RobotProfile& p) {
 }
 
 const char* to_string(RobotOutcome o) {
-  switch (o) {
-    case RobotOutcome::kBalanced:
-      return "balanced";
-    case RobotOutcome::kFell:
-      return "fell";
-    case RobotOutcome::kDrifting:
-      return "drifting";
-    case RobotOutcome::kLimitCycle:
-      return "limit_cycle";
-  }
-  return "?";
+  static constexpr EnumNames<RobotOutcome, 4> kNames{{{RobotOutcome::kBalanced, "balanced"},
+                                                      {RobotOutcome::kFell, "fell"},
+                                                      {RobotOutcome::kDrifting, "drifting"},
+                                                      {RobotOutcome::kLimitCycle, "limit_cycle"}}};
+  return name_of(kNames, o);
 }
 
 void validate(const RobotRunOptions& o) {

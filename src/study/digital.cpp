@@ -12,6 +12,7 @@
 #include "kinds/kind_util.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/check.hpp"
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/design/redesign.hpp"
 #include "motobalance/lti/c2d.hpp"
@@ -213,25 +214,20 @@ DigitalResult digital_implementation(const DesignResult& d, const ModelAnalysis&
   return r;
 }
 
-std::string to_string(Gains g) {
-  switch (g) {
-    case Gains::kContinuous:
-      return "continuous";
-    case Gains::kRedesign:
-      return "redesign";
-  }
-  return "";
-}
+namespace {
 
-std::optional<Gains> parse_gains(std::string_view word) {
-  for (const Gains g : {Gains::kContinuous, Gains::kRedesign})
-    if (word == to_string(g)) return g;
-  return std::nullopt;
-}
+constexpr EnumNames<Gains, 2> kGainsNames{
+    {{Gains::kContinuous, "continuous"}, {Gains::kRedesign, "redesign"}}};
+
+}  // namespace
+
+std::string to_string(Gains g) { return name_of(kGainsNames, g); }
+
+std::optional<Gains> parse_gains(std::string_view word) { return parse_as(kGainsNames, word); }
 
 Gains gains_option(std::string_view word) {
   if (const std::optional<Gains> g = parse_gains(word)) return *g;
-  throw InvalidArgument(fmt::format("--gains is '{}': it must be continuous or redesign", word));
+  throw InvalidArgument(fmt::format("--gains is '{}': it must be {}", word, alternatives(kGainsNames)));
 }
 
 Gains default_gains(const DigitalResult& d) { return d.redesign ? Gains::kRedesign : Gains::kContinuous; }

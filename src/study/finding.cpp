@@ -3,20 +3,16 @@
 
 #include <utility>
 
+#include "motobalance/core/enum_names.hpp"
+
 namespace motobalance::study {
 
 namespace finding {
 
 std::string to_string(UnitCircle c) {
-  switch (c) {
-    case UnitCircle::kOn:
-      return "on";
-    case UnitCircle::kInside:
-      return "inside";
-    case UnitCircle::kOutside:
-      return "outside";
-  }
-  return "unknown";
+  static constexpr EnumNames<UnitCircle, 3> kNames{
+      {{UnitCircle::kOn, "on"}, {UnitCircle::kInside, "inside"}, {UnitCircle::kOutside, "outside"}}};
+  return name_of(kNames, c);
 }
 
 }  // namespace finding

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/types.hpp"
 #include "motobalance/lti/timebase.hpp"
 
@@ -18,7 +19,11 @@ inline constexpr double kStabilityTolerance = 1e-9;
 /// (Re p < -tol, or |p| < 1 - tol), "marginal" when none is outside and at least one is within
 /// `tol` of the boundary, "unstable" otherwise.
 Stability classify(const CVector& poles, const lti::Timebase& timebase, double tol = kStabilityTolerance);
-/// "stable", "marginal", "unstable" (the strings of the JSON contract).
+/// The words of the verdicts: "stable", "marginal", "unstable" (the strings of the JSON contract,
+/// and the words a study file's thesis_verdict accepts).
+inline constexpr EnumNames<Stability, 3> kStabilityNames{
+    {{Stability::kStable, "stable"}, {Stability::kMarginal, "marginal"}, {Stability::kUnstable, "unstable"}}};
+/// The verdict's word in kStabilityNames.
 std::string to_string(Stability s);
 /// max |p| (discrete) or max Re p (continuous).
 double stability_abscissa(const CVector& poles, const lti::Timebase& timebase);

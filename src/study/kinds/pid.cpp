@@ -7,7 +7,9 @@
 
 #include "kind_util.hpp"
 #include "motobalance/analysis/poles_zeros.hpp"
+#include "motobalance/analysis/stability.hpp"
 #include "motobalance/core/check.hpp"
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/keys.hpp"
 #include "motobalance/design/pidtune.hpp"
 #include "motobalance/lti/c2d.hpp"
@@ -48,9 +50,10 @@ std::optional<ThesisC2dSpec> parse_thesis_c2d(const toml::table& t) {
   };
   c.equation = nonempty("equation");
   c.thesis_verdict = nonempty("thesis_verdict");
-  if (c.thesis_verdict != "stable" && c.thesis_verdict != "marginal" && c.thesis_verdict != "unstable")
-    throw ParseError(fmt::format("thesis_c2d.thesis_verdict is '{}': it must be stable, marginal or unstable",
-                                 c.thesis_verdict));
+  if (!parse_as(analysis::kStabilityNames, c.thesis_verdict)) {
+    throw ParseError(fmt::format("thesis_c2d.thesis_verdict is '{}': it must be {}", c.thesis_verdict,
+                                 alternatives(analysis::kStabilityNames)));
+  }
   c.Ts = detail::number(detail::required(ct, "Ts", "thesis_c2d"), "thesis_c2d.Ts");
   check_sampling_period("thesis_c2d.Ts", c.Ts);
   c.num = detail::printed(detail::required(ct, "num", "thesis_c2d"), "thesis_c2d.num");

@@ -385,8 +385,14 @@ TEST(DigitalThesis, BadThesisC2dEntriesAreNamed) {
   EXPECT_NE(msg("{ " + ok + "Ts = 0.01, den = [\"1\"] }").find("num"), std::string::npos);
   EXPECT_NE(msg("{ Ts = 0.01, num = [\"1\"], den = [\"1\"] }").find("equation"), std::string::npos);
   EXPECT_NE(msg("{ equation = \"(x)\", thesis_verdict = \"fine\", Ts = 0.01, num = [\"1\"], den = [\"1\"] }")
-                .find("thesis_verdict"),
+                .find("thesis_c2d.thesis_verdict is 'fine': it must be stable, marginal or unstable"),
             std::string::npos);
+  for (const std::string verdict : {"marginal", "unstable"}) {  // every word of the contract is taken
+    EXPECT_EQ(msg("{ equation = \"(x)\", thesis_verdict = \"" + verdict +
+                  "\", Ts = 0.01, num = [\"1\"], den = [\"1\"] }"),
+              "")
+        << verdict;
+  }
   EXPECT_NE(msg("3").find("thesis_c2d"), std::string::npos);
   EXPECT_EQ(msg("{ " + ok + "Ts = 0.01, num = [\"1\"], den = [\"1\", \"2\"] }"), "");
 }
