@@ -101,14 +101,6 @@ robot::RobotSummary run_from(const plant::Motorcycle& m, const robot::RobotProfi
       .summary;
 }
 
-// The variants a design has on the robot: its continuous gains run digitally, its redesign.
-struct Candidate {
-  std::string id;
-  Gains gains;
-  design::DigitalController controller;
-  double spectral_radius;
-};
-
 // The region of attraction of a controller under a profile (docs/robot-simulation.md, "Region of
 // attraction"): stream s of the search is the noise key RobotNoise::stream_key(seed, s), so its
 // stream 0 is the run from 2°'s; the profiles with noise (the kit's) confirm the edge with
@@ -312,88 +304,81 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
   return s;
 }
 
-}  // namespace
-
-std::string recommendation_rule() {
-  return "among the variants whose linear sampled-data loop is stable (ρ < 1) and that keep the nominal "
-         "robot up from 2° (balanced, or a limit cycle within 1°; with a Monte Carlo, at least 99 % of its "
-         "robots that start within ±2°), the widest worst-case region "
-         "of attraction over the nominal robot and the robot file's scenarios (the kit profile; the nominal "
-         "one alone otherwise); ties go to the lower RMS voltage from 2°";
-}
-
-// NOLINTNEXTLINE(readability-function-size): 230 lines, not split yet (docs/architecture.md, "Habits").
-Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
-                const VerdictOptions& options) {
-  check_options(options);
-  if (!robot.robot) {
-    throw InvalidArgument(fmt::format(
-        "{}: the verdict runs the nonlinear equations (2.6)-(2.12), which need the physical parameters of a "
-        "[robot] table; this file gives only the matrices of a [model]",
-        robot.origin));
-  }
-  Verdict out{robot, origin, options};
-  const plant::Motorcycle m(*robot.robot);
-  const robot::RobotProfile profile = profile_of(
-      robot, options, ts_option(options.ts),
-      fmt::format("use --ts {} or more, or --profile ideal (no delay)",
-                  robot.hardware.timing.computation_delay + robot.hardware.timing.computation_jitter));
-  // The Monte Carlo runs under the kit profile whatever the verdict's profile; without one the kit
-  // profile is not made, so the ideal profile is not held to the kit's computation delay.
+// The verdict's profile and, with a Monte Carlo, the kit profile: the Monte Carlo runs under it
+// whatever the verdict's profile; without one the kit profile is not made, so the ideal profile is
+// not held to the kit's computation delay.
+struct Profiles {
+  robot::RobotProfile nominal;
   std::optional<robot::RobotProfile> kit;
+};
+
+Profiles profiles_of(const plant::RobotSource& robot, const VerdictOptions& options) {
+  const plant::TimingParameters& t = robot.hardware.timing;
+  Profiles out{profile_of(robot, options, ts_option(options.ts),
+                          fmt::format("use --ts {} or more, or --profile ideal (no delay)",
+                                      t.computation_delay + t.computation_jitter)),
+               std::nullopt};
   if (options.monte_carlo > 0) {
     VerdictOptions kit_options = options;
     kit_options.profile = "kit";
-    kit = profile_of(
+    out.kit = profile_of(
         robot, kit_options, ts_option(options.ts) + " with --monte-carlo",
         fmt::format("the Monte Carlo runs the kit profile: use --ts {} or more, or no --monte-carlo",
-                    robot.hardware.timing.computation_delay + robot.hardware.timing.computation_jitter));
+                    t.computation_delay + t.computation_jitter));
   }
-  ReproduceOptions ro;
-  ro.ts = options.ts;
-  const Reproduction r = reproduce(robot, study_text, origin, ro);
+  return out;
+}
 
-  out.limits = limits_of(m, profile, options);
-
-  // The scenarios (kit profile): each one's profile and limits. A scenario whose delay does not
-  // fit the period is an error of the robot file's sets, named as such.
-  std::vector<robot::RobotProfile> scenario_profiles;
+// The profiles of the scenarios, in the order of Verdict::scenarios.
+struct ScenarioProfiles {
+  std::vector<robot::RobotProfile> profiles;
   std::vector<bool> is_nominal;  // the scenario's value is the nominal one: its runs are the nominal runs
-  if (options.profile == "kit" && options.scenarios) {
-    for (const plant::Scenario& sc : plant::expand_scenarios(robot.hardware, robot.scenarios)) {
-      plant::RobotHardware nominal = robot.hardware;
-      is_nominal.push_back(*plant::find_hardware_key(sc.key)->field(nominal) == sc.value);
-      plant::RobotSource variant = robot;
-      variant.hardware = sc.hardware;
-      scenario_profiles.push_back(
-          profile_of(variant, options, fmt::format("[scenarios] {} at --ts {} s", sc.name, options.ts),
-                     "use a larger --ts, --no-scenarios, or change the scenario set in the robot file"));
-      out.scenarios.push_back({sc.name, sc.key, sc.value, limits_of(m, scenario_profiles.back(), options)});
-    }
-  }
-  if (options.profile == "kit") {
-    plant::RobotHardware hw = robot.hardware;  // the key table hands out mutable pointers
-    for (const plant::HardwareKey& k : plant::hardware_keys()) {
-      HardwareNumber h{k.table, k.key, k.unit, *k.field(hw), plant::provenance(robot, k.key)};
-      if (options.scenarios)
-        for (const plant::ScenarioSet& set : robot.scenarios)
-          if (set.key == k.key) h.scenario_values = set.values;
-      out.hardware.push_back(std::move(h));
-    }
-  }
-  // The ROA scans stop at the from-rest limit: no input within the actuator's limit brings the
-  // robot up from a larger lean, whatever the rate, delay or noise (they only take from it). The
-  // limit lies within the limit search's resolution above the value found (its bracket's lower end).
-  const double limit_resolution = robot::LimitOptions{}.resolution;
-  const auto scenario_bound = [&](const VerdictScenario& sc) {
-    return sc.limits.from_rest ? std::optional<double>(*sc.limits.from_rest + limit_resolution)
-                               : std::nullopt;
-  };
-  std::optional<double> roa_bound;
-  if (out.limits.from_rest) roa_bound = *out.limits.from_rest + limit_resolution;
+};
 
-  for (size_t i = 0; i < r.digital.size(); ++i) {
-    const DigitalResult& d = r.digital[i];
+// The scenarios (kit profile): each one's profile, and its limits in out.scenarios. A scenario
+// whose delay does not fit the period is an error of the robot file's sets, named as such.
+ScenarioProfiles add_scenarios(Verdict& out, const plant::RobotSource& robot, const plant::Motorcycle& m,
+                               const VerdictOptions& options) {
+  ScenarioProfiles s;
+  if (options.profile != "kit" || !options.scenarios) return s;
+  for (const plant::Scenario& sc : plant::expand_scenarios(robot.hardware, robot.scenarios)) {
+    plant::RobotHardware nominal = robot.hardware;
+    s.is_nominal.push_back(*plant::find_hardware_key(sc.key)->field(nominal) == sc.value);
+    plant::RobotSource variant = robot;
+    variant.hardware = sc.hardware;
+    s.profiles.push_back(
+        profile_of(variant, options, fmt::format("[scenarios] {} at --ts {} s", sc.name, options.ts),
+                   "use a larger --ts, --no-scenarios, or change the scenario set in the robot file"));
+    out.scenarios.push_back({sc.name, sc.key, sc.value, limits_of(m, s.profiles.back(), options)});
+  }
+  return s;
+}
+
+// The kit profile's hardware numbers, each with its source and the values its scenarios give it.
+void add_hardware(Verdict& out, const plant::RobotSource& robot, const VerdictOptions& options) {
+  if (options.profile != "kit") return;
+  plant::RobotHardware hw = robot.hardware;  // the key table hands out mutable pointers
+  for (const plant::HardwareKey& k : plant::hardware_keys()) {
+    HardwareNumber h{k.table, k.key, k.unit, *k.field(hw), plant::provenance(robot, k.key)};
+    if (options.scenarios)
+      for (const plant::ScenarioSet& set : robot.scenarios)
+        if (set.key == k.key) h.scenario_values = set.values;
+    out.hardware.push_back(std::move(h));
+  }
+}
+
+// The ROA scans stop at the from-rest limit: no input within the actuator's limit brings the
+// robot up from a larger lean, whatever the rate, delay or noise (they only take from it). The
+// limit lies within the limit search's resolution above the value found (its bracket's lower end).
+std::optional<double> scan_bound(const VerdictLimits& limits) {
+  if (!limits.from_rest) return std::nullopt;
+  return *limits.from_rest + robot::LimitOptions{}.resolution;
+}
+
+// The variants of the study's designs on the robot: the continuous gains run digitally and the
+// redesign, each where the digital study has one; a design with neither is skipped with its note.
+void add_variants(Verdict& out, const Reproduction& r) {
+  for (const DigitalResult& d : r.digital) {
     bool any = false;
     if (d.controller) {
       out.designs.push_back({d.id, Gains::kContinuous, *d.controller, d.discrete.spectral_radius});
@@ -407,13 +392,18 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
     if (!any) out.skipped.push_back({d.id, d.discrete.note});
   }
   out.digital = r.digital;
-  // Every variant on its own, spread over the threads; results in study order whatever the count,
-  // and the error of the first variant (in study order) that fails.
+}
+
+// Every variant on its own, spread over the threads; results in study order whatever the count,
+// and the error of the first variant (in study order) that fails.
+void evaluate_variants(Verdict& out, const plant::Motorcycle& m, const Profiles& profiles,
+                       const lti::StateSpace& plant_model, const VerdictOptions& options,
+                       const std::optional<double>& roa_bound) {
   std::mutex progress_mutex;
   size_t done = 0;
   ParallelJobs jobs(out.designs.size(), thread_count(options.threads), [&](size_t k) {
     try {
-      evaluate(out.designs[k], m, profile, kit, r.model.sys, options, roa_bound);
+      evaluate(out.designs[k], m, profiles.nominal, profiles.kit, plant_model, options, roa_bound);
     } catch (const Error& e) {  // a programming error keeps its type
       throw InvalidArgument(
           fmt::format("{} ({}): {}", out.designs[k].id, to_string(out.designs[k].gains), e.what()));
@@ -424,92 +414,118 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
     }
   });
   jobs.wait();
+}
 
-  const auto eligible = [&](const VerdictDesign& v) {
-    return robot::stays_up(v.from_2deg.outcome) && v.spectral_radius < 1.0 &&
-           (!v.monte_carlo || near_upright_up_fraction(*v.monte_carlo) >= kRobustFraction);
-  };
-  // The scenarios, eligible variants first by nominal region of attraction (widest first): a
-  // variant's worst case is at most its nominal ROA, so once that is below the best worst case found
-  // the rest cannot win (they are run all the same with all_scenarios).
-  if (!out.scenarios.empty()) {
-    std::vector<size_t> candidates;
-    for (size_t k = 0; k < out.designs.size(); ++k) {
-      if (eligible(out.designs[k])) {
-        candidates.push_back(k);
-      } else {
-        out.designs[k].scenarios_note = "not run under the scenarios: not eligible on the nominal robot";
-      }
+bool eligible(const VerdictDesign& v) {
+  return robot::stays_up(v.from_2deg.outcome) && v.spectral_radius < 1.0 &&
+         (!v.monte_carlo || near_upright_up_fraction(*v.monte_carlo) >= kRobustFraction);
+}
+
+// The search over the scenarios, carried from one variant to the next.
+struct ScenarioSearch {
+  const std::vector<VerdictScenario>* scenarios;
+  const ScenarioProfiles* profiles;
+  const plant::Motorcycle* m;
+  const VerdictOptions* options;
+  std::vector<double> hardness;  // per scenario, the lowest ROA any variant had there
+  double best_worst = -1.0;      // the widest worst case of the variants run so far
+  size_t run = 0;                // the variants run so far
+};
+
+// The scenarios todo[first, first + n) of `v`, in parallel; then each one's ROA lowers the
+// scenario's hardness and may be the variant's worst case.
+void run_batch(VerdictDesign& v, const std::vector<size_t>& todo, size_t first, size_t n, ScenarioSearch& s) {
+  const VerdictOptions& options = *s.options;
+  ParallelJobs sj(n, thread_count(options.threads), [&](size_t i) {
+    const size_t j = todo[first + i];
+    const VerdictScenario& sc = (*s.scenarios)[j];
+    try {
+      // The same profile and noise streams give the nominal runs again: reuse them.
+      v.scenarios[j] = s.profiles->is_nominal[j]
+                           ? ScenarioRun{true, v.roa, v.from_2deg, v.monte_carlo}
+                           : run_scenario(v, *s.m, s.profiles->profiles[j], options, scan_bound(sc.limits));
+      v.scenarios[j].run = true;
+    } catch (const Error& e) {
+      throw InvalidArgument(
+          fmt::format("{} ({}) under [scenarios] {}: {}", v.id, to_string(v.gains), sc.name, e.what()));
     }
-    std::stable_sort(candidates.begin(), candidates.end(), [&](size_t a, size_t b) {
-      const VerdictDesign &x = out.designs[a], &y = out.designs[b];
-      if (x.roa.roa != y.roa.roa) return x.roa.roa > y.roa.roa;
-      return x.from_2deg.rms_voltage < y.from_2deg.rms_voltage;
-    });
-    double best_worst = -1.0;
-    size_t run = 0;
-    std::vector<double> hardness(scenario_profiles.size(), std::numeric_limits<double>::infinity());
-    for (size_t k : candidates) {
-      VerdictDesign& v = out.designs[k];
-      if (!options.all_scenarios && run > 0 && v.roa.roa < best_worst) {
-        v.scenarios_note = fmt::format(
-            "not run under the scenarios: its nominal ROA {:.3f}° is below the best worst case {:.3f}°, and "
-            "a "
-            "worst case is never above the nominal one",
-            v.roa.roa / kDeg, best_worst / kDeg);
-        continue;
-      }
-      // The scenarios in batches of the thread count, the hardest so far (the lowest ROA any variant
-      // had there) first; once one is below the best worst case the variant cannot win, and the rest
-      // are not run (with all_scenarios they are).
-      v.scenarios.assign(scenario_profiles.size(), ScenarioRun{});
-      std::vector<size_t> todo(scenario_profiles.size());
-      for (size_t j = 0; j < todo.size(); ++j) todo[j] = j;
-      std::stable_sort(todo.begin(), todo.end(),
-                       [&](size_t a, size_t b) { return hardness[a] < hardness[b]; });
-      const size_t batch = static_cast<size_t>(thread_count(options.threads));
-      for (size_t first = 0; first < todo.size(); first += batch) {
-        const size_t n = std::min(batch, todo.size() - first);
-        ParallelJobs sj(n, thread_count(options.threads), [&](size_t i) {
-          const size_t j = todo[first + i];
-          try {
-            // The same profile and noise streams give the nominal runs again: reuse them.
-            v.scenarios[j] = is_nominal[j] ? ScenarioRun{true, v.roa, v.from_2deg, v.monte_carlo}
-                                           : run_scenario(v, m, scenario_profiles[j], options,
-                                                          scenario_bound(out.scenarios[j]));
-            v.scenarios[j].run = true;
-          } catch (const Error& e) {
-            throw InvalidArgument(fmt::format("{} ({}) under [scenarios] {}: {}", v.id, to_string(v.gains),
-                                              out.scenarios[j].name, e.what()));
-          }
-        });
-        sj.wait();
-        for (size_t i = 0; i < n; ++i) {
-          const size_t j = todo[first + i];
-          hardness[j] = std::min(hardness[j], v.scenarios[j].roa.roa);
-          if (v.scenarios[j].roa.roa < v.worst_roa) {
-            v.worst_roa = v.scenarios[j].roa.roa;
-            v.worst_scenario = j;
-          }
-        }
-        if (!options.all_scenarios && run > 0 && v.worst_roa < best_worst && first + n < todo.size()) {
-          v.scenarios_complete = false;
-          v.scenarios_note = fmt::format(
-              "stopped after {} of the {} scenarios: under {} its ROA {:.3f}° is below the best worst case "
-              "{:.3f}°, so it cannot win (its worst case is at most that)",
-              first + n, todo.size(), out.scenarios[*v.worst_scenario].name, v.worst_roa / kDeg,
-              best_worst / kDeg);
-          break;
-        }
-      }
-      best_worst = std::max(best_worst, v.worst_roa);
-      ++run;
+  });
+  sj.wait();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = todo[first + i];
+    s.hardness[j] = std::min(s.hardness[j], v.scenarios[j].roa.roa);
+    if (v.scenarios[j].roa.roa < v.worst_roa) {
+      v.worst_roa = v.scenarios[j].roa.roa;
+      v.worst_scenario = j;
     }
   }
+}
 
-  // The ranking of the rule: the eligible variants first, run under every scenario before those
-  // that were not (whose worst case is unknown, at most their nominal one), each group by worst
-  // region of attraction (widest first), then RMS voltage from 2° (lowest first).
+// One variant under the scenarios, unless its nominal ROA is already below the best worst case.
+// The scenarios run in batches of the thread count, the hardest so far (the lowest ROA any variant
+// had there) first; once one is below the best worst case the variant cannot win, and the rest are
+// not run (with all_scenarios they are).
+void run_under_scenarios(VerdictDesign& v, ScenarioSearch& s) {
+  const VerdictOptions& options = *s.options;
+  if (!options.all_scenarios && s.run > 0 && v.roa.roa < s.best_worst) {
+    v.scenarios_note = fmt::format(
+        "not run under the scenarios: its nominal ROA {:.3f}° is below the best worst case {:.3f}°, and "
+        "a "
+        "worst case is never above the nominal one",
+        v.roa.roa / kDeg, s.best_worst / kDeg);
+    return;
+  }
+  v.scenarios.assign(s.profiles->profiles.size(), ScenarioRun{});
+  std::vector<size_t> todo(s.profiles->profiles.size());
+  for (size_t j = 0; j < todo.size(); ++j) todo[j] = j;
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](size_t a, size_t b) { return s.hardness[a] < s.hardness[b]; });
+  const size_t batch = static_cast<size_t>(thread_count(options.threads));
+  for (size_t first = 0; first < todo.size(); first += batch) {
+    const size_t n = std::min(batch, todo.size() - first);
+    run_batch(v, todo, first, n, s);
+    if (!options.all_scenarios && s.run > 0 && v.worst_roa < s.best_worst && first + n < todo.size()) {
+      v.scenarios_complete = false;
+      v.scenarios_note = fmt::format(
+          "stopped after {} of the {} scenarios: under {} its ROA {:.3f}° is below the best worst case "
+          "{:.3f}°, so it cannot win (its worst case is at most that)",
+          first + n, todo.size(), (*s.scenarios)[*v.worst_scenario].name, v.worst_roa / kDeg,
+          s.best_worst / kDeg);
+      break;
+    }
+  }
+  s.best_worst = std::max(s.best_worst, v.worst_roa);
+  ++s.run;
+}
+
+// The scenarios, eligible variants first by nominal region of attraction (widest first): a
+// variant's worst case is at most its nominal ROA, so once that is below the best worst case found
+// the rest cannot win (they are run all the same with all_scenarios).
+void run_scenarios(Verdict& out, const ScenarioProfiles& profiles, const plant::Motorcycle& m,
+                   const VerdictOptions& options) {
+  if (out.scenarios.empty()) return;
+  std::vector<size_t> candidates;
+  for (size_t k = 0; k < out.designs.size(); ++k) {
+    if (eligible(out.designs[k])) {
+      candidates.push_back(k);
+    } else {
+      out.designs[k].scenarios_note = "not run under the scenarios: not eligible on the nominal robot";
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [&](size_t a, size_t b) {
+    const VerdictDesign &x = out.designs[a], &y = out.designs[b];
+    if (x.roa.roa != y.roa.roa) return x.roa.roa > y.roa.roa;
+    return x.from_2deg.rms_voltage < y.from_2deg.rms_voltage;
+  });
+  ScenarioSearch s{&out.scenarios, &profiles, &m, &options,
+                   std::vector<double>(profiles.profiles.size(), std::numeric_limits<double>::infinity())};
+  for (size_t k : candidates) run_under_scenarios(out.designs[k], s);
+}
+
+// The ranking of the rule: the eligible variants first, run under every scenario before those
+// that were not (whose worst case is unknown, at most their nominal one), each group by worst
+// region of attraction (widest first), then RMS voltage from 2° (lowest first).
+std::vector<size_t> ranking(const Verdict& out) {
   const auto rank_group = [&](const VerdictDesign& v) {
     if (!eligible(v)) return 2;
     return out.scenarios.empty() || !v.scenarios.empty() ? 0 : 1;
@@ -522,13 +538,56 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
     if (x.worst_roa != y.worst_roa) return x.worst_roa > y.worst_roa;
     return x.from_2deg.rms_voltage < y.from_2deg.rms_voltage;
   });
-  if (!order.empty() && eligible(out.designs[order.front()])) out.recommended = order.front();
-  // The best variants of the ranking against delay and rate.
+  return order;
+}
+
+// The best variants of the ranking against delay and rate.
+void add_sensitivity(Verdict& out, const std::vector<size_t>& order, const plant::RobotSource& robot,
+                     const Reproduction& r, const plant::Motorcycle& m, const VerdictOptions& options,
+                     const std::optional<double>& roa_bound) {
   out.sensitivity.resize(std::min(order.size(), size_t(kSensitivityVariants)));
   ParallelJobs sensitivity(out.sensitivity.size(), thread_count(options.threads), [&](size_t i) {
     out.sensitivity[i] = sensitivity_of(out.designs[order[i]], robot, r, m, options, roa_bound);
   });
   sensitivity.wait();
+}
+
+}  // namespace
+
+std::string recommendation_rule() {
+  return "among the variants whose linear sampled-data loop is stable (ρ < 1) and that keep the nominal "
+         "robot up from 2° (balanced, or a limit cycle within 1°; with a Monte Carlo, at least 99 % of its "
+         "robots that start within ±2°), the widest worst-case region "
+         "of attraction over the nominal robot and the robot file's scenarios (the kit profile; the nominal "
+         "one alone otherwise); ties go to the lower RMS voltage from 2°";
+}
+
+Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, const std::string& origin,
+                const VerdictOptions& options) {
+  check_options(options);
+  if (!robot.robot) {
+    throw InvalidArgument(fmt::format(
+        "{}: the verdict runs the nonlinear equations (2.6)-(2.12), which need the physical parameters of a "
+        "[robot] table; this file gives only the matrices of a [model]",
+        robot.origin));
+  }
+  Verdict out{robot, origin, options};
+  const plant::Motorcycle m(*robot.robot);
+  const Profiles profiles = profiles_of(robot, options);
+  ReproduceOptions ro;
+  ro.ts = options.ts;
+  const Reproduction r = reproduce(robot, study_text, origin, ro);
+
+  out.limits = limits_of(m, profiles.nominal, options);
+  const ScenarioProfiles scenario_profiles = add_scenarios(out, robot, m, options);
+  add_hardware(out, robot, options);
+  const std::optional<double> roa_bound = scan_bound(out.limits);
+  add_variants(out, r);
+  evaluate_variants(out, m, profiles, r.model.sys, options, roa_bound);
+  run_scenarios(out, scenario_profiles, m, options);
+  const std::vector<size_t> order = ranking(out);
+  if (!order.empty() && eligible(out.designs[order.front()])) out.recommended = order.front();
+  add_sensitivity(out, order, robot, r, m, options, roa_bound);
   if (out.recommended) {
     const VerdictDesign& b = out.designs[*out.recommended];
     const double bound = *out.limits.from_rest;
