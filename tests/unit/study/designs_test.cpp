@@ -33,6 +33,12 @@ const T& data(const Finding* f) {
   return *f->get<T>();
 }
 
+// The built-in study on robots/thesis-printed.toml, the robot of the thesis's printed values.
+Reproduction thesis_printed() {
+  return reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
+                   builtin_thesis_study(), "built-in");
+}
+
 class DesignOracle : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DesignOracle, GainsAndMetricsMatchOctave) {
@@ -91,9 +97,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, DesignOracle,
                                            "thesis-printed"));
 
 TEST(StudyDesigns, ThesisPrintedReproducesTheLqrAndPlacementGains) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   for (const DesignResult& d : r.designs) {
     if (!d.spec.is<LqrSpec>() && d.spec.id != "place.case1") continue;
     for (const Comparison& c : d.comparisons) {
@@ -105,9 +109,7 @@ TEST(StudyDesigns, ThesisPrintedReproducesTheLqrAndPlacementGains) {
 }
 
 TEST(StudyDesigns, PdLoopsAreUnstableAndPidHasThePrintedPoles) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   for (const DesignResult& d : r.designs) {
     if (d.spec.id == "pd.tuned") {
       EXPECT_EQ(d.summary().stability, analysis::Stability::kUnstable);
@@ -126,9 +128,7 @@ TEST(StudyDesigns, PdLoopsAreUnstableAndPidHasThePrintedPoles) {
 // The findings of chapters 3-5 as data, against numbers computed here: 1 + K G(0) = 0 for the
 // crossing at s = 0, Bryson's 1 / max^2, the pole the PD test above pins, counts of the comparisons.
 TEST(StudyDesigns, DesignFindingsCarryTheirNumbers) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   const auto zn = of_kind<finding::ZieglerNichols>(r);
   ASSERT_EQ(zn.size(), 1u);
   const finding::ZieglerNichols& z = data<finding::ZieglerNichols>(zn[0]);
@@ -258,9 +258,7 @@ Matrix observer_gain_by_coefficients(const Matrix& A, const CVector& p) {
 // rounded controller poles), reproduces the printed L digits and is what the L rows compare; the
 // design itself (N x the computed poles) has an L 0.1-2 % larger.
 TEST(StudyDesigns, PrintedPolesObserverReproducesThePrintedL) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   const Matrix& A = r.model.sys.A();
   // Printed L of Tables 4.12 (5x) and 4.14 (5x) with half a unit of the last printed digit.
   const struct {
@@ -351,9 +349,7 @@ TEST(StudyDesigns, PrintedPolesVariantWithoutPrintedPolesIsLeftOut) {
 // §4.7.1-§4.7.2 and appendix .5: the slower observers the thesis also ran, with the angles it
 // printed in the text (degrees).
 TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   const auto find = [&](const std::string& id) -> const DesignResult& {
     for (const auto& d : r.designs)
       if (d.spec.id == id) return d;
@@ -398,9 +394,7 @@ TEST(StudyDesigns, TheSlowerObserversOfTheTextAreInTheStudy) {
 // Tables 4.2-5.3 and §3.1: the degree rows against their radian cells, "Stability at: 0" and
 // "Error goes to 0" against the final values, θ̇'s peak time "≈ 0", pd.zn's rise time.
 TEST(StudyDesigns, DegreeCellsFinalValuesAndRiseTime) {
-  const Reproduction r =
-      reproduce(plant::load_robot_file(testing::kSourceDir + "/robots/thesis-printed.toml"),
-                builtin_thesis_study(), "built-in");
+  const Reproduction r = thesis_printed();
   // 2.95 rad = 169.0°, -0.0299 rad = -1.713°, 0.801 rad = 45.89°; every other degree cell agrees.
   const auto contradictions = of_kind<finding::DegreeCell>(r);
   ASSERT_EQ(contradictions.size(), 3u);
