@@ -51,18 +51,6 @@ DesignSummary summary(const GivenGain& d) {
   return s;
 }
 
-lti::StateSpace continuous_loop(const GivenGain& d, const ModelAnalysis& model) {
-  return design::state_feedback_loop(model.sys, d.K);
-}
-
-design::DigitalController digital_controller(const GivenGain& d, const ModelAnalysis&, double Ts,
-                                             sim::ComputationDelay delay) {
-  return design::realize_state_feedback(d.K, Ts, "state_feedback_zoh", delay);
-}
-
-std::string sampled_method(const GainSpec&) { return "state_feedback_zoh"; }
-SampledResponses sampled_responses(const GainSpec&) { return SampledResponses::kStates; }
-
 RedesignOutcome redesign(const GainSpec&, const GivenGain&, const RedesignContext&) {
   return std::string(
       "a given gain K has no design poles to map; it runs as it is (see the sampled-data loop)");

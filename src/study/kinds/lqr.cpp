@@ -1,4 +1,5 @@
-// Design kind "lqr": parse (Bryson's rule included), run, loop, digital form, redesign, summary.
+// Design kind "lqr": parse (Bryson's rule included), run, redesign, summary (its loop
+// and digital form are those of every state feedback, kinds/state_feedback.hpp).
 #include "motobalance/study/kinds/lqr.hpp"
 
 #include <fmt/format.h>
@@ -90,18 +91,6 @@ DesignSummary summary(const LqrDesign& d) {
   s.stability = d.stability;
   return s;
 }
-
-lti::StateSpace continuous_loop(const LqrDesign& d, const ModelAnalysis& model) {
-  return design::state_feedback_loop(model.sys, d.lqr.K);
-}
-
-design::DigitalController digital_controller(const LqrDesign& d, const ModelAnalysis&, double Ts,
-                                             sim::ComputationDelay delay) {
-  return design::realize_state_feedback(d.lqr.K, Ts, "state_feedback_zoh", delay);
-}
-
-std::string sampled_method(const LqrSpec&) { return "state_feedback_zoh"; }
-SampledResponses sampled_responses(const LqrSpec&) { return SampledResponses::kStates; }
 
 RedesignOutcome redesign(const LqrSpec&, const LqrDesign& d, const RedesignContext& c) {
   const lti::StateSpace& sys = c.model.sys;

@@ -1,4 +1,5 @@
-// Design kind "place": parse, run, loop, digital form, redesign and summary.
+// Design kind "place": parse, run, redesign and summary (its loop and digital form are
+// those of every state feedback, kinds/state_feedback.hpp).
 #include "motobalance/study/kinds/place.hpp"
 
 #include "kind_util.hpp"
@@ -36,18 +37,6 @@ DesignSummary summary(const PlaceDesign& d) {
   s.stability = d.stability;
   return s;
 }
-
-lti::StateSpace continuous_loop(const PlaceDesign& d, const ModelAnalysis& model) {
-  return design::state_feedback_loop(model.sys, d.place.K);
-}
-
-design::DigitalController digital_controller(const PlaceDesign& d, const ModelAnalysis&, double Ts,
-                                             sim::ComputationDelay delay) {
-  return design::realize_state_feedback(d.place.K, Ts, "state_feedback_zoh", delay);
-}
-
-std::string sampled_method(const PlaceSpec&) { return "state_feedback_zoh"; }
-SampledResponses sampled_responses(const PlaceSpec&) { return SampledResponses::kStates; }
 
 RedesignOutcome redesign(const PlaceSpec& s, const PlaceDesign&, const RedesignContext& c) {
   RedesignResult r;

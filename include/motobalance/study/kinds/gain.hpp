@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "motobalance/study/design_kind.hpp"
+#include "motobalance/study/kinds/state_feedback.hpp"
 
 namespace motobalance::study {
 
@@ -37,15 +38,13 @@ struct GivenGain {
   CVector poles;  ///< eig(A - BK)
   analysis::Stability stability = analysis::Stability::kUnstable;
 };
+/// Its gain K: the loop, the digital controller and the sampled method are those of
+/// kinds/state_feedback.hpp.
+inline const Matrix& state_feedback_gain(const GivenGain& d) { return d.K; }
 
 std::string controller_of(const GainSpec&);
 RunOutput<GivenGain> run(const GainSpec& s, const RunContext& c);
 DesignSummary summary(const GivenGain& d);
-lti::StateSpace continuous_loop(const GivenGain& d, const ModelAnalysis& model);
-design::DigitalController digital_controller(const GivenGain& d, const ModelAnalysis& model, double Ts,
-                                             sim::ComputationDelay delay);
-std::string sampled_method(const GainSpec&);  ///< "state_feedback_zoh"
-SampledResponses sampled_responses(const GainSpec&);
 /// None: a given gain has no design poles to map.
 RedesignOutcome redesign(const GainSpec&, const GivenGain&, const RedesignContext&);
 

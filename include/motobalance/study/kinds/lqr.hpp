@@ -6,6 +6,7 @@
 
 #include "motobalance/design/lqr.hpp"
 #include "motobalance/study/design_kind.hpp"
+#include "motobalance/study/kinds/state_feedback.hpp"
 
 namespace motobalance::study {
 
@@ -35,6 +36,9 @@ struct LqrDesign {
   CVector poles;  ///< eig(A - BK) as computed
   analysis::Stability stability = analysis::Stability::kUnstable;
 };
+/// Its gain K: the loop, the digital controller and the sampled method are those of
+/// kinds/state_feedback.hpp.
+inline const Matrix& state_feedback_gain(const LqrDesign& d) { return d.lqr.K; }
 
 /// The weights an LqrSpec stands for on a model with n states and m inputs: the explicit ones,
 /// Bryson's rule for what is not given. Throws DimensionError naming the key for a wrong size.
@@ -43,13 +47,6 @@ std::pair<Matrix, Matrix> lqr_weights(const LqrSpec& s, Eigen::Index n, Eigen::I
 std::string controller_of(const LqrSpec&);
 RunOutput<LqrDesign> run(const LqrSpec& s, const RunContext& c);
 DesignSummary summary(const LqrDesign& d);
-/// x' = (A - BK) x + B r, every state as output.
-lti::StateSpace continuous_loop(const LqrDesign& d, const ModelAnalysis& model);
-/// K sampled and held (design::realize_state_feedback).
-design::DigitalController digital_controller(const LqrDesign& d, const ModelAnalysis& model, double Ts,
-                                             sim::ComputationDelay delay);
-std::string sampled_method(const LqrSpec&);  ///< "state_feedback_zoh"
-SampledResponses sampled_responses(const LqrSpec&);
 /// dlqr with the same Q and R on the ZOH model ("dlqr"), and the delay-aware dlqr beside it.
 RedesignOutcome redesign(const LqrSpec&, const LqrDesign& d, const RedesignContext& c);
 

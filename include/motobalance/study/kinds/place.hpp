@@ -6,6 +6,7 @@
 
 #include "motobalance/design/place.hpp"
 #include "motobalance/study/design_kind.hpp"
+#include "motobalance/study/kinds/state_feedback.hpp"
 
 namespace motobalance::study {
 
@@ -32,17 +33,13 @@ struct PlaceDesign {
   CVector poles;  ///< eig(A - BK) as computed
   analysis::Stability stability = analysis::Stability::kUnstable;
 };
+/// Its gain K: the loop, the digital controller and the sampled method are those of
+/// kinds/state_feedback.hpp.
+inline const Matrix& state_feedback_gain(const PlaceDesign& d) { return d.place.K; }
 
 std::string controller_of(const PlaceSpec&);
 RunOutput<PlaceDesign> run(const PlaceSpec& s, const RunContext& c);
 DesignSummary summary(const PlaceDesign& d);
-/// x' = (A - BK) x + B r, every state as output.
-lti::StateSpace continuous_loop(const PlaceDesign& d, const ModelAnalysis& model);
-/// K sampled and held (design::realize_state_feedback).
-design::DigitalController digital_controller(const PlaceDesign& d, const ModelAnalysis& model, double Ts,
-                                             sim::ComputationDelay delay);
-std::string sampled_method(const PlaceSpec&);  ///< "state_feedback_zoh"
-SampledResponses sampled_responses(const PlaceSpec&);
 /// The same poles mapped by z = e^{s Ts}, placed on the ZOH model ("place_mapped_poles").
 RedesignOutcome redesign(const PlaceSpec& s, const PlaceDesign&, const RedesignContext& c);
 
