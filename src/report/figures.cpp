@@ -25,19 +25,25 @@ double radius_of(const study::ModelAnalysis& model) {
   return r;
 }
 
+// An s-plane figure of the model: real and imaginary axes in 1/s, spanning ±x_half and ±y_half.
+Plot s_plane(const std::string& stem, const std::string& title, double x_half, double y_half) {
+  Plot p;
+  p.stem = stem;
+  p.title = title;
+  p.xlabel = "Real axis (1/s)";
+  p.ylabel = "Imaginary axis (1/s)";
+  p.xmin = -x_half;
+  p.xmax = x_half;
+  p.ymin = -y_half;
+  p.ymax = y_half;
+  return p;
+}
+
 }  // namespace
 
 Plot pole_zero_figure(const study::ModelAnalysis& model, const std::string& stem) {
-  Plot p;
-  p.stem = stem;
-  p.title = "Pole-zero map of G(s) = θ(s)/V_m(s)";
-  p.xlabel = "Real axis (1/s)";
-  p.ylabel = "Imaginary axis (1/s)";
   const double r = radius_of(model);
-  p.xmin = -1.25 * r;
-  p.xmax = 1.25 * r;
-  p.ymin = -0.6 * r;
-  p.ymax = 0.6 * r;
+  Plot p = s_plane(stem, "Pole-zero map of G(s) = θ(s)/V_m(s)", 1.25 * r, 0.6 * r);
   p.series.push_back(Series{"poles", points(model.poles), "points pt 2 ps 2.5 lw 2 lc rgb '#c00000'", {}});
   if (model.zeros.size() > 0) {
     p.series.push_back(Series{"zeros", points(model.zeros), "points pt 6 ps 2.5 lw 2 lc rgb '#0050c0'", {}});
@@ -60,16 +66,9 @@ Plot pole_zero_figure(const study::ModelAnalysis& model, const std::string& stem
 
 Plot root_locus_figure(const study::ModelAnalysis& model, const std::string& stem) {
   const auto& rl = model.root_locus;
-  Plot p;
-  p.stem = stem;
-  p.title = "Root locus of -G(s): closed-loop poles of 1 - k G(s) = 0, k = -K_p ≥ 0";
-  p.xlabel = "Real axis (1/s)";
-  p.ylabel = "Imaginary axis (1/s)";
   const double r = radius_of(model);
-  p.xmin = -1.6 * r;
-  p.xmax = 1.6 * r;
-  p.ymin = -6.0 * r;
-  p.ymax = 6.0 * r;
+  Plot p = s_plane(stem, "Root locus of -G(s): closed-loop poles of 1 - k G(s) = 0, k = -K_p ≥ 0", 1.6 * r,
+                   6.0 * r);
   const char* colours[] = {"#c00000", "#0070c0", "#00a050", "#a000a0", "#c08000", "#404040"};
   for (Eigen::Index b = 0; b < rl.poles.rows(); ++b) {
     p.series.push_back(Series{fmt::format("branch from {}", complex(rl.poles(b, 0), 4)),

@@ -76,20 +76,17 @@ std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& 
   return out;
 }
 
-std::string robot_run_figure(const study::RunResult& r, const std::string& format) {
-  const robot::RobotTrajectory& tr = *r.run.trajectory;
-  Plot theta;
-  theta.stem = "run";
-  theta.title = fmt::format("{} ({}) from θ_0 = {:.4g}° ({} profile, Ts = {} s): {}", r.id,
-                            study::to_string(r.gains), tr.theta.front() / kDeg, r.profile.name, r.profile.ts,
-                            robot::to_string(r.run.summary.outcome));
-  theta.xlabel = "t (s)";
-  theta.ylabel = "θ (°)";
-  theta.key = "inside right top";
-  Plot volts;
-  volts.xlabel = "t (s)";
-  volts.ylabel = "u (V)";
-  volts.key = "inside right top";
+TrajectoryPanels trajectory_panels(const std::string& volts_label) {
+  TrajectoryPanels p;
+  p.theta.xlabel = p.volts.xlabel = "t (s)";
+  p.theta.ylabel = "θ (°)";
+  p.volts.ylabel = volts_label;
+  p.theta.key = p.volts.key = "inside right top";
+  return p;
+}
+
+void add_trajectory(TrajectoryPanels& p, const robot::RobotTrajectory& tr, const std::string& theta_title,
+                    const std::string& volts_title) {
   const Eigen::Index n = static_cast<Eigen::Index>(tr.t.size());
   Matrix a(n, 2), b(n, 2);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -97,9 +94,20 @@ std::string robot_run_figure(const study::RunResult& r, const std::string& forma
     a(i, 1) = tr.theta[size_t(i)] / kDeg;
     b(i, 1) = tr.command[size_t(i)];
   }
-  theta.series.push_back({"θ", a, "lines lw 2", {}});
-  volts.series.push_back({"u applied", b, "steps lw 1.5", {}});
-  theta.below.push_back(volts);
+  p.theta.series.push_back({theta_title, a, "lines lw 2", {}});
+  p.volts.series.push_back({volts_title, b, "steps lw 1.5", {}});
+}
+
+std::string robot_run_figure(const study::RunResult& r, const std::string& format) {
+  const robot::RobotTrajectory& tr = *r.run.trajectory;
+  TrajectoryPanels panels = trajectory_panels("u (V)");
+  Plot& theta = panels.theta;
+  theta.stem = "run";
+  theta.title = fmt::format("{} ({}) from θ_0 = {:.4g}° ({} profile, Ts = {} s): {}", r.id,
+                            study::to_string(r.gains), tr.theta.front() / kDeg, r.profile.name, r.profile.ts,
+                            robot::to_string(r.run.summary.outcome));
+  add_trajectory(panels, tr, "θ", "u applied");
+  theta.below.push_back(panels.volts);
   // gnuplot writes beside its script: a private folder in the temporary directory, never committed,
   // so it is removed with everything in it when `staging` goes.
   const std::filesystem::path scratch =

@@ -8,6 +8,7 @@
 #include "motobalance/report/format.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/report/plot.hpp"
+#include "motobalance/report/robot_run.hpp"
 
 namespace motobalance::report {
 
@@ -297,31 +298,17 @@ std::vector<size_t> shown(const study::Verdict& v) {
 std::string label(const study::VerdictDesign& d) { return d.id + " (" + study::to_string(d.gains) + ")"; }
 
 Plot time_figure(const study::Verdict& v) {
-  Plot theta;
+  TrajectoryPanels panels = trajectory_panels("V (V)");
+  Plot &theta = panels.theta, &volts = panels.volts;
   theta.stem = "real_robot_from_2deg";
   theta.title = fmt::format("The simulated robot from a 2° lean ({} profile, Ts = {} s)", v.options.profile,
                             v.options.ts);
-  theta.xlabel = "t (s)";
-  theta.ylabel = "θ (°)";
-  theta.key = "inside right top";
-  Plot volts;
-  volts.xlabel = "t (s)";
-  volts.ylabel = "V (V)";
-  volts.key = "inside right top";
   double t_end = 0.0;
   for (size_t k : shown(v)) {
     const study::VerdictDesign& d = v.designs[k];
     const robot::RobotTrajectory& tr = d.trajectory_2deg;
-    const Eigen::Index n = static_cast<Eigen::Index>(tr.t.size());
-    Matrix a(n, 2), b(n, 2);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      a(i, 0) = b(i, 0) = tr.t[size_t(i)];
-      a(i, 1) = tr.theta[size_t(i)] / kDeg;
-      b(i, 1) = tr.command[size_t(i)];
-    }
-    if (n > 0) t_end = std::max(t_end, tr.t.back());
-    theta.series.push_back({label(d), a, "lines lw 2", {}});
-    volts.series.push_back({label(d), b, "steps lw 1.5", {}});
+    if (!tr.t.empty()) t_end = std::max(t_end, tr.t.back());
+    add_trajectory(panels, tr, label(d), label(d));
   }
   // The first two seconds show the recovery; the rest is the hold.
   theta.xmin = volts.xmin = 0.0;

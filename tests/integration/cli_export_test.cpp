@@ -15,23 +15,16 @@
 #include "motobalance/robot/embedded_params.hpp"
 #include "motobalance/robot/firmware_header.hpp"
 #include "support/cli_runner.hpp"
+#include "support/header_floats.hpp"
 #include "support/oracle.hpp"
 
 namespace {
 
+using motobalance::testing::printed_floats;
+using motobalance::testing::same_bits;
+
 namespace fs = std::filesystem;
 using namespace motobalance;
-
-// Every "p.NAME[..] = VALUE;" of the header, in order.
-std::vector<float> printed_floats(const std::string& header) {
-  std::vector<float> out;
-  const std::regex line(R"(  p\.\w+(\[\d+\])* = ([-+0-9.eE]+)f;)");
-  for (std::sregex_iterator it(header.begin(), header.end(), line), end; it != end; ++it)
-    out.push_back(std::stof((*it)[2].str()));
-  return out;
-}
-
-bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 TEST(FirmwareHeader, PrintsTheSimulatorsFloatsExactly) {
   const plant::LinearMatrices lm = plant::Motorcycle(plant::kit_rev2()).linearize();

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,16 @@ void check_not_inputs(const io::OutputFolder& folder, const std::vector<Input>& 
 /// The check of an unsigned option such as `--seed` (CLI11 would wrap a negative value around):
 /// "'V' is negative: it must be >= 0".
 CLI::Validator non_negative_whole_number();
+
+/// `--robot FILE` (a [robot] table) and `--study FILE`, both existing files, into `robot` and `study`:
+/// the inputs of the commands that run a study's designs on the simulated robot.
+void add_robot_study_options(CLI::App* cmd, std::string& robot, std::string& study);
+
+/// Puts out `shown` and, when `file` is given, the text `render` makes for it, by io::finish (a
+/// failing standard output leaves no file). `render` runs before anything is written, so that its
+/// errors leave nothing behind.
+void finish_with_file(const std::string& shown, const std::optional<io::OutputFile>& file,
+                      const std::function<std::string()>& render);
 
 void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);

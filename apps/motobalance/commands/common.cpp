@@ -39,4 +39,20 @@ CLI::Validator non_negative_whole_number() {
       "UINT");
 }
 
+void add_robot_study_options(CLI::App* cmd, std::string& robot, std::string& study) {
+  cmd->add_option("--robot", robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--study", study, "study file (TOML); default: the built-in thesis study")
+      ->check(CLI::ExistingFile);
+}
+
+void finish_with_file(const std::string& shown, const std::optional<io::OutputFile>& file,
+                      const std::function<std::string()>& render) {
+  std::optional<io::PendingFile> staged;
+  if (file) staged.emplace(file->stage(render()));
+  std::vector<io::Pending*> outputs;
+  if (staged) outputs.push_back(&*staged);
+  io::finish(shown, outputs);
+}
+
 }  // namespace motobalance::cli

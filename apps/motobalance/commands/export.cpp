@@ -158,10 +158,7 @@ void add_export_command(CLI::App& app) {
       "  motobalance export --design lqr.case2 --gains redesign --out "
       "firmware/MotoBalance/examples/Balance/gains.h");
   auto o = std::make_shared<Options>();
-  cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
-      ->check(CLI::ExistingFile);
+  add_robot_study_options(cmd, o->robot, o->study);
   cmd->add_option("--design", o->design, "design id of the study; default: the verdict's recommended design");
   cmd->add_option("--profile", o->profile,
                   "without --design: the profile of the verdict that recommends the design (kit: the real "

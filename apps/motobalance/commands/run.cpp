@@ -76,10 +76,7 @@ void add_run_command(CLI::App& app) {
       "  motobalance run --design lqr.case2 --theta-deg 2 --csv run.csv --figure run.png\n"
       "  motobalance run --design lqr.case2 --gains continuous --profile kit --theta-deg 5 --seed 3 --json");
   auto o = std::make_shared<Options>();
-  cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
-      ->check(CLI::ExistingFile);
+  add_robot_study_options(cmd, o->robot, o->study);
   cmd->add_option("--design", o->design, "design id of the study (e.g. lqr.case2)")->required();
   cmd->add_option(
       "--gains", o->gains,

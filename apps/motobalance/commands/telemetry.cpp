@@ -41,11 +41,7 @@ void add_telemetry_command(CLI::App& app) {
     if (csv) check_not_inputs(*csv, {{"FILE", o->file}});
     const plant::TelemetryCapture c = plant::read_telemetry_file(o->file);
     const std::string shown = o->json ? report::dump(report::telemetry_json(c)) : report::telemetry_text(c);
-    std::optional<io::PendingFile> staged;
-    if (csv) staged.emplace(csv->stage(report::telemetry_csv(c)));
-    std::vector<io::Pending*> outputs;
-    if (staged) outputs.push_back(&*staged);
-    io::finish(shown, outputs);
+    finish_with_file(shown, csv, [&c] { return report::telemetry_csv(c); });
   });
 }
 

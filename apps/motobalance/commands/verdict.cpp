@@ -93,10 +93,7 @@ void add_verdict_command(CLI::App& app) {
       "  motobalance verdict --profile kit --json verdict.json\n"
       "  motobalance verdict --ts 0.005 --horizon 5");
   auto o = std::make_shared<Options>();
-  cmd->add_option("--robot", o->robot, "robot file (TOML) with a [robot] table; default: the kit's robot")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--study", o->study, "study file (TOML); default: the built-in thesis study")
-      ->check(CLI::ExistingFile);
+  add_robot_study_options(cmd, o->robot, o->study);
   cmd->add_option("--ts", o->ts,
                   "sampling period of the controllers, s, in [0.001, 1] (at most 60000 samples per run; "
                   "kit profile and Monte Carlo: at least the robot's computation delay)")

@@ -7,6 +7,7 @@
 
 #include "motobalance/io/output.hpp"
 #include "motobalance/plant/robot.hpp"
+#include "motobalance/report/plot.hpp"
 #include "motobalance/study/verdict.hpp"
 
 namespace motobalance::report {
@@ -23,6 +24,18 @@ std::string robot_outcome_text(const study::RunResult& r);
 /// What ran and how it ended, for a terminal.
 std::string robot_run_text(const study::RunResult& r, const plant::RobotSource& robot,
                            const std::string& study_origin, const study::RunOptions& o);
+
+/// The two panels of a trajectory figure: θ (°) over t, and below it the applied voltage over t
+/// (y label `volts_label`), both keyed inside right top; without series, stem or title.
+struct TrajectoryPanels {
+  Plot theta, volts;
+};
+TrajectoryPanels trajectory_panels(const std::string& volts_label);
+
+/// Adds the θ (°, lines) and applied-voltage (steps) series of `tr` to `p`, entitled `theta_title`
+/// and `volts_title`.
+void add_trajectory(TrajectoryPanels& p, const robot::RobotTrajectory& tr, const std::string& theta_title,
+                    const std::string& volts_title);
 
 /// θ(t) and u(t) of the run (two panels) drawn by gnuplot (report::render) in a temporary folder
 /// that is removed afterwards: the bytes of the figure, `format` "png" or "svg". Throws

@@ -20,6 +20,7 @@
 #include "motobalance/robot/firmware_header.hpp"
 #include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/sim/sampled_data.hpp"
+#include "support/header_floats.hpp"
 
 // A toy embedded class, as a new one would be added to embedded/: v = k y on one measurement,
 // u = sat(-v, ±v_max), 0 and faulted() for a non-finite sample.
@@ -100,18 +101,10 @@ struct Binding<toy::ProportionalLaw> {
 
 namespace {
 
+using motobalance::testing::printed_floats;
+using motobalance::testing::same_bits;
+
 constexpr double kTs = 0.01;
-
-bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// Every "p.NAME = VALUE;" of a header, in order.
-std::vector<float> printed_floats(const std::string& header) {
-  std::vector<float> out;
-  const std::regex line(R"(  p\.\w+(\[\d+\])* = ([-+0-9.eE]+)f;)");
-  for (std::sregex_iterator it(header.begin(), header.end(), line), end; it != end; ++it)
-    out.push_back(std::stof((*it)[2].str()));
-  return out;
-}
 
 design::DigitalCommon common(const char* method) {
   design::DigitalCommon c;

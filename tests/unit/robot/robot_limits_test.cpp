@@ -19,17 +19,16 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/lti/c2d.hpp"
+#include "robot_test_support.hpp"
 #include "support/oracle.hpp"
 
 namespace motobalance::robot {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-const plant::Motorcycle& kit() {
-  static const plant::Motorcycle m(plant::kit_rev2());
-  return m;
-}
+using robot_test::boost_only;
+using robot_test::driver_only;
+using robot_test::kDeg;
+using robot_test::kit;
 
 const plant::Motorcycle& datasheet() {
   static const plant::Motorcycle m(
@@ -139,21 +138,26 @@ TEST(FromRestLimit, BangBangRecoversBelowAndNothingAbove) {
   EXPECT_LT(beyond.time, 1e-3);
 }
 
-// Random admissible inputs (piecewise constant, many switches, mostly near +V_max) from just above
-// the limit: θ never reaches 0, and θ(t) >= θ*(t) of the full push at every step (the comparison
-// theorem the optimality rests on).
-TEST(FromRestLimit, NoRandomInputBeatsTheFullPush) {
-  const FromRestLimit& l = kit_limit();
-  const RobotPlant plant(kit());
-  const double V = kit().parameters().V_max, h = 1e-4, theta0 = l.upper + 0.002 * kDeg;
-  std::mt19937_64 rng(20240611);
+// How many random inputs expect_no_input_beats_full_push tries, and what it checks.
+struct RandomInputs {
+  std::uint64_t seed;
+  int runs, steps;
+  bool check_rate;  // also θ̇ >= θ̇* at every step
+};
+
+// Random admissible inputs (piecewise constant for 1 to 101 ms, each piece +V or, at the run's
+// random rate, uniform in [-V, V]) from rest at theta0, each run side by side with the full push +V
+// (RK4 step h): θ stays > 0 and >= θ*(t) of the full push at every step. `closest` is lowered to the
+// smallest θ any run met.
+void expect_no_input_beats_full_push(const RobotPlant& plant, double V, double h, double theta0,
+                                     const RandomInputs& r, double& closest) {
+  std::mt19937_64 rng(r.seed);
   const auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  double closest = 1e9;
-  for (int run = 0; run < 60; ++run) {
+  for (int run = 0; run < r.runs; ++run) {
     RobotState x{theta0, 0, 0, 0}, best{theta0, 0, 0, 0};
-    const double dip = uniform();  // how often the input leaves +V_max
+    const double dip = uniform();  // how often the input leaves +V
     double u = V, left = 0.0;
-    for (int k = 0; k < 25000 && x.theta < 1.3; ++k) {
+    for (int k = 0; k < r.steps && x.theta < 1.3; ++k) {
       if (left <= 0) {
         u = uniform() < dip ? V * (2 * uniform() - 1) : V;
         left = 1e-3 + 0.1 * uniform();
@@ -163,10 +167,23 @@ TEST(FromRestLimit, NoRandomInputBeatsTheFullPush) {
       plant.rk4_step(best, V, h);
       ASSERT_GT(x.theta, 0.0) << "run " << run << " step " << k;
       ASSERT_GE(x.theta, best.theta - 1e-12) << "run " << run << " step " << k;
-      ASSERT_GE(x.theta_dot, best.theta_dot - 1e-9) << "run " << run << " step " << k;
+      if (r.check_rate) {
+        ASSERT_GE(x.theta_dot, best.theta_dot - 1e-9) << "run " << run << " step " << k;
+      }
       closest = std::min(closest, x.theta);
     }
   }
+}
+
+// Random admissible inputs (piecewise constant, many switches, mostly near +V_max) from just above
+// the limit: θ never reaches 0, and θ(t) >= θ*(t) of the full push at every step (the comparison
+// theorem the optimality rests on).
+TEST(FromRestLimit, NoRandomInputBeatsTheFullPush) {
+  const FromRestLimit& l = kit_limit();
+  const RobotPlant plant(kit());
+  const double V = kit().parameters().V_max, h = 1e-4, theta0 = l.upper + 0.002 * kDeg;
+  double closest = 1e9;
+  expect_no_input_beats_full_push(plant, V, h, theta0, {20240611, 60, 25000, true}, closest);
   // Some runs came close to upright: the inputs were not all hopeless.
   EXPECT_LT(closest, 5.5 * kDeg);
 }
@@ -241,12 +258,7 @@ TEST(DatasheetMotor, FitsTheDatasheetAndHasItsOwnLimits) {
 
 // The kit's chain with a boost converter that never limits: only the driver's current limit acts.
 PlantOptions current_limited(double limit, double coulomb = 0.0) {
-  PlantOptions o;
-  o.power_chain = true;
-  o.power.boost_input_current_limit = 1e6;
-  o.power.cell_max_current = 1e6;
-  o.power.cell_resistance = 0.0;
-  o.power.driver_current_limit = limit;
+  PlantOptions o = driver_only(limit);
   o.coulomb_friction = coulomb;
   return o;
 }
@@ -271,14 +283,7 @@ TEST(PowerChainLimits, CurrentLimitCapsTheStallTorque) {
 
 // The rail sagged to the boost converter's power: at stall V_m² / R_m = P_avail.
 TEST(PowerChainLimits, RailSagLowersTheStallTorqueToItsClosedForm) {
-  PlantOptions o;
-  o.power_chain = true;
-  o.power.cell_voltage = 3.6;
-  o.power.cell_resistance = 0.1;
-  o.power.boost_efficiency = 0.8;
-  o.power.boost_input_current_limit = 1.0;
-  o.power.driver_current_limit = 1e6;
-  const RobotPlant plant(kit(), o);
+  const RobotPlant plant(kit(), boost_only());
   const plant::RobotParameters& p = kit().parameters();
   const double Vm = std::sqrt(p.R_m * 0.8 * (3.6 - 0.1) * 1.0);  // 4.26 V of the 12 V
   EXPECT_NEAR(std::sin(static_limit(plant, 12.0)), p.K_t * Vm / p.R_m / (p.g * kit().B1()), 1e-14);
@@ -330,24 +335,8 @@ TEST(PowerChainLimits, NoRandomInputBeatsTheClampedFullPush) {
   const FromRestLimit& l = limited(1.0);
   const RobotPlant plant(kit(), current_limited(1.0));
   const double V = 12.0, h = 1e-4, theta0 = l.upper + 0.002 * kDeg;
-  std::mt19937_64 rng(7);
-  const auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  for (int run = 0; run < 30; ++run) {
-    RobotState x{theta0, 0, 0, 0}, best{theta0, 0, 0, 0};
-    const double dip = uniform();
-    double u = V, left = 0.0;
-    for (int k = 0; k < 20000 && x.theta < 1.3; ++k) {
-      if (left <= 0) {
-        u = uniform() < dip ? V * (2 * uniform() - 1) : V;
-        left = 1e-3 + 0.1 * uniform();
-      }
-      left -= h;
-      plant.rk4_step(x, u, h);
-      plant.rk4_step(best, V, h);
-      ASSERT_GT(x.theta, 0.0) << "run " << run << " step " << k;
-      ASSERT_GE(x.theta, best.theta - 1e-12) << "run " << run << " step " << k;
-    }
-  }
+  double closest = 1e9;
+  expect_no_input_beats_full_push(plant, V, h, theta0, {7, 30, 20000, false}, closest);
 }
 
 // Friction: each 1 mN m of Coulomb friction costs about 0.2° of from-rest limit.

@@ -10,39 +10,14 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/robot.hpp"
+#include "robot_test_support.hpp"
 
 namespace motobalance::robot {
 namespace {
 
-const plant::Motorcycle& kit() {
-  static const plant::Motorcycle m(plant::kit_rev2());
-  return m;
-}
-
-// A chain whose boost converter never limits (only the driver does).
-PlantOptions driver_only(double limit, plant::DriverOvercurrent mode = plant::DriverOvercurrent::kLimit) {
-  PlantOptions o;
-  o.power_chain = true;
-  o.power.boost_input_current_limit = 1e6;
-  o.power.cell_max_current = 1e6;
-  o.power.cell_resistance = 0.0;
-  o.power.driver_current_limit = limit;
-  o.power.driver_overcurrent = mode;
-  return o;
-}
-
-// A chain whose driver never limits (only the boost converter does): 1 A from a 3.6 V cell of
-// 0.1 Ω at 80 %: P_avail = 0.8 (3.6 − 0.1) 1 = 2.8 W.
-PlantOptions boost_only() {
-  PlantOptions o;
-  o.power_chain = true;
-  o.power.cell_voltage = 3.6;
-  o.power.cell_resistance = 0.1;
-  o.power.boost_efficiency = 0.8;
-  o.power.boost_input_current_limit = 1.0;
-  o.power.driver_current_limit = 1e6;
-  return o;
-}
+using robot_test::boost_only;
+using robot_test::driver_only;
+using robot_test::kit;
 
 TEST(PowerChain, WithoutAChainTheMotorGetsTheCommand) {
   const RobotPlant ideal(kit());

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "motobalance/core/error.hpp"
@@ -16,16 +17,13 @@
 #include "motobalance/lti/c2d.hpp"
 #include "motobalance/robot/robot_batch.hpp"
 #include "motobalance/sim/sampled_data.hpp"
+#include "robot_test_support.hpp"
 
 namespace motobalance::robot {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-const plant::Motorcycle& kit() {
-  static const plant::Motorcycle m(plant::kit_rev2());
-  return m;
-}
+using robot_test::kDeg;
+using robot_test::kit;
 
 // A test-local controller with the embedded interface: u = sat(-K y) in the scalar T.
 template <class T>
@@ -394,20 +392,21 @@ TEST(RobotSim, StopUnbalancedEndsARunThatCanNoLongerBeBalanced) {
   RobotRunOptions full, stop;
   stop.stop_unbalanced = true;
   const RobotProfile p = ideal_profile(12, 0.01);
-  auto c1 = lqr_controller<float>();
-  auto c2 = lqr_controller<float>();
+  // The run from 2° without and with stop_unbalanced, each with a controller of its own.
+  const auto both = [&](double horizon) {
+    auto c1 = lqr_controller<float>();
+    auto c2 = lqr_controller<float>();
+    return std::pair{simulate_robot(kit(), p, c1, {2 * kDeg, 0, 0}, horizon, 1, full),
+                     simulate_robot(kit(), p, c2, {2 * kDeg, 0, 0}, horizon, 1, stop)};
+  };
   // 2.5 s from 2°: still on its way at the window's start (0.5 s).
-  const RobotRun a = simulate_robot(kit(), p, c1, {2 * kDeg, 0, 0}, 2.5, 1, full);
-  const RobotRun b = simulate_robot(kit(), p, c2, {2 * kDeg, 0, 0}, 2.5, 1, stop);
+  const auto [a, b] = both(2.5);
   ASSERT_NE(a.summary.outcome, RobotOutcome::kBalanced);
   EXPECT_EQ(b.summary.outcome, RobotOutcome::kDrifting);
   EXPECT_NEAR(b.summary.duration, 0.51, 1e-12);  // the first sample of the window, [0.5 s, 0.51 s]
   EXPECT_GE(b.summary.window_max_theta, stop.settled_angle);
   // 10 s: balanced either way, the same summary.
-  auto c3 = lqr_controller<float>();
-  auto c4 = lqr_controller<float>();
-  const RobotRun x = simulate_robot(kit(), p, c3, {2 * kDeg, 0, 0}, 10, 1, full);
-  const RobotRun y = simulate_robot(kit(), p, c4, {2 * kDeg, 0, 0}, 10, 1, stop);
+  const auto [x, y] = both(10);
   ASSERT_EQ(x.summary.outcome, RobotOutcome::kBalanced);
   EXPECT_EQ(y.summary.outcome, RobotOutcome::kBalanced);
   EXPECT_EQ(y.summary.duration, x.summary.duration);
