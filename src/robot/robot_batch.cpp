@@ -297,7 +297,8 @@ void RobotBatch::use_kernel(Kernel k) {
 
 bool RobotBatch::supports(const RobotProfile& p) {
   return p.exact_state && p.computation_delay == 0 && p.computation_jitter == 0 && !p.quantize_duty &&
-         p.motor_connected && p.viscous_friction == 0 && p.coulomb_friction == 0 && !p.power_chain;
+         p.motor_connected && !p.clamped_frame && p.viscous_friction == 0 && p.coulomb_friction == 0 &&
+         !p.power_chain;
 }
 
 RobotBatch::RobotBatch(const RobotProfile& profile, double horizon, const RobotRunOptions& options)

@@ -23,6 +23,7 @@ RobotPlant::RobotPlant(const plant::Motorcycle& m, const PlantOptions& options) 
   const plant::RobotParameters& p = m.parameters();
   const double J = m.A1() - p.I_w_C;  // the body's inertia about the pivot
   motor_ = options.motor_connected;
+  clamped_ = options.clamped_frame;
   friction_ = options.viscous_friction > 0 || options.coulomb_friction > 0;
   km_ = p.K_t / p.R_m;  // eq. (2.11): T_m = K_t / R_m (V - K_e ω)
   ke_ = p.K_e;

@@ -27,6 +27,7 @@ const RobotProfile& checked(const RobotProfile& p) {
 PlantOptions plant_options(const RobotProfile& p) {
   PlantOptions o;
   o.motor_connected = p.motor_connected;
+  o.clamped_frame = p.clamped_frame;
   o.viscous_friction = p.viscous_friction;
   o.coulomb_friction = p.coulomb_friction;
   o.coulomb_smoothing = p.coulomb_smoothing;

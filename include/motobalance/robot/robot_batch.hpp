@@ -82,7 +82,7 @@ class RobotBatch {
   Kernel kernel() const { return kernel_; }
 
   /// True when the batch can run `profile`: exact_state, computation_delay == 0 and no jitter, no
-  /// quantize_duty, motor_connected, no viscous or Coulomb friction, no power chain.
+  /// quantize_duty, motor_connected, no clamped frame, no viscous or Coulomb friction, no power chain.
   static bool supports(const RobotProfile& profile);
 
   /// `horizon` in seconds (rounded to whole samples, at least 1). Throws InvalidArgument as

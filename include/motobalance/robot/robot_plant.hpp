@@ -32,8 +32,12 @@ struct RobotState {
 /// - `power_chain`: the voltage V the plant is given is the duty times the nominal rail,
 ///   d · power.rail_voltage, and what reaches the motor goes through the chain of `power`
 ///   (RobotPlant::motor_voltage); false: V reaches the motor as it is (the ideal actuator).
+/// - `clamped_frame`: the frame held still on its stand (the wheel experiment): θ and θ̇ keep
+///   their values (θ̇ = 0 expected) and only the wheel moves, I_w ω̇ = T, T = K_t I − T_f(ω); the
+///   motor, friction and power chain as above.
 struct PlantOptions {
   bool motor_connected = true;
+  bool clamped_frame = false;
   double viscous_friction = 0.0;
   double coulomb_friction = 0.0;
   double coulomb_smoothing = 0.1;
@@ -147,6 +151,8 @@ class RobotPlant {
   RobotState derivative(const RobotState& x, double V, bool bridge_on) const {
     double T = bridge_on ? km_ * (motor_voltage(V, x.omega) - ke_ * x.omega) : 0.0;
     if (friction_) T -= b_ * x.omega + tau_c_ * std::tanh(x.omega * inv_omega_c_);
+    // Held frame: the stand takes the reaction torque, so the wheel alone turns (θ̈ = 0).
+    if (clamped_) return {0.0, 0.0, T * inv_iw_, x.omega};
     const double theta_dd = gb_over_j_ * std::sin(x.theta) - T * inv_j_;
     return {x.theta_dot, theta_dd, T * inv_iw_ - theta_dd, x.omega};
   }
@@ -169,7 +175,7 @@ class RobotPlant {
 
   plant::Motorcycle m_;
   PlantOptions options_;
-  bool motor_ = true, friction_ = false;
+  bool motor_ = true, friction_ = false, clamped_ = false;
   double km_ = 0, ke_ = 0, gb_over_j_ = 0, inv_j_ = 0, inv_iw_ = 0, b_ = 0, tau_c_ = 0, inv_omega_c_ = 0;
   // The power chain (docs/robot-simulation.md, "Power chain").
   bool chain_ = false, clamp_current_ = false, shutdown_ = false;

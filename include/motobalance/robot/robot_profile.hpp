@@ -48,6 +48,7 @@ struct RobotProfile {
   bool power_chain = false;           ///< the motor gets d V_rail through `power`'s chain
   plant::PowerParameters power{};     ///< used when power_chain (rail_voltage is power.rail_voltage)
   bool motor_connected = true;        ///< false: open-circuit motor (robot::PlantOptions)
+  bool clamped_frame = false;         ///< the frame held still, only the wheel turns (robot::PlantOptions)
   double viscous_friction = 0.0;      ///< N m s/rad
   double coulomb_friction = 0.0;      ///< N m
   double coulomb_smoothing = 0.1;     ///< rad/s
