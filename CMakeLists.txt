@@ -48,7 +48,7 @@ target_link_libraries(motobalance_analysis PRIVATE motobalance_lapack)
 motobalance_layer(design analysis lti core)
 target_link_libraries(motobalance_design PRIVATE motobalance_lapack)
 motobalance_layer(plant lti core)
-target_link_libraries(motobalance_plant PUBLIC tomlplusplus::tomlplusplus)
+target_link_libraries(motobalance_plant PUBLIC tomlplusplus::tomlplusplus PRIVATE OpenSSL::Crypto)
 motobalance_layer(sim design analysis lti core)
 motobalance_layer(robot sim plant design analysis lti core embedded)
 # The batched robot loop must vectorize across robots: its fall test and min/max are if-converted

@@ -6,7 +6,7 @@ set -euo pipefail
 # same code on every x86-64 processor, whatever the system's alternatives point at (the build sets
 # a RUNPATH: cmake/Dependencies.cmake, MOTOBALANCE_LAPACK).
 need=(cmake g++ make pkg-config libeigen3-dev liblapacke-dev liblapack-dev liblapack3 libblas3 libcli11-dev
-      libtomlplusplus-dev nlohmann-json3-dev libfmt-dev gnuplot-nox ccache)
+      libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libssl-dev gnuplot-nox ccache)
 if [[ "${1:-build}" == test ]]; then
   need+=(libgtest-dev libbenchmark-dev clang-format)
   # The test suite runs again under OpenBLAS (tests/CMakeLists.txt), so that no result depends on

@@ -210,13 +210,16 @@ void parse_scenarios(const toml::table& t, RobotSource& out) {
   }
 }
 
-// [sources]: key = "kind: note" for hardware keys.
+// [sources]: key = "kind: note" for the keys of [robot] and the hardware tables.
 void parse_sources(const toml::table& t, RobotSource& out) {
   for (const auto& [key, node] : t) {
     const std::string name(key.str());
-    if (find_hardware_key(name) == nullptr) {
-      throw ParseError(
-          fmt::format("[sources] {}: not a key of [sensors], [actuator], [power] or [timing]", name));
+    const auto& params = parameter_table();
+    const bool robot_key =
+        std::any_of(params.begin(), params.end(), [&](const ParameterInfo& i) { return name == i.key; });
+    if (find_hardware_key(name) == nullptr && !robot_key) {
+      throw ParseError(fmt::format(
+          "[sources] {}: not a key of [robot], [sensors], [actuator], [power] or [timing]", name));
     }
     const std::optional<std::string> text = node.value<std::string>();
     std::string kinds;

@@ -64,8 +64,8 @@ std::vector<Scenario> expand_scenarios(const RobotHardware& nominal, const std::
 }
 
 const std::vector<std::string>& provenance_kinds() {
-  static const std::vector<std::string> kinds{"measured", "datasheet", "specification",
-                                              "thesis",   "firmware",  "assumption"};
+  static const std::vector<std::string> kinds{"measured", "datasheet",  "specification", "thesis",
+                                              "firmware", "assumption", "prior"};
   return kinds;
 }
 

@@ -71,8 +71,8 @@ struct RobotSource {
   /// the values the robot may have), or the kit's sets (plant::kit_scenario_sets()) when the file
   /// has no such table; an empty [scenarios] table gives none.
   std::vector<ScenarioSet> scenarios = kit_scenario_sets();
-  /// The table [sources]: for a hardware key, where the file's value comes from, a text that starts
-  /// with one of plant::provenance_kinds() ("measured: scale and stopwatch, 2026-12-01").
+  /// The table [sources]: for a key of [robot] or a hardware key, where the file's value comes from, a text
+  /// that starts with one of plant::provenance_kinds() ("measured: scale and stopwatch, 2026-12-01").
   std::map<std::string, std::string> sources{};
   /// The hardware keys the file set (the others keep the kit's defaults).
   std::vector<std::string> file_keys{};

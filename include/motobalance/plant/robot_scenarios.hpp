@@ -45,6 +45,8 @@ std::vector<Scenario> expand_scenarios(const RobotHardware& nominal, const std::
 /// - "thesis", "datasheet", "specification" (the vendor's product specification): a source;
 /// - "measured": measured on the robot (only a robot file's [sources] can say so);
 /// - "assumption": no source gives it (the scenario sets carry its range);
+/// - "prior": kept from the prior robot file an identified file was made from (the experiments do
+///   not identify it; only a robot file's [sources] can say so);
 /// - "robot file": set by the robot file without a [sources] entry.
 struct Provenance {
   std::string kind;
