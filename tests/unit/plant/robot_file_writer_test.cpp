@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -40,7 +41,7 @@ void expect_same(const RobotFileContents& c, const RobotSource& r) {
   ASSERT_TRUE(r.robot);
   EXPECT_EQ(r.robot->name, c.robot.name);
   for (const ParameterInfo& info : parameter_table()) {
-    EXPECT_EQ(bits(r.robot->*info.member), bits(c.robot.*info.member)) << info.key;
+    EXPECT_EQ(bits((*r.robot).*info.member), bits(c.robot.*info.member)) << info.key;
   }
   RobotHardware want = c.hardware, got = r.hardware;
   for (const HardwareKey& k : hardware_keys()) EXPECT_EQ(bits(*k.field(got)), bits(*k.field(want))) << k.key;

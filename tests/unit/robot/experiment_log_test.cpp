@@ -66,7 +66,7 @@ TEST(ClampedFrame, WheelStepIsTheFirstOrderResponse) {
   PlantOptions o;
   o.clamped_frame = true;
   const RobotPlant clamped(plant::Motorcycle(p), o);
-  const RobotPlant free(plant::Motorcycle(p));
+  const RobotPlant free{plant::Motorcycle(p)};
   const double V = 6.0, a = p.K_t / (p.R_m * p.I_w_C), lambda = a * p.K_e, h = 1e-3;
   RobotState x, y;
   for (int i = 1; i <= 3000; ++i) {
@@ -141,7 +141,7 @@ TEST(ExperimentLog, WheelLogIsTheScheduleOnTheClampedPlant) {
     off_by_one += count != l.count;
     // The frame is held: the IMU reads its offset and noise only (σ 0.03° + a 0.1° offset).
     EXPECT_LE(std::llabs(l.tilt), 16) << k;
-    const double V = l.duty * 12.0 / 100.0;
+    const double V = static_cast<double>(l.duty) * 12.0 / 100.0;
     const int pre = static_cast<int>(std::lround(d / h)),
               post = static_cast<int>(std::lround((0.01 - d) / h));
     for (int i = 0; i < pre; ++i) plant.rk4_step(x, prev, h);
@@ -171,7 +171,7 @@ TEST(ExperimentLog, ReadsBackAsTelemetry) {
   for (std::size_t i = 0; i < c.samples.size(); ++i) {
     EXPECT_EQ(c.samples[i].duty, lines[i].duty);
     EXPECT_EQ(c.samples[i].count, lines[i].count);
-    EXPECT_DOUBLE_EQ(c.samples[i].u, lines[i].duty * 0.12);
+    EXPECT_DOUBLE_EQ(c.samples[i].u, static_cast<double>(lines[i].duty) * 12.0 / 100.0);
   }
 }
 
@@ -213,8 +213,8 @@ TEST(ExperimentLog, ReleaseIsTheFreeFallUntilTheCatch) {
     const Line& l = lines[k];
     EXPECT_EQ(l.duty, 0);
     const RobotState at = k == 0 ? RobotState{2 * kDeg, 0, 0, 0} : x;
-    EXPECT_LE(std::abs(l.tilt - at.theta / kDeg * 16), 0.5 + 1e-6) << k;
-    EXPECT_LE(std::abs(l.rate - at.theta_dot / kDeg * 16), 0.5 + 1e-6) << k;
+    EXPECT_LE(std::abs(static_cast<double>(l.tilt) - at.theta / kDeg * 16), 0.5 + 1e-6) << k;
+    EXPECT_LE(std::abs(static_cast<double>(l.rate) - at.theta_dot / kDeg * 16), 0.5 + 1e-6) << k;
     const bool last = k + 1 == lines.size();
     EXPECT_EQ(l.state, last ? 4 : 2);
     if (last) {
