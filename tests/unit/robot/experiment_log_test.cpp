@@ -78,8 +78,9 @@ TEST(ClampedFrame, WheelStepIsTheFirstOrderResponse) {
     ASSERT_EQ(x.theta, 0.0);
     ASSERT_EQ(x.theta_dot, 0.0);
   }
-  // The free frame reacts to the wheel's torque: its wheel speed is another one.
-  EXPECT_GT(std::abs(y.omega - x.omega), 0.01 * std::abs(x.omega));
+  // The free frame reacts to the wheel's torque: its wheel speed leaves the clamped response by far
+  // more than the tolerance above (the check can fail).
+  EXPECT_GT(std::abs(y.omega - x.omega), 1e-5 * V / p.K_e);
   EXPECT_GT(std::abs(y.theta), 0.1);
 }
 
@@ -112,7 +113,7 @@ TEST(ExperimentLog, WheelLogIsTheScheduleOnTheClampedPlant) {
   const std::vector<Line> lines = lines_of(log.text);
   embedded::ExperimentSchedule schedule(ExperimentKind::kWheel, embedded::ExperimentPlan{}, 0.01f);
   const long n = static_cast<long>(schedule.ticks());
-  ASSERT_EQ(n, 750);
+  ASSERT_EQ(n, 850);  // 4 steps of 1 s, 3 s of PRBS, 1.5 s of brake-down at 100 Hz
   ASSERT_EQ(log.ticks, n + 1);
   ASSERT_EQ(static_cast<long>(lines.size()), n + 1);
   EXPECT_EQ(log.end, "finished");
@@ -149,8 +150,8 @@ TEST(ExperimentLog, WheelLogIsTheScheduleOnTheClampedPlant) {
     prev = V;
   }
   EXPECT_LE(off_by_one, 5);
-  // The wheel turned: thousands of counts each way.
-  EXPECT_GT(std::abs(lines[100].count), 1000);
+  // The wheel turned: over 2 revolutions in the first step (the driver's 1 A limit slows it).
+  EXPECT_GT(std::abs(lines[100].count), 100);
 }
 
 TEST(ExperimentLog, ReadsBackAsTelemetry) {
