@@ -108,29 +108,48 @@ std::string experiment_scales_line(const RobotProfile& profile, embedded::Experi
   return line;
 }
 
-ExperimentLog simulate_experiment(const plant::Motorcycle& m, const RobotProfile& profile,
-                                  const ExperimentLogOptions& o, const RobotController* controller) {
+namespace {
+
+// The options' own checks; returns the initial lean (0 for the wheel's clamped frame).
+double checked_start(const RobotProfile& profile, const ExperimentLogOptions& o,
+                     const RobotController* controller) {
   using embedded::ExperimentKind;
   validate(profile);
   check_profile(profile);
   if (o.kind == ExperimentKind::kNone) throw InvalidArgument("experiment log: the experiment is none");
-  const bool wheel = o.kind == ExperimentKind::kWheel, release = o.kind == ExperimentKind::kRelease,
-             balance = o.kind == ExperimentKind::kBalance;
-  if (balance && controller == nullptr) {
+  if (o.kind == ExperimentKind::kBalance && controller == nullptr) {
     throw InvalidArgument("experiment log: the balance experiment needs a controller (a design)");
   }
   if (!std::isfinite(o.soft_start) || o.soft_start < 0) {
     throw InvalidArgument(fmt::format(
         "experiment log: the soft start is {} s: it must be finite and not negative", o.soft_start));
   }
-  const embedded::ExperimentPlan plan = experiment_plan_of(o.plan);
-  const double theta0 = wheel ? 0.0 : o.theta0;
+  const double theta0 = o.kind == ExperimentKind::kWheel ? 0.0 : o.theta0;
   // The firmware arms only near upright (|θ| below 5°, SafetyConfig::arm_angle_rad).
   if (!std::isfinite(theta0) || !(std::abs(theta0) < kArmAngle)) {
     throw InvalidArgument(
         fmt::format("experiment log: the initial lean is {}°: the firmware arms an experiment only below {}°",
                     theta0 / kDeg, kArmAngle / kDeg));
   }
+  return theta0;
+}
+
+// Whole percent of the rail for the command u within ±limit, as the actuator of RobotSimulator
+// rounds (half away from zero).
+int duty_of(double u, double limit, double rail) {
+  const double dmax = std::floor(100.0 * limit / rail + 1e-9);
+  return static_cast<int>(std::clamp(std::round(100.0 * std::clamp(u, -limit, limit) / rail), -dmax, dmax));
+}
+
+}  // namespace
+
+ExperimentLog simulate_experiment(const plant::Motorcycle& m, const RobotProfile& profile,
+                                  const ExperimentLogOptions& o, const RobotController* controller) {
+  using embedded::ExperimentKind;
+  const double theta0 = checked_start(profile, o, controller);
+  const bool wheel = o.kind == ExperimentKind::kWheel, release = o.kind == ExperimentKind::kRelease,
+             balance = o.kind == ExperimentKind::kBalance;
+  const embedded::ExperimentPlan plan = experiment_plan_of(o.plan);
 
   RobotProfile p = profile;
   p.clamped_frame = wheel;
@@ -183,10 +202,7 @@ ExperimentLog simulate_experiment(const plant::Motorcycle& m, const RobotProfile
         u = static_cast<double>(c->step(yf)) + static_cast<double>(command);
         if (o.soft_start > 0) limit = std::min(limit, p.v_max * static_cast<double>(k) * p.ts / o.soft_start);
       }
-      // Whole percent of the rail, as the actuator of RobotSimulator rounds (half away from zero).
-      const double dmax = std::floor(100.0 * limit / rail + 1e-9);
-      duty =
-          static_cast<int>(std::clamp(std::round(100.0 * std::clamp(u, -limit, limit) / rail), -dmax, dmax));
+      duty = duty_of(u, limit, rail);
     }
     const double applied = duty * rail / 100.0;
     if (balance && !end) c->applied(static_cast<float>(applied));

@@ -114,7 +114,12 @@ class ExperimentSchedule {
  private:
   static uint32_t ticks_of(float seconds, float ts) {
     if (!(seconds > 0.0f) || !(ts > 0.0f)) return 0;
-    return static_cast<uint32_t>(seconds / ts + 0.5f);
+    // Rounded to the nearest tick without <cmath> (not in every freestanding library): the ratio
+    // is positive, so truncation and a look at the remainder round it.
+    const float ratio = seconds / ts;
+    uint32_t n = static_cast<uint32_t>(ratio);
+    if (ratio - static_cast<float>(n) >= 0.5f) ++n;
+    return n;
   }
   static uint32_t at_least_one(uint32_t n) { return n > 0 ? n : 1; }
 
