@@ -61,7 +61,9 @@ void check(const RobotFileContents& c) {
   c.robot.validate();
   validate(c.hardware);
   if (c.scenarios) expand_scenarios(c.hardware, *c.scenarios);
-  for (const auto& [key, text] : c.sources) {
+  for (const auto& entry : c.sources) {
+    const std::string& key = entry.first;
+    const std::string& text = entry.second;  // a plain reference: the lambda below may capture it
     if (!robot_key(key) && find_hardware_key(key) == nullptr) {
       throw InvalidArgument(fmt::format(
           "robot file: [sources] {}: not a key of [robot], [sensors], [actuator], [power] or [timing]", key));
