@@ -1,9 +1,10 @@
 // MotoBalance: the balancing firmware of the Arduino Engineering Kit Rev2 motorcycle on a Nano 33
 // IoT with the Nano Motor Carrier. The board part: the BNO055 on Wire, the reaction-wheel motor on
 // M3 and its encoder on encoder1 (ArduinoMotorCarrier), the micros() scheduler, the carrier's
-// keep-alive, the watchdog, the calibration offsets in flash and the serial telemetry (readable, or
-// the raw words for identification: BoardConfig::telemetry). Everything
-// else is the board-independent balance_core/.
+// keep-alive, the watchdog, the calibration offsets in flash, the serial telemetry (readable, or
+// the raw words for identification: BoardConfig::telemetry) and the identification experiments'
+// serial commands (BoardConfig::wheel_command ...). Everything else is the board-independent
+// balance_core/.
 //
 //   #include <MotoBalance.h>
 //   #include "gains.h"  // motobalance export --out gains.h
@@ -48,7 +49,17 @@ struct BoardConfig {
   /// The line written every telemetry_every steps: the readable one (m°, mV, ...) or the raw words
   /// for identification (docs/firmware.md "Identification telemetry"); Robot::set_telemetry_format.
   TelemetryFormat telemetry = TelemetryFormat::kReadable;
-  char rearm_command = 'r';  ///< this character on Serial rearms after a trip
+  char rearm_command = 'r';  ///< this character on Serial rearms after a trip (or repeats the experiment)
+  /// The identification experiments' commands on Serial (docs/firmware.md "Identification
+  /// experiments"): each switches the motor off, prints the header of the stream that follows and
+  /// waits for the arming conditions; normal_command goes back to balancing.
+  char wheel_command = 'w';
+  char release_command = 'l';
+  char balance_command = 'b';
+  char normal_command = 'n';
+  /// The experiments' numbers (embedded::ExperimentPlan's defaults: the design choices of
+  /// motobalance/embedded/experiment.hpp); printed in each experiment's scales line.
+  embedded::ExperimentPlan experiment_plan = embedded::ExperimentPlan();
 };
 
 /// The balancing robot around `Controller` (gains.h's motobalance_gains::Controller).
@@ -88,8 +99,9 @@ class Robot {
     drops_ = 0;
     // The header once, before the watchdog: it may wait for the host.
     format_ = board_.telemetry;
+    header_len_ = header_pos_ = 0;
     if (format_ == TelemetryFormat::kIdentification) {
-      char meta[256];
+      char meta[kExperimentMetaMaxBytes];
       format_raw_telemetry_meta(loop_.sensors(), loop_.gains().ts_us, meta, int(sizeof meta));
       Serial.println(meta);
       Serial.println(raw_telemetry_header());
@@ -110,16 +122,15 @@ class Robot {
   TelemetryFormat telemetry_format() const { return format_; }
 
   /// Call from loop(): runs one control step when it is due (every gains.ts_us), keeps the
-  /// carrier alive and handles the rearm command.
+  /// carrier alive, handles the serial commands (rearm, the experiments) and sends a pending header.
   void update() {
     const uint32_t now = micros();
     if (now - last_ping_us_ >= board_.ping_period_us) {
       controller.ping();
       last_ping_us_ = now;
     }
-    while (Serial.available() > 0) {
-      if (Serial.read() == board_.rearm_command) loop_.rearm();
-    }
+    while (Serial.available() > 0) command(Serial.read());
+    send_header();
     if (int32_t(now - next_us_) < 0) return;  // wrap-safe fixed-rate schedule
     next_us_ += loop_.gains().ts_us;
     // More than a period late: start a new schedule (the supervisor has seen the long period).
@@ -127,11 +138,85 @@ class Robot {
     tick(now);
   }
 
+  /// Selects what the next arming runs (what the serial commands do): an experiment of
+  /// BoardConfig::experiment_plan, or kNone for normal balancing. The motor goes off at once; the
+  /// header of the stream that follows is queued (sent as the serial buffer has room, never
+  /// blocking), and an experiment cannot arm before its header has gone out whole.
+  void select_experiment(embedded::ExperimentKind kind) {
+    loop_.select_experiment(kind, board_.experiment_plan);
+    M3.setDuty(0);
+    format_ = kind != embedded::ExperimentKind::kNone ? TelemetryFormat::kIdentification : board_.telemetry;
+    int n = 0;
+    if (format_ == TelemetryFormat::kIdentification) {
+      n = format_experiment_meta(loop_.sensors(), loop_.gains().ts_us, kind, board_.experiment_plan, header_,
+                                 kExperimentMetaMaxBytes);
+      n = append_header_line(end_header_line(n), raw_telemetry_header());
+    } else {
+      n = append_header_line(0, telemetry_header());
+    }
+    header_len_ = n > 0 ? n : 0;
+    header_pos_ = 0;
+    // An experiment whose header did not fit (never with kHeaderBytes) does not run at all.
+    loop_.allow_arming(kind == embedded::ExperimentKind::kNone);
+    ticks_ = 0;
+  }
+
   const BalanceLoop<Controller>& balance_loop() const { return loop_; }
   /// Telemetry lines dropped since begin() because the serial buffer had no room.
   uint32_t telemetry_drops() const { return drops_; }
 
  private:
+  // One character from Serial: the rearm command (in an experiment: that experiment again, with a
+  // fresh header) or an experiment's.
+  void command(int c) {
+    const embedded::ExperimentKind now = loop_.experiment();
+    if (c == board_.rearm_command) {
+      if (now == embedded::ExperimentKind::kNone) {
+        loop_.rearm();
+      } else {
+        select_experiment(now);
+      }
+    } else if (c == board_.wheel_command) {
+      select_experiment(embedded::ExperimentKind::kWheel);
+    } else if (c == board_.release_command) {
+      select_experiment(embedded::ExperimentKind::kRelease);
+    } else if (c == board_.balance_command) {
+      select_experiment(embedded::ExperimentKind::kBalance);
+    } else if (c == board_.normal_command) {
+      select_experiment(embedded::ExperimentKind::kNone);
+    }
+  }
+
+  // The queued header (header_[header_pos_, header_len_)), as much of it as the serial buffer
+  // takes now: a write never waits for the host. Once it is out whole an experiment may arm.
+  void send_header() {
+    if (header_pos_ >= header_len_) return;
+    int room = Serial.availableForWrite();
+    if (room > header_len_ - header_pos_) room = header_len_ - header_pos_;
+    if (room <= 0) return;
+    Serial.write(reinterpret_cast<const uint8_t*>(header_ + header_pos_), size_t(room));
+    header_pos_ += room;
+    if (header_pos_ >= header_len_) loop_.allow_arming(true);
+  }
+  // Ends the header's line of n characters with "\r\n" (println's line end): the new length, or -1
+  // when n is not positive (nothing fitted) or the line end does not fit.
+  int end_header_line(int n) {
+    if (n <= 0 || n + 2 > kHeaderBytes) return -1;
+    header_[n] = '\r';
+    header_[n + 1] = '\n';
+    return n + 2;
+  }
+  // Appends the line `text` and its line end after the header's n characters (n = 0: the first
+  // line); the new length, or -1 when it does not fit or the line before it did not.
+  int append_header_line(int n, const char* text) {
+    if (n < 0) return -1;
+    for (int i = 0; text[i] != '\0'; ++i) {
+      if (n >= kHeaderBytes) return -1;
+      header_[n++] = text[i];
+    }
+    return end_header_line(n);
+  }
+
   void start_watchdog() {
     if (board_.watchdog_ticks == 0) return;
     samd21::watchdog_enable(watchdog_code_for(uint32_t(board_.watchdog_ticks) * loop_.gains().ts_us));
@@ -170,13 +255,27 @@ class Robot {
     in.battery_v = battery_v_;
     const LoopOutput out = loop_.step(in);
     M3.setDuty(out.motor_duty);
-    if (board_.telemetry_every != 0 && ++ticks_ >= board_.telemetry_every) {
-      ticks_ = 0;
-      send_telemetry();
-    }
+    telemetry_of_tick();
     if (!running && !calibration_done_ && loop_.supervisor().state() != RunState::kRunning &&
         imu_fully_calibrated(calib_stat_))
       keep_calibration();
+  }
+
+  // The tick's line. An experiment's stream is its header, then every tick from its tick 0 on (the
+  // ticks of waiting to arm have no line); normal balancing's is every telemetry_every-th tick. A
+  // line due while the header is still being sent is dropped and counted.
+  void telemetry_of_tick() {
+    if (loop_.experiment() != embedded::ExperimentKind::kNone) {
+      if (loop_.experiment_started()) send_telemetry();
+      return;
+    }
+    if (board_.telemetry_every == 0 || ++ticks_ < board_.telemetry_every) return;
+    ticks_ = 0;
+    if (header_pos_ < header_len_) {
+      ++drops_;
+    } else {
+      send_telemetry();
+    }
   }
 
   // USB serial blocks for about 70 ms once the host stops reading: a line is written only when it
@@ -224,6 +323,10 @@ class Robot {
     start_watchdog();
   }
 
+  // The queued header: the scales line (at most kExperimentMetaMaxBytes - 1), the column line and
+  // their line ends.
+  static const int kHeaderBytes = kExperimentMetaMaxBytes + 80;
+
   BalanceLoop<Controller> loop_;
   BoardConfig board_;
   Bno055 imu_;
@@ -236,6 +339,8 @@ class Robot {
   uint8_t offsets_[bno055::kOffsetBytes] = {};
   bool have_offsets_ = false, calibration_done_ = false;
   uint32_t next_us_ = 0, last_battery_us_ = 0, last_ping_us_ = 0;
+  char header_[kHeaderBytes] = {};
+  int header_len_ = 0, header_pos_ = 0;  // the queued header's length and how much of it is sent
 };
 
 }  // namespace firmware

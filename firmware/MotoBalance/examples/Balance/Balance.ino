@@ -2,7 +2,10 @@
 // (`motobalance export --out gains.h`; the one here is the verdict's recommended design).
 // Hardware: Nano 33 IoT on the Nano Motor Carrier, reaction-wheel motor on M3, its encoder on
 // encoder1, BNO055 at I2C 0x28. Hold the robot upright until it arms; send 'r' on the serial
-// monitor to arm again after a trip. docs/firmware.md explains the settings and the telemetry.
+// monitor to arm again after a trip. The identification experiments: 'w' the wheel (the frame on
+// its stand), 'l' a release with the motor off, 'b' balancing with an excitation, 'n' back to
+// normal balancing (docs/firmware.md "Identification experiments"). docs/firmware.md explains the
+// settings and the telemetry.
 //
 // Written prototype-safe (everything defined before use), so that the host tests compile this
 // very file as C++ against their shim of the Arduino API.

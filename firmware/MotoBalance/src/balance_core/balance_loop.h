@@ -13,6 +13,7 @@
 #include "balance_core/measurement.h"
 #include "balance_core/supervisor.h"
 #include "balance_core/telemetry.h"
+#include "motobalance/embedded/experiment.hpp"
 
 /// A test seam: the host's software-in-the-loop build defines it to corrupt the assembled
 /// measurement y (3 floats) where the integers become floats; the board's build leaves it empty.
@@ -54,6 +55,18 @@ struct LoopOutput {
 ///    it applies (applied()), so an observer follows the rounded, limited input;
 /// 4. a delay-aware controller's command goes out at the next tick (it was designed for that).
 /// |u_applied| never exceeds V_max, nor the soft-start limit of the tick it was computed at.
+///
+/// An identification experiment (select_experiment(), docs/firmware.md "Identification
+/// experiments") starts at the step the supervisor arms (its tick 0, the same arming conditions)
+/// and takes its commands from embedded::ExperimentSchedule, one call per running tick:
+/// - kWheel, kRelease: the schedule's voltage is the motor's, at the same tick (no controller, no
+///   soft start, no one-tick shift), clamped to V_max by the same duty conversion; the supervisor
+///   requires a still frame for kWheel (trip kFrameMoved); a release ends when the measured |θ|
+///   reaches plan.release_catch_rad;
+/// - kBalance: the controller balances and the schedule's PRBS is added to its command before the
+///   clamp (soft start and delay as in normal balancing; the controller is told the sum);
+/// - at the schedule's end (tick ticks()) or the catch lean the supervisor finishes (kFinished):
+///   the motor off, latched until rearm(). Every trip of normal balancing applies throughout.
 template <class Controller>
 class BalanceLoop {
  public:
@@ -67,13 +80,15 @@ class BalanceLoop {
         supervisor_(safety, gains.ts_us, gains.v_max),
         sensors_(sensors),
         motor_sign_(sensors.motor_sign),
-        motor_rail_v_(sensors.motor_rail_v) {
+        motor_rail_v_(sensors.motor_rail_v),
+        schedule_(embedded::ExperimentKind::kNone, embedded::ExperimentPlan(), gains.ts) {
     reset();
   }
 
-  /// Back to the start: waiting for the IMU, motor off.
+  /// Back to the start: normal balancing, waiting for the IMU, motor off.
   void reset() {
-    supervisor_.rearm();
+    select_experiment(embedded::ExperimentKind::kNone, embedded::ExperimentPlan());
+    supervisor_.allow_arming(true);
     assembler_.reset();
     controller_.reset(0);
     pending_duty_ = 0;
@@ -85,12 +100,33 @@ class BalanceLoop {
     prev_imu_ = ImuSample();
     have_imu_ = false;
   }
-  /// Leaves a trip: the robot arms again when held upright (the controller restarts then).
+  /// Leaves a trip or a finished experiment: the robot arms again when held upright (the controller,
+  /// or the selected experiment from its tick 0, restarts then).
   void rearm() {
     supervisor_.rearm();
     pending_duty_ = 0;
     pending_u_ = 0.0f;
+    started_ = false;
+    tick_ = 0;
   }
+  /// Chooses what the next arming runs: kNone normal balancing, or an experiment with `plan`. The
+  /// motor goes off at once (rearm()); the supervisor requires a still frame for kWheel only.
+  void select_experiment(embedded::ExperimentKind kind, const embedded::ExperimentPlan& plan) {
+    kind_ = kind;
+    plan_ = plan;
+    supervisor_.require_still(kind == embedded::ExperimentKind::kWheel);
+    rearm();
+  }
+  /// Whether the robot may arm (Supervisor::allow_arming): the board withholds it while an
+  /// experiment's header is still being sent.
+  void allow_arming(bool on) { supervisor_.allow_arming(on); }
+  /// The selected experiment (kNone: normal balancing) and its plan.
+  embedded::ExperimentKind experiment() const { return kind_; }
+  const embedded::ExperimentPlan& experiment_plan() const { return plan_; }
+  /// The selected experiment has armed since it was selected or re-armed (its tick 0 has run).
+  bool experiment_started() const { return kind_ != embedded::ExperimentKind::kNone && started_; }
+  /// The experiment's running ticks so far (the next one's k).
+  uint32_t experiment_tick() const { return tick_; }
 
   /// One control step at in.now_us.
   LoopOutput step(const LoopInput& in) {
@@ -123,21 +159,21 @@ class BalanceLoop {
       controller_.reset(z0);
       pending_duty_ = 0;
       pending_u_ = 0.0f;
+      schedule_ = embedded::ExperimentSchedule(kind_, plan_, gains_.ts);
+      started_ = true;
+      tick_ = 0;
     }
     int duty = 0;
     float u_applied = 0.0f;
+    const bool open_loop =
+        kind_ == embedded::ExperimentKind::kWheel || kind_ == embedded::ExperimentKind::kRelease;
     if (supervisor_.state() == RunState::kRunning) {
-      const float u = controller_.step(y_);
-      if (controller_.faulted() || !(u - u == 0.0f)) {
-        supervisor_.trip(TripReason::kController);
+      if (open_loop) {
+        run_open_loop(duty, u_applied);
       } else {
-        float limit = supervisor_.voltage_limit(in.now_us);
-        if (limit > gains_.v_max) limit = gains_.v_max;
-        // The duty is a fraction of the carrier's 12 V motor rail, whatever the cell's voltage.
-        duty = duty_percent(u, motor_rail_v_, limit);
-        u_applied = duty_volts(duty, motor_rail_v_);
-        controller_.applied(u_applied);
+        run_controller(in.now_us, duty, u_applied);
       }
+      if (kind_ != embedded::ExperimentKind::kNone) ++tick_;
     }
     if (supervisor_.state() != RunState::kRunning) {
       duty = 0;
@@ -145,7 +181,8 @@ class BalanceLoop {
       pending_duty_ = 0;
       pending_u_ = 0.0f;
     }
-    if (gains_.delay_aware) {
+    // An open-loop schedule's voltage goes out at its own tick: it has no controller to be late for.
+    if (gains_.delay_aware && !open_loop) {
       const int d = duty;
       const float u = u_applied;
       duty = pending_duty_;
@@ -174,6 +211,42 @@ class BalanceLoop {
   const GainsInfo& gains() const { return gains_; }
 
  private:
+  // One running tick of kWheel or kRelease: the schedule's voltage, or the end of the experiment.
+  void run_open_loop(int& duty, float& u_applied) {
+    const float theta = y_[0];
+    const float c = plan_.release_catch_rad;
+    if (kind_ == embedded::ExperimentKind::kRelease && (theta >= c || theta <= -c)) {
+      supervisor_.finish();
+      return;
+    }
+    if (schedule_.finished(tick_)) {
+      supervisor_.finish();
+      return;
+    }
+    duty = duty_percent(schedule_.command(tick_), motor_rail_v_, gains_.v_max);
+    u_applied = duty_volts(duty, motor_rail_v_);
+  }
+  // One running tick of the controller: normal balancing, or kBalance with its excitation added.
+  void run_controller(uint32_t now_us, int& duty, float& u_applied) {
+    const bool excited = kind_ == embedded::ExperimentKind::kBalance;
+    if (excited && schedule_.finished(tick_)) {
+      supervisor_.finish();
+      return;
+    }
+    float u = controller_.step(y_);
+    if (controller_.faulted() || !(u - u == 0.0f)) {
+      supervisor_.trip(TripReason::kController);
+      return;
+    }
+    if (excited) u += schedule_.command(tick_);
+    float limit = supervisor_.voltage_limit(now_us);
+    if (limit > gains_.v_max) limit = gains_.v_max;
+    // The duty is a fraction of the carrier's 12 V motor rail, whatever the cell's voltage.
+    duty = duty_percent(u, motor_rail_v_, limit);
+    u_applied = duty_volts(duty, motor_rail_v_);
+    controller_.applied(u_applied);
+  }
+
   static bool same_sample(const ImuSample& a, const ImuSample& b) {
     for (int i = 0; i < 3; ++i)
       if (a.gyro[i] != b.gyro[i] || a.euler[i] != b.euler[i]) return false;
@@ -222,6 +295,11 @@ class BalanceLoop {
   bool have_imu_;
   TelemetrySample last_;
   RawTelemetrySample raw_;
+  embedded::ExperimentKind kind_;
+  embedded::ExperimentPlan plan_;
+  embedded::ExperimentSchedule schedule_;  // the running experiment's, from its tick 0
+  bool started_;                           // the selected experiment armed since it was selected
+  uint32_t tick_;                          // its running ticks so far
 };
 
 }  // namespace firmware

@@ -57,6 +57,13 @@ struct SafetyConfig {
   /// Failed carrier reads: motor off after this many control steps in a row without a usable
   /// encoder count (a failed or implausible read; one such step holds the previous wheel speed).
   uint32_t carrier_fail_limit = 3;
+  /// The wheel experiment's frame on its stand: motor off (trip 9) when, while it runs, the
+  /// measured |θ̇| exceeds still_rate_rad_s or θ moves more than still_lean_rad from its lean at
+  /// arming. The stand holds the frame against the wheel's reaction torque; a frame that is not on
+  /// it leans away under that torque at once, which the rate limit sees long before the 12° lean
+  /// limit (FirmwareSil.WheelExperimentOffItsStandTrips measures it).
+  float still_rate_rad_s = 0.17453293f;  // 10°/s, the arming rate limit
+  float still_lean_rad = 0.034906585f;   // 2°
   /// The BNO055's calibration status (CALIB_STAT, 0..3 each) needed before arming.
   uint8_t min_system_calibration = 1;
   uint8_t min_gyro_calibration = 3;

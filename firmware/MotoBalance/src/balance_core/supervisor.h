@@ -15,8 +15,11 @@ namespace firmware {
 enum class RunState : uint8_t {
   kWaitImu = 0,   ///< the IMU has not reported its calibration yet
   kDisarmed = 1,  ///< calibrated, waiting to be held near upright
-  kRunning = 2,   ///< balancing (soft start during the first ramp_us)
+  kRunning = 2,   ///< balancing, or running an experiment (soft start during the first ramp_us)
   kTripped = 3,   ///< stopped by a fault; stays off until rearm()
+  /// An identification experiment ended as planned (its schedule's end, or a release's catch lean):
+  /// the motor off, no fault (reason kNone), latched like kTripped until rearm().
+  kFinished = 4,
 };
 
 /// Why the supervisor tripped (kNone while not tripped).
@@ -30,6 +33,9 @@ enum class TripReason : uint8_t {
   kImu = 6,         ///< the IMU could not be read
   kImuStale = 7,    ///< the IMU returned the very same sample for imu_stale_us (frozen)
   kCarrier = 8,  ///< the carrier's encoder count failed or was implausible carrier_fail_limit times in a row
+  /// The frame moved while it must stay still (the wheel experiment, on its stand): |θ̇| beyond
+  /// SafetyConfig::still_rate_rad_s or θ beyond still_lean_rad from its lean at arming.
+  kFrameMoved = 9,
 };
 
 /// What the supervisor is told every control step.
@@ -51,13 +57,15 @@ struct SupervisorInput {
 /// period since the previous step ≤ the overrun bound, the battery (low for battery_low_us
 /// trips), the carrier's encoder count (carrier_fail_limit unusable counts in a row trip) and the IMU's
 /// freshness (the same sample repeated for imu_stale_us trips: a frozen chip or bus answers, but its lean no
-/// longer follows the robot). The controller's own fault is reported by the loop with trip().
+/// longer follows the robot) and, when require_still() is on, that the frame stays still. The
+/// controller's own fault is reported by the loop with trip(); an experiment's planned end by finish()
+/// (kRunning → kFinished, left only by rearm() too).
 class Supervisor {
  public:
-  Supervisor() : cfg_(), period_us_(10000UL), v_max_(0.0f) { clear(); }
+  Supervisor() : cfg_(), period_us_(10000UL), v_max_(0.0f), keep_still_(false), may_arm_(true) { clear(); }
   /// cfg: the limits; period_us: the nominal step period; v_max: the largest voltage (V).
   Supervisor(const SafetyConfig& cfg, uint32_t period_us, float v_max)
-      : cfg_(cfg), period_us_(period_us), v_max_(v_max) {
+      : cfg_(cfg), period_us_(period_us), v_max_(v_max), keep_still_(false), may_arm_(true) {
     clear();
   }
 
@@ -91,9 +99,12 @@ class Supervisor {
           trip(TripReason::kImuStale);
         } else if (encoder_failures_ >= cfg_.carrier_fail_limit) {
           trip(TripReason::kCarrier);
+        } else if (keep_still_ && moved(in)) {
+          trip(TripReason::kFrameMoved);
         }
         return false;
       case RunState::kTripped:
+      case RunState::kFinished:
         return false;
     }
     return false;
@@ -104,8 +115,25 @@ class Supervisor {
     state_ = RunState::kTripped;
     reason_ = why;
   }
-  /// Leaves kTripped (or any state) for kWaitImu: the robot arms again once held upright.
+  /// Ends a run that went as planned (an experiment's end): the motor off, latched until rearm().
+  /// Does nothing unless running (a trip stays a trip).
+  void finish() {
+    if (state_ == RunState::kRunning) state_ = RunState::kFinished;
+  }
+  /// Leaves kTripped, kFinished (or any state) for kWaitImu: the robot arms again once held upright.
   void rearm() { clear(); }
+  /// While running, the frame must stay still (the wheel experiment on its stand): |θ̇| at most
+  /// still_rate_rad_s and |θ − θ at arming| at most still_lean_rad, otherwise trip kFrameMoved.
+  /// Kept across rearm(); the loop sets it with the experiment.
+  void require_still(bool on) { keep_still_ = on; }
+  bool requires_still() const { return keep_still_; }
+  /// Whether the robot may arm at all (kept across rearm()): the board withholds it until an
+  /// experiment's header has gone out, so that no experiment runs unlogged. While withheld, the
+  /// hold time does not count.
+  void allow_arming(bool on) { may_arm_ = on; }
+  bool arming_allowed() const { return may_arm_; }
+  /// The measured lean at the step it armed (rad).
+  float armed_theta() const { return armed_theta_; }
 
   /// The voltage limit now (V): 0 unless running; during the soft start V_max (now − t_arm) / ramp.
   float voltage_limit(uint32_t now_us) const {
@@ -135,6 +163,7 @@ class Supervisor {
     stale_ = false;
     last_us_ = hold_since_ = armed_us_ = battery_low_since_ = last_fresh_us_ = 0;
     encoder_failures_ = 0;
+    armed_theta_ = 0.0f;
   }
   bool calibrated(uint8_t s) const {
     return bno055::system_calibration(s) >= cfg_.min_system_calibration &&
@@ -151,7 +180,7 @@ class Supervisor {
     if (in.imu_ok && !in.imu_repeated) last_fresh_us_ = in.now_us;
   }
   bool try_arm(const SupervisorInput& in) {
-    const bool upright = in.imu_ok && in.finite && in.encoder_ok && calibrated(in.calib_stat) &&
+    const bool upright = may_arm_ && in.imu_ok && in.finite && in.encoder_ok && calibrated(in.calib_stat) &&
                          !battery_low_ && in.theta < cfg_.arm_angle_rad && in.theta > -cfg_.arm_angle_rad &&
                          in.theta_dot < cfg_.arm_rate_rad_s && in.theta_dot > -cfg_.arm_rate_rad_s;
     if (!upright) {
@@ -165,7 +194,13 @@ class Supervisor {
     if (in.now_us - hold_since_ < cfg_.arm_hold_us) return false;
     state_ = RunState::kRunning;
     armed_us_ = in.now_us;
+    armed_theta_ = in.theta;
     return true;
+  }
+  bool moved(const SupervisorInput& in) const {
+    const float d = in.theta - armed_theta_;
+    return in.theta_dot > cfg_.still_rate_rad_s || in.theta_dot < -cfg_.still_rate_rad_s ||
+           d > cfg_.still_lean_rad || d < -cfg_.still_lean_rad;
   }
 
   SafetyConfig cfg_;
@@ -173,7 +208,8 @@ class Supervisor {
   float v_max_;
   RunState state_;
   TripReason reason_;
-  bool have_last_, holding_, battery_low_, stale_;
+  bool have_last_, holding_, battery_low_, stale_, keep_still_, may_arm_;
+  float armed_theta_;  // rad, the lean measured at arming (the still frame's reference)
   uint32_t last_us_, hold_since_, armed_us_, battery_low_since_, last_fresh_us_;
   uint32_t encoder_failures_;  // consecutive steps without a usable encoder count
 };

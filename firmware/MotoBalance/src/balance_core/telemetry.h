@@ -9,6 +9,7 @@
 
 #include "balance_core/config.h"
 #include "balance_core/imu_frame.h"
+#include "motobalance/embedded/experiment.hpp"
 
 namespace motobalance {
 namespace firmware {
@@ -29,9 +30,9 @@ struct TelemetrySample {
   int32_t u_mv;          ///< voltage applied to the motor, millivolts
   int32_t duty;          ///< the duty sent to M3, percent
   int32_t battery_mv;    ///< battery voltage, millivolts
-  int32_t state;         ///< RunState (0 wait IMU, 1 disarmed, 2 running, 3 tripped)
+  int32_t state;         ///< RunState (0 wait IMU, 1 disarmed, 2 running, 3 tripped, 4 experiment finished)
   /// TripReason (0 none, 1 lean, 2 estimate, 3 controller, 4 battery, 5 overrun, 6 IMU read, 7 IMU
-  /// frozen, 8 carrier read)
+  /// frozen, 8 carrier read, 9 frame moved)
   int32_t reason;
   /// Telemetry lines dropped so far because the serial buffer had no room (the board's count;
   /// a host that stops reading never blocks the loop).
@@ -135,8 +136,8 @@ struct RawTelemetrySample {
   int32_t count;
   int32_t duty;  ///< what M3.setDuty() got at this tick: whole percent of the 12 V rail, motor_sign applied
   int32_t battery_raw;  ///< the latest usable battery.getRaw() (10 bits, 236 LSB per V); -1 before the first
-  int32_t state;        ///< RunState (0 wait IMU, 1 disarmed, 2 running, 3 tripped)
-  int32_t reason;       ///< TripReason (0 none ... 8 carrier read), as in the readable line
+  int32_t state;        ///< RunState (0 wait IMU, 1 disarmed, 2 running, 3 tripped, 4 finished)
+  int32_t reason;       ///< TripReason (0 none ... 9 frame moved), as in the readable line
   uint32_t drops;       ///< telemetry lines dropped so far because the serial buffer had no room
 };
 
@@ -177,7 +178,7 @@ inline int format_raw_telemetry(const RawTelemetrySample& s, char* out, int size
 ///    rate_sign=1 cpr_milli=48000 encoder_sign=1 motor_sign=1 rail_mv=12000 battery_lsb_per_v=236"
 /// (one line; ts_us the control period, cpr_milli the encoder's counts per wheel revolution × 1000,
 /// rail_mv the motor rail a duty of 100 % applies). Returns its length, or 0 (out = "") when it
-/// does not fit: 256 bytes always suffice.
+/// does not fit: kExperimentMetaMaxBytes always suffice (281 at the widest integers, 190 for the kit).
 inline int format_raw_telemetry_meta(const SensorConfig& c, uint32_t ts_us, char* out, int size) {
   if (size <= 0) return 0;
   int pos = 0;
@@ -199,6 +200,56 @@ inline int format_raw_telemetry_meta(const SensorConfig& c, uint32_t ts_us, char
   out[pos] = '\0';
   return pos;
 }
+
+/// The scales line of an identification experiment's capture: format_raw_telemetry_meta's line, then
+/// " experiment=<kind>" (embedded::experiment_name) and the plan's numbers of that kind only, as
+/// integers (mV, ms, millidegrees):
+///   wheel:   step_mv step_ms prbs_mv prbs_bit_ms prbs_ms coast_ms
+///   release: catch_mdeg max_ms
+///   balance: excitation_mv bit_ms length_ms
+/// (docs/firmware.md "Identification experiments"). kNone gives format_raw_telemetry_meta's line
+/// unchanged. Returns its length, or 0 (out = "") when it does not fit: kExperimentMetaMaxBytes
+/// always suffice.
+inline int format_experiment_meta(const SensorConfig& c, uint32_t ts_us, embedded::ExperimentKind kind,
+                                  const embedded::ExperimentPlan& p, char* out, int size) {
+  int pos = format_raw_telemetry_meta(c, ts_us, out, size);
+  if (pos == 0 || kind == embedded::ExperimentKind::kNone) return pos;
+  const float k = 1000.0f;         // V → mV, s → ms
+  const float mdeg = 57295.7795f;  // rad → millidegrees
+  bool ok = detail::append_text(out, size, pos, " experiment=") &&
+            detail::append_text(out, size, pos, embedded::experiment_name(kind));
+  switch (kind) {
+    case embedded::ExperimentKind::kWheel:
+      ok = ok && detail::append_key(out, size, pos, "step_mv", round_to_int(p.wheel_step_v * k)) &&
+           detail::append_key(out, size, pos, "step_ms", round_to_int(p.wheel_step_s * k)) &&
+           detail::append_key(out, size, pos, "prbs_mv", round_to_int(p.wheel_prbs_v * k)) &&
+           detail::append_key(out, size, pos, "prbs_bit_ms", round_to_int(p.wheel_prbs_bit_s * k)) &&
+           detail::append_key(out, size, pos, "prbs_ms", round_to_int(p.wheel_prbs_s * k)) &&
+           detail::append_key(out, size, pos, "coast_ms", round_to_int(p.wheel_coast_s * k));
+      break;
+    case embedded::ExperimentKind::kRelease:
+      ok = ok && detail::append_key(out, size, pos, "catch_mdeg", round_to_int(p.release_catch_rad * mdeg)) &&
+           detail::append_key(out, size, pos, "max_ms", round_to_int(p.release_max_s * k));
+      break;
+    case embedded::ExperimentKind::kBalance:
+      ok = ok &&
+           detail::append_key(out, size, pos, "excitation_mv", round_to_int(p.balance_excitation_v * k)) &&
+           detail::append_key(out, size, pos, "bit_ms", round_to_int(p.balance_bit_s * k)) &&
+           detail::append_key(out, size, pos, "length_ms", round_to_int(p.balance_s * k));
+      break;
+    case embedded::ExperimentKind::kNone:
+      break;
+  }
+  if (!ok) pos = 0;
+  out[pos] = '\0';
+  return pos;
+}
+
+/// Room for the longest scales line format_experiment_meta can write, NUL included: the base line
+/// with every integer at its widest (29 + 11 keys' 108 letters, 22 spaces and '=', 11 × 11
+/// characters: 280), " experiment=release" (19) and the wheel's six keys (47 letters, 12, 6 × 11:
+/// 125), 424 characters.
+const int kExperimentMetaMaxBytes = 425;
 
 }  // namespace firmware
 }  // namespace motobalance
