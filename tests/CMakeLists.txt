@@ -138,7 +138,7 @@ target_compile_options(motobalance_firmware_sketch PRIVATE -fno-exceptions -fno-
 add_executable(motobalance_firmware_sil firmware/sil_test.cpp)
 target_link_libraries(motobalance_firmware_sil PRIVATE motobalance::motobalance motobalance_firmware_sketch
                                                        GTest::gtest_main motobalance_options)
-target_include_directories(motobalance_firmware_sil PRIVATE ${firmware_dir}/src)
+target_include_directories(motobalance_firmware_sil PRIVATE ${firmware_dir}/src ${firmware_dir}/examples/Balance)
 gtest_discover_tests(motobalance_firmware_sil DISCOVERY_TIMEOUT 60)
 
 # Every JSON document the program writes against its schema (docs/contract.md, docs/schemas/).

@@ -63,10 +63,50 @@ std::int64_t sign(const std::map<std::string, std::int64_t, std::less<>>& keys, 
   return s;
 }
 
+constexpr std::string_view kExperimentKey = "experiment=";
+
+// The experiment's plan keys (each required, an integer in its range); the keys of other
+// experiments are unknown keys, ignored as any other.
+void parse_plan(const std::map<std::string, std::int64_t, std::less<>>& keys, TelemetryScales& s,
+                const std::string& where) {
+  constexpr std::int64_t kMaxMv = 100000;   // 100 V
+  constexpr std::int64_t kMaxMs = 3600000;  // an hour
+  constexpr std::int64_t kMaxMdeg = 90000;  // 90°
+  TelemetryPlan& p = s.plan;
+  if (s.experiment == "wheel") {
+    p.step_mv = scale(keys, "step_mv", 0, kMaxMv, where);
+    p.step_ms = scale(keys, "step_ms", 0, kMaxMs, where);
+    p.prbs_mv = scale(keys, "prbs_mv", 0, kMaxMv, where);
+    p.prbs_bit_ms = scale(keys, "prbs_bit_ms", 1, kMaxMs, where);
+    p.prbs_ms = scale(keys, "prbs_ms", 0, kMaxMs, where);
+    p.coast_ms = scale(keys, "coast_ms", 0, kMaxMs, where);
+  } else if (s.experiment == "release") {
+    p.catch_mdeg = scale(keys, "catch_mdeg", 1, kMaxMdeg, where);
+    p.max_ms = scale(keys, "max_ms", 0, kMaxMs, where);
+  } else if (s.experiment == "balance") {
+    p.excitation_mv = scale(keys, "excitation_mv", 0, kMaxMv, where);
+    p.bit_ms = scale(keys, "bit_ms", 1, kMaxMs, where);
+    p.length_ms = scale(keys, "length_ms", 0, kMaxMs, where);
+  }
+}
+
 TelemetryScales parse_scales(std::string_view line, const std::string& where) {
   std::map<std::string, std::int64_t, std::less<>> keys;
+  std::optional<std::string> experiment;
   for (std::string_view word : split(line.substr(kScalesTag.size()), ' ')) {
     if (word.empty()) continue;
+    // The one key whose value is a word.
+    if (word.starts_with(kExperimentKey)) {
+      const std::string_view kind = word.substr(kExperimentKey.size());
+      if (experiment) throw ParseError(fmt::format("{}: the scales line has experiment= twice", where));
+      if (kind != "none" && kind != "wheel" && kind != "release" && kind != "balance") {
+        throw ParseError(
+            fmt::format("{}: experiment={} is not an experiment: it must be wheel, release, balance or none",
+                        where, kind));
+      }
+      experiment = std::string(kind);
+      continue;
+    }
     const std::size_t eq = word.find('=');
     const std::optional<std::int64_t> v =
         eq == std::string_view::npos ? std::nullopt : to_int(word.substr(eq + 1));
@@ -85,6 +125,8 @@ TelemetryScales parse_scales(std::string_view line, const std::string& where) {
   s.motor_sign = static_cast<int>(sign(keys, "motor_sign", where));
   s.rail_v = static_cast<double>(scale(keys, "rail_mv", 1, 100000, where)) / 1000.0;
   s.battery_lsb_per_v = static_cast<int>(scale(keys, "battery_lsb_per_v", 1, 100000, where));
+  s.experiment = experiment.value_or("none");
+  parse_plan(keys, s, where);
   return s;
 }
 
@@ -103,8 +145,8 @@ std::optional<TelemetrySample> parse_sample(std::string_view line) {
       {-2147483648, 2147483647},  // count (int32)
       {-100, 100},                // duty (whole percent)
       {-1, 1023},                 // battery_raw (10 bits; -1 none)
-      {0, 3},                     // state (RunState)
-      {0, 8},                     // reason (TripReason)
+      {0, 4},                     // state (RunState: 4 an experiment finished)
+      {0, 9},                     // reason (TripReason: 9 the frame moved)
       {0, 4294967295},            // drops (uint32)
   };
   std::int64_t v[9];
@@ -198,12 +240,21 @@ TelemetryCapture read_telemetry(std::string_view text, const std::string& name) 
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     const std::string where = fmt::format("{}: line {}", name, number);
     if (line.starts_with(kScalesTag)) {
+      TelemetryScales scales = parse_scales(line, where);
       if (expect != Expect::kScales) {
-        throw ParseError(fmt::format(
-            "{}: a second header (the first at line {}): the board restarted; split the capture there", where,
-            scales_line));
+        // An experiment's header after a plain capture's: the experiment's log starts here.
+        if (cap.scales.experiment != "none" || scales.experiment == "none") {
+          throw ParseError(
+              fmt::format("{}: a second header (the first at line {}): the board restarted or left the "
+                          "experiment; split the capture there",
+                          where, scales_line));
+        }
+        cap = TelemetryCapture();
+        cap.name = name;
+        cap.before_header = number - 1;
+        wraps = 0;
       }
-      cap.scales = parse_scales(line, where);
+      cap.scales = std::move(scales);
       scales_line = number;
       expect = Expect::kColumns;
       continue;

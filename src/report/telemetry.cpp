@@ -5,6 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace motobalance::report {
 
@@ -57,11 +61,36 @@ std::string telemetry_text(const plant::TelemetryCapture& c) {
       sign(c.scales.tilt_sign), c.scales.tilt_euler, c.scales.lsb_per_deg, sign(c.scales.rate_sign),
       c.scales.rate_gyro, c.scales.lsb_per_deg, sign(c.scales.encoder_sign), c.scales.encoder_cpr,
       sign(c.scales.motor_sign), c.scales.rail_v, c.scales.battery_lsb_per_v);
+  if (c.scales.experiment != "none") {
+    std::string keys;
+    for (const auto& [key, value] : plan_keys(c.scales)) keys += fmt::format(" {}={}", key, value);
+    out += fmt::format("  experiment: {} ({})\n", c.scales.experiment, keys.substr(1));
+  }
   return out;
 }
 
+namespace {
+
+// The plan keys of the capture's experiment, as its scales line gives them (none for "none").
+std::vector<std::pair<std::string, std::int64_t>> plan_keys(const plant::TelemetryScales& s) {
+  const plant::TelemetryPlan& p = s.plan;
+  if (s.experiment == "wheel") {
+    return {{"step_mv", p.step_mv},         {"step_ms", p.step_ms}, {"prbs_mv", p.prbs_mv},
+            {"prbs_bit_ms", p.prbs_bit_ms}, {"prbs_ms", p.prbs_ms}, {"coast_ms", p.coast_ms}};
+  }
+  if (s.experiment == "release") return {{"catch_mdeg", p.catch_mdeg}, {"max_ms", p.max_ms}};
+  if (s.experiment == "balance") {
+    return {{"excitation_mv", p.excitation_mv}, {"bit_ms", p.bit_ms}, {"length_ms", p.length_ms}};
+  }
+  return {};
+}
+
+}  // namespace
+
 nlohmann::json telemetry_json(const plant::TelemetryCapture& c) {
   const plant::TelemetryScales& s = c.scales;
+  nlohmann::json plan = nlohmann::json::object();
+  for (const auto& [key, value] : plan_keys(s)) plan[key] = value;
   nlohmann::json gaps = nlohmann::json::array();
   for (const plant::TelemetryGap& g : c.gaps) {
     gaps.push_back({{"line", g.line}, {"t", g.t}, {"missing", g.missing}, {"dropped", g.dropped}});
@@ -80,7 +109,9 @@ nlohmann::json telemetry_json(const plant::TelemetryCapture& c) {
         {"encoder_sign", s.encoder_sign},
         {"motor_sign", s.motor_sign},
         {"rail_v", s.rail_v},
-        {"battery_lsb_per_v", s.battery_lsb_per_v}}},
+        {"battery_lsb_per_v", s.battery_lsb_per_v},
+        {"experiment", s.experiment},
+        {"plan", plan}}},
       {"samples", c.samples.size()},
       {"first_line", c.samples.front().line},
       {"last_line", c.samples.back().line},

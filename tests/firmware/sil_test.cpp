@@ -22,6 +22,7 @@
 
 #include "balance_core/calibration.h"
 #include "balance_core/telemetry.h"
+#include "gains.h"
 #include "motobalance/plant/robot.hpp"
 #include "motobalance/plant/robot_hardware.hpp"
 #include "motobalance/plant/telemetry.hpp"
@@ -96,17 +97,22 @@ int16_t lsb(double rad) {
   return static_cast<int16_t>(std::clamp(v, -32768.0, 32767.0));
 }
 
-// The BNO055's registers from a measurement (Euler roll = lean, gyro Y = rate: the sketch's
-// SensorConfig; heading and pitch 0).
-void set_imu(double theta, double theta_dot) {
+// The BNO055's gyro (X, Y, Z) and Euler (heading, roll, pitch) words.
+void set_imu_words(const int16_t gyro[3], const int16_t euler[3]) {
   shim::World& w = shim::world();
-  const int16_t gyro[3] = {0, lsb(theta_dot), 0}, euler[3] = {0, lsb(theta), 0};
   for (int i = 0; i < 3; ++i) {
     w.bno_regs[0x14 + 2 * i] = static_cast<uint8_t>(static_cast<uint16_t>(gyro[i]) & 0xFF);
     w.bno_regs[0x15 + 2 * i] = static_cast<uint8_t>(static_cast<uint16_t>(gyro[i]) >> 8);
     w.bno_regs[0x1A + 2 * i] = static_cast<uint8_t>(static_cast<uint16_t>(euler[i]) & 0xFF);
     w.bno_regs[0x1B + 2 * i] = static_cast<uint8_t>(static_cast<uint16_t>(euler[i]) >> 8);
   }
+}
+
+// The BNO055's registers from a measurement (Euler roll = lean, gyro Y = rate: the sketch's
+// SensorConfig; heading and pitch 0).
+void set_imu(double theta, double theta_dot) {
+  const int16_t gyro[3] = {0, lsb(theta_dot), 0}, euler[3] = {0, lsb(theta), 0};
+  set_imu_words(gyro, euler);
 }
 
 void set_battery(double v) { shim::world().battery_raw = static_cast<int>(std::lround(v * 236.0)); }
@@ -130,6 +136,9 @@ struct Scenario {
   /// Called at each sample instant after the sensors are written: may corrupt what the sketch reads.
   std::function<void(double t, shim::World&)> corrupt;
   bool identification = false;  // the sketch streams the identification telemetry (raw words)
+  /// A serial command sent right after setup() (an experiment's 'w', 'l', 'b'; 0: none): the host
+  /// then reads the identification lines the experiment streams, whatever the sketch's format.
+  char command = 0;
 };
 
 // One control tick of the sketch as the board saw it (recorded around loop(), not from the
@@ -197,8 +206,9 @@ Result run(const Scenario& sc) {
   Result r;
   std::vector<Line> held;
   // What the host reads: the readable lines, or the identification lines and the whole capture.
+  if (sc.command != 0) w.serial_in += sc.command;
   auto host_reads = [&](std::vector<Line>& lines) {
-    if (!sc.identification) return parse_lines(w.serial_out, lines);
+    if (!sc.identification && sc.command == 0) return parse_lines(w.serial_out, lines);
     r.capture += w.serial_out;
     parse_raw_lines(w.serial_out, r.raw_lines);
   };
@@ -208,8 +218,9 @@ Result run(const Scenario& sc) {
     loop();
     restart_after_reset();
     host_reads(held);
-    const long state = sc.identification ? (r.raw_lines.empty() ? -1 : r.raw_lines.back().state)
-                                         : (held.empty() ? -1 : held.back().state);
+    const bool raw = sc.identification || sc.command != 0;
+    const long state =
+        raw ? (r.raw_lines.empty() ? -1 : r.raw_lines.back().state) : (held.empty() ? -1 : held.back().state);
     if (state == 2) {
       r.armed = true;
       break;
@@ -805,6 +816,316 @@ TEST(FirmwareSil, FailedImuAddressWriteSwitchesTheMotorOff) {
                       if (at(t, 3.0)) w.i2c_fail_tx = 1;
                     }));
   expect_safe_stop(r, 6, 2.99, 3.02);
+}
+
+// ---- The identification experiments (docs/firmware.md "Identification experiments") -----------
+// Each starts from a serial command sent right after setup() to the sketch as it is (its readable
+// telemetry): the experiment's header, then its identification lines from its tick 0.
+
+namespace plant = motobalance::plant;
+
+// The samples of an experiment's capture by supervisor state.
+struct States {
+  long running = 0, tripped = 0, finished = 0, other = 0;
+  std::optional<size_t> first_stop;  // the index of the first sample not running
+};
+States states_of(const plant::TelemetryCapture& c) {
+  States n;
+  for (size_t i = 0; i < c.samples.size(); ++i) {
+    const int st = c.samples[i].state;
+    if (st != 2 && !n.first_stop) n.first_stop = i;
+    (st == 2 ? n.running : st == 3 ? n.tripped : st == 4 ? n.finished : n.other) += 1;
+  }
+  return n;
+}
+
+// An experiment's capture read by the host's reader: its header is the board's (the readable
+// header of setup() before it is skipped), its first sample is tick 0 (running) and the samples
+// follow every 10 ms; after the first sample that is not running, every sample has the motor off.
+plant::TelemetryCapture expect_experiment_capture(const std::string& capture, const std::string& kind) {
+  const plant::TelemetryCapture c = plant::read_telemetry(capture, "sil");
+  EXPECT_EQ(c.scales.experiment, kind);
+  EXPECT_EQ(c.before_header, 1u);  // the readable header of setup()
+  EXPECT_TRUE(c.garbled.empty());
+  EXPECT_TRUE(c.gaps.empty());
+  EXPECT_EQ(c.unexplained_missing, 0);
+  EXPECT_FALSE(c.samples.empty());
+  if (c.samples.empty()) return c;
+  EXPECT_EQ(c.samples.front().state, 2);  // tick 0
+  const States n = states_of(c);
+  EXPECT_TRUE(n.first_stop);
+  if (n.first_stop) {
+    for (size_t i = *n.first_stop; i < c.samples.size(); ++i) {
+      EXPECT_EQ(c.samples[i].duty, 0) << i;
+      EXPECT_NE(c.samples[i].state, 2) << i;  // latched
+    }
+  }
+  return c;
+}
+
+// The frame held still on its stand (θ = θ̇ = 0), the robot simulator being free-standing: only the
+// wheel moves, I_w ω̇ = K_t (V − K_e ω) / R_m (no friction, no current limit), V = M3's duty × 12 V /
+// 100, integrated every 100 µs. The BNO055's words carry a dither of ±1 LSB on the lean and the
+// rate (1/16° and 1/16 °/s, as a still gyro's noise) and a random X gyro word, so that the
+// freshness check sees a live chip.
+struct StandRun {
+  std::string capture;  // all the host received
+  int final_duty = 0;
+  double max_abs_omega = 0;  // rad/s, the simulated wheel's
+  long watchdog_resets = 0;
+  bool duty_zero_after_reset = true;  // M3's duty from the watchdog's reset to the end
+};
+StandRun run_on_stand(char command, double horizon,
+                      const std::function<void(double t, shim::World&)>& at = {}) {
+  shim::reset_world();
+  shim::erase_flash();
+  shim::World& w = shim::world();
+  set_battery(kCellV);
+  w.bno_regs[0x35] = 0xFF;
+  set_imu(0.0, 0.0);
+  shim::select_identification_telemetry(false);
+  setup();
+  w.serial_in += command;
+  const motobalance::plant::RobotParameters p = motobalance::plant::kit_rev2();
+  const double cpr = motobalance::plant::kit_hardware().sensors.encoder_cpr;
+  uint32_t x = 0x9E3779B9u;
+  const auto next = [&x] {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  StandRun r;
+  double omega = 0, phi = 0;
+  bool reset = false;
+  while (w.now_us < static_cast<uint32_t>(horizon * 1e6)) {
+    w.now_us += kClockStepUs;
+    const double v = w.m3_duty * kRailV / 100.0;
+    const double dt = kClockStepUs * 1e-6;
+    omega += dt * p.K_t * (v - p.K_e * omega) / (p.R_m * p.I_w_C);
+    phi += dt * omega;
+    r.max_abs_omega = std::max(r.max_abs_omega, std::abs(omega));
+    const int16_t gyro[3] = {static_cast<int16_t>(next() & 0xFFFF), static_cast<int16_t>(next() % 3) - 1, 0};
+    const int16_t euler[3] = {0, static_cast<int16_t>(static_cast<int>(next() % 3) - 1), 0};
+    set_imu_words(gyro, euler);
+    w.encoder_count = static_cast<int32_t>(std::floor(phi * cpr / (2 * std::numbers::pi)));
+    if (at) at(w.now_us / 1e6, w);
+    loop();
+    if (restart_after_reset()) reset = true;
+    if (reset && w.m3_duty != 0) r.duty_zero_after_reset = false;
+    r.capture += w.serial_out;
+    w.serial_out.clear();
+  }
+  r.final_duty = w.m3_duty;
+  r.watchdog_resets = w.watchdog_resets;
+  return r;
+}
+
+// The wheel experiment on the stand: 850 running ticks (four 1 s steps, the 3 s PRBS, the 1.5 s
+// brake-down at 100 Hz), each tick's duty the plan's voltage on the 12 V rail (6 V: 50 %, -6 V,
+// 3 V: 25 %, 0, then ±4 V: ±33 %, then 0), then the motor off, finished (state 4, reason 0).
+TEST(FirmwareSil, WheelExperimentOnItsStand) {
+  const StandRun r = run_on_stand('w', 10.0);
+  EXPECT_NE(r.capture.find(" battery_lsb_per_v=236 experiment=wheel step_mv=6000 step_ms=1000 prbs_mv=4000 "
+                           "prbs_bit_ms=50 prbs_ms=3000 coast_ms=1500\r\n"
+                           "t_us,tilt_lsb,rate_lsb,count,duty,battery_raw,state,reason,drops\r\n"),
+            std::string::npos);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "wheel");
+  EXPECT_EQ(c.scales.plan.step_mv, 6000);
+  EXPECT_EQ(c.scales.plan.coast_ms, 1500);
+  const States n = states_of(c);
+  EXPECT_EQ(n.running, 850);
+  EXPECT_EQ(n.tripped, 0);
+  EXPECT_GT(n.finished, 100);  // 1.5 s after the end, less the half second of arming
+  ASSERT_GE(c.samples.size(), 851u);
+  long prbs_up = 0, prbs_down = 0;
+  for (size_t k = 0; k < 850; ++k) {
+    const int d = c.samples[k].duty;
+    if (k < 100) EXPECT_EQ(d, 50) << k;
+    if (k >= 100 && k < 200) EXPECT_EQ(d, -50) << k;
+    if (k >= 200 && k < 300) EXPECT_EQ(d, 25) << k;
+    if (k >= 300 && k < 400) EXPECT_EQ(d, 0) << k;
+    if (k >= 400 && k < 700) {
+      EXPECT_TRUE(d == 33 || d == -33) << k;
+      (d > 0 ? prbs_up : prbs_down) += 1;
+    }
+    if (k >= 700) EXPECT_EQ(d, 0) << k;
+    EXPECT_EQ(c.samples[k].t_us - c.samples[0].t_us, static_cast<int64_t>(k) * 10000) << k;
+  }
+  EXPECT_GT(prbs_up, 100);  // both levels, about half each
+  EXPECT_GT(prbs_down, 100);
+  EXPECT_EQ(c.samples[850].state, 4);
+  EXPECT_EQ(c.samples[850].reason, 0);
+  EXPECT_GT(c.samples[99].count, c.samples[0].count + 48);  // the wheel turned forward in the 6 V step
+  EXPECT_EQ(r.final_duty, 0);
+  EXPECT_EQ(r.watchdog_resets, 0);
+  std::printf("wheel experiment: %zu samples, %ld running, max |omega| %.1f rad/s, header before tick 0\n",
+              c.samples.size(), n.running, r.max_abs_omega);
+}
+
+// A release: held at 2° until it arms, then let go with the motor at 0 V; it ends at the first
+// tick whose measured lean reaches the 10° catch (state 4, not a trip), and stays off while the
+// robot falls on past the 12° lean limit.
+TEST(FirmwareSil, ReleaseExperimentEndsAtTheCatchLean) {
+  Scenario sc;
+  sc.command = 'l';
+  sc.horizon = 1.5;
+  sc.fall_angle_deg = 45.0;
+  const Result r = run(sc);
+  ASSERT_TRUE(r.armed);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "release");
+  EXPECT_EQ(c.scales.plan.catch_mdeg, 10000);
+  EXPECT_EQ(c.scales.plan.max_ms, 2000);
+  const States n = states_of(c);
+  ASSERT_TRUE(n.first_stop);
+  const double catch_rad = 10.0 * kDeg;
+  for (size_t i = 0; i < *n.first_stop; ++i) {
+    EXPECT_EQ(c.samples[i].duty, 0);
+    EXPECT_LT(std::abs(c.samples[i].theta), catch_rad) << i;
+  }
+  EXPECT_GE(std::abs(c.samples[*n.first_stop].theta), catch_rad);
+  EXPECT_EQ(c.samples[*n.first_stop].state, 4);
+  EXPECT_EQ(n.running, static_cast<long>(*n.first_stop));
+  EXPECT_GT(n.running, 10);
+  EXPECT_LT(n.running, 200);  // before the 2 s time limit
+  EXPECT_EQ(n.tripped, 0);    // past 12° too: finished, not tripped
+  EXPECT_GT(r.max_abs_theta, 12.0 * kDeg);
+  EXPECT_EQ(r.max_abs_applied_v, 0.0);
+  EXPECT_EQ(r.final_duty, 0);
+  std::printf(
+      "release experiment: caught at %.2f deg after %ld ticks, the robot fell to %.1f deg motor off\n",
+      c.samples[*n.first_stop].theta / kDeg, n.running, r.max_abs_theta / kDeg);
+}
+
+// A release that is never let go (held on the stand) ends at its 2 s time limit: 200 ticks.
+TEST(FirmwareSil, ReleaseExperimentEndsAtItsTimeLimit) {
+  const StandRun r = run_on_stand('l', 3.5);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "release");
+  const States n = states_of(c);
+  EXPECT_EQ(n.running, 200);
+  EXPECT_EQ(n.tripped, 0);
+  EXPECT_GT(n.finished, 50);
+  EXPECT_EQ(r.max_abs_omega, 0.0);  // the motor never ran
+  EXPECT_EQ(r.final_duty, 0);
+}
+
+// Balancing with the excitation: 1000 running ticks (10 s), then the motor off (finished). Each
+// tick's duty less the state feedback's command, -K y from the line's own words (gains.h's K, ω
+// from the count difference), is the ±0.5 V PRBS within the duty's rounding (±0.06 V), both signs,
+// wherever the command is not clamped (after the 0.1 s soft start, below 12 V).
+TEST(FirmwareSil, BalanceExperimentAddsTheStatedExcitation) {
+  Scenario sc;
+  sc.command = 'b';
+  sc.horizon = 11.0;
+  sc.fall_angle_deg = 45.0;
+  const Result r = run(sc);
+  ASSERT_TRUE(r.armed);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "balance");
+  EXPECT_EQ(c.scales.plan.excitation_mv, 500);
+  EXPECT_EQ(c.scales.plan.bit_ms, 20);
+  EXPECT_EQ(c.scales.plan.length_ms, 10000);
+  const States n = states_of(c);
+  EXPECT_EQ(n.running, 1000);
+  EXPECT_EQ(n.tripped, 0);
+  ASSERT_GT(c.samples.size(), 1001u);
+  EXPECT_EQ(c.samples[1000].state, 4);
+  const motobalance_gains::Controller::Params g = motobalance_gains::params();
+  long checked = 0, up = 0, down = 0;
+  double worst = 0;
+  for (size_t k = 10; k < 1000; ++k) {
+    const plant::TelemetrySample& a = c.samples[k];
+    const double omega = (a.count - c.samples[k - 1].count) * 2 * std::numbers::pi / (48.0 * kTs);
+    const double u_fb = -(g.K[0] * a.theta + g.K[1] * a.theta_dot + g.K[2] * omega);
+    if (std::abs(u_fb) > 11.4) continue;
+    const double e = a.u - u_fb;
+    worst = std::max(worst, std::abs(std::abs(e) - 0.5));
+    (e > 0 ? up : down) += 1;
+    ++checked;
+  }
+  EXPECT_GT(checked, 900);
+  EXPECT_LE(worst, 0.06 + 1e-3);  // half a duty step, and the float command's rounding
+  EXPECT_GT(up, 300);
+  EXPECT_GT(down, 300);
+  EXPECT_EQ(r.final_duty, 0);
+  expect_within_v_max(r);
+  std::printf(
+      "balance experiment: %ld running ticks, excitation checked on %ld (max ||e| - 0.5 V| = %.3f V)\n",
+      n.running, checked, worst);
+}
+
+// The safe stops of an experiment: a push past the lean limit in the balance experiment trips
+// (reason 1) and stays off.
+TEST(FirmwareSil, BalanceExperimentPushedPastTheLeanLimitTrips) {
+  Scenario sc;
+  sc.command = 'b';
+  sc.horizon = 5.0;
+  sc.fall_angle_deg = 45.0;
+  sc.inject = push_at_3s(150.0);
+  const Result r = run(sc);
+  ASSERT_TRUE(r.armed);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "balance");
+  const States n = states_of(c);
+  ASSERT_TRUE(n.first_stop);
+  EXPECT_EQ(c.samples[*n.first_stop].state, 3);
+  EXPECT_EQ(c.samples[*n.first_stop].reason, 1);
+  EXPECT_GT(n.running, 300);
+  EXPECT_LT(n.running, 350);
+  EXPECT_EQ(n.finished, 0);
+  EXPECT_EQ(r.final_duty, 0);
+}
+
+// The wheel experiment on a robot that is not on its stand (the free robot simulator, held upright
+// until it arms): the first 6 V step's reaction leans the frame away, and the still-frame check
+// trips (reason 9) long before the 12° lean limit; the motor stays off as it falls.
+TEST(FirmwareSil, WheelExperimentOffItsStandTrips) {
+  Scenario sc;
+  sc.command = 'w';
+  sc.theta0_deg = 0.0;
+  sc.horizon = 2.0;
+  sc.fall_angle_deg = 45.0;
+  const Result r = run(sc);
+  ASSERT_TRUE(r.armed);
+  const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "wheel");
+  const States n = states_of(c);
+  ASSERT_TRUE(n.first_stop);
+  const plant::TelemetrySample& trip = c.samples[*n.first_stop];
+  EXPECT_EQ(trip.state, 3);
+  EXPECT_EQ(trip.reason, 9);
+  EXPECT_LT(std::abs(trip.theta), 2.0 * kDeg + 1.0 / 16.0 * kDeg);  // within the still lean band
+  EXPECT_LT(n.running, 20);
+  EXPECT_EQ(r.final_duty, 0);
+  std::printf(
+      "wheel experiment off its stand: tripped (reason %d) at tick %ld, lean %.2f deg, rate %.1f deg/s\n",
+      trip.reason, n.running, trip.theta / kDeg, trip.theta_dot / kDeg);
+}
+
+// The bus hangs for good 1.5 s into the wheel experiment: the watchdog resets the board (motor
+// off), and the restarted sketch is back in normal balancing, waiting to arm: the experiment does
+// not resume.
+TEST(FirmwareSil, WatchdogStopsTheWheelExperiment) {
+  const StandRun r = run_on_stand('w', 2.4, [](double t, shim::World& w) {
+    if (t >= 2.0 && t < 2.0 + 1e-4) w.i2c_stall_us = 2000000;
+  });
+  EXPECT_EQ(r.watchdog_resets, 1);
+  EXPECT_TRUE(r.duty_zero_after_reset);
+  EXPECT_EQ(r.final_duty, 0);
+  // The capture up to the reset is the experiment's; after it, setup()'s readable header and lines
+  // (state 0 or 1): the board restarted. The reader takes the experiment's samples up to the reset
+  // and skips the readable lines as garbled.
+  const size_t restart = r.capture.rfind("t_ms,theta_mdeg");
+  ASSERT_NE(restart, std::string::npos);
+  ASSERT_GT(restart, r.capture.find("experiment=wheel"));
+  const plant::TelemetryCapture c = plant::read_telemetry(r.capture.substr(0, restart), "sil");
+  EXPECT_EQ(c.scales.experiment, "wheel");
+  EXPECT_EQ(states_of(c).running, static_cast<long>(c.samples.size()));  // cut off while running
+  std::vector<Line> after;
+  std::string rest = r.capture.substr(restart);
+  parse_lines(rest, after);
+  ASSERT_FALSE(after.empty());
+  for (const Line& l : after) {
+    EXPECT_LT(l.state, 2);
+    EXPECT_EQ(l.duty, 0);
+  }
 }
 
 }  // namespace

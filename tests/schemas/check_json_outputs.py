@@ -77,6 +77,8 @@ PRINTED = [
     ("run-falls-kit", "run --design lqr.case2 --gains continuous --theta-deg 11 --horizon 2 --profile kit "
      "--seed 3 --json", "motobalance.run/1"),
     ("telemetry", "telemetry tests/schemas/telemetry_capture.txt --json", "motobalance.telemetry/1"),
+    ("telemetry-experiment", "telemetry tests/schemas/telemetry_experiment_capture.txt --json",
+     "motobalance.telemetry/1"),
 ]
 
 
@@ -210,7 +212,8 @@ def negative_checks(validators, docs):
     sim = first(docs, "motobalance.simulation/1", lambda d: d["excitation"] == "initial")
     model = first(docs, "motobalance.model/1")
     fell = first(docs, "motobalance.run/1", lambda d: d["outcome"] == "fell")
-    tele = first(docs, "motobalance.telemetry/1")
+    tele = first(docs, "motobalance.telemetry/1", lambda d: d["scales"]["experiment"] == "none")
+    release = first(docs, "motobalance.telemetry/1", lambda d: d["scales"]["experiment"] == "release")
     lqr_ts = first(docs, "motobalance.design/1", lambda d: d.get("kind") == "lqr" and "redesign" in d)
     cases = [
         ("model without A", model, ["A"], DELETE),
@@ -251,6 +254,10 @@ def negative_checks(validators, docs):
         ("telemetry with a sign of 0", tele, ["scales", "tilt_sign"], 0),
         ("telemetry gap without dropped", tele, ["gaps", 0, "dropped"], DELETE),
         ("telemetry with negative missing ticks", tele, ["missing_ticks"], -1),
+        ("telemetry of an unknown experiment", release, ["scales", "experiment"], "coast"),
+        ("release without catch_mdeg", release, ["scales", "plan", "catch_mdeg"], DELETE),
+        ("release with a wheel key", release, ["scales", "plan", "step_mv"], 6000),
+        ("plain capture with a plan key", tele, ["scales", "plan", "max_ms"], 2000),
     ]
     failures = []
     for name, doc, path, value in cases:

@@ -11,6 +11,19 @@
 
 namespace motobalance::plant {
 
+/// The plan of an identification experiment, from its scales line (docs/firmware.md "Identification
+/// experiments"): the integers as the firmware printed them, each 0 when the capture's experiment
+/// does not have that key.
+struct TelemetryPlan {
+  // wheel: voltage steps (+V, -V, +V/2, 0, each step_ms), a PRBS (±prbs_mv, a bit every
+  // prbs_bit_ms, for prbs_ms), then 0 V for coast_ms
+  std::int64_t step_mv = 0, step_ms = 0, prbs_mv = 0, prbs_bit_ms = 0, prbs_ms = 0, coast_ms = 0;
+  // release: ends at the lean catch_mdeg (millidegrees) or after max_ms
+  std::int64_t catch_mdeg = 0, max_ms = 0;
+  // balance: a PRBS of ±excitation_mv, a bit every bit_ms, added to the command for length_ms
+  std::int64_t excitation_mv = 0, bit_ms = 0, length_ms = 0;
+};
+
 /// The scales of a capture, from its first line ("# motobalance-telemetry raw 1 ts_us=... ..."):
 /// how the firmware was configured when it streamed it.
 struct TelemetryScales {
@@ -25,6 +38,10 @@ struct TelemetryScales {
   int motor_sign = 0;         ///< ±1: V_m = motor_sign · duty · rail / 100
   double rail_v = 0;          ///< V, the motor rail a duty of 100 % applies (rail_mv / 1000)
   int battery_lsb_per_v = 0;  ///< battery_raw per volt (236)
+  /// The experiment the capture is a log of: "wheel", "release", "balance", or "none" (a plain
+  /// capture: no experiment key, or experiment=none).
+  std::string experiment = "none";
+  TelemetryPlan plan;  ///< that experiment's numbers (all 0 for "none")
 };
 
 /// One control tick of a capture: the raw columns and the same in SI units.
@@ -33,16 +50,18 @@ struct TelemetrySample {
   std::int64_t t_us = 0;  ///< µs since the board started, unwrapped (the board's t_us wraps at 2^32)
   int tilt_lsb = 0, rate_lsb = 0;
   std::int32_t count = 0;
-  int duty = 0;               ///< what M3.setDuty() got, percent
-  int battery_raw = -1;       ///< -1: no reading yet
-  int state = 0, reason = 0;  ///< the supervisor's state and trip reason codes
-  std::uint32_t drops = 0;    ///< the board's count of dropped lines so far
-  double t = 0;               ///< s, t_us / 10^6
-  double theta = 0;           ///< rad, the measured lean
-  double theta_dot = 0;       ///< rad/s, the measured lean rate
-  double phi = 0;             ///< rad, the wheel's angle relative to the body from the count
-  double u = 0;               ///< V, the motor voltage the duty applies (model sign)
-  double battery_v = 0;       ///< V, the cell's reading; NaN when there is none yet
+  int duty = 0;          ///< what M3.setDuty() got, percent
+  int battery_raw = -1;  ///< -1: no reading yet
+  /// The supervisor's state (0 waiting for the IMU, 1 disarmed, 2 running, 3 tripped, 4 experiment
+  /// finished) and trip reason (0 none ... 8 carrier reads, 9 the frame moved) codes.
+  int state = 0, reason = 0;
+  std::uint32_t drops = 0;  ///< the board's count of dropped lines so far
+  double t = 0;             ///< s, t_us / 10^6
+  double theta = 0;         ///< rad, the measured lean
+  double theta_dot = 0;     ///< rad/s, the measured lean rate
+  double phi = 0;           ///< rad, the wheel's angle relative to the body from the count
+  double u = 0;             ///< V, the motor voltage the duty applies (model sign)
+  double battery_v = 0;     ///< V, the cell's reading; NaN when there is none yet
 };
 
 /// A stretch of the capture where lines are missing: the time between two consecutive samples is
@@ -76,11 +95,14 @@ struct TelemetryCapture {
 /// Reads a capture's text (`name` for the messages). Lines before the scales line are skipped and
 /// counted; then the scales line and the column line "t_us,tilt_lsb,rate_lsb,count,duty,battery_raw,
 /// state,reason,drops" must follow; then one sample per line ("\r\n" or "\n"). A garbled line is
-/// skipped and counted (TelemetryCapture::garbled). Throws ParseError, naming `name`, the line and
-/// the reason, when the scales line is missing, malformed or out of range, the column line is not
-/// that one, the header appears again (the board restarted), time does not increase from one
-/// sample to the next (modulo 2^32, a step of at least 2^31 µs counts as a step back), the drops
-/// counter decreases, or there is no sample.
+/// skipped and counted (TelemetryCapture::garbled). An experiment's header (experiment=wheel,
+/// release or balance) after a plain one starts the capture again: what came before it (the
+/// board's start and the wait for the experiment) is counted in before_header. Throws ParseError,
+/// naming `name`, the line and the reason, when the scales line is missing, malformed or out of
+/// range (an unknown experiment, one of its plan keys missing), the column line is not that one,
+/// any other header appears again (the board restarted or left the experiment), time does not
+/// increase from one sample to the next (modulo 2^32, a step of at least 2^31 µs counts as a step
+/// back), the drops counter decreases, or there is no sample.
 TelemetryCapture read_telemetry(std::string_view text, const std::string& name);
 
 /// read_telemetry of a file's text; ParseError naming the file when it cannot be read.

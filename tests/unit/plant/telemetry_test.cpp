@@ -141,8 +141,8 @@ TEST(Telemetry, OutOfRangeColumnsAreGarbled) {
                            "20000,32768,0,0,0,873,2,0,0\n"   // tilt beyond int16
                            "30000,0,0,0,101,873,2,0,0\n"     // duty beyond 100 %
                            "40000,0,0,0,0,1024,2,0,0\n"      // battery beyond 10 bits
-                           "50000,0,0,0,0,873,4,0,0\n"       // no such state
-                           "60000,0,0,0,0,873,2,9,0\n"       // no such reason
+                           "50000,0,0,0,0,873,5,0,0\n"       // no such state (4: finished)
+                           "60000,0,0,0,0,873,2,10,0\n"      // no such reason (9: frame moved)
                            "4294967296,0,0,0,0,873,2,0,0\n"  // beyond uint32
                            "\n"                              // empty
                            "70000,0,0,0,0,873,2,0,0\n";
@@ -152,6 +152,114 @@ TEST(Telemetry, OutOfRangeColumnsAreGarbled) {
   EXPECT_EQ(c.garbled_between, 7u);
   EXPECT_EQ(c.missing_lines, 5);  // 60 ms between the two samples
   EXPECT_EQ(c.unexplained_missing, 0);
+}
+
+// The experiments' codes: 4 finished (the motor off as planned), reason 9 the frame moved.
+TEST(Telemetry, AcceptsTheExperimentsStateAndReason) {
+  const std::string text = kScales + kColumns +
+                           "10000,0,0,0,0,873,4,0,0\n"
+                           "20000,0,0,0,0,873,3,9,0\n";
+  const TelemetryCapture c = read_telemetry(text, "codes.txt");
+  ASSERT_EQ(c.samples.size(), 2u);
+  EXPECT_TRUE(c.garbled.empty());
+  EXPECT_EQ(c.samples[0].state, 4);
+  EXPECT_EQ(c.samples[1].state, 3);
+  EXPECT_EQ(c.samples[1].reason, 9);
+}
+
+// The scales line of the firmware's wheel experiment with its plan (docs/firmware.md
+// "Identification experiments"), without its line end.
+std::string experiment_scales(const std::string& keys) {
+  return kScales.substr(0, kScales.size() - 2) + " " + keys + "\r\n";
+}
+const std::string kWheelKeys =
+    "experiment=wheel step_mv=6000 step_ms=1000 prbs_mv=4000 prbs_bit_ms=50 prbs_ms=3000 coast_ms=1500";
+
+TEST(Telemetry, PlainCaptureHasNoExperiment) {
+  const TelemetryCapture c = read_telemetry(kCapture, "cap.txt");
+  EXPECT_EQ(c.scales.experiment, "none");
+  EXPECT_EQ(c.scales.plan.step_mv, 0);
+  EXPECT_EQ(c.scales.plan.catch_mdeg, 0);
+  const TelemetryCapture n = read_telemetry(
+      experiment_scales("experiment=none") + kColumns + "10000,0,0,0,0,873,2,0,0\n", "none.txt");
+  EXPECT_EQ(n.scales.experiment, "none");
+}
+
+TEST(Telemetry, ReadsEachExperimentsPlan) {
+  const std::string line = "10000,0,0,0,50,873,2,0,0\n";
+  const TelemetryCapture w = read_telemetry(experiment_scales(kWheelKeys) + kColumns + line, "wheel.txt");
+  EXPECT_EQ(w.scales.experiment, "wheel");
+  EXPECT_EQ(w.scales.plan.step_mv, 6000);
+  EXPECT_EQ(w.scales.plan.step_ms, 1000);
+  EXPECT_EQ(w.scales.plan.prbs_mv, 4000);
+  EXPECT_EQ(w.scales.plan.prbs_bit_ms, 50);
+  EXPECT_EQ(w.scales.plan.prbs_ms, 3000);
+  EXPECT_EQ(w.scales.plan.coast_ms, 1500);
+  EXPECT_EQ(w.scales.plan.catch_mdeg, 0);  // not the wheel's
+  EXPECT_EQ(w.scales.ts_us, 10000);        // the plain keys as before
+  EXPECT_EQ(w.scales.motor_sign, -1);
+  // Another experiment's key in the line is an unknown key: ignored, as any other.
+  const TelemetryCapture r = read_telemetry(
+      experiment_scales("experiment=release catch_mdeg=10000 max_ms=2000 step_mv=1") + kColumns + line,
+      "r.txt");
+  EXPECT_EQ(r.scales.experiment, "release");
+  EXPECT_EQ(r.scales.plan.catch_mdeg, 10000);
+  EXPECT_EQ(r.scales.plan.max_ms, 2000);
+  EXPECT_EQ(r.scales.plan.step_mv, 0);
+  const TelemetryCapture b = read_telemetry(
+      experiment_scales("experiment=balance excitation_mv=500 bit_ms=20 length_ms=10000") + kColumns + line,
+      "b.txt");
+  EXPECT_EQ(b.scales.experiment, "balance");
+  EXPECT_EQ(b.scales.plan.excitation_mv, 500);
+  EXPECT_EQ(b.scales.plan.bit_ms, 20);
+  EXPECT_EQ(b.scales.plan.length_ms, 10000);
+}
+
+// The board's start header, the lines of waiting (one garbled), then the experiment's header: the
+// capture is the experiment's, from its tick 0; everything before its header is skipped and counted.
+TEST(Telemetry, ExperimentHeaderStartsTheCaptureAgain) {
+  const std::string text = "noise\n" + kScales + kColumns +
+                           "5000000,0,0,0,0,873,1,0,0\n"  // 4
+                           "5010000,0,0,0\n"              // 5: garbled
+                           "5040000,0,0,0,0,873,1,0,0\n"  // 6: after a gap
+                           + experiment_scales(kWheelKeys) + kColumns +
+                           "7000000,0,0,0,50,873,2,0,3\n"  // 9: tick 0
+                           "7010000,0,0,2,50,873,2,0,3\n"  // 10
+                           "7020000,0,0,4,0,873,4,0,3\n";  // 11: finished
+  const TelemetryCapture c = read_telemetry(text, "exp.txt");
+  EXPECT_EQ(c.scales.experiment, "wheel");
+  EXPECT_EQ(c.before_header, 6u);
+  ASSERT_EQ(c.samples.size(), 3u);
+  EXPECT_EQ(c.samples[0].line, 9u);
+  EXPECT_EQ(c.samples[0].t_us, 7000000);
+  EXPECT_DOUBLE_EQ(c.samples[0].u, -6.0);  // motor_sign -1: -(50 % of 12 V)
+  EXPECT_TRUE(c.garbled.empty());
+  EXPECT_TRUE(c.gaps.empty());
+  EXPECT_EQ(c.dropped_lines, 0);  // drops 3 throughout: from before the experiment
+  EXPECT_NEAR(c.duration, 0.02, 1e-12);
+}
+
+TEST(Telemetry, RejectsABadExperimentHeader) {
+  const std::string line = "10000,0,0,0,0,873,2,0,0\n";
+  expect_error(
+      experiment_scales("experiment=coast") + kColumns + line,
+      "bad.txt: line 1: experiment=coast is not an experiment: it must be wheel, release, balance or none");
+  expect_error(experiment_scales("experiment=release max_ms=2000") + kColumns + line,
+               "bad.txt: line 1: the scales line has no catch_mdeg");
+  expect_error(experiment_scales("experiment=release catch_mdeg=0 max_ms=2000") + kColumns + line,
+               "bad.txt: line 1: catch_mdeg=0 is out of range: it must be in [1, 90000]");
+  expect_error(
+      experiment_scales("experiment=balance excitation_mv=-5 bit_ms=20 length_ms=10000") + kColumns + line,
+      "excitation_mv=-5 is out of range");
+  expect_error(experiment_scales("experiment=wheel experiment=wheel") + kColumns + line,
+               "bad.txt: line 1: the scales line has experiment= twice");
+  const std::string wheel = experiment_scales(kWheelKeys) + kColumns;
+  // A second experiment, or the plain header after an experiment: the capture must be split.
+  expect_error(
+      wheel + line + wheel + "20000,0,0,0,0,873,2,0,0\n",
+      "bad.txt: line 4: a second header (the first at line 1): the board restarted or left the experiment");
+  expect_error(wheel + line + kScales + kColumns + "20000,0,0,0,0,873,2,0,0\n",
+               "bad.txt: line 4: a second header (the first at line 1)");
 }
 
 }  // namespace
