@@ -23,6 +23,20 @@ std::string line_list(const std::vector<std::size_t>& lines, std::size_t n = 10)
   return out;
 }
 
+// The plan keys of the capture's experiment, as its scales line gives them (none for "none").
+std::vector<std::pair<std::string, std::int64_t>> plan_keys(const plant::TelemetryScales& s) {
+  const plant::TelemetryPlan& p = s.plan;
+  if (s.experiment == "wheel") {
+    return {{"step_mv", p.step_mv},         {"step_ms", p.step_ms}, {"prbs_mv", p.prbs_mv},
+            {"prbs_bit_ms", p.prbs_bit_ms}, {"prbs_ms", p.prbs_ms}, {"coast_ms", p.coast_ms}};
+  }
+  if (s.experiment == "release") return {{"catch_mdeg", p.catch_mdeg}, {"max_ms", p.max_ms}};
+  if (s.experiment == "balance") {
+    return {{"excitation_mv", p.excitation_mv}, {"bit_ms", p.bit_ms}, {"length_ms", p.length_ms}};
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string telemetry_csv(const plant::TelemetryCapture& c) {
@@ -68,24 +82,6 @@ std::string telemetry_text(const plant::TelemetryCapture& c) {
   }
   return out;
 }
-
-namespace {
-
-// The plan keys of the capture's experiment, as its scales line gives them (none for "none").
-std::vector<std::pair<std::string, std::int64_t>> plan_keys(const plant::TelemetryScales& s) {
-  const plant::TelemetryPlan& p = s.plan;
-  if (s.experiment == "wheel") {
-    return {{"step_mv", p.step_mv},         {"step_ms", p.step_ms}, {"prbs_mv", p.prbs_mv},
-            {"prbs_bit_ms", p.prbs_bit_ms}, {"prbs_ms", p.prbs_ms}, {"coast_ms", p.coast_ms}};
-  }
-  if (s.experiment == "release") return {{"catch_mdeg", p.catch_mdeg}, {"max_ms", p.max_ms}};
-  if (s.experiment == "balance") {
-    return {{"excitation_mv", p.excitation_mv}, {"bit_ms", p.bit_ms}, {"length_ms", p.length_ms}};
-  }
-  return {};
-}
-
-}  // namespace
 
 nlohmann::json telemetry_json(const plant::TelemetryCapture& c) {
   const plant::TelemetryScales& s = c.scales;

@@ -207,10 +207,12 @@ Result run(const Scenario& sc) {
   std::vector<Line> held;
   // What the host reads: the readable lines, or the identification lines and the whole capture.
   if (sc.command != 0) w.serial_in += sc.command;
+  size_t kept = 0;  // the partial line left in serial_out, already in the capture
   auto host_reads = [&](std::vector<Line>& lines) {
     if (!sc.identification && sc.command == 0) return parse_lines(w.serial_out, lines);
-    r.capture += w.serial_out;
+    r.capture += w.serial_out.substr(kept);
     parse_raw_lines(w.serial_out, r.raw_lines);
+    kept = w.serial_out.size();
   };
   // Hold the robot still until the sketch arms.
   while (w.now_us < static_cast<uint32_t>(sc.hold_timeout * 1e6)) {
@@ -905,7 +907,8 @@ StandRun run_on_stand(char command, double horizon,
     omega += dt * p.K_t * (v - p.K_e * omega) / (p.R_m * p.I_w_C);
     phi += dt * omega;
     r.max_abs_omega = std::max(r.max_abs_omega, std::abs(omega));
-    const int16_t gyro[3] = {static_cast<int16_t>(next() & 0xFFFF), static_cast<int16_t>(next() % 3) - 1, 0};
+    const int16_t gyro[3] = {static_cast<int16_t>(next() & 0xFFFF),
+                             static_cast<int16_t>(static_cast<int>(next() % 3) - 1), 0};
     const int16_t euler[3] = {0, static_cast<int16_t>(static_cast<int>(next() % 3) - 1), 0};
     set_imu_words(gyro, euler);
     w.encoder_count = static_cast<int32_t>(std::floor(phi * cpr / (2 * std::numbers::pi)));
@@ -936,20 +939,18 @@ TEST(FirmwareSil, WheelExperimentOnItsStand) {
   const States n = states_of(c);
   EXPECT_EQ(n.running, 850);
   EXPECT_EQ(n.tripped, 0);
-  EXPECT_GT(n.finished, 100);  // 1.5 s after the end, less the half second of arming
+  EXPECT_GT(n.finished, 50);  // the rest of the 10 s (arming took half a second)
   ASSERT_GE(c.samples.size(), 851u);
   long prbs_up = 0, prbs_down = 0;
   for (size_t k = 0; k < 850; ++k) {
     const int d = c.samples[k].duty;
-    if (k < 100) EXPECT_EQ(d, 50) << k;
-    if (k >= 100 && k < 200) EXPECT_EQ(d, -50) << k;
-    if (k >= 200 && k < 300) EXPECT_EQ(d, 25) << k;
-    if (k >= 300 && k < 400) EXPECT_EQ(d, 0) << k;
     if (k >= 400 && k < 700) {
       EXPECT_TRUE(d == 33 || d == -33) << k;
       (d > 0 ? prbs_up : prbs_down) += 1;
+    } else {
+      const int expected = k < 100 ? 50 : k < 200 ? -50 : k < 300 ? 25 : 0;
+      EXPECT_EQ(d, expected) << k;
     }
-    if (k >= 700) EXPECT_EQ(d, 0) << k;
     EXPECT_EQ(c.samples[k].t_us - c.samples[0].t_us, static_cast<int64_t>(k) * 10000) << k;
   }
   EXPECT_GT(prbs_up, 100);  // both levels, about half each
@@ -964,8 +965,8 @@ TEST(FirmwareSil, WheelExperimentOnItsStand) {
 }
 
 // A release: held at 2° until it arms, then let go with the motor at 0 V; it ends at the first
-// tick whose measured lean reaches the 10° catch (state 4, not a trip), and stays off while the
-// robot falls on past the 12° lean limit.
+// tick whose lean word reaches the 10° catch, 160 LSB (state 4, not a trip), and stays off while
+// the robot falls on past the 12° lean limit.
 TEST(FirmwareSil, ReleaseExperimentEndsAtTheCatchLean) {
   Scenario sc;
   sc.command = 'l';
@@ -978,12 +979,12 @@ TEST(FirmwareSil, ReleaseExperimentEndsAtTheCatchLean) {
   EXPECT_EQ(c.scales.plan.max_ms, 2000);
   const States n = states_of(c);
   ASSERT_TRUE(n.first_stop);
-  const double catch_rad = 10.0 * kDeg;
+  // 10° is 160 LSB of the lean word (docs/firmware.md: the catch in integers).
   for (size_t i = 0; i < *n.first_stop; ++i) {
     EXPECT_EQ(c.samples[i].duty, 0);
-    EXPECT_LT(std::abs(c.samples[i].theta), catch_rad) << i;
+    EXPECT_LT(std::abs(c.samples[i].tilt_lsb), 160) << i;
   }
-  EXPECT_GE(std::abs(c.samples[*n.first_stop].theta), catch_rad);
+  EXPECT_GE(std::abs(c.samples[*n.first_stop].tilt_lsb), 160);
   EXPECT_EQ(c.samples[*n.first_stop].state, 4);
   EXPECT_EQ(n.running, static_cast<long>(*n.first_stop));
   EXPECT_GT(n.running, 10);

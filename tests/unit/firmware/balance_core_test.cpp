@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "motobalance/embedded/state_feedback.hpp"
 
@@ -440,6 +441,197 @@ TEST(FirmwareBalanceLoop, FrozenImuSampleTrips) {
   EXPECT_EQ(running_steps, 10);
   EXPECT_EQ(loop.telemetry().reason, 7);
   EXPECT_EQ(out.motor_duty, 0);
+}
+
+// The identification experiments through the loop (docs/firmware.md "Identification experiments").
+// A short wheel plan: steps of 5 ticks, a PRBS of 10 ticks with 2-tick bits, 3 ticks of coast.
+embedded::ExperimentPlan short_plan() {
+  embedded::ExperimentPlan p;
+  p.wheel_step_s = 0.05f;
+  p.wheel_prbs_bit_s = 0.02f;
+  p.wheel_prbs_s = 0.1f;
+  p.wheel_coast_s = 0.03f;
+  p.release_max_s = 0.2f;
+  p.balance_s = 0.1f;
+  return p;
+}
+
+// Steps the loop from t until it arms (held at roll_lsb); returns the arming step's output.
+LoopOutput arm(BalanceLoop<Sf>& loop, uint32_t& t, int16_t roll_lsb = 0) {
+  LoopOutput out{};
+  for (int i = 0; !out.armed && i < 1000; ++i, t += 10000) out = loop.step(tick(t, roll_lsb));
+  return out;
+}
+
+TEST(FirmwareExperiment, ScalesLineOfEachExperiment) {
+  const SensorConfig c;
+  const embedded::ExperimentPlan p;
+  char buf[kExperimentMetaMaxBytes];
+  const std::string base =
+      "# motobalance-telemetry raw 1 ts_us=10000 lsb_per_deg=16 tilt_euler=1 tilt_sign=1 rate_gyro=1 "
+      "rate_sign=1 cpr_milli=48000 encoder_sign=1 motor_sign=1 rail_mv=12000 battery_lsb_per_v=236";
+  EXPECT_EQ(format_experiment_meta(c, 10000, embedded::ExperimentKind::kNone, p, buf, sizeof buf),
+            static_cast<int>(base.size()));
+  EXPECT_EQ(buf, base);
+  format_experiment_meta(c, 10000, embedded::ExperimentKind::kWheel, p, buf, sizeof buf);
+  EXPECT_EQ(buf, base +
+                     " experiment=wheel step_mv=6000 step_ms=1000 prbs_mv=4000 prbs_bit_ms=50 prbs_ms=3000 "
+                     "coast_ms=1500");
+  format_experiment_meta(c, 10000, embedded::ExperimentKind::kRelease, p, buf, sizeof buf);
+  EXPECT_EQ(buf, base + " experiment=release catch_mdeg=10000 max_ms=2000");
+  const int n = format_experiment_meta(c, 10000, embedded::ExperimentKind::kBalance, p, buf, sizeof buf);
+  EXPECT_EQ(buf, base + " experiment=balance excitation_mv=500 bit_ms=20 length_ms=10000");
+  EXPECT_EQ(n, static_cast<int>(std::strlen(buf)));
+  EXPECT_EQ(format_experiment_meta(c, 10000, embedded::ExperimentKind::kBalance, p, buf, n), 0);  // no room
+  EXPECT_STREQ(buf, "");
+  // Every integer at its widest still fits.
+  SensorConfig wide;
+  wide.lean_euler_index = wide.rate_gyro_index = -2000000000;
+  wide.lean_sign = wide.rate_sign = wide.encoder_sign = wide.motor_sign = -2000000000;
+  wide.encoder_cpr = wide.motor_rail_v = -1e30f;
+  embedded::ExperimentPlan big;
+  big.wheel_step_v = big.wheel_step_s = big.wheel_prbs_v = big.wheel_prbs_bit_s = big.wheel_prbs_s =
+      big.wheel_coast_s = -1e30f;
+  const int w =
+      format_experiment_meta(wide, 2147483648u, embedded::ExperimentKind::kWheel, big, buf, sizeof buf);
+  EXPECT_GT(w, 0);
+  EXPECT_LT(w, kExperimentMetaMaxBytes);
+}
+
+// The wheel's schedule at its own tick (no one-tick shift for a delay-aware controller, no soft
+// start): 6 V is 50 % of the 12 V rail, -6 V, 3 V 25 %, 0, the PRBS ±4 V 33 %, 0; then finished.
+TEST(FirmwareExperiment, WheelVoltagesAtTheirTickThenFinished) {
+  for (bool delay_aware : {false, true}) {
+    SensorConfig sc;
+    sc.motor_sign = -1;
+    BalanceLoop<Sf> loop = saturating_loop(sc, 100000, delay_aware);
+    loop.select_experiment(embedded::ExperimentKind::kWheel, short_plan());
+    uint32_t t = 0;
+    LoopOutput out = arm(loop, t);
+    ASSERT_TRUE(out.armed);
+    EXPECT_TRUE(loop.experiment_started());
+    std::vector<int> duties{-out.motor_duty};
+    for (int k = 1; k < 40; ++k, t += 10000) duties.push_back(-loop.step(tick(t, 0)).motor_duty);
+    for (int k = 0; k < 33; ++k) {
+      const int d = duties[static_cast<std::size_t>(k)];
+      if (k >= 20 && k < 30) {
+        EXPECT_TRUE(d == 33 || d == -33) << k;
+        if (k % 2 == 1) {
+          EXPECT_EQ(d, duties[static_cast<std::size_t>(k - 1)]) << k;  // 2-tick bits
+        }
+      } else {
+        const int expected = k < 5 ? 50 : k < 10 ? -50 : k < 15 ? 25 : 0;
+        EXPECT_EQ(d, expected) << k;
+      }
+    }
+    for (int k = 33; k < 40; ++k) EXPECT_EQ(duties[static_cast<std::size_t>(k)], 0) << k;
+    EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
+    EXPECT_EQ(loop.raw_telemetry().state, 4);
+    EXPECT_EQ(loop.raw_telemetry().reason, 0);
+    // Re-armed: the same experiment from its tick 0 again.
+    loop.rearm();
+    EXPECT_FALSE(loop.experiment_started());
+    out = arm(loop, t);
+    EXPECT_EQ(-out.motor_duty, 50);
+  }
+}
+
+// The wheel's voltage goes through the V_max clamp: a 20 V step is 100 % at V_max 12 V, and 50 %
+// at V_max 6 V.
+TEST(FirmwareExperiment, WheelStepsClampedToVmax) {
+  embedded::ExperimentPlan p = short_plan();
+  p.wheel_step_v = 20.0f;
+  for (float v_max : {12.0f, 6.0f}) {
+    const GainsInfo g{0.01f, 10000, v_max, 3, false, &copy_start};
+    BalanceLoop<Sf> loop(g, Sf::Params{{0.0f, 0.0f, 0.0f}, v_max}, SafetyConfig(), SensorConfig());
+    loop.select_experiment(embedded::ExperimentKind::kWheel, p);
+    uint32_t t = 0;
+    const LoopOutput out = arm(loop, t);
+    EXPECT_EQ(out.motor_duty, v_max > 10.0f ? 100 : 50);
+    EXPECT_LE(out.u_applied, v_max);
+    EXPECT_EQ(loop.step(tick(t, 0)).motor_duty, v_max > 10.0f ? 100 : 50);
+  }
+}
+
+// The wheel's frame must stay still: 159 LSB (9.94 °/s) is within the 10 °/s, 161 LSB trips (9); so
+// does a lean 33 LSB (2.06°) from the arming lean, while 31 LSB (1.94°) does not.
+TEST(FirmwareExperiment, WheelTripsWhenTheFrameMoves) {
+  for (int which = 0; which < 2; ++which) {
+    BalanceLoop<Sf> loop = saturating_loop(SensorConfig());
+    loop.select_experiment(embedded::ExperimentKind::kWheel, short_plan());
+    uint32_t t = 0;
+    ASSERT_TRUE(arm(loop, t, 16).armed);  // armed at 1°
+    LoopInput within = tick(t, which == 0 ? 16 : 16 + 31);
+    within.imu.gyro[1] = which == 0 ? 159 : 0;
+    EXPECT_NE(loop.step(within).motor_duty, 0);
+    EXPECT_EQ(loop.supervisor().state(), RunState::kRunning);
+    LoopInput beyond = tick(t + 10000, which == 0 ? 16 : 16 + 33);
+    beyond.imu.gyro[1] = which == 0 ? 161 : 0;
+    EXPECT_EQ(loop.step(beyond).motor_duty, 0);
+    EXPECT_EQ(loop.raw_telemetry().state, 3);
+    EXPECT_EQ(loop.raw_telemetry().reason, 9);
+  }
+  // Balancing (normal or the balance experiment) has no such check: the frame moves as it balances.
+  BalanceLoop<Sf> loop = saturating_loop(SensorConfig());
+  uint32_t t = 0;
+  arm(loop, t);
+  LoopInput fast = tick(t, 0);
+  fast.imu.gyro[1] = 1600;  // 100 °/s
+  loop.step(fast);
+  EXPECT_EQ(loop.supervisor().state(), RunState::kRunning);
+}
+
+// A release: the motor at 0 V until the measured lean reaches the catch (10°, 160 LSB), then
+// finished; past the 12° lean limit it stays finished, not tripped. Held, it ends at its time limit.
+TEST(FirmwareExperiment, ReleaseEndsAtTheCatchOrItsTimeLimit) {
+  BalanceLoop<Sf> loop = saturating_loop(SensorConfig());
+  loop.select_experiment(embedded::ExperimentKind::kRelease, short_plan());
+  uint32_t t = 0;
+  ASSERT_TRUE(arm(loop, t).armed);
+  EXPECT_EQ(loop.step(tick(t, 159)).motor_duty, 0);  // 9.94°: running, motor off
+  t += 10000;
+  EXPECT_EQ(loop.supervisor().state(), RunState::kRunning);
+  loop.step(tick(t, -160));  // -10°: 160 LSB, the catch
+  t += 10000;
+  EXPECT_EQ(loop.raw_telemetry().state, 4);
+  EXPECT_EQ(loop.raw_telemetry().reason, 0);
+  loop.step(tick(t, 16 * 13));
+  EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
+  // Held still: the 0.2 s limit (20 ticks), tick 0 included.
+  loop.rearm();
+  ASSERT_TRUE(arm(loop, t).armed);
+  int running = 1;
+  for (; loop.supervisor().state() == RunState::kRunning && running < 100; t += 10000) {
+    EXPECT_EQ(loop.step(tick(t, 0)).motor_duty, 0);
+    if (loop.supervisor().state() == RunState::kRunning) ++running;
+  }
+  EXPECT_EQ(running, 20);
+  EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
+}
+
+// The balance experiment: the controller's command plus the PRBS (±0.5 V: duty ±4 % with the
+// controller at 0), through the delay-aware shift, for 10 ticks; then finished: the commands of
+// ticks 0..8 go out at ticks 1..9, tick 9's never (the motor is off at tick 10). Withheld arming
+// keeps it from starting at all.
+TEST(FirmwareExperiment, BalanceAddsTheExcitationThenFinishes) {
+  const GainsInfo g{0.01f, 10000, 12.0f, 3, true, &copy_start};
+  SafetyConfig no_ramp;
+  no_ramp.ramp_us = 0;
+  BalanceLoop<Sf> loop(g, Sf::Params{{0.0f, 0.0f, 0.0f}, 12.0f}, no_ramp, SensorConfig());
+  loop.select_experiment(embedded::ExperimentKind::kBalance, short_plan());
+  loop.allow_arming(false);
+  uint32_t t = 0;
+  EXPECT_FALSE(arm(loop, t).armed);
+  EXPECT_EQ(loop.supervisor().state(), RunState::kDisarmed);
+  loop.allow_arming(true);
+  LoopOutput out = arm(loop, t);
+  ASSERT_TRUE(out.armed);
+  EXPECT_EQ(out.motor_duty, 0);  // the delay-aware shift: tick 0's command goes out at tick 1
+  std::vector<int> duties;
+  for (int k = 1; k < 14; ++k, t += 10000) duties.push_back(loop.step(tick(t, 0)).motor_duty);
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(std::abs(duties[static_cast<std::size_t>(k)]), 4) << k;  // 0.48 V
+  for (int k = 9; k < 13; ++k) EXPECT_EQ(duties[static_cast<std::size_t>(k)], 0) << k;
+  EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
 }
 
 }  // namespace

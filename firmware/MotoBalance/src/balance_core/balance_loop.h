@@ -61,8 +61,8 @@ struct LoopOutput {
 /// and takes its commands from embedded::ExperimentSchedule, one call per running tick:
 /// - kWheel, kRelease: the schedule's voltage is the motor's, at the same tick (no controller, no
 ///   soft start, no one-tick shift), clamped to V_max by the same duty conversion; the supervisor
-///   requires a still frame for kWheel (trip kFrameMoved); a release ends when the measured |θ|
-///   reaches plan.release_catch_rad;
+///   requires a still frame for kWheel (trip kFrameMoved); a release ends at the first tick whose
+///   lean word |tilt| reaches the catch lean in LSB (catch_lsb(): 160 for 10°);
 /// - kBalance: the controller balances and the schedule's PRBS is added to its command before the
 ///   clamp (soft start and delay as in normal balancing; the controller is told the sum);
 /// - at the schedule's end (tick ticks()) or the catch lean the supervisor finishes (kFinished):
@@ -114,6 +114,7 @@ class BalanceLoop {
   void select_experiment(embedded::ExperimentKind kind, const embedded::ExperimentPlan& plan) {
     kind_ = kind;
     plan_ = plan;
+    catch_lsb_ = catch_lsb(plan);
     supervisor_.require_still(kind == embedded::ExperimentKind::kWheel);
     rearm();
   }
@@ -213,9 +214,8 @@ class BalanceLoop {
  private:
   // One running tick of kWheel or kRelease: the schedule's voltage, or the end of the experiment.
   void run_open_loop(int& duty, float& u_applied) {
-    const float theta = y_[0];
-    const float c = plan_.release_catch_rad;
-    if (kind_ == embedded::ExperimentKind::kRelease && (theta >= c || theta <= -c)) {
+    const int32_t word = have_imu_ ? int32_t(prev_imu_.euler[sensors_.lean_euler_index]) : 0;
+    if (kind_ == embedded::ExperimentKind::kRelease && (word >= catch_lsb_ || word <= -catch_lsb_)) {
       supervisor_.finish();
       return;
     }
@@ -245,6 +245,16 @@ class BalanceLoop {
     duty = duty_percent(u, motor_rail_v_, limit);
     u_applied = duty_volts(duty, motor_rail_v_);
     controller_.applied(u_applied);
+  }
+
+  /// The release's catch lean as a lean word: catch_mdeg = round(release_catch_rad in millidegrees)
+  /// (the scales line's integer), then round(catch_mdeg · 16 / 1000) LSB, half up, in integers (160
+  /// for 10°), so that a host reproduces the very tick a release ends at from the log's catch_mdeg.
+  static int32_t catch_lsb(const embedded::ExperimentPlan& plan) {
+    int32_t mdeg = round_to_int(plan.release_catch_rad * 57295.7795f);
+    if (mdeg <= 0) return 1;
+    if (mdeg > 1000000) mdeg = 1000000;  // beyond any lean word: no overflow below
+    return (mdeg * int32_t(bno055::kLsbPerDegree) + 500) / 1000;
   }
 
   static bool same_sample(const ImuSample& a, const ImuSample& b) {
@@ -300,6 +310,7 @@ class BalanceLoop {
   embedded::ExperimentSchedule schedule_;  // the running experiment's, from its tick 0
   bool started_;                           // the selected experiment armed since it was selected
   uint32_t tick_;                          // its running ticks so far
+  int32_t catch_lsb_;                      // the release's catch lean, in lean-word LSB
 };
 
 }  // namespace firmware
