@@ -31,3 +31,9 @@ extern "C" int motobalance_firmware_raw_scales(char* out, int size) {
   return motobalance::firmware::format_raw_telemetry_meta(motobalance::firmware::SensorConfig(), 10000, out,
                                                           size);
 }
+// An identification experiment's scales line (the kind and the plan's numbers as integers).
+extern "C" int motobalance_firmware_experiment_scales(int kind, char* out, int size) {
+  return motobalance::firmware::format_experiment_meta(
+      motobalance::firmware::SensorConfig(), 10000, static_cast<motobalance::embedded::ExperimentKind>(kind),
+      motobalance::embedded::ExperimentPlan(), out, size);
+}
