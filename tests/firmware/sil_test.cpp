@@ -1100,6 +1100,18 @@ TEST(FirmwareSil, WheelExperimentOffItsStandTrips) {
       trip.reason, n.running, trip.theta / kDeg, trip.theta_dot / kDeg);
 }
 
+// A host that does not read: the experiment's header cannot go out whole (the 63-byte buffer fills
+// and never empties), so the experiment never arms and the motor never runs: no experiment runs
+// unlogged.
+TEST(FirmwareSil, ExperimentDoesNotStartUnlogged) {
+  const StandRun r = run_on_stand('w', 3.0, [](double, shim::World& w) { w.serial_host_reading = false; });
+  EXPECT_EQ(r.max_abs_omega, 0.0);
+  EXPECT_EQ(r.final_duty, 0);
+  EXPECT_EQ(shim::world().max_abs_duty, 0);
+  EXPECT_EQ(shim::world().serial_blocked, 0);                // and no write waited
+  EXPECT_EQ(r.capture.find("coast_ms"), std::string::npos);  // the scales line did not go out whole
+}
+
 // The bus hangs for good 1.5 s into the wheel experiment: the watchdog resets the board (motor
 // off), and the restarted sketch is back in normal balancing, waiting to arm: the experiment does
 // not resume.
