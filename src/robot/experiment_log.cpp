@@ -172,7 +172,9 @@ ExperimentLog simulate_experiment(const plant::Motorcycle& m, const RobotProfile
   const double rail = p.rail_voltage, v_limit = p.v_limit();
   const double counts_per_rad = p.sensors.encoder_cpr / (2.0 * std::numbers::pi);  // as RobotSimulator
   const int battery = static_cast<int>(std::lround(kBatteryLsbPerVolt * p.power.cell_voltage));
-  const double catch_angle = plan.release_catch_rad;
+  // The firmware's catch, on the lean word in integers (docs/firmware.md, "Identification
+  // experiments"): |tilt_lsb| >= (catch_mdeg · 16 + 500) / 1000, catch_mdeg as the header gives it.
+  const std::int64_t catch_lsb = (milli(plan.release_catch_rad / kDeg) * kLsbPerDeg + 500) / 1000;
 
   ExperimentLog log;
   log.text = experiment_scales_line(p, o.kind, plan) +
@@ -186,7 +188,7 @@ ExperimentLog simulate_experiment(const plant::Motorcycle& m, const RobotProfile
     int state = kRunning, reason = 0, duty = 0;
     // The supervisor's lean limit (balance) and the release's catch act on the measured lean.
     const bool tripped = balance && std::abs(y[0]) >= kLeanLimit;
-    const bool caught = release && std::abs(y[0]) >= catch_angle;
+    const bool caught = release && std::abs(lsb(y[0])) >= catch_lsb;
     const bool end = k == last || tripped || caught;
     if (tripped) {
       state = kTripped;

@@ -48,15 +48,6 @@ std::vector<Line> lines_of(const std::string& text) {
   return out;
 }
 
-// The text as the reader of today reads it: the scales line without the experiment's keys (the
-// reader that knows them is the firmware branch's; every other byte is the log's).
-std::string without_experiment_keys(const std::string& text) {
-  const std::size_t eol = text.find('\n');
-  const std::size_t at = text.find(" experiment=");
-  EXPECT_LT(at, eol);
-  return text.substr(0, at) + text.substr(eol);
-}
-
 RobotProfile kit() { return kit_profile(plant::kit_hardware(), 12.0, 0.01); }
 
 TEST(ClampedFrame, WheelStepIsTheFirstOrderResponse) {
@@ -159,12 +150,14 @@ TEST(ExperimentLog, ReadsBackAsTelemetry) {
   ExperimentLogOptions o;
   o.kind = ExperimentKind::kWheel;
   const ExperimentLog log = simulate_experiment(m, kit(), o);
-  // Today's reader (plant::read_telemetry) does not know the experiment keys nor state 4 yet: it
-  // reads the log without those keys and skips the state-4 line as garbled (or reads it, once it
-  // knows state 4).
-  const plant::TelemetryCapture c = plant::read_telemetry(without_experiment_keys(log.text), "wheel.log");
-  EXPECT_EQ(static_cast<long>(c.samples.size() + c.garbled.size()), log.ticks);
-  EXPECT_GE(static_cast<long>(c.samples.size()), log.ticks - 1);
+  // The reader knows the experiment's keys and its finished state (4): every line is a sample.
+  const plant::TelemetryCapture c = plant::read_telemetry(log.text, "wheel.log");
+  EXPECT_EQ(static_cast<long>(c.samples.size()), log.ticks);
+  EXPECT_TRUE(c.garbled.empty());
+  EXPECT_EQ(c.scales.experiment, "wheel");
+  EXPECT_EQ(c.scales.plan.step_mv, 6000);
+  EXPECT_EQ(c.scales.plan.prbs_bit_ms, 50);
+  EXPECT_EQ(c.samples.back().state, 4);
   EXPECT_TRUE(c.gaps.empty());
   EXPECT_EQ(c.scales.ts_us, 10000);
   EXPECT_EQ(c.scales.encoder_cpr, 48.0);
