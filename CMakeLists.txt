@@ -56,9 +56,12 @@ motobalance_layer(robot sim plant design analysis lti core embedded)
 # are the same, only the exception flags are not kept); no contraction into fused multiply-adds, so
 # its AVX2 and AVX-512 kernels round exactly as the baseline one does (RobotBatch.EveryKernelGivesTheSameBits).
 set_source_files_properties(src/robot/robot_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
-motobalance_layer(study robot sim plant design analysis lti core)
+# The identification of a robot from its experiments' logs (above the robot simulator whose plant it
+# fits, below the study and the report that use identified robots).
+motobalance_layer(identify robot sim plant design analysis lti core embedded)
+motobalance_layer(study identify robot sim plant design analysis lti core)
 target_link_libraries(motobalance_study PRIVATE tomlplusplus::tomlplusplus)
-motobalance_layer(report study robot sim plant design analysis lti io core)
+motobalance_layer(report study identify robot sim plant design analysis lti io core)
 target_link_libraries(motobalance_report PUBLIC nlohmann_json::nlohmann_json)
 
 # Built-in data (default study) compiled into the study layer.
@@ -66,7 +69,7 @@ motobalance_embed_text(motobalance_study thesis_study_toml ${CMAKE_CURRENT_SOURC
 
 add_library(motobalance INTERFACE)
 target_link_libraries(motobalance INTERFACE motobalance_core motobalance_io motobalance_lti motobalance_analysis
-                                            motobalance_design motobalance_plant motobalance_sim motobalance_robot
+                                            motobalance_design motobalance_plant motobalance_sim motobalance_robot motobalance_identify
                                             motobalance_study motobalance_report motobalance_embedded)
 target_include_directories(motobalance INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

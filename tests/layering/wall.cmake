@@ -103,9 +103,11 @@ function(check_layer layer allowed)
   set(failures "${failures}" PARENT_SCOPE)
 endfunction()
 
-# core sees only itself; design sees analysis, lti and core, not study above it nor plant beside it.
+# core sees only itself; design sees analysis, lti and core, not study above it nor plant beside it;
 check_layer(core motobalance/core/error.hpp motobalance/lti/state_space.hpp)
 check_layer(design motobalance/design/lqr.hpp motobalance/study/designs.hpp motobalance/plant/robot.hpp)
+# identify sees the robot layer below it, not the study or the report above it.
+check_layer(identify motobalance/robot/robot_plant.hpp motobalance/study/designs.hpp motobalance/report/json.hpp)
 
 if(failures)
   message(FATAL_ERROR "The layer wall does not hold:\n${failures}")

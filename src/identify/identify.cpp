@@ -1,0 +1,498 @@
+// The output-error fit of docs/identification.md: Levenberg-Marquardt on the groups the logs inform
+// and each log's nuisance parameters, the residuals weighted per signal, the covariance from the
+// information matrix, and the groups the logs do not determine kept from the prior.
+#include "motobalance/identify/identify.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "log_model.hpp"
+#include "motobalance/core/error.hpp"
+
+namespace motobalance::identify {
+
+namespace {
+
+using embedded::ExperimentKind;
+constexpr std::size_t gi(Group g) { return static_cast<std::size_t>(g); }
+
+// Which groups a log of `kind` informs (docs/identification.md, "What each experiment gives").
+bool informs(ExperimentKind kind, Group g) {
+  switch (kind) {
+    case ExperimentKind::kWheel:
+      return g == Group::kA || g == Group::kKe || g == Group::kC || g == Group::kU;
+    case ExperimentKind::kRelease:
+      return g == Group::kAlpha;
+    default:
+      return false;
+  }
+}
+
+// The signals of a log: 0 θ, 1 θ̇, 2 φ. A held wheel's IMU reads only its offsets.
+constexpr int kSignals = 3;
+bool uses(const detail::LogData& d, int s) { return !d.clamped || s == 2; }
+const char* signal_name(int s) { return s == 0 ? "theta" : s == 1 ? "theta_dot" : "phi"; }
+const char* signal_unit(int s) { return s == 1 ? "rad/s" : "rad"; }
+
+// One fitted parameter: a group (log-scaled: value = prior e^x; c linear: value = prior + scale x),
+// a release's initial state (dynamic: the log is simulated again for its Jacobian), or an offset of
+// one signal of one log (linear: its Jacobian column is known).
+struct Param {
+  enum Kind { kGroup, kTheta0, kThetaDot0, kOffset } kind;
+  std::size_t group = 0;  // kGroup
+  std::size_t log = 0;    // the others
+  int signal = 0;         // kOffset
+  double scale = 1.0;     // the value per unit of x
+};
+
+class Fit {
+ public:
+  Fit(const std::vector<detail::LogData>& data, const plant::RobotSource& prior, const GroupValues& g0,
+      const IdentifyOptions& o)
+      : data_(data), prior_(prior), g0_(g0), o_(o), weight_(data.size()) {
+    for (std::size_t l = 0; l < data.size(); ++l) {
+      weight_[l] = {1.0 / data[l].sigma_theta, 1.0 / data[l].sigma_theta_dot, 1.0 / data[l].sigma_phi};
+    }
+    const plant::RobotParameters& p = *prior.robot;
+    c_scale_ = std::max(g0[gi(Group::kC)], 1e-3 / p.I_w_C);
+  }
+
+  double c_scale() const { return c_scale_; }
+
+  // The parameters for the free groups `free` and every log's nuisance, and their start.
+  void setup(const std::vector<std::size_t>& free) {
+    params_.clear();
+    x0_.clear();
+    for (std::size_t g : free) {
+      params_.push_back({Param::kGroup, g, 0, 0, g == gi(Group::kC) ? c_scale_ : 1.0});
+      x0_.push_back(0.0);
+    }
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      const detail::LogData& d = data_[l];
+      if (!d.clamped) {
+        params_.push_back({Param::kTheta0, 0, l, 0, 1.0});
+        x0_.push_back(d.theta[0]);
+        params_.push_back({Param::kThetaDot0, 0, l, 0, 1.0});
+        x0_.push_back(d.theta_dot[0]);
+      }
+      for (int s = 0; s < kSignals; ++s) {
+        if (!uses(d, s)) continue;
+        params_.push_back({Param::kOffset, 0, l, s, 1.0});
+        // The encoder's floor: the count's angle is on average half a count below the wheel's.
+        x0_.push_back(s == 2 ? d.phi[0] + 0.5 * 2.0 * 3.141592653589793 / prior_.hardware.sensors.encoder_cpr
+                             : 0.0);
+      }
+    }
+    rows_ = 0;
+    row0_.assign(data_.size(), {0, 0, 0});
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      for (int s = 0; s < kSignals; ++s) {
+        if (!uses(data_[l], s)) continue;
+        row0_[l][static_cast<std::size_t>(s)] = rows_;
+        rows_ += data_[l].n;
+      }
+    }
+  }
+
+  const std::vector<Param>& params() const { return params_; }
+  const std::vector<double>& start() const { return x0_; }
+
+  GroupValues groups(const Eigen::VectorXd& x) const {
+    GroupValues g = g0_;
+    for (std::size_t i = 0; i < params_.size(); ++i) {
+      const Param& p = params_[i];
+      if (p.kind != Param::kGroup) continue;
+      g[p.group] = p.group == gi(Group::kC)
+                       ? std::max(0.0, g0_[p.group] + p.scale * x(static_cast<Eigen::Index>(i)))
+                       : g0_[p.group] * std::exp(x(static_cast<Eigen::Index>(i)));
+    }
+    return g;
+  }
+
+  // The predicted outputs of log l at x (nullopt: no robot has these groups).
+  std::optional<PredictedLog> predict(std::size_t l, const Eigen::VectorXd& x) const {
+    double th0 = 0, thd0 = 0;
+    for (std::size_t i = 0; i < params_.size(); ++i) {
+      if (params_[i].log != l) continue;
+      if (params_[i].kind == Param::kTheta0) th0 = x(static_cast<Eigen::Index>(i));
+      if (params_[i].kind == Param::kThetaDot0) thd0 = x(static_cast<Eigen::Index>(i));
+    }
+    try {
+      const GroupValues g = groups(x);
+      const plant::RobotSource robot = robot_with_groups(prior_, g);
+      return detail::simulate(data_[l], robot, g[gi(Group::kDelay)], th0, thd0, o_.substeps);
+    } catch (const InvalidArgument&) {
+      return std::nullopt;
+    }
+  }
+
+  double offset(std::size_t l, int s, const Eigen::VectorXd& x) const {
+    for (std::size_t i = 0; i < params_.size(); ++i) {
+      const Param& p = params_[i];
+      if (p.kind == Param::kOffset && p.log == l && p.signal == s) return x(static_cast<Eigen::Index>(i));
+    }
+    return 0.0;
+  }
+
+  // Writes the weighted residuals of log l into r; false when the model cannot be simulated.
+  bool residuals(std::size_t l, const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
+    const std::optional<PredictedLog> p = predict(l, x);
+    if (!p) return false;
+    const detail::LogData& d = data_[l];
+    for (int s = 0; s < kSignals; ++s) {
+      if (!uses(d, s)) continue;
+      const std::vector<double>& meas = s == 0 ? d.theta : s == 1 ? d.theta_dot : d.phi;
+      const std::vector<double>& pred = s == 0 ? p->theta : s == 1 ? p->theta_dot : p->phi;
+      const double off = offset(l, s, x);
+      const double w = weight_[l][static_cast<std::size_t>(s)];
+      const Eigen::Index r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+      for (std::size_t k = 0; k < d.n; ++k)
+        r(r0 + static_cast<Eigen::Index>(k)) = w * (meas[k] - pred[k] - off);
+    }
+    return true;
+  }
+
+  bool residuals(const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
+    r.resize(static_cast<Eigen::Index>(rows_));
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      if (!residuals(l, x, r)) return false;
+    }
+    return true;
+  }
+
+  // Whether parameter i changes the outputs of log l.
+  bool affects(const Param& p, std::size_t l) const {
+    if (p.kind != Param::kGroup) return p.log == l;
+    // A held frame does not see the lean's groups.
+    return !(data_[l].clamped && (p.group == gi(Group::kAlpha) || p.group == gi(Group::kGamma)));
+  }
+
+  // The Jacobian of the residuals at x (r the residuals there): forward differences for the groups
+  // and initial states, the known column for an offset. False when a perturbed model fails.
+  bool jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
+    J.setZero(static_cast<Eigen::Index>(rows_), static_cast<Eigen::Index>(params_.size()));
+    Eigen::VectorXd rp = r;
+    for (std::size_t i = 0; i < params_.size(); ++i) {
+      const Param& p = params_[i];
+      const auto col = static_cast<Eigen::Index>(i);
+      if (p.kind == Param::kOffset) {
+        const Eigen::Index r0 = static_cast<Eigen::Index>(row0_[p.log][static_cast<std::size_t>(p.signal)]);
+        J.col(col)
+            .segment(r0, static_cast<Eigen::Index>(data_[p.log].n))
+            .setConstant(-weight_[p.log][static_cast<std::size_t>(p.signal)]);
+        continue;
+      }
+      const double h = p.kind == Param::kGroup ? 1e-6 : 1e-7;
+      Eigen::VectorXd xp = x;
+      xp(col) += h;
+      for (std::size_t l = 0; l < data_.size(); ++l) {
+        if (!affects(p, l)) continue;
+        if (!residuals(l, xp, rp)) return false;
+        for (int s = 0; s < kSignals; ++s) {
+          if (!uses(data_[l], s)) continue;
+          const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+          const auto n = static_cast<Eigen::Index>(data_[l].n);
+          J.col(col).segment(r0, n) = (rp.segment(r0, n) - r.segment(r0, n)) / h;
+        }
+      }
+    }
+    return true;
+  }
+
+  // Levenberg-Marquardt from x (Marquardt's scaling by diag(JᵀJ)). Returns the iterations.
+  int minimize(Eigen::VectorXd& x) const {
+    Eigen::VectorXd r;
+    if (!residuals(x, r))
+      throw NoSolution("identify: the prior robot's model cannot be simulated on the logs");
+    double cost = r.squaredNorm();
+    Eigen::MatrixXd J;
+    double lambda = 1e-3;
+    int it = 0;
+    for (; it < o_.max_iterations; ++it) {
+      if (!jacobian(x, r, J)) throw NoSolution("identify: the model cannot be simulated near the estimate");
+      const Eigen::MatrixXd A = J.transpose() * J;
+      const Eigen::VectorXd grad = J.transpose() * r;
+      const Eigen::VectorXd D = A.diagonal().cwiseMax(1e-12 * A.diagonal().maxCoeff());
+      bool accepted = false;
+      double step = 0;
+      for (int tries = 0; tries < 12 && !accepted; ++tries) {
+        Eigen::MatrixXd M = A;
+        M.diagonal() += lambda * D;
+        const Eigen::VectorXd dx = -M.ldlt().solve(grad);
+        const Eigen::VectorXd xn = x + dx;
+        Eigen::VectorXd rn;
+        if (residuals(xn, rn) && rn.squaredNorm() < cost) {
+          step = (dx.cwiseProduct(D.cwiseSqrt())).norm();
+          const double drop = cost - rn.squaredNorm();
+          x = xn;
+          r = rn;
+          const double old = cost;
+          cost = r.squaredNorm();
+          lambda = std::max(lambda / 3.0, 1e-9);
+          accepted = true;
+          if (drop <= 1e-10 * old) return it + 1;
+        } else {
+          lambda *= 4.0;
+        }
+      }
+      if (!accepted || step < 1e-8 * std::sqrt(cost)) return it + 1;
+    }
+    return it;
+  }
+
+  // Reweights each signal by its residuals' standard deviation at x (at least a tenth of the
+  // expected one, so an exact fit does not divide by zero).
+  void reweight(const Eigen::VectorXd& x) {
+    Eigen::VectorXd r;
+    if (!residuals(x, r)) return;
+    const double dof = std::max(1.0, static_cast<double>(rows_) - static_cast<double>(params_.size()));
+    const double f = static_cast<double>(rows_) / dof;
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      for (int s = 0; s < kSignals; ++s) {
+        if (!uses(data_[l], s)) continue;
+        const auto si = static_cast<std::size_t>(s);
+        const auto n = static_cast<Eigen::Index>(data_[l].n);
+        const double w = weight_[l][si];
+        const double rms = r.segment(static_cast<Eigen::Index>(row0_[l][si]), n).norm() / w /
+                           std::sqrt(static_cast<double>(n));
+        const double expected = 1.0 / expected_weight(l, s);
+        weight_[l][si] = 1.0 / std::max(rms * std::sqrt(f), 0.1 * expected);
+      }
+    }
+  }
+
+  double expected_weight(std::size_t l, int s) const {
+    const detail::LogData& d = data_[l];
+    return 1.0 / (s == 0 ? d.sigma_theta : s == 1 ? d.sigma_theta_dot : d.sigma_phi);
+  }
+  double weight(std::size_t l, int s) const { return weight_[l][static_cast<std::size_t>(s)]; }
+
+  // (JᵀJ)⁻¹ at x: the covariance of x with the current weights.
+  Eigen::MatrixXd covariance(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    if (!residuals(x, r) || !jacobian(x, r, J)) throw NoSolution("identify: the model fails at the estimate");
+    const Eigen::MatrixXd A = J.transpose() * J;
+    return A.completeOrthogonalDecomposition().pseudoInverse();
+  }
+
+ private:
+  const std::vector<detail::LogData>& data_;
+  const plant::RobotSource& prior_;
+  GroupValues g0_;
+  IdentifyOptions o_;
+  std::vector<std::array<double, 3>> weight_;
+  std::vector<std::array<std::size_t, 3>> row0_;
+  std::vector<Param> params_;
+  std::vector<double> x0_;
+  std::size_t rows_ = 0;
+  double c_scale_ = 1.0;
+};
+
+std::string not_informed_reason(Group g, bool have_wheel, bool have_release) {
+  switch (g) {
+    case Group::kGamma:
+      return have_release
+                 ? "needs a balance log: in a release the motor is at 0 V and its coupling gamma K_e omega "
+                   "is far below the IMU's noise, and a held wheel does not move the frame"
+                 : "needs a balance log (the only experiment in which the motor moves the frame)";
+    case Group::kDelay:
+      return "needs a balance log: only the closed loop's response is shaped by the command's delay within "
+             "the tick";
+    case Group::kAlpha:
+      return "needs a release or balance log: a held frame does not lean";
+    default:
+      return have_wheel
+                 ? ""
+                 : "needs a wheel log: only with the frame held does the motor's voltage drive the wheel "
+                   "alone";
+  }
+}
+
+void check_inputs(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
+                  const IdentifyOptions& o) {
+  if (logs.empty()) throw InvalidArgument("identify: no log given");
+  for (const ExperimentLog& log : logs) {
+    if (log.kind == ExperimentKind::kBalance) {
+      throw InvalidArgument(fmt::format(
+          "{}: a balance log cannot be identified yet (the closed loop of an unstable plant needs a "
+          "prediction-error fit); use wheel and release logs",
+          log.capture.name));
+    }
+    if (log.kind == ExperimentKind::kNone) {
+      throw InvalidArgument(
+          fmt::format("{}: the log records no experiment (wheel, release or balance)", log.capture.name));
+    }
+    check_log(log, prior, o.catch_angle);
+  }
+}
+
+}  // namespace
+
+PredictedLog predict_log(const ExperimentLog& log, const plant::RobotSource& prior, const GroupValues& groups,
+                         double theta0, double theta_dot0, const IdentifyOptions& options) {
+  const detail::LogData d = detail::prepare(log, prior, options);
+  return detail::simulate(d, robot_with_groups(prior, groups), groups[gi(Group::kDelay)], theta0, theta_dot0,
+                          options.substeps);
+}
+
+Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
+                        const IdentifyOptions& o) {
+  const GroupValues g0 = groups_of(prior);
+  check_inputs(logs, prior, o);
+  std::vector<detail::LogData> data;
+  data.reserve(logs.size());
+  for (const ExperimentLog& log : logs) data.push_back(detail::prepare(log, prior, o));
+
+  Identification out;
+  std::array<std::string, kGroups> reason{};
+  std::vector<std::size_t> free;
+  bool have_wheel = false, have_release = false;
+  for (const ExperimentLog& log : logs) {
+    have_wheel = have_wheel || log.kind == ExperimentKind::kWheel;
+    have_release = have_release || log.kind == ExperimentKind::kRelease;
+  }
+  for (std::size_t g = 0; g < kGroups; ++g) {
+    bool informed = false;
+    for (const ExperimentLog& log : logs) informed = informed || informs(log.kind, static_cast<Group>(g));
+    if (informed) {
+      free.push_back(g);
+    } else {
+      reason[g] = not_informed_reason(static_cast<Group>(g), have_wheel, have_release);
+    }
+  }
+
+  Fit fit(data, prior, g0, o);
+  Eigen::VectorXd x;
+  Eigen::MatrixXd cov;
+  for (;;) {
+    fit.setup(free);
+    x = Eigen::Map<const Eigen::VectorXd>(fit.start().data(), static_cast<Eigen::Index>(fit.start().size()));
+    out.iterations += fit.minimize(x);
+    fit.reweight(x);
+    out.iterations += fit.minimize(x);
+    cov = fit.covariance(x);
+    // A group the logs barely determine is kept from the prior, and the rest fitted again without it.
+    std::optional<std::size_t> worst;
+    double worst_rel = o.max_relative_sigma;
+    const GroupValues g = fit.groups(x);
+    for (std::size_t i = 0; i < fit.params().size(); ++i) {
+      const Param& p = fit.params()[i];
+      if (p.kind != Param::kGroup) continue;
+      const double sd = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+      const double rel = p.group == gi(Group::kC) ? sd * p.scale / std::max(g[p.group], fit.c_scale()) : sd;
+      if (!(rel <= worst_rel)) {
+        worst_rel = std::isfinite(rel) ? rel : std::numeric_limits<double>::max();
+        worst = i;
+      }
+    }
+    if (!worst) break;
+    const std::size_t g_out = fit.params()[*worst].group;
+    reason[g_out] = fmt::format(
+        "the logs determine it only to {:.3g} % (more than the {:.3g} % the identification accepts): kept "
+        "from the "
+        "prior",
+        100.0 * worst_rel, 100.0 * o.max_relative_sigma);
+    free.erase(std::find(free.begin(), free.end(), g_out));
+  }
+
+  const GroupValues g = fit.groups(x);
+  for (std::size_t k = 0; k < kGroups; ++k) {
+    GroupEstimate e;
+    e.key = group_table()[k].key;
+    e.unit = group_table()[k].unit;
+    e.prior = g0[k];
+    e.value = g[k];
+    e.reason = reason[k];
+    for (const ExperimentLog& log : logs)
+      if (informs(log.kind, static_cast<Group>(k))) e.logs.push_back(log.capture.name);
+    out.groups.push_back(e);
+  }
+  for (std::size_t i = 0; i < fit.params().size(); ++i) {
+    const Param& p = fit.params()[i];
+    const auto ii = static_cast<Eigen::Index>(i);
+    const double sd = std::sqrt(std::max(0.0, cov(ii, ii)));
+    if (p.kind == Param::kGroup) {
+      GroupEstimate& e = out.groups[p.group];
+      e.identified = true;
+      e.sigma = p.group == gi(Group::kC) ? sd * p.scale : sd * e.value;
+      continue;
+    }
+    NuisanceEstimate n;
+    n.log = logs[p.log].capture.name;
+    if (p.kind == Param::kTheta0) {
+      n.key = "theta0";
+      n.unit = "rad";
+    } else if (p.kind == Param::kThetaDot0) {
+      n.key = "theta_dot0";
+      n.unit = "rad/s";
+    } else {
+      n.key = fmt::format("{}_offset", signal_name(p.signal));
+      n.unit = signal_unit(p.signal);
+    }
+    n.value = x(ii);
+    n.sigma = sd;
+    out.nuisance.push_back(n);
+  }
+
+  Eigen::VectorXd r;
+  if (!fit.residuals(x, r)) throw NoSolution("identify: the model fails at the estimate");
+  std::size_t row = 0;
+  for (std::size_t l = 0; l < data.size(); ++l) {
+    for (int s = 0; s < kSignals; ++s) {
+      if (!uses(data[l], s)) continue;
+      const detail::LogData& d = data[l];
+      SignalFit f;
+      f.log = logs[l].capture.name;
+      f.signal = signal_name(s);
+      f.unit = signal_unit(s);
+      f.samples = d.n;
+      f.expected_sigma = 1.0 / fit.expected_weight(l, s);
+      f.t = d.t;
+      const std::vector<double>& meas = s == 0 ? d.theta : s == 1 ? d.theta_dot : d.phi;
+      double mean = 0;
+      for (double v : meas) mean += v;
+      mean /= static_cast<double>(d.n);
+      double var_meas = 0, var_res = 0, mean_res = 0;
+      for (std::size_t k = 0; k < d.n; ++k) {
+        const double e = r(static_cast<Eigen::Index>(row + k)) / fit.weight(l, s);
+        f.residuals.push_back(e);
+        mean_res += e;
+        var_meas += (meas[k] - mean) * (meas[k] - mean);
+        f.max_abs_residual = std::max(f.max_abs_residual, std::abs(e));
+      }
+      mean_res /= static_cast<double>(d.n);
+      for (double e : f.residuals) var_res += (e - mean_res) * (e - mean_res);
+      f.sigma = std::sqrt(var_res / static_cast<double>(d.n));
+      f.variance_explained = var_meas > 0 ? 100.0 * (1.0 - var_res / var_meas) : 0.0;
+      row += d.n;
+      out.fits.push_back(std::move(f));
+    }
+  }
+  out.cost = r.squaredNorm();
+
+  out.robot = robot_with_groups(prior, g);
+  const auto id = [&](Group k) { return out.groups[gi(k)].identified; };
+  const bool body = id(Group::kAlpha) || id(Group::kGamma);
+  for (const plant::ParameterInfo& info : plant::parameter_table()) {
+    ParameterValue v{info.key, info.unit, (*out.robot.robot).*info.member, (*prior.robot).*info.member,
+                     false};
+    const std::string key = info.key;
+    v.identified = (key == "K_e" && id(Group::kKe)) || (key == "I_w_C" && id(Group::kA)) ||
+                   ((key == "m_r" || key == "l_AB" || key == "I_r_B") && body);
+    out.parameters.push_back(v);
+  }
+  out.parameters.push_back({"coulomb_friction", "N m", out.robot.hardware.actuator.coulomb_friction,
+                            prior.hardware.actuator.coulomb_friction, id(Group::kC)});
+  out.parameters.push_back({"driver_current_limit", "A", out.robot.hardware.power.driver_current_limit,
+                            prior.hardware.power.driver_current_limit, id(Group::kU)});
+  out.parameters.push_back({"computation_delay", "s", out.robot.hardware.timing.computation_delay,
+                            prior.hardware.timing.computation_delay, id(Group::kDelay)});
+  return out;
+}
+
+}  // namespace motobalance::identify

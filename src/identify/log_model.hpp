@@ -1,0 +1,34 @@
+// The model of one experiment's log (private to the identify layer): the robot simulator's plant
+// driven by the logged commands, sampled as the firmware reads its sensors.
+#pragma once
+
+#include <vector>
+
+#include "motobalance/identify/experiment_log.hpp"
+#include "motobalance/identify/groups.hpp"
+#include "motobalance/identify/identify.hpp"
+#include "motobalance/robot/robot_plant.hpp"
+
+namespace motobalance::identify::detail {
+
+/// A log prepared for the fit: the used samples' inputs and measurements (SI units) and the sensor
+/// model's expected noise of each signal.
+struct LogData {
+  const ExperimentLog* log = nullptr;
+  std::size_t n = 0;         ///< samples used
+  bool clamped = false;      ///< the frame held (wheel experiment)
+  std::vector<double> t, u;  ///< s from the first sample, V (model sign)
+  std::vector<double> theta, theta_dot, phi;
+  double sigma_theta = 0, sigma_theta_dot = 0, sigma_phi = 0;  ///< expected noise (rad, rad/s, rad)
+};
+
+/// The used samples of `log` with the prior robot's sensor noise.
+LogData prepare(const ExperimentLog& log, const plant::RobotSource& prior, const IdentifyOptions& options);
+
+/// The IMU's and the encoder's outputs predicted at each used sample for the robot `robot` (the
+/// prior with some groups: robot_with_groups), the delay `delay` of the command within the tick and
+/// a release's initial lean and rate.
+PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double delay, double theta0,
+                      double theta_dot0, int substeps);
+
+}  // namespace motobalance::identify::detail
