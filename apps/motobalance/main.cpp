@@ -74,6 +74,7 @@ int main(int argc, char** argv) {    // NOLINT(bugprone-exception-escape)
   motobalance::cli::add_export_command(app);
   motobalance::cli::add_run_command(app);
   motobalance::cli::add_telemetry_command(app);
+  motobalance::cli::add_identify_command(app);
   std::string path;
   try {
     path = check_command_words(app, argc, argv);

@@ -19,7 +19,7 @@ std::string log_checksum(std::string_view text) {
 
 namespace {
 
-std::string quoted(std::string_view s) {
+std::string toml_string(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -42,7 +42,7 @@ std::string robot_file_text(const Identification& id, const plant::RobotSource& 
   }
   out += fmt::format(
       "# with the prior robot {} ({}); each value is marked identified (from the logs) or prior.\n",
-      quoted(prior.name), prior.origin);
+      toml_string(prior.name), prior.origin);
   const plant::RobotParameters& p = *id.robot.robot;
   std::map<std::string, const ParameterValue*> marks;
   for (const ParameterValue& v : id.parameters) marks[v.key] = &v;
@@ -52,7 +52,7 @@ std::string robot_file_text(const Identification& id, const plant::RobotSource& 
                                                        : fmt::format("prior ({})", prior.origin);
   };
   out += "\n[robot]\n";
-  out += fmt::format("name = {}\n", quoted(prior.name + " (identified)"));
+  out += fmt::format("name = {}\n", toml_string(prior.name + " (identified)"));
   for (const plant::ParameterInfo& info : plant::parameter_table()) {
     out += fmt::format("{} = {}  # {}, {}\n", info.key, number(p.*info.member), info.unit, mark(info.key));
   }
@@ -64,7 +64,7 @@ std::string robot_file_text(const Identification& id, const plant::RobotSource& 
       out += fmt::format("\n[{}]\n", table);
       for (const plant::HardwareChoiceKey& c : plant::hardware_choice_keys()) {
         if (table == c.table)
-          out += fmt::format("{} = {}  # {}\n", c.key, quoted(c.choices[c.get(hw)]), mark(c.key));
+          out += fmt::format("{} = {}  # {}\n", c.key, toml_string(c.choices[c.get(hw)]), mark(c.key));
       }
     }
     out += fmt::format("{} = {}  # {}, {}\n", k.key, number(*k.field(hw)), k.unit, mark(k.key));
@@ -83,7 +83,7 @@ std::string robot_file_text(const Identification& id, const plant::RobotSource& 
       if (v.key == k.key) sources[v.key] = fmt::format("measured: identified from {}, {}", from, date);
     }
   }
-  for (const auto& [key, text] : sources) out += fmt::format("{} = {}\n", key, quoted(text));
+  for (const auto& [key, text] : sources) out += fmt::format("{} = {}\n", key, toml_string(text));
   return out;
 }
 

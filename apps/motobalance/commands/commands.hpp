@@ -46,5 +46,7 @@ void add_export_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 /// `motobalance telemetry`: an identification capture of the firmware, read and converted.
 void add_telemetry_command(CLI::App& app);
+/// `motobalance identify`: a robot identified from its experiments' logs.
+void add_identify_command(CLI::App& app);
 
 }  // namespace motobalance::cli

@@ -1,0 +1,98 @@
+// The accuracy and the coverage of identify() over seeded runs of eight robots unlike the kit
+// (testing::random_robot: ±20 % per Table 2.1 parameter, Coulomb friction 0-3 mN m, driver limit
+// 0.5-1 A), each run a wheel log and a release log the robot simulator made with the kit's sensor
+// noise, quantization, IMU age, duty steps, delay and jitter, with the kit as the prior:
+// - accuracy: each identified group within 2 % of the truth in at least 90 % of the runs (for c,
+//   2 % of max(c, 1 mN m / I_w^kit): a friction near 0 has no relative accuracy);
+// - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
+// The suite runs 25 runs per robot (200 identifications); the full 200 per robot is the disabled
+// test IdentifyAccuracy.DISABLED_EightRobotsFullCount (--gtest_also_run_disabled_tests).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+
+#include "motobalance/identify/identify.hpp"
+#include "simulated_logs.hpp"
+
+namespace motobalance::identify {
+namespace {
+
+using embedded::ExperimentKind;
+
+struct Tally {
+  int runs = 0, identified = 0, within = 0, covered = 0;
+};
+
+std::array<Tally, kGroups> run_robots(int runs_per_robot) {
+  std::array<Tally, kGroups> tally{};
+  const plant::RobotSource prior = plant::builtin_robot();
+  const double c_floor = 1e-3 / prior.robot->I_w_C;
+  double ms = 0;
+  int n = 0;
+  for (std::uint64_t robot = 1; robot <= 8; ++robot) {
+    const plant::RobotSource truth = testing::random_robot(100 + robot);
+    const GroupValues want = groups_of(truth);
+    for (int run = 0; run < runs_per_robot; ++run) {
+      const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
+      const double theta0 =
+          (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
+      const std::vector<ExperimentLog> logs{
+          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kWheel, seed), "wheel.txt"),
+           ExperimentKind::kWheel},
+          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
+                                 "release.txt"),
+           ExperimentKind::kRelease}};
+      const auto t0 = std::chrono::steady_clock::now();
+      const Identification id = identify(logs, prior);
+      ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ++n;
+      for (std::size_t k = 0; k < kGroups; ++k) {
+        const GroupEstimate& g = id.groups[k];
+        Tally& t = tally[k];
+        ++t.runs;
+        if (!g.identified) continue;
+        ++t.identified;
+        const double scale = k == static_cast<std::size_t>(Group::kC) ? std::max(want[k], c_floor) : want[k];
+        const double err = std::abs(g.value - want[k]);
+        if (err <= 0.02 * scale) ++t.within;
+        if (err <= g.sigma) ++t.covered;
+      }
+    }
+  }
+  std::printf("%d identifications, %.1f ms each on average\n", n, ms / n);
+  std::printf("%-6s %9s %11s %14s %10s\n", "group", "runs", "identified", "within 2 %", "1σ covers");
+  for (std::size_t k = 0; k < kGroups; ++k) {
+    const Tally& t = tally[k];
+    if (t.identified == 0) {
+      std::printf("%-6s %9d %11d %14s %10s\n", group_table()[k].key, t.runs, 0, "-", "-");
+      continue;
+    }
+    std::printf("%-6s %9d %11d %13.1f%% %9.1f%%\n", group_table()[k].key, t.runs, t.identified,
+                100.0 * t.within / t.identified, 100.0 * t.covered / t.identified);
+  }
+  return tally;
+}
+
+void check(const std::array<Tally, kGroups>& tally) {
+  for (const Group k : {Group::kA, Group::kKe, Group::kC, Group::kU, Group::kAlpha}) {
+    const Tally& t = tally[static_cast<std::size_t>(k)];
+    const char* key = group_table()[static_cast<std::size_t>(k)].key;
+    ASSERT_GT(t.identified, 0) << key;
+    EXPECT_GE(static_cast<double>(t.within) / t.identified, 0.90) << key;
+    const double coverage = static_cast<double>(t.covered) / t.identified;
+    EXPECT_GE(coverage, 0.61) << key;
+    EXPECT_LE(coverage, 0.75) << key;
+  }
+  // The groups no wheel or release log informs stay the prior's.
+  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kGamma)].identified, 0);
+  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
+}
+
+TEST(IdentifyAccuracy, EightRobotsReducedCount) { check(run_robots(25)); }
+
+TEST(IdentifyAccuracy, DISABLED_EightRobotsFullCount) { check(run_robots(200)); }
+
+}  // namespace
+}  // namespace motobalance::identify
