@@ -271,13 +271,38 @@ class Fit {
   }
   double weight(std::size_t l, int s) const { return weight_[l][static_cast<std::size_t>(s)]; }
 
-  // (JᵀJ)⁻¹ at x: the covariance of x with the current weights.
-  Eigen::MatrixXd covariance(const Eigen::VectorXd& x) const {
+  // The covariance of x at x. With white residuals it would be (JᵀJ)⁻¹ (the weights make each
+  // signal's residual of unit variance); but the residuals are not white: the encoder's and the
+  // IMU's quantization errors stay alike from tick to tick while a signal moves slowly, and the
+  // delay's jitter is filtered by the plant. So the middle of the sandwich A⁻¹ S A⁻¹ (A = JᵀJ) is
+  // the Newey-West estimate S of the score's covariance (Newey & West, Econometrica 55(3), 1987),
+  // the scores g_t = J_tᵀ r_t correlated within each signal of each log up to `lags` ticks with
+  // Bartlett weights 1 − l/(L+1). With `hac` false: (JᵀJ)⁻¹ alone.
+  Eigen::MatrixXd covariance(const Eigen::VectorXd& x, bool hac) const {
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
     if (!residuals(x, r) || !jacobian(x, r, J)) throw NoSolution("identify: the model fails at the estimate");
-    const Eigen::MatrixXd A = J.transpose() * J;
-    return A.completeOrthogonalDecomposition().pseudoInverse();
+    const Eigen::MatrixXd A_inv = (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
+    if (!hac) return A_inv;
+    const Eigen::Index p = J.cols();
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      for (int s = 0; s < kSignals; ++s) {
+        if (!uses(data_[l], s)) continue;
+        const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+        const auto n = static_cast<Eigen::Index>(data_[l].n);
+        // The scores of the block, one column per tick.
+        const Eigen::MatrixXd G = J.middleRows(r0, n).transpose() * r.segment(r0, n).asDiagonal();
+        S += G * G.transpose();
+        const Eigen::Index lags = std::min<Eigen::Index>(n - 1, std::max<Eigen::Index>(10, n / 10));
+        for (Eigen::Index lag = 1; lag <= lags; ++lag) {
+          const double w = 1.0 - static_cast<double>(lag) / static_cast<double>(lags + 1);
+          const Eigen::MatrixXd C = G.rightCols(n - lag) * G.leftCols(n - lag).transpose();
+          S += w * (C + C.transpose());
+        }
+      }
+    }
+    return A_inv * S * A_inv;
   }
 
  private:
@@ -375,7 +400,7 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     out.iterations += fit.minimize(x);
     fit.reweight(x);
     out.iterations += fit.minimize(x);
-    cov = fit.covariance(x);
+    cov = fit.covariance(x, o.correlated_residuals);
     // A group the logs barely determine is kept from the prior, and the rest fitted again without it.
     std::optional<std::size_t> worst;
     double worst_rel = o.max_relative_sigma;

@@ -19,9 +19,12 @@ namespace motobalance::identify {
 /// - `max_relative_sigma`: a group whose standard deviation exceeds this fraction of its value (for
 ///   c: of the prior's scale, max(c_prior, 1 mN m / I_w)) after the fit is declared not identified
 ///   by these logs and kept from the prior (the fit is then run again without it);
-/// - `catch_angle` (rad): a release log is used up to the first sample whose lean reaches it.
+/// - `catch_angle` (rad): a release log is used up to the first sample whose lean reaches it;
+/// - `correlated_residuals`: the covariance allows for residuals correlated from tick to tick (the
+///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white.
 struct IdentifyOptions {
   int substeps = 10;
+  bool correlated_residuals = true;
   int max_iterations = 40;
   double max_relative_sigma = 0.1;
   double catch_angle = 10.0 * 0.017453292519943295;

@@ -1,0 +1,109 @@
+// `motobalance identify` end to end: logs written by the robot simulator, the robot file it writes
+// read back, and a bad log refused with exit status 2, the file and line named, nothing written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "motobalance/identify/groups.hpp"
+#include "simulated_logs.hpp"
+
+namespace motobalance::identify {
+namespace {
+
+namespace fs = std::filesystem;
+using embedded::ExperimentKind;
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string(MOTOBALANCE_CLI) + " identify " + args + " > " +
+                          (dir / "stdout").string() + " 2> " + (dir / "stderr").string();
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  r.out = slurp(dir / "stdout");
+  r.err = slurp(dir / "stderr");
+  return r;
+}
+
+class IdentifyCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("motobalance_identify_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    truth_ = testing::random_robot(42);
+    std::ofstream(dir_ / "wheel.txt") << testing::simulated_log(truth_, ExperimentKind::kWheel, 3);
+    std::ofstream(dir_ / "release.txt") << testing::simulated_log(truth_, ExperimentKind::kRelease, 4);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string p(const char* name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+  plant::RobotSource truth_;
+};
+
+TEST_F(IdentifyCommand, WritesARobotFileWithTheIdentifiedGroups) {
+  const Result r =
+      run(p("wheel.txt") + " " + p("release.txt") + " --experiment wheel --experiment release --out " +
+              p("out.toml") + " --date 2026-12-24 --json",
+          dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["schema"], "motobalance.identify/1");
+  EXPECT_EQ(j["groups"].size(), kGroups);
+  const plant::RobotSource got = plant::load_robot_file(dir_ / "out.toml");
+  const GroupValues want = groups_of(truth_);
+  const GroupValues have = groups_of(got);
+  for (const Group k : {Group::kA, Group::kKe, Group::kU, Group::kAlpha}) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_NEAR(have[i], want[i], 0.02 * want[i]) << group_table()[i].key;
+    EXPECT_NEAR(have[i], j["groups"][i]["value"].get<double>(), 1e-12 * want[i]);
+  }
+  std::ifstream in(dir_ / "out.toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("# Identified by motobalance identify, 2026-12-24, from:"), std::string::npos);
+  EXPECT_NE(s.str().find("wheel.txt (fnv1a64:"), std::string::npos);
+  EXPECT_NE(s.str().find("K_e = "), std::string::npos);
+  EXPECT_EQ(got.sources.count("driver_current_limit"), 1u);
+}
+
+TEST_F(IdentifyCommand, AClippedLogIsRefusedAndNothingWritten) {
+  std::string text = testing::simulated_log(truth_, ExperimentKind::kWheel, 3);
+  const std::size_t at = text.find(",50,873,");  // the first sample of the +6 V step
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 8, ",100,873,");
+  std::ofstream(dir_ / "clipped.txt") << text;
+  const Result r = run(p("clipped.txt") + " --experiment wheel --out " + p("out.toml"), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("clipped.txt: line 3: duty 100 is at the driver's limit"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
+}
+
+TEST_F(IdentifyCommand, ExperimentsMustMatchTheLogs) {
+  const Result r = run(p("wheel.txt") + " " + p("release.txt") +
+                           " --experiment wheel --experiment release "
+                           "--experiment wheel --out " +
+                           p("out.toml"),
+                       dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--experiment: given 3 times for 2 logs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
+}
+
+}  // namespace
+}  // namespace motobalance::identify
