@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "motobalance/core/enum_names.hpp"
 #include "motobalance/core/error.hpp"
 
 namespace motobalance::robot {
@@ -27,6 +28,7 @@ const RobotProfile& checked(const RobotProfile& p) {
 PlantOptions plant_options(const RobotProfile& p) {
   PlantOptions o;
   o.motor_connected = p.motor_connected;
+  o.clamped_frame = p.clamped_frame;
   o.viscous_friction = p.viscous_friction;
   o.coulomb_friction = p.coulomb_friction;
   o.coulomb_smoothing = p.coulomb_smoothing;
@@ -36,17 +38,11 @@ PlantOptions plant_options(const RobotProfile& p) {
 }
 
 const char* to_string(RobotOutcome o) {
-  switch (o) {
-    case RobotOutcome::kBalanced:
-      return "balanced";
-    case RobotOutcome::kFell:
-      return "fell";
-    case RobotOutcome::kDrifting:
-      return "drifting";
-    case RobotOutcome::kLimitCycle:
-      return "limit_cycle";
-  }
-  return "?";
+  static constexpr EnumNames<RobotOutcome, 4> kNames{{{RobotOutcome::kBalanced, "balanced"},
+                                                      {RobotOutcome::kFell, "fell"},
+                                                      {RobotOutcome::kDrifting, "drifting"},
+                                                      {RobotOutcome::kLimitCycle, "limit_cycle"}}};
+  return name_of(kNames, o);
 }
 
 void validate(const RobotRunOptions& o) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,16 @@ void check_not_inputs(const io::OutputFolder& folder, const std::vector<Input>& 
 /// "'V' is negative: it must be >= 0".
 CLI::Validator non_negative_whole_number();
 
+/// `--robot FILE` (a [robot] table) and `--study FILE`, both existing files, into `robot` and `study`:
+/// the inputs of the commands that run a study's designs on the simulated robot.
+void add_robot_study_options(CLI::App* cmd, std::string& robot, std::string& study);
+
+/// Puts out `shown` and, when `file` is given, the text `render` makes for it, by io::finish (a
+/// failing standard output leaves no file). `render` runs before anything is written, so that its
+/// errors leave nothing behind.
+void finish_with_file(const std::string& shown, const std::optional<io::OutputFile>& file,
+                      const std::function<std::string()>& render);
+
 void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 /// `motobalance design <pid|place|lqr|observer|kalman|lqg>`: one design on a robot.
@@ -46,6 +58,8 @@ void add_export_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 /// `motobalance telemetry`: an identification capture of the firmware, read and converted.
 void add_telemetry_command(CLI::App& app);
+/// `motobalance simulate-experiment`: the log of an identification experiment, simulated.
+void add_simulate_experiment_command(CLI::App& app);
 /// `motobalance identify`: a robot identified from its experiments' logs.
 void add_identify_command(CLI::App& app);
 
