@@ -16,19 +16,6 @@ namespace {
 
 constexpr double kDeg = 0.017453292519943295;
 
-// The frame held still: θ = θ̇ = 0, I_w ω̇ = T = K_t I − T_f(ω) (the plant's own torques).
-void clamped_rk4(const robot::RobotPlant& p, double inv_iw, robot::RobotState& x, double V, double h) {
-  const auto f = [&](double w) { return (p.motor_torque(V, w) - p.friction_torque(w)) * inv_iw; };
-  const double k1 = f(x.omega);
-  const double k2 = f(x.omega + 0.5 * h * k1);
-  const double k3 = f(x.omega + 0.5 * h * k2);
-  const double k4 = f(x.omega + h * k3);
-  // φ' = ω: its RK4 increment from the same stages.
-  x.phi += h / 6.0 *
-           (x.omega + 2.0 * (x.omega + 0.5 * h * k1) + 2.0 * (x.omega + 0.5 * h * k2) + x.omega + h * k3);
-  x.omega += h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4);
-}
-
 }  // namespace
 
 LogData prepare(const ExperimentLog& log, const plant::RobotSource& prior, const IdentifyOptions& options) {
@@ -64,10 +51,9 @@ PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double 
   const plant::Motorcycle m(*robot.robot);
   const double ts = robot.hardware.timing.ts;
   // The drive's "shutdown" mode is fitted as "limit": both cap the current at the same threshold.
-  const robot::RobotPlant plant =
-      robot::RobotPlant(m, robot::plant_options(robot::kit_profile(robot.hardware, robot.V_max, ts)))
-          .with_limiting_driver();
-  const double inv_iw = 1.0 / robot.robot->I_w_C;
+  robot::PlantOptions options = robot::plant_options(robot::kit_profile(robot.hardware, robot.V_max, ts));
+  options.clamped_frame = d.clamped;  // the wheel experiment: θ = θ̇ = 0, I_w ω̇ = T
+  const robot::RobotPlant plant = robot::RobotPlant(m, options).with_limiting_driver();
   const double period = robot.hardware.sensors.imu_period;
   const double age = robot.hardware.sensors.imu_output_age;
   const double h_max = ts / substeps;
@@ -87,11 +73,7 @@ PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double 
     const long n = std::max(1L, static_cast<long>(std::ceil(piece / h_max - 1e-9)));
     const double h = piece / static_cast<double>(n);
     for (long i = 0; i < n; ++i) {
-      if (d.clamped) {
-        clamped_rk4(plant, inv_iw, x, V, h);
-      } else {
-        plant.rk4_step(x, V, h);
-      }
+      plant.rk4_step(x, V, h);
     }
   };
   for (std::size_t k = 0; k < d.n; ++k) {

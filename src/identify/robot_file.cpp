@@ -1,90 +1,39 @@
-// The identified robot written as a robot file (docs/robot-files.md), with its provenance.
+// The identified robot as a robot file (plant::robot_file_text), with its provenance: every value
+// marked identified or prior in [sources], the logs and the date in the header.
 #include "motobalance/identify/robot_file.hpp"
 
 #include <fmt/format.h>
 
-#include <cstdint>
-#include <map>
+#include "motobalance/plant/log_checksum.hpp"
+#include "motobalance/plant/robot_file_writer.hpp"
 
 namespace motobalance::identify {
 
-std::string log_checksum(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char ch : text) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 0x100000001b3ULL;
-  }
-  return fmt::format("fnv1a64:{:016x}", h);
-}
-
-namespace {
-
-std::string toml_string(std::string_view s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string number(double v) { return fmt::format("{:.17g}", v); }
-
-}  // namespace
+std::string log_checksum(std::string_view text) { return "sha256:" + plant::sha256_hex(text); }
 
 std::string robot_file_text(const Identification& id, const plant::RobotSource& prior,
                             const std::vector<LogSource>& logs, const std::string& date) {
-  std::string out = fmt::format("# Identified by motobalance identify, {}, from:\n", date);
+  plant::RobotFileContents c;
+  c.robot = *id.robot.robot;
+  c.robot.name = prior.name + " (identified)";
+  c.hardware = id.robot.hardware;
+  c.scenarios = prior.scenarios;
+  c.comments.push_back(fmt::format("Identified by motobalance identify, {}, from:", date));
   std::string from;
   for (const LogSource& l : logs) {
-    out += fmt::format("#   {} ({})\n", l.name, l.checksum);
+    c.comments.push_back(fmt::format("  {} ({})", l.name, l.checksum));
     from += (from.empty() ? "" : ", ") + fmt::format("{} ({})", l.name, l.checksum);
   }
-  out += fmt::format(
-      "# with the prior robot {} ({}); each value is marked identified (from the logs) or prior.\n",
-      toml_string(prior.name), prior.origin);
-  const plant::RobotParameters& p = *id.robot.robot;
-  std::map<std::string, const ParameterValue*> marks;
-  for (const ParameterValue& v : id.parameters) marks[v.key] = &v;
-  const auto mark = [&](const std::string& key) {
-    const auto it = marks.find(key);
-    return it != marks.end() && it->second->identified ? std::string("identified")
-                                                       : fmt::format("prior ({})", prior.origin);
-  };
-  out += "\n[robot]\n";
-  out += fmt::format("name = {}\n", toml_string(prior.name + " (identified)"));
-  for (const plant::ParameterInfo& info : plant::parameter_table()) {
-    out += fmt::format("{} = {}  # {}, {}\n", info.key, number(p.*info.member), info.unit, mark(info.key));
-  }
-  plant::RobotHardware hw = id.robot.hardware;
-  std::string table;
-  for (const plant::HardwareKey& k : plant::hardware_keys()) {
-    if (table != k.table) {
-      table = k.table;
-      out += fmt::format("\n[{}]\n", table);
-      for (const plant::HardwareChoiceKey& c : plant::hardware_choice_keys()) {
-        if (table == c.table)
-          out += fmt::format("{} = {}  # {}\n", c.key, toml_string(c.choices[c.get(hw)]), mark(c.key));
-      }
-    }
-    out += fmt::format("{} = {}  # {}, {}\n", k.key, number(*k.field(hw)), k.unit, mark(k.key));
-  }
-  out += "\n[scenarios]\n";
-  for (const plant::ScenarioSet& s : prior.scenarios) {
-    std::string values;
-    for (double v : s.values) values += (values.empty() ? "" : ", ") + number(v);
-    out += fmt::format("{} = [{}]\n", s.key, values);
-  }
-  out += "\n[sources]\n";
-  std::map<std::string, std::string> sources = prior.sources;
+  c.comments.push_back(
+      fmt::format("with the prior robot \"{}\" ({}); [sources] marks each value measured "
+                  "(identified from the logs) or prior.",
+                  prior.name, prior.origin));
+  c.sources = prior.sources;
   for (const ParameterValue& v : id.parameters) {
-    if (!v.identified) continue;
-    for (const plant::HardwareKey& k : plant::hardware_keys()) {
-      if (v.key == k.key) sources[v.key] = fmt::format("measured: identified from {}, {}", from, date);
-    }
+    c.sources[v.key] = v.identified ? fmt::format("measured: identified from {}, {}", from, date)
+                                    : fmt::format("prior: {}", prior.origin);
   }
-  for (const auto& [key, text] : sources) out += fmt::format("{} = {}\n", key, toml_string(text));
-  return out;
+  return plant::robot_file_text(c);
 }
 
 }  // namespace motobalance::identify

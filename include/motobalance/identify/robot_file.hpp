@@ -16,16 +16,15 @@ struct LogSource {
   std::string checksum;  ///< log_checksum of the file's text
 };
 
-/// "fnv1a64:" and the 16 hex digits of the 64-bit FNV-1a hash of `text` (Fowler, Noll, Vo): a
-/// checksum that tells whether a log is the one a robot file came from (not a cryptographic hash).
+/// "sha256:" and the 64 hex digits of the SHA-256 of `text` (plant::sha256_hex): tells whether a
+/// log is the very one a robot file came from.
 std::string log_checksum(std::string_view text);
 
-/// The TOML text of the identified robot (Identification::robot): a comment block naming the logs
-/// (name and checksum), the date and the prior; [robot] with every parameter, each followed by a
-/// comment "identified" or "prior (<the prior's origin>)"; every key of [sensors], [actuator],
-/// [power] and [timing]; the prior's [scenarios]; and [sources] for the hardware keys the
-/// identification set ("measured: identified from <logs>, <date>") besides the prior's own.
-/// plant::parse_robot_file reads it back to the same numbers (written with 17 significant digits).
+/// The robot file of the identified robot (Identification::robot) as plant::robot_file_text
+/// writes it: a header naming the logs (name and checksum), the date and the prior; every key of
+/// [robot] and the hardware tables; the prior's [scenarios]; and [sources] marking each value of
+/// Identification::parameters "measured: identified from <logs>, <date>" or "prior: <origin>"
+/// (the prior's other [sources] entries kept).
 std::string robot_file_text(const Identification& id, const plant::RobotSource& prior,
                             const std::vector<LogSource>& logs, const std::string& date);
 

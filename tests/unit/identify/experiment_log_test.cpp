@@ -105,11 +105,19 @@ TEST_F(IdentifyLogChecks, ATooShortLogNamesItsLastLine) {
   EXPECT_NE(msg.find("run.txt: line 152: the wheel log ends after 150 sample(s): it needs at least 200"),
             std::string::npos)
       << msg;
-  // A release caught after fewer than 10 samples is too short too.
-  const std::string release =
-      testing::simulated_log(plant::builtin_robot(), ExperimentKind::kRelease, 2, 9.5 * testing::kDeg);
-  EXPECT_NE(refusal(release, ExperimentKind::kRelease).find("before the catch: it needs at least 10"),
-            std::string::npos)
+  // A release that ends after 5 samples, before the catch, is too short too.
+  const std::string full = testing::simulated_log(plant::builtin_robot(), ExperimentKind::kRelease, 2);
+  std::string release;
+  start = 0;
+  for (int l = 0; l < 2 + 5; ++l) {
+    const std::size_t end = full.find('\n', start);
+    release += full.substr(start, end - start + 1);
+    start = end + 1;
+  }
+  EXPECT_NE(
+      refusal(release, ExperimentKind::kRelease)
+          .find("line 7: the release log ends after 5 sample(s) before the catch: it needs at least 10"),
+      std::string::npos)
       << refusal(release, ExperimentKind::kRelease);
 }
 

@@ -77,16 +77,17 @@ TEST_F(IdentifyCommand, WritesARobotFileWithTheIdentifiedGroups) {
   std::ostringstream s;
   s << in.rdbuf();
   EXPECT_NE(s.str().find("# Identified by motobalance identify, 2026-12-24, from:"), std::string::npos);
-  EXPECT_NE(s.str().find("wheel.txt (fnv1a64:"), std::string::npos);
+  EXPECT_NE(s.str().find("wheel.txt (sha256:"), std::string::npos);
   EXPECT_NE(s.str().find("K_e = "), std::string::npos);
-  EXPECT_EQ(got.sources.count("driver_current_limit"), 1u);
+  EXPECT_EQ(got.sources.at("driver_current_limit").rfind("measured: identified from", 0), 0u);
+  EXPECT_EQ(got.sources.at("K_t").rfind("prior: built-in", 0), 0u);
 }
 
 TEST_F(IdentifyCommand, AClippedLogIsRefusedAndNothingWritten) {
   std::string text = testing::simulated_log(truth_, ExperimentKind::kWheel, 3);
-  const std::size_t at = text.find(",50,873,");  // the first sample of the +6 V step
+  const std::size_t at = text.find(",50,850,");  // the first sample of the +6 V step (battery_raw 850: 3.6 V)
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, 8, ",100,873,");
+  text.replace(at, 8, ",100,850,");
   std::ofstream(dir_ / "clipped.txt") << text;
   const Result r = run(p("clipped.txt") + " --experiment wheel --out " + p("out.toml"), dir_);
   EXPECT_EQ(r.status, 2);
