@@ -35,6 +35,7 @@ SCHEMAS = {
     "motobalance.verdict/1": "verdict.schema.json",
     "motobalance.run/1": "run.schema.json",
     "motobalance.telemetry/1": "telemetry.schema.json",
+    "motobalance.identify/1": "identify.schema.json",
 }
 
 # Marks a key to remove in the negative checks.
