@@ -60,5 +60,7 @@ void add_run_command(CLI::App& app);
 void add_telemetry_command(CLI::App& app);
 /// `motobalance simulate-experiment`: the log of an identification experiment, simulated.
 void add_simulate_experiment_command(CLI::App& app);
+/// `motobalance identify`: a robot identified from its experiments' logs.
+void add_identify_command(CLI::App& app);
 
 }  // namespace motobalance::cli
