@@ -118,12 +118,14 @@ void add_identify_command(CLI::App& app) {
                                  "parameter groups with their standard deviations, and a robot file");
   cmd->footer(
       "The logs are the firmware's identification telemetry (docs/firmware.md), one experiment each;\n"
-      "--experiment names the experiment of every log (one kind for all, or one per log, in order).\n"
+      "Each log names its experiment on its scales line (experiment=wheel|release|balance); --experiment\n"
+      "is for a capture that does not (one kind for all, or one per log, in order) and must agree with\n"
+      "a log that does.\n"
       "What the logs cannot determine is kept from the prior robot and marked so (docs/identification.md).\n"
       "Examples:\n"
-      "  motobalance identify wheel.txt release.txt --experiment wheel --experiment release \\\n"
-      "      --prior robots/kit.toml --out kit-identified.toml\n"
-      "  motobalance identify wheel.txt --experiment wheel --out kit-identified.toml --json");
+      "  motobalance identify wheel.txt release.txt --prior robots/arduino-kit-rev2.toml \\\n"
+      "      --out kit-identified.toml\n"
+      "  motobalance identify wheel.txt --out kit-identified.toml --json");
   struct Options {
     std::vector<std::string> logs, experiments;
     std::string prior, out, date;
@@ -139,13 +141,13 @@ void add_identify_command(CLI::App& app) {
       "kit robot)");
   cmd->add_option("--out", o->out, "write the identified robot file here")->required();
   cmd->add_option(
-         "--experiment", o->experiments,
-         "the experiment of the logs: wheel, release or balance (once for all logs, or once per log)")
-      ->required();
+      "--experiment", o->experiments,
+      "the experiment of logs whose scales line does not name one: wheel, release or balance (once "
+      "for all logs, or once per log)");
   cmd->add_option("--date", o->date, "the date the robot file records (default: today, UTC), YYYY-MM-DD");
   cmd->add_flag("--json", o->json, "print JSON (schema motobalance.identify/1) instead of text");
   cmd->callback([o] {
-    if (o->experiments.size() != 1 && o->experiments.size() != o->logs.size()) {
+    if (!o->experiments.empty() && o->experiments.size() != 1 && o->experiments.size() != o->logs.size()) {
       throw InvalidArgument(
           fmt::format("--experiment: given {} times for {} logs: give it once for all or once per log",
                       o->experiments.size(), o->logs.size()));
@@ -161,9 +163,21 @@ void add_identify_command(CLI::App& app) {
     for (std::size_t i = 0; i < o->logs.size(); ++i) {
       const std::string& path = o->logs[i];
       const std::string text = read_text(path);
-      const auto kind =
-          identify::parse_experiment(o->experiments[o->experiments.size() == 1 ? 0 : i], "--experiment");
-      logs.push_back({plant::read_telemetry(text, path), kind});
+      plant::TelemetryCapture capture = plant::read_telemetry(text, path);
+      const std::string& named = capture.scales.experiment;  // "none": a plain capture
+      std::string word = named;
+      if (!o->experiments.empty()) {
+        word = o->experiments[o->experiments.size() == 1 ? 0 : i];
+        if (named != "none" && word != named) {
+          throw InvalidArgument(
+              fmt::format("{}: its scales line says experiment={}, --experiment says {}", path, named, word));
+        }
+      } else if (named == "none") {
+        throw InvalidArgument(fmt::format(
+            "{}: its scales line names no experiment (a plain capture): say which with --experiment", path));
+      }
+      const auto kind = identify::parse_experiment(word, "--experiment");
+      logs.push_back({std::move(capture), kind});
       sources.push_back({path, identify::log_checksum(text)});
     }
     const identify::Identification id = identify::identify(logs, prior);

@@ -58,8 +58,7 @@ class IdentifyCommand : public ::testing::Test {
 
 TEST_F(IdentifyCommand, WritesARobotFileWithTheIdentifiedGroups) {
   const Result r =
-      run(p("wheel.txt") + " " + p("release.txt") + " --experiment wheel --experiment release --out " +
-              p("out.toml") + " --date 2026-12-24 --json",
+      run(p("wheel.txt") + " " + p("release.txt") + " --out " + p("out.toml") + " --date 2026-12-24 --json",
           dir_);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -89,7 +88,7 @@ TEST_F(IdentifyCommand, AClippedLogIsRefusedAndNothingWritten) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 8, ",100,850,");
   std::ofstream(dir_ / "clipped.txt") << text;
-  const Result r = run(p("clipped.txt") + " --experiment wheel --out " + p("out.toml"), dir_);
+  const Result r = run(p("clipped.txt") + " --out " + p("out.toml"), dir_);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("clipped.txt: line 3: duty 100 is at the driver's limit"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
@@ -103,6 +102,28 @@ TEST_F(IdentifyCommand, ExperimentsMustMatchTheLogs) {
                        dir_);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--experiment: given 3 times for 2 logs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
+}
+
+TEST_F(IdentifyCommand, AnExperimentOptionMustAgreeWithTheLogsScalesLine) {
+  // The logs name their experiments (experiment=wheel, experiment=release): --experiment release for
+  // the wheel's log is a contradiction, named with the file.
+  const Result r =
+      run(p("wheel.txt") + " " + p("release.txt") + " --experiment release --out " + p("out.toml"), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("wheel.txt: its scales line says experiment=wheel, --experiment says release"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
+  // A plain capture (no experiment on its scales line) needs --experiment.
+  std::string text = testing::simulated_log(truth_, ExperimentKind::kWheel, 3);
+  const std::size_t at = text.find(" experiment=wheel");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n') - at);
+  std::ofstream(dir_ / "plain.txt") << text;
+  const Result plain = run(p("plain.txt") + " --out " + p("out.toml"), dir_);
+  EXPECT_EQ(plain.status, 2);
+  EXPECT_NE(plain.err.find("plain.txt: its scales line names no experiment"), std::string::npos) << plain.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
 }
 

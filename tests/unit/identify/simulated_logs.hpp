@@ -33,12 +33,7 @@ inline std::string simulated_log(const plant::RobotSource& truth, embedded::Expe
   o.kind = kind;
   o.seed = seed;
   o.theta0 = kind == embedded::ExperimentKind::kRelease ? theta0 : 0.0;
-  std::string text = robot::simulate_experiment(m, profile, o).text;
-  // plant::read_telemetry does not take the scales line's word `experiment=<kind>` yet (its values
-  // must be integers): drop it until the reader knows it (the kind is given to identify() apart).
-  const std::size_t at = text.find(" experiment=");
-  if (at != std::string::npos) text.erase(at, text.find(' ', at + 1) - at);
-  return text;
+  return robot::simulate_experiment(m, profile, o).text;
 }
 
 /// A robot unlike the kit: each Table 2.1 parameter (masses, lengths, inertias, motor constants)
