@@ -110,6 +110,15 @@ def run_commands(cli, source, work):
             docs.append((work / "verdict-kit" / "verdict.json", "motobalance.verdict/1"))
         jobs.append((name, ["verdict", "--threads", "1", "--json", str(file)] + extra, None, docs))
 
+    # identify on two committed logs of the kit's experiments (made by `motobalance
+    # simulate-experiment --experiment wheel --seed 1` and `--experiment release --theta0 1 --seed 2`),
+    # its robot file written into the work folder.
+    identified = work / "identify.json"
+    jobs.append(("identify", ["identify", "tests/schemas/identify_wheel_log.txt",
+                              "tests/schemas/identify_release_log.txt", "--out", str(work / "identified.toml"),
+                              "--date", "2026-12-24", "--json"], identified,
+                 [(identified, "motobalance.identify/1")]))
+
     def run(job):
         name, argv, stdout_file, _ = job
         r = subprocess.run([cli] + argv, cwd=source, capture_output=True, text=True)
