@@ -106,9 +106,11 @@ class Fit {
     for (std::size_t i = 0; i < params_.size(); ++i) {
       const Param& p = params_[i];
       if (p.kind != Param::kGroup) continue;
-      g[p.group] = p.group == gi(Group::kC)
-                       ? std::max(0.0, g0_[p.group] + p.scale * x(static_cast<Eigen::Index>(i)))
-                       : g0_[p.group] * std::exp(x(static_cast<Eigen::Index>(i)));
+      // c is not clamped at 0: a clamp would leave a flat cost below it where the fit stalls (a
+      // friction that starts at a prior of 0 never left it); a step to c < 0 is refused by
+      // robot_with_groups, so Levenberg-Marquardt shortens it instead.
+      g[p.group] = p.group == gi(Group::kC) ? g0_[p.group] + p.scale * x(static_cast<Eigen::Index>(i))
+                                            : g0_[p.group] * std::exp(x(static_cast<Eigen::Index>(i)));
     }
     return g;
   }
