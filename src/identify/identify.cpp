@@ -26,7 +26,11 @@ bool informs(ExperimentKind kind, Group g) {
     case ExperimentKind::kWheel:
       return g == Group::kA || g == Group::kKe || g == Group::kC || g == Group::kU;
     case ExperimentKind::kRelease:
-      return g == Group::kAlpha;
+      // gamma / a = I_w / J sets how much of the wheel's friction and back-EMF torque turns the
+      // frame: with a Coulomb friction of tens of rad/s² that is a few percent of alpha theta, so a
+      // gamma kept from the prior biased alpha by 1e-3 (noise-free logs). Fitted, it is kept from
+      // the prior only when the release does not determine it (the relative-sigma rule).
+      return g == Group::kAlpha || g == Group::kGamma;
     default:
       return false;
   }
@@ -48,6 +52,11 @@ struct Param {
   int signal = 0;         // kOffset
   double scale = 1.0;     // the value per unit of x
 };
+
+// The spread of gamma about the prior's, on its log scale: the pseudo-measurement that keeps a gamma
+// the release barely determines near the prior (robots within ±20 % per parameter give gamma
+// within about ±35 %) while its uncertainty still enters alpha's.
+constexpr double kGammaPriorSigma = 0.3;
 
 class Fit {
  public:
@@ -96,6 +105,11 @@ class Fit {
         rows_ += data_[l].n;
       }
     }
+    // gamma's prior: one pseudo-measurement row, log(gamma / gamma_prior) / kGammaPriorSigma.
+    gamma_param_.reset();
+    for (std::size_t i = 0; i < params_.size(); ++i)
+      if (params_[i].kind == Param::kGroup && params_[i].group == gi(Group::kGamma)) gamma_param_ = i;
+    if (gamma_param_) ++rows_;
   }
 
   const std::vector<Param>& params() const { return params_; }
@@ -163,6 +177,7 @@ class Fit {
     for (std::size_t l = 0; l < data_.size(); ++l) {
       if (!residuals(l, x, r)) return false;
     }
+    if (gamma_param_) r(r.size() - 1) = x(static_cast<Eigen::Index>(*gamma_param_)) / kGammaPriorSigma;
     return true;
   }
 
@@ -202,6 +217,7 @@ class Fit {
         }
       }
     }
+    if (gamma_param_) J(J.rows() - 1, static_cast<Eigen::Index>(*gamma_param_)) = 1.0 / kGammaPriorSigma;
     return true;
   }
 
@@ -304,6 +320,11 @@ class Fit {
         }
       }
     }
+    // The prior's information enters as it is (its row is not a residual of the logs).
+    if (gamma_param_) {
+      const auto gi_ = static_cast<Eigen::Index>(*gamma_param_);
+      S(gi_, gi_) += 1.0 / (kGammaPriorSigma * kGammaPriorSigma);
+    }
     return A_inv * S * A_inv;
   }
 
@@ -317,6 +338,7 @@ class Fit {
   std::vector<Param> params_;
   std::vector<double> x0_;
   std::size_t rows_ = 0;
+  std::optional<std::size_t> gamma_param_;  // the parameter of gamma, when it is fitted
   double c_scale_ = 1.0;
 };
 
@@ -409,7 +431,10 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     const GroupValues g = fit.groups(x);
     for (std::size_t i = 0; i < fit.params().size(); ++i) {
       const Param& p = fit.params()[i];
-      if (p.kind != Param::kGroup) continue;
+      // gamma stays free however poorly a release determines it: fixed at the prior it biases alpha
+      // (through I_w / J, the share of the wheel's friction torque that turns the frame); free, its
+      // uncertainty goes into alpha's. It is reported from the prior when undetermined (below).
+      if (p.kind != Param::kGroup || p.group == gi(Group::kGamma)) continue;
       const double sd = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
       const double rel = p.group == gi(Group::kC) ? sd * p.scale / std::max(g[p.group], fit.c_scale()) : sd;
       if (!(rel <= worst_rel)) {
@@ -427,7 +452,24 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     free.erase(std::find(free.begin(), free.end(), g_out));
   }
 
-  const GroupValues g = fit.groups(x);
+  GroupValues g = fit.groups(x);
+  // gamma's standard deviation: identified only within the same rule as the others.
+  std::optional<double> gamma_sigma;
+  for (std::size_t i = 0; i < fit.params().size(); ++i) {
+    const Param& p = fit.params()[i];
+    if (p.kind != Param::kGroup || p.group != gi(Group::kGamma)) continue;
+    const double sd = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
+    if (sd <= o.max_relative_sigma) {
+      gamma_sigma = sd * g[gi(Group::kGamma)];
+    } else {
+      reason[gi(Group::kGamma)] = fmt::format(
+          "the release determines it only to {:.3g} % (more than the {:.3g} % the identification accepts): "
+          "fitted beside alpha (it sets the share of the wheel's friction that turns the frame), the "
+          "prior's kept",
+          100.0 * sd, 100.0 * o.max_relative_sigma);
+      g[gi(Group::kGamma)] = g0[gi(Group::kGamma)];
+    }
+  }
   for (std::size_t k = 0; k < kGroups; ++k) {
     GroupEstimate e;
     e.key = group_table()[k].key;
@@ -445,6 +487,7 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     const double sd = std::sqrt(std::max(0.0, cov(ii, ii)));
     if (p.kind == Param::kGroup) {
       GroupEstimate& e = out.groups[p.group];
+      if (p.group == gi(Group::kGamma) && !gamma_sigma) continue;
       e.identified = true;
       e.sigma = p.group == gi(Group::kC) ? sd * p.scale : sd * e.value;
       continue;

@@ -87,8 +87,8 @@ void check(const std::array<Tally, kGroups>& tally) {
     EXPECT_GE(coverage, 0.61) << key;
     EXPECT_LE(coverage, 0.75) << key;
   }
-  // The groups no wheel or release log informs stay the prior's.
-  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kGamma)].identified, 0);
+  // The delay no wheel or release log informs stays the prior's (gamma is fitted beside alpha in a
+  // release and identified only when the release determines it to 10 %).
   EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
 }
 

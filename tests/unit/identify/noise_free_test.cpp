@@ -89,6 +89,7 @@ TEST(IdentifyNoiseFree, ExactSamplesGiveTheTrueGroups) {
     IdentifyOptions o;
     o.substeps = 20;  // the simulator's (kit_profile)
     expect_groups(identify(logs, prior, o), groups_of(truth), 1e-6, "exact");
+    expect_groups(identify(logs, truth, o), groups_of(truth), 1e-6, "exact-truthprior");
   }
 }
 
