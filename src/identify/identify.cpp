@@ -72,6 +72,18 @@ class Fit {
 
   double c_scale() const { return c_scale_; }
 
+  // Back to the sensor model's weights (before reweight()).
+  void reset_weights() {
+    for (std::size_t l = 0; l < data_.size(); ++l)
+      weight_[l] = {1.0 / data_[l].sigma_theta, 1.0 / data_[l].sigma_theta_dot, 1.0 / data_[l].sigma_phi};
+  }
+
+  // The weighted squared residuals at x (infinity where the model fails).
+  double cost(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd r;
+    return residuals(x, r) ? r.squaredNorm() : std::numeric_limits<double>::infinity();
+  }
+
   // The parameters for the free groups `free` and every log's nuisance, and their start.
   void setup(const std::vector<std::size_t>& free) {
     params_.clear();
@@ -420,8 +432,37 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
   Eigen::MatrixXd cov;
   for (;;) {
     fit.setup(free);
-    x = Eigen::Map<const Eigen::VectorXd>(fit.start().data(), static_cast<Eigen::Index>(fit.start().size()));
-    out.iterations += fit.minimize(x);
+    const Eigen::VectorXd start =
+        Eigen::Map<const Eigen::VectorXd>(fit.start().data(), static_cast<Eigen::Index>(fit.start().size()));
+    // The wheel's cost has local minima where a too large friction makes up for a too small back-EMF
+    // (from the kit's c = 0 the fit of a robot with little friction stopped at K_e 11 % low, the
+    // encoder's residual 30 times its quantum: noise-free logs). So the first pass starts from three
+    // frictions (0, 1 and 3 times c's scale) and keeps the best, under the sensor model's weights.
+    std::optional<Eigen::Index> c_index;
+    for (std::size_t i = 0; i < fit.params().size(); ++i)
+      if (fit.params()[i].kind == Param::kGroup && fit.params()[i].group == gi(Group::kC))
+        c_index = static_cast<Eigen::Index>(i);
+    double best = std::numeric_limits<double>::infinity();
+    for (const double c_start : {-1.0, 0.0, 1.0, 3.0}) {  // -1: the prior's own c
+      Eigen::VectorXd xs = start;
+      if (c_start >= 0) {
+        if (!c_index) continue;
+        xs(*c_index) = (c_start * fit.c_scale() - g0[gi(Group::kC)]) / fit.c_scale();
+      }
+      fit.reset_weights();
+      try {
+        out.iterations += fit.minimize(xs);
+      } catch (const NoSolution&) {
+        if (c_start < 0) throw;
+        continue;
+      }
+      const double c = fit.cost(xs);
+      if (c < best) {
+        best = c;
+        x = xs;
+      }
+    }
+    fit.reset_weights();
     fit.reweight(x);
     out.iterations += fit.minimize(x);
     cov = fit.covariance(x, o.correlated_residuals);
@@ -458,7 +499,8 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
   for (std::size_t i = 0; i < fit.params().size(); ++i) {
     const Param& p = fit.params()[i];
     if (p.kind != Param::kGroup || p.group != gi(Group::kGamma)) continue;
-    const double sd = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
+    const double sd =
+        std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
     if (sd <= o.max_relative_sigma) {
       gamma_sigma = sd * g[gi(Group::kGamma)];
     } else {

@@ -14,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 #include "motobalance/identify/identify.hpp"
 #include "simulated_logs.hpp"
@@ -50,6 +51,12 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       ++n;
+      if (std::getenv("PERROBOT"))
+        std::printf("robot %d run %d a %+.4f Ke %+.4f c %+.4f U %+.4f al %+.5f  sig a %.4f Ke %.4f\n",
+                    (int)robot, run, id.groups[0].value / want[0] - 1, id.groups[1].value / want[1] - 1,
+                    (id.groups[2].value - want[2]) / std::max(want[2], c_floor),
+                    id.groups[3].value / want[3] - 1, id.groups[4].value / want[4] - 1,
+                    id.groups[0].sigma / want[0], id.groups[1].sigma / want[1]);
       for (std::size_t k = 0; k < kGroups; ++k) {
         const GroupEstimate& g = id.groups[k];
         Tally& t = tally[k];

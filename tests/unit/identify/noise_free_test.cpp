@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "motobalance/identify/identify.hpp"
 #include "motobalance/robot/robot_sim.hpp"
@@ -100,7 +101,16 @@ TEST(IdentifyNoiseFree, QuantizedWordsGiveTheGroupsToTheQuantum) {
                                         quiet_log(truth, ExperimentKind::kRelease, 1.0 * testing::kDeg)};
   IdentifyOptions o;
   o.substeps = 20;  // the simulator's (kit_profile)
-  expect_groups(identify(logs, prior, o), groups_of(truth), 2e-3, "quantized");
+  if (std::getenv("MAXIT")) o.max_iterations = std::atoi(std::getenv("MAXIT"));
+  const Identification a = identify(logs, prior, o);
+  const Identification b = identify(logs, truth, o);
+  for (std::size_t i = 0; i < a.fits.size(); ++i)
+    std::printf("%s %s sigma from kit %.4g from truth %.4g expected %.4g\n", a.fits[i].log.c_str(),
+                a.fits[i].signal.c_str(), a.fits[i].sigma, b.fits[i].sigma, a.fits[i].expected_sigma);
+  std::printf("cost from kit %.6g (iters %d), from truth %.6g (iters %d)\n", a.cost, a.iterations, b.cost,
+              b.iterations);
+  expect_groups(b, groups_of(truth), 2e-3, "quantized-truthprior");
+  expect_groups(a, groups_of(truth), 2e-3, "quantized");
 }
 
 }  // namespace
@@ -130,11 +140,12 @@ TEST(IdentifyNoiseFree, TheModelPredictsTheExactSamples) {
         e_phi = std::max(e_phi, std::abs(pr.phi[k] - s.phi));
         m_phi = std::max(m_phi, std::abs(s.phi));
         if (kind == ExperimentKind::kWheel && p == &truth && k >= 95 && k <= 106)
-          std::printf("k %zu u %.3f phi %.9f pred %.9f d %.3g\n", k, s.u, s.phi, pr.phi[k], pr.phi[k] - s.phi);
+          std::printf("k %zu u %.3f phi %.9f pred %.9f d %.3g\n", k, s.u, s.phi, pr.phi[k],
+                      pr.phi[k] - s.phi);
       }
       std::printf("%s prior=%s: max |dtheta| %.3g |dthetadot| %.3g |dphi| %.3g (of %.3g) worst k %zu\n",
-                  kind == ExperimentKind::kWheel ? "wheel" : "release", p == &truth ? "truth" : "kit", e_th, e_thd,
-                  e_phi, m_phi, worst);
+                  kind == ExperimentKind::kWheel ? "wheel" : "release", p == &truth ? "truth" : "kit", e_th,
+                  e_thd, e_phi, m_phi, worst);
       EXPECT_LT(e_phi, 1e-9 * std::max(1.0, m_phi));
       EXPECT_LT(e_th, 1e-9);
       EXPECT_LT(e_thd, 1e-9);
