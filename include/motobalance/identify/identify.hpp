@@ -77,17 +77,17 @@ struct Identification {
   double cost = 0;                         ///< the final weighted sum of squared residuals
 };
 
-/// Identifies the groups the logs inform (wheel: a, K_e, c, U; release: alpha) from `logs`, the rest
-/// kept from `prior`. Each log is first checked (check_log). The model: robot::RobotPlant of the prior
-/// with the groups (robot_with_groups) and its hardware's power chain, friction form and driver
-/// limit, driven by each sample's motor voltage from the command's delay on within the tick; a wheel
-/// log with the frame held (θ = θ̇ = 0, I_w ω̇ = T); the IMU read as its latest output (refreshed
-/// every imu_period, imu_output_age old) plus an offset, the encoder's angle plus an origin.
-/// Residuals are weighted per signal by the sensor's noise (white noise and quantization Δ²/12),
-/// then by the residuals' own standard deviation in a second pass; the covariance is (JᵀWJ)⁻¹ at
-/// the optimum. Throws ParseError for a log check_log refuses, InvalidArgument for no logs, a
-/// balance log (not yet supported: its closed loop needs a prediction-error fit) or a prior
-/// groups_of refuses, NoSolution when the fit does not converge.
+/// Identifies the groups the logs inform (wheel: a, K_e, c, U; release: alpha, and gamma beside it, reported
+/// only when determined to max_relative_sigma) from `logs`, the rest kept from `prior`. Each log is first
+/// checked (check_log). The model: robot::RobotPlant of the prior with the groups (robot_with_groups) and its
+/// hardware's power chain, friction form and driver limit, driven by each sample's motor voltage from the
+/// command's delay on within the tick; a wheel log with the frame held (θ = θ̇ = 0, I_w ω̇ = T); the IMU read
+/// as its latest output (refreshed every imu_period, imu_output_age old) plus an offset, the encoder's angle
+/// plus an origin. Residuals are weighted per signal by the sensor's noise (white noise and quantization
+/// Δ²/12), then by the residuals' own standard deviation in a second pass; the covariance is (JᵀWJ)⁻¹ at the
+/// optimum. Throws ParseError for a log check_log refuses, InvalidArgument for no logs, a balance log (not
+/// yet supported: its closed loop needs a prediction-error fit) or a prior groups_of refuses, NoSolution when
+/// the fit does not converge.
 Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
                         const IdentifyOptions& options = {});
 

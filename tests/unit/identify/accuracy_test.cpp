@@ -5,16 +5,15 @@
 // - accuracy: each identified group within 2 % of the truth in at least 90 % of the runs (for c,
 //   2 % of max(c, 1 mN m / I_w^kit): a friction near 0 has no relative accuracy);
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
-// 25 runs per robot (200 identifications, about 20-45 s) and the full 200 per robot are disabled
-// tests (run them with --gtest_also_run_disabled_tests): the coverage criterion is NOT met yet (the
-// 1σ intervals cover the truth in 28-44 % of the runs, docs/identification.md "Accuracy and
-// coverage"), so they fail, and stay out of the suite until the fit's remaining model mismatch is found.
+// 25 runs per robot (200 identifications, about 35 s) and the full 200 per robot are disabled
+// tests (run them with --gtest_also_run_disabled_tests): the accuracy is met and alpha's coverage
+// (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
+// (docs/identification.md "Accuracy and coverage"), so they fail and stay out of the suite.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 
 #include "motobalance/identify/identify.hpp"
 #include "simulated_logs.hpp"
@@ -51,12 +50,6 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       ++n;
-      if (std::getenv("PERROBOT"))
-        std::printf("robot %d run %d a %+.4f Ke %+.4f c %+.4f U %+.4f al %+.5f  sig a %.4f Ke %.4f\n",
-                    (int)robot, run, id.groups[0].value / want[0] - 1, id.groups[1].value / want[1] - 1,
-                    (id.groups[2].value - want[2]) / std::max(want[2], c_floor),
-                    id.groups[3].value / want[3] - 1, id.groups[4].value / want[4] - 1,
-                    id.groups[0].sigma / want[0], id.groups[1].sigma / want[1]);
       for (std::size_t k = 0; k < kGroups; ++k) {
         const GroupEstimate& g = id.groups[k];
         Tally& t = tally[k];
