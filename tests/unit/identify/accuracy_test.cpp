@@ -8,7 +8,8 @@
 // 25 runs per robot (200 identifications, about 35 s) and the full 200 per robot are disabled
 // tests (run them with --gtest_also_run_disabled_tests): the accuracy is met and alpha's coverage
 // (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
-// (docs/identification.md "Accuracy and coverage"), so they fail and stay out of the suite.
+// (docs/identification.md "Accuracy and coverage": the delay's jitter, unmodelled, spreads
+// them more than the residuals' covariance says), so they fail and stay out of the suite.
 #include <gtest/gtest.h>
 
 #include <array>
