@@ -5,10 +5,11 @@
 // - accuracy: each identified group within 2 % of the truth in at least 90 % of the runs (for c,
 //   2 % of max(c, 1 mN m / I_w^kit): a friction near 0 has no relative accuracy);
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
-// 25 runs per robot (200 identifications, about 20-45 s) and the full 200 per robot are disabled
-// tests (run them with --gtest_also_run_disabled_tests): the coverage criterion is NOT met yet (the
-// 1σ intervals cover the truth in 28-44 % of the runs, docs/identification.md "Accuracy and
-// coverage"), so they fail, and stay out of the suite until the fit's remaining model mismatch is found.
+// 25 runs per robot (200 identifications, about 35 s) and the full 200 per robot are disabled
+// tests (run them with --gtest_also_run_disabled_tests): the accuracy is met and alpha's coverage
+// (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
+// (docs/identification.md "Accuracy and coverage": the delay's jitter, unmodelled, spreads
+// them more than the residuals' covariance says), so they fail and stay out of the suite.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -87,8 +88,8 @@ void check(const std::array<Tally, kGroups>& tally) {
     EXPECT_GE(coverage, 0.61) << key;
     EXPECT_LE(coverage, 0.75) << key;
   }
-  // The groups no wheel or release log informs stay the prior's.
-  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kGamma)].identified, 0);
+  // The delay no wheel or release log informs stays the prior's (gamma is fitted beside alpha in a
+  // release and identified only when the release determines it to 10 %).
   EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
 }
 
