@@ -312,7 +312,7 @@ class Fit {
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
     if (!residuals(x, r) || !jacobian(x, r, J)) throw NoSolution("identify: the model fails at the estimate");
-    const Eigen::MatrixXd A_inv = (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
+    Eigen::MatrixXd A_inv = (J.transpose() * J).completeOrthogonalDecomposition().pseudoInverse();
     if (!hac) return A_inv;
     const Eigen::Index p = J.cols();
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
@@ -401,16 +401,11 @@ PredictedLog predict_log(const ExperimentLog& log, const plant::RobotSource& pri
                           options.substeps);
 }
 
-Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
-                        const IdentifyOptions& o) {
-  const GroupValues g0 = groups_of(prior);
-  check_inputs(logs, prior, o);
-  std::vector<detail::LogData> data;
-  data.reserve(logs.size());
-  for (const ExperimentLog& log : logs) data.push_back(detail::prepare(log, prior, o));
+namespace {
 
-  Identification out;
-  std::array<std::string, kGroups> reason{};
+// The groups some log informs (free to fit); for the others, why none does.
+std::vector<std::size_t> informed_groups(const std::vector<ExperimentLog>& logs,
+                                         std::array<std::string, kGroups>& reason) {
   std::vector<std::size_t> free;
   bool have_wheel = false, have_release = false;
   for (const ExperimentLog& log : logs) {
@@ -426,133 +421,49 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
       reason[g] = not_informed_reason(static_cast<Group>(g), have_wheel, have_release);
     }
   }
+  return free;
+}
 
-  Fit fit(data, prior, g0, o);
-  Eigen::VectorXd x;
-  Eigen::MatrixXd cov;
-  for (;;) {
-    fit.setup(free);
-    const Eigen::VectorXd start =
-        Eigen::Map<const Eigen::VectorXd>(fit.start().data(), static_cast<Eigen::Index>(fit.start().size()));
-    // The wheel's cost has local minima where a too large friction makes up for a too small back-EMF
-    // (from the kit's c = 0 the fit of a robot with little friction stopped at K_e 11 % low, the
-    // encoder's residual 30 times its quantum: noise-free logs). So the first pass starts from three
-    // frictions (0, 1 and 3 times c's scale) and keeps the best, under the sensor model's weights.
-    std::optional<Eigen::Index> c_index;
-    for (std::size_t i = 0; i < fit.params().size(); ++i)
-      if (fit.params()[i].kind == Param::kGroup && fit.params()[i].group == gi(Group::kC))
-        c_index = static_cast<Eigen::Index>(i);
-    double best = std::numeric_limits<double>::infinity();
-    for (const double c_start : {-1.0, 0.0, 1.0, 3.0}) {  // -1: the prior's own c
-      Eigen::VectorXd xs = start;
-      if (c_start >= 0) {
-        if (!c_index) continue;
-        xs(*c_index) = (c_start * fit.c_scale() - g0[gi(Group::kC)]) / fit.c_scale();
-      }
-      fit.reset_weights();
-      try {
-        out.iterations += fit.minimize(xs);
-      } catch (const NoSolution&) {
-        if (c_start < 0) throw;
-        continue;
-      }
-      const double c = fit.cost(xs);
-      if (c < best) {
-        best = c;
-        x = xs;
-      }
+// The wheel's cost has local minima (below); the fit from several starts, the best kept.
+Eigen::VectorXd best_of_starts(Fit& fit, const Eigen::VectorXd& start, const GroupValues& g0,
+                               int& iterations) {
+  Eigen::VectorXd x = start;
+  // The wheel's cost has local minima where a too large friction makes up for a too small back-EMF
+  // (from the kit's c = 0 the fit of a robot with little friction stopped at K_e 11 % low, the
+  // encoder's residual 30 times its quantum: noise-free logs). So the first pass starts from three
+  // frictions (0, 1 and 3 times c's scale) and keeps the best, under the sensor model's weights.
+  std::optional<Eigen::Index> c_index;
+  for (std::size_t i = 0; i < fit.params().size(); ++i)
+    if (fit.params()[i].kind == Param::kGroup && fit.params()[i].group == gi(Group::kC))
+      c_index = static_cast<Eigen::Index>(i);
+  double best = std::numeric_limits<double>::infinity();
+  for (const double c_start : {-1.0, 0.0, 1.0, 3.0}) {  // -1: the prior's own c
+    Eigen::VectorXd xs = start;
+    if (c_start >= 0) {
+      if (!c_index) continue;
+      xs(*c_index) = (c_start * fit.c_scale() - g0[gi(Group::kC)]) / fit.c_scale();
     }
     fit.reset_weights();
-    fit.reweight(x);
-    out.iterations += fit.minimize(x);
-    cov = fit.covariance(x, o.correlated_residuals);
-    // A group the logs barely determine is kept from the prior, and the rest fitted again without it.
-    std::optional<std::size_t> worst;
-    double worst_rel = o.max_relative_sigma;
-    const GroupValues g = fit.groups(x);
-    for (std::size_t i = 0; i < fit.params().size(); ++i) {
-      const Param& p = fit.params()[i];
-      // gamma stays free however poorly a release determines it: fixed at the prior it biases alpha
-      // (through I_w / J, the share of the wheel's friction torque that turns the frame); free, its
-      // uncertainty goes into alpha's. It is reported from the prior when undetermined (below).
-      if (p.kind != Param::kGroup || p.group == gi(Group::kGamma)) continue;
-      const double sd = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
-      const double rel = p.group == gi(Group::kC) ? sd * p.scale / std::max(g[p.group], fit.c_scale()) : sd;
-      if (!(rel <= worst_rel)) {
-        worst_rel = std::isfinite(rel) ? rel : std::numeric_limits<double>::max();
-        worst = i;
-      }
-    }
-    if (!worst) break;
-    const std::size_t g_out = fit.params()[*worst].group;
-    reason[g_out] = fmt::format(
-        "the logs determine it only to {:.3g} % (more than the {:.3g} % the identification accepts): kept "
-        "from the "
-        "prior",
-        100.0 * worst_rel, 100.0 * o.max_relative_sigma);
-    free.erase(std::find(free.begin(), free.end(), g_out));
-  }
-
-  GroupValues g = fit.groups(x);
-  // gamma's standard deviation: identified only within the same rule as the others.
-  std::optional<double> gamma_sigma;
-  for (std::size_t i = 0; i < fit.params().size(); ++i) {
-    const Param& p = fit.params()[i];
-    if (p.kind != Param::kGroup || p.group != gi(Group::kGamma)) continue;
-    const double sd =
-        std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
-    if (sd <= o.max_relative_sigma) {
-      gamma_sigma = sd * g[gi(Group::kGamma)];
-    } else {
-      reason[gi(Group::kGamma)] = fmt::format(
-          "the release determines it only to {:.3g} % (more than the {:.3g} % the identification accepts): "
-          "fitted beside alpha (it sets the share of the wheel's friction that turns the frame), the "
-          "prior's kept",
-          100.0 * sd, 100.0 * o.max_relative_sigma);
-      g[gi(Group::kGamma)] = g0[gi(Group::kGamma)];
-    }
-  }
-  for (std::size_t k = 0; k < kGroups; ++k) {
-    GroupEstimate e;
-    e.key = group_table()[k].key;
-    e.unit = group_table()[k].unit;
-    e.prior = g0[k];
-    e.value = g[k];
-    e.reason = reason[k];
-    for (const ExperimentLog& log : logs)
-      if (informs(log.kind, static_cast<Group>(k))) e.logs.push_back(log.capture.name);
-    out.groups.push_back(e);
-  }
-  for (std::size_t i = 0; i < fit.params().size(); ++i) {
-    const Param& p = fit.params()[i];
-    const auto ii = static_cast<Eigen::Index>(i);
-    const double sd = std::sqrt(std::max(0.0, cov(ii, ii)));
-    if (p.kind == Param::kGroup) {
-      GroupEstimate& e = out.groups[p.group];
-      if (p.group == gi(Group::kGamma) && !gamma_sigma) continue;
-      e.identified = true;
-      e.sigma = p.group == gi(Group::kC) ? sd * p.scale : sd * e.value;
+    try {
+      iterations += fit.minimize(xs);
+    } catch (const NoSolution&) {
+      if (c_start < 0) throw;
       continue;
     }
-    NuisanceEstimate n;
-    n.log = logs[p.log].capture.name;
-    if (p.kind == Param::kTheta0) {
-      n.key = "theta0";
-      n.unit = "rad";
-    } else if (p.kind == Param::kThetaDot0) {
-      n.key = "theta_dot0";
-      n.unit = "rad/s";
-    } else {
-      n.key = fmt::format("{}_offset", signal_name(p.signal));
-      n.unit = signal_unit(p.signal);
+    const double c = fit.cost(xs);
+    if (c < best) {
+      best = c;
+      x = xs;
     }
-    n.value = x(ii);
-    n.sigma = sd;
-    out.nuisance.push_back(n);
   }
+  return x;
+}
 
-  Eigen::VectorXd r;
-  if (!fit.residuals(x, r)) throw NoSolution("identify: the model fails at the estimate");
+// Each signal's fit: its residuals in its units, their spread against the sensor model's, and the
+// share of the signal's variance the model explains.
+std::vector<SignalFit> signal_fits(const Fit& fit, const std::vector<detail::LogData>& data,
+                                   const std::vector<ExperimentLog>& logs, const Eigen::VectorXd& r) {
+  std::vector<SignalFit> fits;
   std::size_t row = 0;
   for (std::size_t l = 0; l < data.size(); ++l) {
     for (int s = 0; s < kSignals; ++s) {
@@ -582,12 +493,57 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
       f.sigma = std::sqrt(var_res / static_cast<double>(d.n));
       f.variance_explained = var_meas > 0 ? 100.0 * (1.0 - var_res / var_meas) : 0.0;
       row += d.n;
-      out.fits.push_back(std::move(f));
+      fits.push_back(std::move(f));
     }
   }
-  out.cost = r.squaredNorm();
+  return fits;
+}
 
-  out.robot = robot_with_groups(prior, g);
+// The fitted group whose relative standard deviation exceeds `limit` the most, if any.
+std::pair<std::optional<std::size_t>, double> least_determined(const Fit& fit, const Eigen::MatrixXd& cov,
+                                                               const Eigen::VectorXd& x, double limit) {
+  std::optional<std::size_t> worst;
+  double worst_rel = limit;
+  const GroupValues g = fit.groups(x);
+  for (std::size_t i = 0; i < fit.params().size(); ++i) {
+    const Param& p = fit.params()[i];
+    // gamma stays free however poorly a release determines it: fixed at the prior it biases alpha
+    // (through I_w / J, the share of the wheel's friction torque that turns the frame); free, its
+    // uncertainty goes into alpha's. It is reported from the prior when undetermined.
+    if (p.kind != Param::kGroup || p.group == gi(Group::kGamma)) continue;
+    const double sd = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
+    const double rel = p.group == gi(Group::kC) ? sd * p.scale / std::max(g[p.group], fit.c_scale()) : sd;
+    if (!(rel <= worst_rel)) {
+      worst_rel = std::isfinite(rel) ? rel : std::numeric_limits<double>::max();
+      worst = i;
+    }
+  }
+  return {worst, worst_rel};
+}
+
+// A log's nuisance parameter as reported.
+NuisanceEstimate nuisance_of(const Param& p, const std::vector<ExperimentLog>& logs, double value,
+                             double sd) {
+  NuisanceEstimate n;
+  n.log = logs[p.log].capture.name;
+  if (p.kind == Param::kTheta0) {
+    n.key = "theta0";
+    n.unit = "rad";
+  } else if (p.kind == Param::kThetaDot0) {
+    n.key = "theta_dot0";
+    n.unit = "rad/s";
+  } else {
+    n.key = fmt::format("{}_offset", signal_name(p.signal));
+    n.unit = signal_unit(p.signal);
+  }
+  n.value = value;
+  n.sigma = sd;
+  return n;
+}
+
+// The robot file's values beside the prior's, each marked identified when a group it carries is.
+std::vector<ParameterValue> parameter_values(const Identification& out, const plant::RobotSource& prior) {
+  std::vector<ParameterValue> parameters;
   const auto id = [&](Group k) { return out.groups[gi(k)].identified; };
   const bool body = id(Group::kAlpha) || id(Group::kGamma);
   for (const plant::ParameterInfo& info : plant::parameter_table()) {
@@ -596,14 +552,115 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     const std::string key = info.key;
     v.identified = (key == "K_e" && id(Group::kKe)) || (key == "I_w_C" && id(Group::kA)) ||
                    ((key == "m_r" || key == "l_AB" || key == "I_r_B") && body);
-    out.parameters.push_back(v);
+    parameters.push_back(v);
   }
-  out.parameters.push_back({"coulomb_friction", "N m", out.robot.hardware.actuator.coulomb_friction,
-                            prior.hardware.actuator.coulomb_friction, id(Group::kC)});
-  out.parameters.push_back({"driver_current_limit", "A", out.robot.hardware.power.driver_current_limit,
-                            prior.hardware.power.driver_current_limit, id(Group::kU)});
-  out.parameters.push_back({"computation_delay", "s", out.robot.hardware.timing.computation_delay,
-                            prior.hardware.timing.computation_delay, id(Group::kDelay)});
+  parameters.push_back({"coulomb_friction", "N m", out.robot.hardware.actuator.coulomb_friction,
+                        prior.hardware.actuator.coulomb_friction, id(Group::kC)});
+  parameters.push_back({"driver_current_limit", "A", out.robot.hardware.power.driver_current_limit,
+                        prior.hardware.power.driver_current_limit, id(Group::kU)});
+  parameters.push_back({"computation_delay", "s", out.robot.hardware.timing.computation_delay,
+                        prior.hardware.timing.computation_delay, id(Group::kDelay)});
+  return parameters;
+}
+
+// gamma's standard deviation when the logs determine it within o.max_relative_sigma; otherwise
+// none, gamma set back to the prior's and the reason given.
+std::optional<double> gamma_sigma_of(const Fit& fit, const Eigen::MatrixXd& cov, const GroupValues& g0,
+                                     const IdentifyOptions& o, GroupValues& g,
+                                     std::array<std::string, kGroups>& reason) {
+  std::optional<double> gamma_sigma;
+  for (std::size_t i = 0; i < fit.params().size(); ++i) {
+    const Param& p = fit.params()[i];
+    if (p.kind != Param::kGroup || p.group != gi(Group::kGamma)) continue;
+    const double sd =
+        std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
+    if (sd <= o.max_relative_sigma) {
+      gamma_sigma = sd * g[gi(Group::kGamma)];
+    } else {
+      reason[gi(Group::kGamma)] = fmt::format(
+          "the release determines it only to {:.3g} % (more than the {:.3g} % the identification accepts): "
+          "fitted beside alpha (it sets the share of the wheel's friction that turns the frame), the "
+          "prior's kept",
+          100.0 * sd, 100.0 * o.max_relative_sigma);
+      g[gi(Group::kGamma)] = g0[gi(Group::kGamma)];
+    }
+  }
+  return gamma_sigma;
+}
+
+}  // namespace
+
+Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
+                        const IdentifyOptions& o) {
+  const GroupValues g0 = groups_of(prior);
+  check_inputs(logs, prior, o);
+  std::vector<detail::LogData> data;
+  data.reserve(logs.size());
+  for (const ExperimentLog& log : logs) data.push_back(detail::prepare(log, prior, o));
+
+  Identification out;
+  std::array<std::string, kGroups> reason{};
+  std::vector<std::size_t> free = informed_groups(logs, reason);
+
+  Fit fit(data, prior, g0, o);
+  Eigen::VectorXd x;
+  Eigen::MatrixXd cov;
+  for (;;) {
+    fit.setup(free);
+    const Eigen::VectorXd start =
+        Eigen::Map<const Eigen::VectorXd>(fit.start().data(), static_cast<Eigen::Index>(fit.start().size()));
+    x = best_of_starts(fit, start, g0, out.iterations);
+    fit.reset_weights();
+    fit.reweight(x);
+    out.iterations += fit.minimize(x);
+    cov = fit.covariance(x, o.correlated_residuals);
+    // A group the logs barely determine is kept from the prior, and the rest fitted again without it.
+    const auto [worst, worst_rel] = least_determined(fit, cov, x, o.max_relative_sigma);
+    if (!worst) break;
+    const std::size_t g_out = fit.params()[*worst].group;
+    reason[g_out] = fmt::format(
+        "the logs determine it only to {:.3g} % (more than the {:.3g} % the identification accepts): kept "
+        "from the "
+        "prior",
+        100.0 * worst_rel, 100.0 * o.max_relative_sigma);
+    free.erase(std::find(free.begin(), free.end(), g_out));
+  }
+
+  GroupValues g = fit.groups(x);
+  // gamma's standard deviation: identified only within the same rule as the others.
+  const std::optional<double> gamma_sigma = gamma_sigma_of(fit, cov, g0, o, g, reason);
+  for (std::size_t k = 0; k < kGroups; ++k) {
+    GroupEstimate e;
+    e.key = group_table()[k].key;
+    e.unit = group_table()[k].unit;
+    e.prior = g0[k];
+    e.value = g[k];
+    e.reason = reason[k];
+    for (const ExperimentLog& log : logs)
+      if (informs(log.kind, static_cast<Group>(k))) e.logs.push_back(log.capture.name);
+    out.groups.push_back(e);
+  }
+  for (std::size_t i = 0; i < fit.params().size(); ++i) {
+    const Param& p = fit.params()[i];
+    const auto ii = static_cast<Eigen::Index>(i);
+    const double sd = std::sqrt(std::max(0.0, cov(ii, ii)));
+    if (p.kind == Param::kGroup) {
+      GroupEstimate& e = out.groups[p.group];
+      if (p.group == gi(Group::kGamma) && !gamma_sigma) continue;
+      e.identified = true;
+      e.sigma = p.group == gi(Group::kC) ? sd * p.scale : sd * e.value;
+      continue;
+    }
+    out.nuisance.push_back(nuisance_of(p, logs, x(ii), sd));
+  }
+
+  Eigen::VectorXd r;
+  if (!fit.residuals(x, r)) throw NoSolution("identify: the model fails at the estimate");
+  out.fits = signal_fits(fit, data, logs, r);
+  out.cost = r.squaredNorm();
+
+  out.robot = robot_with_groups(prior, g);
+  out.parameters = parameter_values(out, prior);
   return out;
 }
 
