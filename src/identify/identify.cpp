@@ -202,6 +202,25 @@ class Fit {
 
   // The Jacobian of the residuals at x (r the residuals there): forward differences for the groups
   // and initial states, the known column for an offset. False when a perturbed model fails.
+  // Column i of the Jacobian by the difference of step h; false when a log cannot be simulated there.
+  bool difference(std::size_t i, const Eigen::VectorXd& x, const Eigen::VectorXd& r, double h,
+                  Eigen::VectorXd& rp, Eigen::MatrixXd& J) const {
+    const Param& p = params_[i];
+    const auto col = static_cast<Eigen::Index>(i);
+    Eigen::VectorXd xp = x;
+    xp(col) += h;
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      if (!affects(p, l)) continue;
+      if (!residuals(l, xp, rp)) return false;
+      for (int s = 0; s < kSignals; ++s) {
+        if (!uses(data_[l], s)) continue;
+        const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+        const auto n = static_cast<Eigen::Index>(data_[l].n);
+        J.col(col).segment(r0, n) = (rp.segment(r0, n) - r.segment(r0, n)) / h;
+      }
+    }
+    return true;
+  }
   bool jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
     J.setZero(static_cast<Eigen::Index>(rows_), static_cast<Eigen::Index>(params_.size()));
     Eigen::VectorXd rp = r;
@@ -215,18 +234,11 @@ class Fit {
             .setConstant(-weight_[p.log][static_cast<std::size_t>(p.signal)]);
         continue;
       }
-      const double h = p.kind == Param::kGroup ? 1e-6 : 1e-7;
-      Eigen::VectorXd xp = x;
-      xp(col) += h;
-      for (std::size_t l = 0; l < data_.size(); ++l) {
-        if (!affects(p, l)) continue;
-        if (!residuals(l, xp, rp)) return false;
-        for (int s = 0; s < kSignals; ++s) {
-          if (!uses(data_[l], s)) continue;
-          const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
-          const auto n = static_cast<Eigen::Index>(data_[l].n);
-          J.col(col).segment(r0, n) = (rp.segment(r0, n) - r.segment(r0, n)) / h;
-        }
+      // A forward difference; a backward one where the step forward leaves the model's domain (a
+      // robot the groups cannot make, e.g. at the edge of a parameter's rule).
+      if (!difference(i, x, r, p.kind == Param::kGroup ? 1e-6 : 1e-7, rp, J) &&
+          !difference(i, x, r, p.kind == Param::kGroup ? -1e-6 : -1e-7, rp, J)) {
+        return false;
       }
     }
     if (gamma_param_) J(J.rows() - 1, static_cast<Eigen::Index>(*gamma_param_)) = 1.0 / kGammaPriorSigma;
