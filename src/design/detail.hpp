@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "motobalance/core/types.hpp"
+#include "motobalance/design/riccati.hpp"
 
 namespace motobalance::design::detail {
 
@@ -28,6 +29,14 @@ Matrix lyapunov_continuous(const MatrixRef& F, const MatrixRef& C);
 void check_riccati_data(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                         const MatrixRef& N, std::string_view q_name = "Q", std::string_view r_name = "R",
                         std::string_view n_name = "N");
+
+/// The stabilizing solution of the continuous Riccati equation of `care` (A'S + SA − (SB + N) R⁻¹
+/// (B'S + N') + Q = 0, A − BK stable) for a symmetric, nonsingular but possibly indefinite R and a
+/// Q and N of any sign (the H-infinity equations), from the extended Hamiltonian pencil (ordered QZ)
+/// and Newton refinement. No definiteness of S is required (the caller checks what it needs).
+/// Sizes are the caller's to check. Throws NoSolution as care, `what` naming the equation.
+RiccatiResult care_indefinite(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
+                              const MatrixRef& N, std::string_view what);
 
 /// Greedy matching of `achieved` to `desired` (each achieved value used once, desired values
 /// taken in order): the largest |d - a| / |d| (absolute distance where d = 0).

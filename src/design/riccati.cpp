@@ -38,8 +38,16 @@ lapack_logical select_left_half_plane(const double* ar, const double* /*ai*/, co
 Matrix zero_cross(const MatrixRef& B) { return Matrix::Zero(B.rows(), B.cols()); }
 
 // Gains and residuals of the two equations.
+// R^-1 X: by Cholesky for the positive definite R of LQ problems, by LU for the indefinite R of
+// the H-infinity equations (care_indefinite).
+Matrix solve_r(const MatrixRef& R, const Matrix& X) {
+  const Eigen::LLT<Matrix> llt(R);
+  if (llt.info() == Eigen::Success) return llt.solve(X);
+  return R.partialPivLu().solve(X);
+}
+
 Matrix gain_c(const MatrixRef& B, const MatrixRef& R, const MatrixRef& N, const MatrixRef& S) {
-  return R.llt().solve(B.transpose() * S + N.transpose());
+  return solve_r(R, B.transpose() * S + N.transpose());
 }
 Matrix gain_d(const MatrixRef& A, const MatrixRef& B, const MatrixRef& R, const MatrixRef& N,
               const MatrixRef& S) {
@@ -57,7 +65,7 @@ Residual residual_c(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, 
                     const MatrixRef& N, const MatrixRef& S) {
   const Matrix T1 = A.transpose() * S;
   const Matrix SBN = S * B + N;
-  const Matrix T3 = SBN * R.llt().solve(SBN.transpose());
+  const Matrix T3 = SBN * solve_r(R, SBN.transpose());
   Residual r;
   r.res = detail::symmetrize(T1 + T1.transpose() - T3 + Q);
   r.scale = 2.0 * T1.norm() + T3.norm() + Q.norm();
@@ -334,7 +342,7 @@ Matrix refine(Matrix S, ResidualFn residual, StepFn step) {
 }
 
 void require_solution(const RiccatiResult& r, bool discrete, std::string_view what,
-                      const std::string& boundary) {
+                      const std::string& boundary, bool semidefinite = true) {
   for (Eigen::Index i = 0; i < r.closed_loop_poles.size(); ++i) {
     const Complex p = r.closed_loop_poles(i);
     const bool ok = discrete ? std::abs(p) < 1.0 : p.real() < 0.0;
@@ -348,7 +356,7 @@ void require_solution(const RiccatiResult& r, bool discrete, std::string_view wh
   // With [Q N; N' R] >= 0 the stabilizing solution is positive semidefinite; an indefinite
   // candidate with a stable closed loop comes from eigenvalues that rounding put on the wrong side.
   const double snorm = r.S.norm();
-  if (snorm > 0.0) {
+  if (semidefinite && snorm > 0.0) {
     const double lo = Eigen::SelfAdjointEigenSolver<Matrix>(r.S, Eigen::EigenvaluesOnly).eigenvalues()(0);
     if (lo < -kSemidefiniteTol * snorm) {
       throw NoSolution(
@@ -428,13 +436,13 @@ Candidate care_schur(const Scaled& s) {
 // the original equation, refused (require_solution) unless the closed loop is stable.
 RiccatiResult checked_result(const Scaled& s, const Matrix& S, bool discrete, const MatrixRef& A,
                              const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R, const MatrixRef& N,
-                             std::string_view what, const std::string& boundary) {
+                             std::string_view what, const std::string& boundary, bool semidefinite = true) {
   RiccatiResult out;
   out.K = unscale_gain(s, discrete ? gain_d(s.A, s.B, s.R, s.N, S) : gain_c(s.B, s.R, s.N, S));
   out.S = unscale_solution(s, S);
   out.closed_loop_poles = detail::eigenvalues(A - B * out.K);
   out.residual = (discrete ? residual_d(A, B, Q, R, N, out.S) : residual_c(A, B, Q, R, N, out.S)).relative();
-  require_solution(out, discrete, what, boundary);
+  require_solution(out, discrete, what, boundary, semidefinite);
   return out;
 }
 
@@ -499,6 +507,22 @@ double care_residual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q,
 double dare_residual(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R,
                      const MatrixRef& N, const MatrixRef& S) {
   return residual_d(A, B, Q, R, N, S).relative();
+}
+
+RiccatiResult detail::care_indefinite(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q,
+                                      const MatrixRef& R, const MatrixRef& N, std::string_view what) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return RiccatiResult{Matrix(0, 0), Matrix(B.cols(), 0), CVector(0), 0.0};
+  // The extended pencil never inverts R, whatever its inertia; Newton's step is the same Lyapunov
+  // equation of the closed loop (the Fréchet derivative of the Riccati map does not involve R's sign).
+  Candidate c = care_pencil(A, B, Q, R, N);
+  const Scaled& s = c.scaled;
+  const Matrix S = refine(
+      std::move(c.S), [&](const Matrix& X) { return residual_c(s.A, s.B, s.Q, s.R, s.N, X); },
+      [&](const Matrix& X, const Matrix& res) {
+        return detail::lyapunov_continuous(s.A - s.B * gain_c(s.B, s.R, s.N, X), -res);
+      });
+  return checked_result(s, S, false, A, B, Q, R, N, what, c.boundary, false);
 }
 
 RiccatiResult care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& Q, const MatrixRef& R) {

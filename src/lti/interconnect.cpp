@@ -151,4 +151,31 @@ TransferFunction operator-(const TransferFunction& a) { return scale_output(a, -
 TransferFunction operator*(double k, const TransferFunction& a) { return scale_output(a, k); }
 TransferFunction operator*(const TransferFunction& a, double k) { return scale_output(a, k); }
 
+StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index nmeas, Eigen::Index ncon) {
+  require_same_timebase(P.timebase(), K.timebase(), "lft");
+  if (nmeas < 0 || ncon < 0 || nmeas > P.ny() || ncon > P.nu() || K.nu() != nmeas || K.ny() != ncon) {
+    throw DimensionError(fmt::format(
+        "lft: P is {} x {} and K {} x {}, which does not fit nmeas = {} measurements and ncon = {} controls",
+        P.ny(), P.nu(), K.ny(), K.nu(), nmeas, ncon));
+  }
+  const Eigen::Index n = P.nx(), nk = K.nx(), m1 = P.nu() - ncon, p1 = P.ny() - nmeas;
+  const Matrix B1 = P.B().leftCols(m1), B2 = P.B().rightCols(ncon);
+  const Matrix C1 = P.C().topRows(p1), C2 = P.C().bottomRows(nmeas);
+  const Matrix D11 = P.D().topLeftCorner(p1, m1), D12 = P.D().topRightCorner(p1, ncon);
+  const Matrix D21 = P.D().bottomLeftCorner(nmeas, m1), D22 = P.D().bottomRightCorner(nmeas, ncon);
+  // u = M (C_K x_K + D_K (C2 x + D21 w)), M = (I − D_K D22)⁻¹; y = C2 x + D21 w + D22 u.
+  const Matrix W = Matrix::Identity(ncon, ncon) - K.D() * D22;
+  const Eigen::FullPivLU<Matrix> lu(W);
+  if (ncon > 0 && !lu.isInvertible())
+    throw NoSolution("lft: I - D_K D22 is singular: the loop is not well posed");
+  const Matrix M = ncon > 0 ? Matrix(lu.inverse()) : Matrix(0, 0);
+  const Matrix N = Matrix::Identity(nmeas, nmeas) + D22 * M * K.D();  // y's share of y itself
+  Matrix A(n + nk, n + nk), B(n + nk, m1), C(p1, n + nk);
+  A << P.A() + B2 * M * K.D() * C2, B2 * M * K.C(), K.B() * N * C2, K.A() + K.B() * D22 * M * K.C();
+  B << B1 + B2 * M * K.D() * D21, K.B() * N * D21;
+  C << C1 + D12 * M * K.D() * C2, D12 * M * K.C();
+  const Matrix D = D11 + D12 * M * K.D() * D21;
+  return StateSpace(A, B, C, D, P.timebase());
+}
+
 }  // namespace motobalance::lti

@@ -13,4 +13,5 @@ design_reference ();
 response_reference ();
 generic_reference ();
 zeros_reference ();
+hinf_reference ();
 printf ("make_all: done\n");

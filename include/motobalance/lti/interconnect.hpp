@@ -25,6 +25,14 @@ StateSpace feedback(const StateSpace& g, const StateSpace& h, int sign = -1);
 /// InvalidArgument for a non-finite k or a bad sign, NoSolution as feedback above.
 StateSpace feedback(const StateSpace& g, double k, int sign = -1);
 
+/// The lower linear fractional transformation F_l(P, K), MATLAB's lft(P, K): P's last `nmeas`
+/// outputs y drive K, whose outputs are P's last `ncon` inputs u = K y (positive feedback, as
+/// hinfsyn's controllers are defined); the result maps P's other inputs w to its other outputs z.
+/// States [x_P; x_K]. Throws DimensionError when K is not ncon x nmeas or the partition does not
+/// fit P, NoSolution when I − D_K D22 is singular (the loop is not well posed), TimebaseError on
+/// mixed timebases.
+StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index nmeas, Eigen::Index ncon);
+
 /// The same operations on SISO transfer functions (polynomial arithmetic; no cancellation).
 /// feedback throws NoSolution when 1 - sign G H is identically zero.
 TransferFunction series(const TransferFunction& g1, const TransferFunction& g2);
