@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -57,6 +58,12 @@ struct Param {
 // the release barely determines near the prior (robots within ±20 % per parameter give gamma
 // within about ±35 %) while its uncertainty still enters alpha's.
 constexpr double kGammaPriorSigma = 0.3;
+
+// The Newey-West estimate's lags, ticks: the quantization's memory (a signal moving slowly stays in
+// a quantum for a few ticks). On the simulated logs of docs/identification.md, 10 ticks with the
+// jitter's share modelled gave 1σ coverages of 65-69 %; a window of n/10 ticks counted much of the
+// jitter's slow response twice (72-79 %).
+constexpr long kNeweyWestLags = 10;
 
 class Fit {
  public:
@@ -142,7 +149,8 @@ class Fit {
   }
 
   // The predicted outputs of log l at x (nullopt: no robot has these groups).
-  std::optional<PredictedLog> predict(std::size_t l, const Eigen::VectorXd& x) const {
+  std::optional<PredictedLog> predict(std::size_t l, const Eigen::VectorXd& x,
+                                      std::optional<detail::DelayShift> shift = std::nullopt) const {
     double th0 = 0, thd0 = 0;
     for (std::size_t i = 0; i < params_.size(); ++i) {
       if (params_[i].log != l) continue;
@@ -152,7 +160,7 @@ class Fit {
     try {
       const GroupValues g = groups(x);
       const plant::RobotSource robot = robot_with_groups(prior_, g);
-      return detail::simulate(data_[l], robot, g[gi(Group::kDelay)], th0, thd0, o_.substeps);
+      return detail::simulate(data_[l], robot, g[gi(Group::kDelay)], th0, thd0, o_.substeps, shift);
     } catch (const InvalidArgument&) {
       return std::nullopt;
     }
@@ -313,13 +321,57 @@ class Fit {
   }
   double weight(std::size_t l, int s) const { return weight_[l][static_cast<std::size_t>(s)]; }
 
+  // The scores' covariance that the delay's jitter adds: tick k's command applied δ_k late, δ_k
+  // uniform over the prior's computation_jitter j (variance j²/12, independent from tick to tick),
+  // moves the weighted residuals by s_k δ_k, s_k their sensitivity to that tick's instant (a
+  // difference of the model; only ticks whose command changes have one). The scores then move by
+  // Jᵀ s_k δ_k: S_jit = j²/12 Σ_k (Jᵀ s_k)(Jᵀ s_k)ᵀ. The residuals' Newey-West estimate misses it:
+  // each late step persists in φ for the wheel's time constant, far beyond its lags.
+  Eigen::MatrixXd jitter_scores(const Eigen::VectorXd& x, const Eigen::MatrixXd& J) const {
+    const Eigen::Index p = J.cols();
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
+    const double j = prior_.hardware.timing.computation_jitter;
+    const double delay = groups(x)[gi(Group::kDelay)];
+    const double ts = prior_.hardware.timing.ts;
+    // A forward difference (backward where the tick's end is too near): the instant enters smoothly.
+    const double h = ts - delay >= 0.5 * j ? 0.5 * j : -std::min(0.5 * j, delay);
+    if (!(j > 0) || h == 0) return S;
+    for (std::size_t l = 0; l < data_.size(); ++l) {
+      const detail::LogData& d = data_[l];
+      const std::optional<PredictedLog> base = predict(l, x);
+      for (std::size_t k = 0; k < d.n; ++k) {
+        if (d.u[k] == (k == 0 ? 0.0 : d.u[k - 1])) continue;
+        const std::optional<PredictedLog> up = predict(l, x, detail::DelayShift{k, h});
+        if (!base || !up)
+          throw NoSolution("identify: the model fails at the estimate with a shifted command");
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+        for (int s = 0; s < kSignals; ++s) {
+          if (!uses(d, s)) continue;
+          const std::vector<double>& a = s == 0 ? up->theta : s == 1 ? up->theta_dot : up->phi;
+          const std::vector<double>& b = s == 0 ? base->theta : s == 1 ? base->theta_dot : base->phi;
+          const double w = weight_[l][static_cast<std::size_t>(s)];
+          const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+          // Only the ticks after k move.
+          for (std::size_t i = k + 1; i < d.n; ++i) {
+            const double sens = -w * (a[i] - b[i]) / h;
+            g += J.row(r0 + static_cast<Eigen::Index>(i)).transpose() * sens;
+          }
+        }
+        S += (j * j / 12.0) * g * g.transpose();
+      }
+    }
+    return S;
+  }
+
   // The covariance of x at x. With white residuals it would be (JᵀJ)⁻¹ (the weights make each
   // signal's residual of unit variance); but the residuals are not white: the encoder's and the
   // IMU's quantization errors stay alike from tick to tick while a signal moves slowly, and the
   // delay's jitter is filtered by the plant. So the middle of the sandwich A⁻¹ S A⁻¹ (A = JᵀJ) is
-  // the Newey-West estimate S of the score's covariance (Newey & West, Econometrica 55(3), 1987),
-  // the scores g_t = J_tᵀ r_t correlated within each signal of each log up to `lags` ticks with
-  // Bartlett weights 1 − l/(L+1). With `hac` false: (JᵀJ)⁻¹ alone.
+  // the Newey-West estimate of the scores' covariance (Newey & West, Econometrica 55(3), 1987), the
+  // scores g_t = J_tᵀ r_t correlated within each signal of each log up to kNeweyWestLags ticks with
+  // Bartlett weights 1 − l/(L+1) (the quantization's short memory), plus the jitter's share
+  // jitter_scores(), modelled rather than estimated (its memory is seconds long). With `hac` false:
+  // (JᵀJ)⁻¹ alone.
   Eigen::MatrixXd covariance(const Eigen::VectorXd& x, bool hac) const {
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
@@ -336,7 +388,7 @@ class Fit {
         // The scores of the block, one column per tick.
         const Eigen::MatrixXd G = J.middleRows(r0, n).transpose() * r.segment(r0, n).asDiagonal();
         S += G * G.transpose();
-        const Eigen::Index lags = std::min<Eigen::Index>(n - 1, std::max<Eigen::Index>(10, n / 10));
+        const Eigen::Index lags = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(kNeweyWestLags));
         for (Eigen::Index lag = 1; lag <= lags; ++lag) {
           const double w = 1.0 - static_cast<double>(lag) / static_cast<double>(lags + 1);
           const Eigen::MatrixXd C = G.rightCols(n - lag) * G.leftCols(n - lag).transpose();
@@ -344,6 +396,7 @@ class Fit {
         }
       }
     }
+    if (o_.jitter_covariance) S += jitter_scores(x, J);
     // The prior's information enters as it is (its row is not a residual of the logs).
     if (gamma_param_) {
       const auto gi_ = static_cast<Eigen::Index>(*gamma_param_);

@@ -47,7 +47,7 @@ LogData prepare(const ExperimentLog& log, const plant::RobotSource& prior, const
 }
 
 PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double delay, double theta0,
-                      double theta_dot0, int substeps) {
+                      double theta_dot0, int substeps, std::optional<DelayShift> shift) {
   const plant::Motorcycle m(*robot.robot);
   const double ts = robot.hardware.timing.ts;
   // The drive's "shutdown" mode is fitted as "limit": both cap the current at the same threshold.
@@ -82,7 +82,7 @@ PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double 
     out.phi[k] = x.phi;
     const double t_k = static_cast<double>(k) * ts;
     const double t_end = t_k + ts;
-    const double t_switch = t_k + delay;
+    const double t_switch = t_k + delay + (shift && shift->tick == k ? shift->by : 0.0);
     double t = t_k;
     while (t < t_end - eps) {
       const double r = static_cast<double>(j) * period - age;

@@ -2,6 +2,7 @@
 // driven by the logged commands, sampled as the firmware reads its sensors.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "motobalance/identify/experiment_log.hpp"
@@ -27,8 +28,13 @@ LogData prepare(const ExperimentLog& log, const plant::RobotSource& prior, const
 
 /// The IMU's and the encoder's outputs predicted at each used sample for the robot `robot` (the
 /// prior with some groups: robot_with_groups), the delay `delay` of the command within the tick and
-/// a release's initial lean and rate.
+/// a release's initial lean and rate. `shift`, when given, moves one tick's command instant: tick
+/// `shift->tick` applies its command at `delay + shift->by` (the sensitivity to the delay's jitter).
+struct DelayShift {
+  std::size_t tick = 0;
+  double by = 0;  ///< s
+};
 PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double delay, double theta0,
-                      double theta_dot0, int substeps);
+                      double theta_dot0, int substeps, std::optional<DelayShift> shift = std::nullopt);
 
 }  // namespace motobalance::identify::detail

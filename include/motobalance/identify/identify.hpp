@@ -21,10 +21,14 @@ namespace motobalance::identify {
 ///   by these logs and kept from the prior (the fit is then run again without it);
 /// - `catch_angle` (rad): a release log is used up to the first sample whose lean reaches it;
 /// - `correlated_residuals`: the covariance allows for residuals correlated from tick to tick (the
-///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white.
+///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white;
+/// - `jitter_covariance`: with correlated_residuals, the sandwich's middle also holds the scores'
+///   spread that the prior's computation_jitter causes (each command change's instant moved by the
+///   jitter, through the model's sensitivity to it).
 struct IdentifyOptions {
   int substeps = 10;
   bool correlated_residuals = true;
+  bool jitter_covariance = true;
   int max_iterations = 40;
   double max_relative_sigma = 0.1;
   double catch_angle = 10.0 * 0.017453292519943295;
@@ -84,10 +88,10 @@ struct Identification {
 /// command's delay on within the tick; a wheel log with the frame held (θ = θ̇ = 0, I_w ω̇ = T); the IMU read
 /// as its latest output (refreshed every imu_period, imu_output_age old) plus an offset, the encoder's angle
 /// plus an origin. Residuals are weighted per signal by the sensor's noise (white noise and quantization
-/// Δ²/12), then by the residuals' own standard deviation in a second pass; the covariance is (JᵀWJ)⁻¹ at the
-/// optimum. Throws ParseError for a log check_log refuses, InvalidArgument for no logs, a balance log (not
-/// yet supported: its closed loop needs a prediction-error fit) or a prior groups_of refuses, NoSolution when
-/// the fit does not converge.
+/// Δ²/12), then by the residuals' own standard deviation in a second pass; the covariance at the optimum is
+/// the sandwich of IdentifyOptions::correlated_residuals and jitter_covariance. Throws ParseError for a log
+/// check_log refuses, InvalidArgument for no logs, a balance log (not yet supported: its closed loop needs a
+/// prediction-error fit) or a prior groups_of refuses, NoSolution when the fit does not converge.
 Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
                         const IdentifyOptions& options = {});
 

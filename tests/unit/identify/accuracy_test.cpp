@@ -5,11 +5,8 @@
 // - accuracy: each identified group within 2 % of the truth in at least 90 % of the runs (for c,
 //   2 % of max(c, 1 mN m / I_w^kit): a friction near 0 has no relative accuracy);
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
-// 25 runs per robot (200 identifications, about 35 s) and the full 200 per robot are disabled
-// tests (run them with --gtest_also_run_disabled_tests): the accuracy is met and alpha's coverage
-// (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
-// (docs/identification.md "Accuracy and coverage": the delay's jitter, unmodelled, spreads
-// them more than the residuals' covariance says), so they fail and stay out of the suite.
+// 25 runs per robot (200 identifications) run in the suite; 200 per robot (1600) is a disabled test
+// (--gtest_also_run_disabled_tests; several minutes).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -93,9 +90,22 @@ void check(const std::array<Tally, kGroups>& tally) {
   EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
 }
 
-TEST(IdentifyAccuracy, DISABLED_EightRobotsReducedCount) { check(run_robots(25)); }
+TEST(IdentifyAccuracy, EightRobots200Runs) { check(run_robots(25)); }
 
 TEST(IdentifyAccuracy, DISABLED_EightRobotsFullCount) { check(run_robots(200)); }
+
+// Without the jitter's share in the covariance the wheel's groups' intervals are far too short: the
+// late and early command changes' slow effect on φ is what spreads their estimates.
+TEST(IdentifyAccuracy, WithoutTheJitterShareTheWheelUndercovers) {
+  IdentifyOptions o;
+  o.jitter_covariance = false;
+  const std::array<Tally, kGroups> t = run_robots(3, o);
+  for (const Group g : {Group::kA, Group::kKe, Group::kU}) {
+    const Tally& k = t[static_cast<std::size_t>(g)];
+    EXPECT_LT(static_cast<double>(k.covered) / k.identified, 0.55)
+        << group_table()[static_cast<std::size_t>(g)].key;
+  }
+}
 
 // The coverage with the covariance of white residuals, (JᵀWJ)⁻¹: far below 68 % (the residuals are
 // correlated from tick to tick), which is why identify() uses the Newey-West sandwich.
