@@ -149,7 +149,7 @@ Level conditions(const Normalized& q, double gamma) {
   C << q.C1, q.C2;
   D1.leftCols(k.m1) = q.D11;
   D1.rightCols(k.m2) << Matrix::Zero(k.p1 - k.m2, k.m2), Matrix::Identity(k.m2, k.m2);  // D12 = [0; I]
-  Dd << q.D11, Matrix::Zero(k.p2, k.m1 - k.p2), Matrix::Identity(k.p2, k.p2);  // D21 = [0 I]
+  Dd << q.D11, Matrix::Zero(k.p2, k.m1 - k.p2), Matrix::Identity(k.p2, k.p2);           // D21 = [0 I]
   Matrix R = D1.transpose() * D1;
   R.topLeftCorner(k.m1, k.m1) -= gamma * gamma * Matrix::Identity(k.m1, k.m1);
   Matrix Rt = Dd * Dd.transpose();
@@ -295,6 +295,7 @@ HinfsynResult hinfsyn_at(const lti::StateSpace& P, Eigen::Index nmeas, Eigen::In
   std::optional<HinfsynResult> r = try_level(pr, gamma, why);
   if (!r) throw NoSolution("hinfsyn: no controller at this level: " + why);
   r->gamma_lower = parrott_bound(pr.q);
+  r->gamma_upper = gamma;
   r->iterations = 1;
   return *std::move(r);
 }
@@ -308,17 +309,22 @@ HinfsynResult hinfsyn(const lti::StateSpace& P, Eigen::Index nmeas, Eigen::Index
                     options.tolerance, options.gamma_max));
   }
   const Problem pr = problem_of(P, nmeas, ncon);
-  double lo = parrott_bound(pr.q);
   int tried = 0;
   std::string why;
-  // An upper level: up from the bound (or 1) by factors of 4.
-  std::optional<HinfsynResult> best;
+  const auto feasible = [&](double gamma) {
+    ++tried;
+    const Level v = conditions(pr.q, gamma);
+    why = v.failed;
+    return v.failed.empty();
+  };
+  // The optimum's bracket on the four conditions, which decide existence: up from the bound (or
+  // 1) by factors of 4 to a feasible level, down by factors of 4 while there is no lower bound,
+  // then geometric bisection (arithmetic while the lower end is 0).
+  double lo = parrott_bound(pr.q);
   double hi = lo > 0.0 ? 2.0 * lo : 1.0;
   for (;;) {
     hi = std::min(hi, options.gamma_max);
-    ++tried;
-    best = try_level(pr, hi, why);
-    if (best) break;
+    if (feasible(hi)) break;
     if (hi >= options.gamma_max) {
       throw NoSolution(fmt::format("hinfsyn: no level up to gamma_max = {:.6g} meets the conditions: {}",
                                    options.gamma_max, why));
@@ -326,32 +332,35 @@ HinfsynResult hinfsyn(const lti::StateSpace& P, Eigen::Index nmeas, Eigen::Index
     lo = std::max(lo, hi);
     hi *= 4.0;
   }
-  // Without a positive bound below, down by factors of 4 until a level fails.
   for (int down = 0; lo == 0.0 && down < 60; ++down) {
-    ++tried;
-    std::optional<HinfsynResult> r = try_level(pr, hi / 4.0, why);
-    if (!r) {
+    if (!feasible(hi / 4.0)) {
       lo = hi / 4.0;
       break;
     }
     hi /= 4.0;
-    best = std::move(r);
   }
-  // Geometric bisection of [lo, hi] (arithmetic while lo is 0).
   while (hi - lo > options.tolerance * hi) {
     const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
-    ++tried;
-    std::optional<HinfsynResult> r = try_level(pr, mid, why);
-    if (r) {
-      hi = mid;
-      best = std::move(r);
-    } else {
-      lo = mid;
-    }
+    (feasible(mid) ? hi : lo) = mid;
   }
-  best->gamma_lower = lo;
-  best->iterations = tried;
-  return *std::move(best);
+  // The controller: the central one at the bracket's top, its loop checked; where rounding leaves
+  // that loop a little above the level (close to the optimum the central controller is badly
+  // conditioned), the level is raised by 1e-6, 4e-6, ... of it until the loop meets it.
+  for (int k = 0; k <= 10; ++k) {
+    const double gamma = hi * (1.0 + (k == 0 ? 0.0 : 1e-6 * std::pow(4.0, k - 1)));
+    ++tried;
+    std::optional<HinfsynResult> r = try_level(pr, gamma, why);
+    if (!r) continue;
+    r->gamma_lower = lo;
+    r->gamma_upper = hi;
+    r->iterations = tried;
+    return *std::move(r);
+  }
+  throw NoSolution(
+      fmt::format("hinfsyn: the conditions hold at gamma = {:.9g}, but no central controller up to 26 % "
+                  "above it has a loop "
+                  "that meets its level: {}",
+                  hi, why));
 }
 
 lti::StateSpace augw(const lti::StateSpace& G, const std::optional<lti::StateSpace>& W1,
@@ -402,6 +411,18 @@ lti::StateSpace augw(const lti::StateSpace& G, const std::optional<lti::StateSpa
   D.block(q1 + q2 + q3, 0, ny, ny).setIdentity();
   D.block(q1 + q2 + q3, ny, ny, nu) = -G.D();
   return lti::StateSpace(A, B, C, D, G.timebase());
+}
+
+lti::StateSpace makeweight(double dc, double wc, double hf) {
+  const bool finite = std::isfinite(dc) && std::isfinite(wc) && std::isfinite(hf);
+  if (!(finite && dc > 0 && wc > 0 && hf > 0 && ((dc > 1 && hf < 1) || (dc < 1 && hf > 1)))) {
+    throw InvalidArgument(fmt::format(
+        "makeweight: dc = {}, wc = {}, hf = {}: each must be finite and > 0, with dc > 1 > hf or dc < 1 < hf",
+        dc, wc, hf));
+  }
+  const double b = wc * std::sqrt((1 - hf * hf) / (dc * dc - 1));
+  return lti::StateSpace(Matrix::Constant(1, 1, -b), Matrix::Constant(1, 1, 1.0),
+                         Matrix::Constant(1, 1, b * (dc - hf)), Matrix::Constant(1, 1, hf));
 }
 
 HinfsynResult mixsyn(const lti::StateSpace& G, const std::optional<lti::StateSpace>& W1,

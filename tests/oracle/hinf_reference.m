@@ -20,7 +20,7 @@ function hinf_reference ()
     D11 = 0.3 * randn (2, 2);
     plants{end+1} = tito (sprintf ("c%d_d11", n), A, B1, B2, C1, C2, D11, [0.1; 1], [0.2, 1], 0.1, 0);
   endfor
-  for n = [2, 4, 8]
+  for n = [2, 4, 8, 12, 20]
     randn ("state", 200 + n);
     [A, B1, B2, C1, C2] = random_plant (n);
     sysc = ss (A, [B1, B2], [C1; C2], zeros (3, 3));

@@ -36,6 +36,7 @@ SCHEMAS = {
     "motobalance.run/1": "run.schema.json",
     "motobalance.telemetry/1": "telemetry.schema.json",
     "motobalance.identify/1": "identify.schema.json",
+    "motobalance.hinfsyn/1": "hinfsyn.schema.json",
 }
 
 # Marks a key to remove in the negative checks.
@@ -56,6 +57,8 @@ PRINTED = [
     ("design-place-ts", "design place --poles -9.835,-9.816,-0.6475 --robot robots/thesis-printed.toml "
      "--ts 0.01 --json", "motobalance.design/1"),
     ("design-lqr", "design lqr --Q 1,1,1 --R 0.01 --json", "motobalance.design/1"),
+    ("design-hinfsyn", "design hinfsyn --plant tests/schemas/hinf_plant.toml --json", "motobalance.hinfsyn/1"),
+    ("design-mixsyn", "design mixsyn --w1 0.5,20,2 --w2 0.05 --json", "motobalance.hinfsyn/1"),
     ("design-lqr-bryson-ts", "design lqr --bryson-x-max 0.1,2,300 --bryson-u-max 12 --ts 0.01 --json",
      "motobalance.design/1"),
     ("design-observer-given", f"design observer --K {K_LQR1} --factor 10 --json", "motobalance.design/1"),

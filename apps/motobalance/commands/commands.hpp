@@ -48,6 +48,8 @@ void add_model_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 /// `motobalance design <pid|place|lqr|observer|kalman|lqg>`: one design on a robot.
 void add_design_command(CLI::App& app);
+/// `motobalance design hinfsyn` and `design mixsyn` (added to the design command).
+void add_hinf_commands(CLI::App* design);
 /// `motobalance simulate`: the closed-loop response of a given state feedback or PID.
 void add_simulate_command(CLI::App& app);
 /// `motobalance verdict`: every design of a study on the simulated robot.

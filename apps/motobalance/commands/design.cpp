@@ -193,7 +193,9 @@ void add_design_command(CLI::App& app) {
   cmd->require_subcommand(1);
   const std::string robot = "--robot robots/thesis-printed.toml";
   cmd->footer(
-      "Kinds: pid, place, lqr, observer, kalman, lqg ('motobalance design <kind> --help' for each).\n"
+      "Kinds: pid, place, lqr, observer, kalman, lqg, hinfsyn, mixsyn ('motobalance design <kind> --help' "
+      "for "
+      "each).\n"
       "Examples:\n"
       "  motobalance design lqr --Q 1,1,1 --R 0.01\n"
       "  motobalance design place --poles -9.67+0.14i,-9.67-0.14i,-350 --json > place.json");
@@ -232,6 +234,7 @@ void add_design_command(CLI::App& app) {
        "      --e0 0.1,0.1,0.1 --csv lqg.csv\n",
        true, add_lqg_options, design(lqg_spec)}};
   for (const Subcommand& k : kinds) add_kind(cmd, k);
+  add_hinf_commands(cmd);
 }
 
 }  // namespace motobalance::cli

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "motobalance/analysis/norms.hpp"
@@ -33,8 +34,10 @@ void expect_valid(const HinfsynResult& r, double tolerance, const std::string& w
   EXPECT_TRUE(stable(r.closed_loop)) << what;
   EXPECT_LE(r.closed_loop_norm, r.gamma * (1 + 1e-8)) << what;
   EXPECT_NEAR(analysis::hinfnorm(r.closed_loop).value, r.closed_loop_norm, 1e-8 * r.gamma) << what;
-  EXPECT_LE(r.gamma - r.gamma_lower, tolerance * r.gamma) << what;
-  EXPECT_LE(r.gamma_lower, r.gamma) << what;
+  EXPECT_LE(r.gamma_upper - r.gamma_lower, tolerance * r.gamma_upper) << what;
+  EXPECT_LE(r.gamma_lower, r.gamma_upper) << what;
+  EXPECT_GE(r.gamma, r.gamma_upper) << what;
+  EXPECT_LE(r.gamma, r.gamma_upper * 1.3) << what;
 }
 
 // ẋ = a x + w1 + b2 u, z = [c1 x; u], y = c2 x + w2: normalized and orthogonal, so the two Riccati
@@ -58,7 +61,7 @@ TEST(Hinfsyn, ScalarPlantReachesTheClosedFormOptimum) {
   for (int i = 0; i < 200; ++i) (excess(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
   const HinfsynResult r = hinfsyn(StateSpace(A, B, C, D), 1, 1);
   expect_valid(r, 1e-6, "scalar");
-  EXPECT_NEAR(r.gamma, hi, 1e-6 * hi);
+  EXPECT_NEAR(r.gamma_upper, hi, 1e-6 * hi);
   EXPECT_LE(r.gamma_lower, hi * (1 + 1e-12));
 }
 
@@ -68,7 +71,7 @@ TEST(Hinfsyn, StaticPlantReachesParrottsBound) {
   Matrix D(3, 3);
   D << 1, 2, 0, 3, 4, 1, 0, 1, 0;
   const HinfsynResult r = hinfsyn(StateSpace(Matrix(0, 0), Matrix(0, 3), Matrix(3, 0), D), 1, 1);
-  EXPECT_NEAR(r.gamma, std::sqrt(10.0), 1e-6 * std::sqrt(10.0));
+  EXPECT_NEAR(r.gamma_upper, std::sqrt(10.0), 1e-6 * std::sqrt(10.0));
   EXPECT_LE(r.closed_loop_norm, r.gamma * (1 + 1e-12));
   EXPECT_GE(r.closed_loop_norm, std::sqrt(10.0) * (1 - 1e-12));
 }
@@ -91,11 +94,15 @@ TEST(Hinfsyn, AgreesWithOctaveWhereOctavesLoopIsStable) {
                        testing::matrix_of(p["D"]), lti::Timebase(ts));
     const HinfsynResult r = hinfsyn(P, 1, 1);
     expect_valid(r, 1e-6, name);
+    std::printf("%-8s bracket [%.12g, %.12g], controller at %.3g above it, Octave %.12g (%s)\n", name.c_str(),
+                r.gamma_lower, r.gamma_upper, r.gamma / r.gamma_upper - 1,
+                p["closed_loop_norm_octave"].get<double>(),
+                p["closed_loop_stable_octave"].get<bool>() ? "stable" : "unstable");
     if (!p["closed_loop_stable_octave"].get<bool>()) continue;
     ++compared;
     const double octave = p["closed_loop_norm_octave"];
     EXPECT_GE(octave, r.gamma_lower * (1 - 1e-9)) << name;
-    EXPECT_LE(r.gamma, octave * (1 + 1e-6)) << name;
+    EXPECT_LE(r.gamma_upper, octave * (1 + 1e-6)) << name;
   }
   EXPECT_GE(compared, 5);
 }
@@ -187,6 +194,17 @@ TEST(Mixsyn, TheWeightedSensitivitiesHaveTheReportedNorm) {
     return StateSpace(A, B, C, Dc);
   }();
   EXPECT_NEAR(analysis::hinfnorm(stacked).value, r.closed_loop_norm, 1e-7 * r.closed_loop_norm);
+}
+
+TEST(Makeweight, GainsAtZeroCrossoverAndInfinity) {
+  const StateSpace W = makeweight(100, 3, 0.1);
+  EXPECT_NEAR(analysis::sigma_max(W, 0.0), 100, 1e-10);
+  EXPECT_NEAR(analysis::sigma_max(W, 3.0), 1, 1e-12);
+  EXPECT_NEAR(analysis::sigma_max(W, 1e12), 0.1, 1e-9);
+  const StateSpace V = makeweight(0.5, 20, 2);
+  EXPECT_NEAR(analysis::sigma_max(V, 20.0), 1, 1e-12);
+  EXPECT_THROW(makeweight(2, 1, 3), InvalidArgument);
+  EXPECT_THROW(makeweight(2, -1, 0.5), InvalidArgument);
 }
 
 TEST(Augw, SizesAndErrors) {
