@@ -134,6 +134,42 @@ bool semidefinite(const Matrix& S) {
   return lo >= -1e-10 * std::max(1.0, S.norm());
 }
 
+// One of the two H∞ Riccati equations, A'S + SA − (SB + N) R⁻¹ (B'S + N') + Q = 0 with
+// R = DᵀD − diag(γ²I_scaled, 0): its stabilizing solution S ≥ 0 and gain R⁻¹(B'S + N'), or nullopt
+// with `failed` naming the condition. The first `scaled` inputs are scaled by 1/γ (T = diag(I/γ, I)),
+// which brings R to unit scale and leaves S as it is (the gain is T times the scaled one's).
+struct Riccati {
+  Matrix S, gain;
+};
+struct Condition {
+  int number;
+  const char* name;
+};
+std::optional<Riccati> riccati(const Matrix& A, const Matrix& B, const Matrix& Q, const Matrix& D,
+                               const Matrix& N, Index scaled, double gamma, Condition c,
+                               std::string& failed) {
+  Matrix R = D.transpose() * D;
+  R.topLeftCorner(scaled, scaled) -= gamma * gamma * Matrix::Identity(scaled, scaled);
+  Vector t = Vector::Ones(B.cols());
+  t.head(scaled).setConstant(1.0 / gamma);
+  const auto T = t.asDiagonal();
+  try {
+    const RiccatiResult r =
+        detail::care_indefinite(A, B * T, Q, T * R * T, N * T, fmt::format("hinfsyn {}", c.name));
+    if (!semidefinite(r.S)) {
+      failed = fmt::format("condition {}: {} is not positive semidefinite at gamma = {:.9g}", c.number,
+                           c.name, gamma);
+      return std::nullopt;
+    }
+    return Riccati{r.S, T * r.K};
+  } catch (const NoSolution& e) {
+    failed = fmt::format(
+        "condition {}: the {} Riccati equation has no stabilizing solution at gamma = {:.9g} ({})", c.number,
+        c.name, gamma, e.what());
+    return std::nullopt;
+  }
+}
+
 Level conditions(const Normalized& q, double gamma) {
   const Partition& k = q.k;
   Level v;
@@ -145,54 +181,23 @@ Level conditions(const Normalized& q, double gamma) {
     return v;
   }
   Matrix B(k.n, k.m1 + k.m2), C(k.p1 + k.p2, k.n), D1(k.p1, k.m1 + k.m2), Dd(k.p1 + k.p2, k.m1);
+  // D1• = [D11 D12] and D•1 = [D11; D21] of the normalized plant.
   B << q.B1, q.B2;
   C << q.C1, q.C2;
   D1.leftCols(k.m1) = q.D11;
   D1.rightCols(k.m2) << Matrix::Zero(k.p1 - k.m2, k.m2), Matrix::Identity(k.m2, k.m2);  // D12 = [0; I]
   Dd << q.D11, Matrix::Zero(k.p2, k.m1 - k.p2), Matrix::Identity(k.p2, k.p2);           // D21 = [0 I]
-  Matrix R = D1.transpose() * D1;
-  R.topLeftCorner(k.m1, k.m1) -= gamma * gamma * Matrix::Identity(k.m1, k.m1);
-  Matrix Rt = Dd * Dd.transpose();
-  Rt.topLeftCorner(k.p1, k.p1) -= gamma * gamma * Matrix::Identity(k.p1, k.p1);
-  // The disturbances' inputs scaled by 1/γ (T = diag(I/γ, I)), which brings R to unit scale and
-  // leaves X as it is (the gain is T times the scaled one's).
-  Vector t = Vector::Ones(k.m1 + k.m2);
-  t.head(k.m1).setConstant(1.0 / gamma);
-  const auto T = t.asDiagonal();
-  try {
-    const RiccatiResult x = detail::care_indefinite(q.A, B * T, q.C1.transpose() * q.C1, T * R * T,
-                                                    q.C1.transpose() * D1 * T, "hinfsyn X");
-    v.X = x.S;
-    v.F = -(T * x.K);
-  } catch (const NoSolution& e) {
-    v.failed =
-        fmt::format("condition 2: the X Riccati equation has no stabilizing solution at gamma = {:.9g} ({})",
-                    gamma, e.what());
-    return v;
-  }
-  if (!semidefinite(v.X)) {
-    v.failed = fmt::format("condition 2: X is not positive semidefinite at gamma = {:.9g}", gamma);
-    return v;
-  }
-  Vector ty = Vector::Ones(k.p1 + k.p2);
-  ty.head(k.p1).setConstant(1.0 / gamma);
-  const auto Ty = ty.asDiagonal();
-  try {
-    const RiccatiResult y =
-        detail::care_indefinite(q.A.transpose(), C.transpose() * Ty, q.B1 * q.B1.transpose(), Ty * Rt * Ty,
-                                q.B1 * Dd.transpose() * Ty, "hinfsyn Y");
-    v.Y = y.S;
-    v.L = -(Ty * y.K).transpose();
-  } catch (const NoSolution& e) {
-    v.failed =
-        fmt::format("condition 3: the Y Riccati equation has no stabilizing solution at gamma = {:.9g} ({})",
-                    gamma, e.what());
-    return v;
-  }
-  if (!semidefinite(v.Y)) {
-    v.failed = fmt::format("condition 3: Y is not positive semidefinite at gamma = {:.9g}", gamma);
-    return v;
-  }
+  // X from (A, [B1 B2], C1ᵀC1, D1•ᵀD1• − diag(γ²I, 0), C1ᵀD1•); Y from the dual data.
+  std::optional<Riccati> x =
+      riccati(q.A, B, q.C1.transpose() * q.C1, D1, q.C1.transpose() * D1, k.m1, gamma, {2, "X"}, v.failed);
+  if (!x) return v;
+  v.X = x->S;
+  v.F = -x->gain;
+  std::optional<Riccati> y = riccati(q.A.transpose(), C.transpose(), q.B1 * q.B1.transpose(), Dd.transpose(),
+                                     q.B1 * Dd.transpose(), k.p1, gamma, {3, "Y"}, v.failed);
+  if (!y) return v;
+  v.Y = y->S;
+  v.L = -y->gain.transpose();
   const CVector ev = eigenvalues(v.X * v.Y);
   const double rho = ev.size() == 0 ? 0.0 : ev.cwiseAbs().maxCoeff();
   if (!(rho < gamma * gamma)) {
