@@ -82,9 +82,16 @@ void run_mixsyn(const HinfOptions& o) {
                                        W3 = weight("--w3", o.w3, shown);
   if (!W1 && !W2 && !W3) throw InvalidArgument("design mixsyn: give at least one of --w1, --w2, --w3");
   const design::HinfsynOptions s = search_options(o);
-  const design::HinfsynResult r =
-      in_context("design mixsyn", [&] { return design::mixsyn(model.sys, W1, W2, W3, s); });
-  print(o, {"mixsyn", model.source.name, model.sys.ny(), model.sys.nu(), s.tolerance, shown}, r);
+  const design::HinfsynResult r = in_context("design mixsyn", [&] {
+    if (o.gamma.empty()) return design::mixsyn(model.sys, W1, W2, W3, s);
+    const double gamma = parse_number("--gamma", o.gamma);
+    require_positive("--gamma", gamma);
+    return design::hinfsyn_at(design::augw(model.sys, W1, W2, W3), model.sys.ny(), model.sys.nu(), gamma);
+  });
+  print(o,
+        {"mixsyn", model.source.name, model.sys.ny(), model.sys.nu(), o.gamma.empty() ? s.tolerance : 0.0,
+         shown},
+        r);
 }
 
 void add_search_options(CLI::App* cmd, HinfOptions& o) {
@@ -128,11 +135,17 @@ void add_hinf_commands(CLI::App* design) {
                      what))
         ->type_name("LIST");
   }
+  x->add_option(
+       "--gamma", m->gamma,
+       "the central controller at this level instead of the optimum (a few percent above it keeps the "
+       "controller's poles near the loop's)")
+      ->type_name("NUMBER");
   add_search_options(x, *m);
   x->footer(
       "Examples:\n"
       "  motobalance design mixsyn --w1 0.5,20,2 --w2 0.05\n"
-      "  motobalance design mixsyn --w1 0.5,20,2 --w2 0.05 --w3 0.1,100,10 --json\n");
+      "  motobalance design mixsyn --w1 0.5,20,2 --w2 0.05 --w3 0.1,100,10 --json\n"
+      "  motobalance design mixsyn --w1 0.5,20,2 --w2 0.05 --gamma 21     # 4 % above the optimum\n");
   x->callback([m] { run_mixsyn(*m); });
 }
 
