@@ -30,9 +30,15 @@ std::string hinfsyn_text(const HinfProblem& problem, const design::HinfsynResult
   const lti::StateSpace& K = r.K;
   std::string out = fmt::format("{}: {} ({})\n", problem.kind, problem.source,
                                 K.is_discrete() ? fmt::format("discrete, Ts = {} s", K.ts()) : "continuous");
-  out += fmt::format(
-      "gamma             {:.10g}   (the optimum lies in [{:.10g}, {:.10g}]; tolerance {:g}, {} levels)\n",
-      r.gamma, r.gamma_lower, r.gamma, problem.tolerance, r.iterations);
+  if (problem.tolerance > 0) {
+    out += fmt::format(
+        "gamma             {:.10g}   (the optimum lies in [{:.10g}, {:.10g}]; tolerance {:g}, {} levels)\n",
+        r.gamma, r.gamma_lower, r.gamma_upper, problem.tolerance, r.iterations);
+  } else {
+    out += fmt::format(
+        "gamma             {:.10g}   (the level given; no controller beats {:.10g}, the D11 bound)\n",
+        r.gamma, r.gamma_lower);
+  }
   out +=
       fmt::format("closed-loop norm  {:.10g}   (H-infinity norm of lft(P, K), w -> z)\n", r.closed_loop_norm);
   out += "closed-loop poles " + poles_text(eigenvalues(r.closed_loop.A())) + "\n";
