@@ -6,10 +6,12 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "balance_model.hpp"
 #include "log_model.hpp"
 #include "motobalance/core/error.hpp"
 
@@ -31,6 +33,11 @@ bool informs(ExperimentKind kind, Group g) {
       // gamma kept from the prior biased alpha by 1e-3 (noise-free logs). Fitted, it is kept from
       // the prior only when the release does not determine it (the relative-sigma rule).
       return g == Group::kAlpha || g == Group::kGamma;
+    case ExperimentKind::kBalance:
+      // The motor turns the frame (gamma) against gravity (alpha), and the delay shapes the response
+      // to each command; the wheel's groups enter too, but through its speed, which the windows'
+      // initial states and a 48-count encoder leave poorly determined: they come from a wheel log.
+      return g == Group::kAlpha || g == Group::kGamma || g == Group::kDelay;
     default:
       return false;
   }
@@ -43,20 +50,52 @@ const char* signal_name(int s) { return s == 0 ? "theta" : s == 1 ? "theta_dot" 
 const char* signal_unit(int s) { return s == 1 ? "rad/s" : "rad"; }
 
 // One fitted parameter: a group (log-scaled: value = prior e^x; c linear: value = prior + scale x),
-// a release's initial state (dynamic: the log is simulated again for its Jacobian), or an offset of
-// one signal of one log (linear: its Jacobian column is known).
+// a release's initial state (dynamic: the log is simulated again for its Jacobian), an offset of
+// one signal of one log (linear: its Jacobian column is known), or a component of a balance
+// window's initial state (dynamic, but only that window is simulated again for its Jacobian).
 struct Param {
-  enum Kind { kGroup, kTheta0, kThetaDot0, kOffset } kind;
-  std::size_t group = 0;  // kGroup
-  std::size_t log = 0;    // the others
-  int signal = 0;         // kOffset
-  double scale = 1.0;     // the value per unit of x
+  enum Kind { kGroup, kTheta0, kThetaDot0, kOffset, kWindow } kind;
+  std::size_t group = 0;   // kGroup
+  std::size_t log = 0;     // the others
+  int signal = 0;          // kOffset; kWindow: the state's component (detail::kWindowStates)
+  double scale = 1.0;      // the value per unit of x
+  std::size_t window = 0;  // kWindow
 };
+
+// A balance window's state component c (robot::RobotState's order) in x.
+double& component(robot::RobotState& x, int c) {
+  return c == 0 ? x.theta : c == 1 ? x.theta_dot : c == 2 ? x.omega : x.phi;
+}
+
+// The groups fitted on a linear scale (value = prior + scale x): c and the delay, which may be 0 (a
+// log scale could not leave a prior of 0); the others on a log scale (value = prior e^x).
+constexpr bool linear(std::size_t g) { return g == gi(Group::kC) || g == gi(Group::kDelay); }
 
 // The spread of gamma about the prior's, on its log scale: the pseudo-measurement that keeps a gamma
 // the release barely determines near the prior (robots within ±20 % per parameter give gamma
 // within about ±35 %) while its uncertainty still enters alpha's.
 constexpr double kGammaPriorSigma = 0.3;
+
+// Σ_t Σ_s w(|t − s|) g_t g_sᵀ over the columns g_t of G, w(l) = 1 − l/(L+1) for l <= L = lags
+// (0 beyond): G B Gᵀ with B the banded Bartlett matrix, B Gᵀ by the band (p n (2L+1) operations
+// rather than a p × p product per lag: a balance log has hundreds of parameters).
+Eigen::MatrixXd bartlett_sum(const Eigen::MatrixXd& G, Eigen::Index lags) {
+  const Eigen::Index n = G.cols();
+  Eigen::MatrixXd H = G;  // H = G B, column by column
+  for (Eigen::Index lag = 1; lag <= lags; ++lag) {
+    const double w = 1.0 - static_cast<double>(lag) / static_cast<double>(lags + 1);
+    H.rightCols(n - lag) += w * G.leftCols(n - lag);
+    H.leftCols(n - lag) += w * G.rightCols(n - lag);
+  }
+  return H * G.transpose();
+}
+
+// JᵀJ of a Jacobian that is mostly zeros: a balance window's state touches only that window's rows,
+// so the product of the sparse matrix costs a fraction of the dense one (hundreds of columns).
+Eigen::MatrixXd sparse_gram(const Eigen::MatrixXd& J) {
+  const Eigen::SparseMatrix<double> s = J.sparseView();
+  return Eigen::MatrixXd(s.transpose() * s);
+}
 
 class Fit {
  public:
@@ -68,9 +107,26 @@ class Fit {
     }
     const plant::RobotParameters& p = *prior.robot;
     c_scale_ = std::max(g0[gi(Group::kC)], 1e-3 / p.I_w_C);
+    windows_.resize(data.size());
+    for (std::size_t l = 0; l < data.size(); ++l) {
+      if (balance(l)) windows_[l] = detail::balance_windows(data[l], prior, o.balance_window);
+    }
   }
 
+  bool balance(std::size_t l) const { return data_[l].log->kind == ExperimentKind::kBalance; }
+  bool any_balance() const {
+    for (std::size_t l = 0; l < data_.size(); ++l)
+      if (balance(l)) return true;
+    return false;
+  }
+  const std::vector<detail::Window>& windows(std::size_t l) const { return windows_[l]; }
+
   double c_scale() const { return c_scale_; }
+  // A linear group's value per unit of x, which is also the floor its relative spread is taken
+  // against: c's (max(c_prior, 1 mN m / I_w)) and the delay's (a tenth of the period).
+  double scale_of(std::size_t g) const {
+    return g == gi(Group::kC) ? c_scale_ : g == gi(Group::kDelay) ? 0.1 * prior_.hardware.timing.ts : 1.0;
+  }
 
   // Back to the sensor model's weights (before reweight()).
   void reset_weights() {
@@ -89,11 +145,15 @@ class Fit {
     params_.clear();
     x0_.clear();
     for (std::size_t g : free) {
-      params_.push_back({Param::kGroup, g, 0, 0, g == gi(Group::kC) ? c_scale_ : 1.0});
+      params_.push_back({Param::kGroup, g, 0, 0, scale_of(g)});
       x0_.push_back(0.0);
     }
     for (std::size_t l = 0; l < data_.size(); ++l) {
       const detail::LogData& d = data_[l];
+      if (balance(l)) {
+        add_windows(l);
+        continue;
+      }
       if (!d.clamped) {
         params_.push_back({Param::kTheta0, 0, l, 0, 1.0});
         x0_.push_back(d.theta[0]);
@@ -117,11 +177,31 @@ class Fit {
         rows_ += data_[l].n;
       }
     }
-    // gamma's prior: one pseudo-measurement row, log(gamma / gamma_prior) / kGammaPriorSigma.
+    // gamma's prior: one pseudo-measurement row, log(gamma / gamma_prior) / kGammaPriorSigma (not
+    // with a balance log, which determines gamma itself).
     gamma_param_.reset();
     for (std::size_t i = 0; i < params_.size(); ++i)
-      if (params_[i].kind == Param::kGroup && params_[i].group == gi(Group::kGamma)) gamma_param_ = i;
+      if (params_[i].kind == Param::kGroup && params_[i].group == gi(Group::kGamma) && !any_balance())
+        gamma_param_ = i;
     if (gamma_param_) ++rows_;
+  }
+
+  // A balance log's nuisance: its IMU's offsets and each window's initial state, started from the
+  // log's own readings (the encoder's origin is each window's wheel angle).
+  void add_windows(std::size_t l) {
+    const detail::LogData& d = data_[l];
+    for (int s = 0; s < 2; ++s) {
+      params_.push_back({Param::kOffset, 0, l, s, 1.0});
+      x0_.push_back(0.0);
+    }
+    const double count_angle = 2.0 * 3.141592653589793 / prior_.hardware.sensors.encoder_cpr;
+    for (std::size_t w = 0; w < windows_[l].size(); ++w) {
+      robot::RobotState guess = detail::window_start_guess(d, windows_[l][w], count_angle);
+      for (int c = 0; c < detail::kWindowStates; ++c) {
+        params_.push_back({Param::kWindow, 0, l, c, 1.0, w});
+        x0_.push_back(component(guess, c));
+      }
+    }
   }
 
   const std::vector<Param>& params() const { return params_; }
@@ -135,8 +215,8 @@ class Fit {
       // c is not clamped at 0: a clamp would leave a flat cost below it where the fit stalls (a
       // friction that starts at a prior of 0 never left it); a step to c < 0 is refused by
       // robot_with_groups, so Levenberg-Marquardt shortens it instead.
-      g[p.group] = p.group == gi(Group::kC) ? g0_[p.group] + p.scale * x(static_cast<Eigen::Index>(i))
-                                            : g0_[p.group] * std::exp(x(static_cast<Eigen::Index>(i)));
+      g[p.group] = linear(p.group) ? g0_[p.group] + p.scale * x(static_cast<Eigen::Index>(i))
+                                   : g0_[p.group] * std::exp(x(static_cast<Eigen::Index>(i)));
     }
     return g;
   }
@@ -152,10 +232,37 @@ class Fit {
     try {
       const GroupValues g = groups(x);
       const plant::RobotSource robot = robot_with_groups(prior_, g);
+      if (balance(l)) return predict_windows(l, x, robot, g[gi(Group::kDelay)]);
       return detail::simulate(data_[l], robot, g[gi(Group::kDelay)], th0, thd0, o_.substeps);
     } catch (const InvalidArgument&) {
       return std::nullopt;
     }
+  }
+
+  // The first parameter of balance log l's window w (its θ; the other components follow).
+  std::size_t window_param(std::size_t l, std::size_t w) const {
+    for (std::size_t i = 0; i < params_.size(); ++i)
+      if (params_[i].kind == Param::kWindow && params_[i].log == l && params_[i].window == w) return i;
+    throw NoSolution("identify: a balance window without its parameters");
+  }
+
+  robot::RobotState window_state(std::size_t l, std::size_t w, const Eigen::VectorXd& x) const {
+    robot::RobotState s;
+    const std::size_t i0 = window_param(l, w);
+    for (int c = 0; c < detail::kWindowStates; ++c)
+      component(s, c) = x(static_cast<Eigen::Index>(i0 + static_cast<std::size_t>(c)));
+    return s;
+  }
+
+  // Balance log l's outputs, window by window, each from its own initial state in x.
+  PredictedLog predict_windows(std::size_t l, const Eigen::VectorXd& x, const plant::RobotSource& robot,
+                               double delay) const {
+    const detail::LogData& d = data_[l];
+    PredictedLog out{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
+    const detail::WindowModel model(robot, delay, o_.substeps);
+    for (std::size_t w = 0; w < windows_[l].size(); ++w)
+      model.predict(d, windows_[l][w], window_state(l, w, x), out);
+    return out;
   }
 
   double offset(std::size_t l, int s, const Eigen::VectorXd& x) const {
@@ -221,6 +328,37 @@ class Fit {
     }
     return true;
   }
+  // Column i of a balance window's state: only that window's samples depend on it, so only that
+  // window is simulated again (forward difference, steps of 1e-7 in the state's units).
+  bool window_difference(std::size_t i, const Eigen::VectorXd& x, const Eigen::VectorXd& r,
+                         Eigen::MatrixXd& J) const {
+    const Param& p = params_[i];
+    const detail::Window& win = windows_[p.log][p.window];
+    const detail::LogData& d = data_[p.log];
+    constexpr double h = 1e-7;
+    robot::RobotState s = window_state(p.log, p.window, x);
+    component(s, p.signal) += h;
+    PredictedLog out{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
+    try {
+      const GroupValues g = groups(x);
+      detail::WindowModel(robot_with_groups(prior_, g), g[gi(Group::kDelay)], o_.substeps)
+          .predict(d, win, s, out);
+    } catch (const InvalidArgument&) {
+      return false;
+    }
+    for (int sig = 0; sig < kSignals; ++sig) {
+      const std::vector<double>& meas = sig == 0 ? d.theta : sig == 1 ? d.theta_dot : d.phi;
+      const std::vector<double>& pred = sig == 0 ? out.theta : sig == 1 ? out.theta_dot : out.phi;
+      const double off = offset(p.log, sig, x), w = weight_[p.log][static_cast<std::size_t>(sig)];
+      const auto r0 = static_cast<Eigen::Index>(row0_[p.log][static_cast<std::size_t>(sig)]);
+      for (std::size_t k = win.first; k < win.first + win.count; ++k) {
+        const Eigen::Index row = r0 + static_cast<Eigen::Index>(k);
+        J(row, static_cast<Eigen::Index>(i)) = (w * (meas[k] - pred[k] - off) - r(row)) / h;
+      }
+    }
+    return true;
+  }
+
   bool jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
     J.setZero(static_cast<Eigen::Index>(rows_), static_cast<Eigen::Index>(params_.size()));
     Eigen::VectorXd rp = r;
@@ -232,6 +370,10 @@ class Fit {
         J.col(col)
             .segment(r0, static_cast<Eigen::Index>(data_[p.log].n))
             .setConstant(-weight_[p.log][static_cast<std::size_t>(p.signal)]);
+        continue;
+      }
+      if (p.kind == Param::kWindow) {
+        if (!window_difference(i, x, r, J)) return false;
         continue;
       }
       // A forward difference; a backward one where the step forward leaves the model's domain (a
@@ -256,7 +398,7 @@ class Fit {
     int it = 0;
     for (; it < o_.max_iterations; ++it) {
       if (!jacobian(x, r, J)) throw NoSolution("identify: the model cannot be simulated near the estimate");
-      const Eigen::MatrixXd A = J.transpose() * J;
+      const Eigen::MatrixXd A = any_balance() ? sparse_gram(J) : Eigen::MatrixXd(J.transpose() * J);
       const Eigen::VectorXd grad = J.transpose() * r;
       const Eigen::VectorXd D = A.diagonal().cwiseMax(1e-12 * A.diagonal().maxCoeff());
       bool accepted = false;
@@ -335,13 +477,8 @@ class Fit {
         const auto n = static_cast<Eigen::Index>(data_[l].n);
         // The scores of the block, one column per tick.
         const Eigen::MatrixXd G = J.middleRows(r0, n).transpose() * r.segment(r0, n).asDiagonal();
-        S += G * G.transpose();
         const Eigen::Index lags = std::min<Eigen::Index>(n - 1, std::max<Eigen::Index>(10, n / 10));
-        for (Eigen::Index lag = 1; lag <= lags; ++lag) {
-          const double w = 1.0 - static_cast<double>(lag) / static_cast<double>(lags + 1);
-          const Eigen::MatrixXd C = G.rightCols(n - lag) * G.leftCols(n - lag).transpose();
-          S += w * (C + C.transpose());
-        }
+        S += bartlett_sum(G, lags);
       }
     }
     // The prior's information enters as it is (its row is not a residual of the logs).
@@ -362,7 +499,8 @@ class Fit {
   std::vector<Param> params_;
   std::vector<double> x0_;
   std::size_t rows_ = 0;
-  std::optional<std::size_t> gamma_param_;  // the parameter of gamma, when it is fitted
+  std::optional<std::size_t> gamma_param_;            // the parameter of gamma, when it is fitted
+  std::vector<std::vector<detail::Window>> windows_;  // a balance log's windows (none for the others)
   double c_scale_ = 1.0;
 };
 
@@ -390,12 +528,6 @@ void check_inputs(const std::vector<ExperimentLog>& logs, const plant::RobotSour
                   const IdentifyOptions& o) {
   if (logs.empty()) throw InvalidArgument("identify: no log given");
   for (const ExperimentLog& log : logs) {
-    if (log.kind == ExperimentKind::kBalance) {
-      throw InvalidArgument(fmt::format(
-          "{}: a balance log cannot be identified yet (the closed loop of an unstable plant needs a "
-          "prediction-error fit); use wheel and release logs",
-          log.capture.name));
-    }
     if (log.kind == ExperimentKind::kNone) {
       throw InvalidArgument(
           fmt::format("{}: the log records no experiment (wheel, release or balance)", log.capture.name));
@@ -522,9 +654,10 @@ std::pair<std::optional<std::size_t>, double> least_determined(const Fit& fit, c
     // gamma stays free however poorly a release determines it: fixed at the prior it biases alpha
     // (through I_w / J, the share of the wheel's friction torque that turns the frame); free, its
     // uncertainty goes into alpha's. It is reported from the prior when undetermined.
-    if (p.kind != Param::kGroup || p.group == gi(Group::kGamma)) continue;
+    // With a balance log gamma is a group like the others.
+    if (p.kind != Param::kGroup || (p.group == gi(Group::kGamma) && !fit.any_balance())) continue;
     const double sd = std::sqrt(cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
-    const double rel = p.group == gi(Group::kC) ? sd * p.scale / std::max(g[p.group], fit.c_scale()) : sd;
+    const double rel = linear(p.group) ? sd * p.scale / std::max(g[p.group], p.scale) : sd;
     if (!(rel <= worst_rel)) {
       worst_rel = std::isfinite(rel) ? rel : std::numeric_limits<double>::max();
       worst = i;
@@ -544,6 +677,12 @@ NuisanceEstimate nuisance_of(const Param& p, const std::vector<ExperimentLog>& l
   } else if (p.kind == Param::kThetaDot0) {
     n.key = "theta_dot0";
     n.unit = "rad/s";
+  } else if (p.kind == Param::kWindow) {
+    constexpr std::array<const char*, detail::kWindowStates> keys{"window_theta", "window_theta_dot",
+                                                                  "window_omega", "window_phi"};
+    constexpr std::array<const char*, detail::kWindowStates> units{"rad", "rad/s", "rad/s", "rad"};
+    n.key = keys[static_cast<std::size_t>(p.signal)];
+    n.unit = units[static_cast<std::size_t>(p.signal)];
   } else {
     n.key = fmt::format("{}_offset", signal_name(p.signal));
     n.unit = signal_unit(p.signal);
@@ -589,11 +728,17 @@ std::optional<double> gamma_sigma_of(const Fit& fit, const Eigen::MatrixXd& cov,
     if (sd <= o.max_relative_sigma) {
       gamma_sigma = sd * g[gi(Group::kGamma)];
     } else {
-      reason[gi(Group::kGamma)] = fmt::format(
-          "the release determines it only to {:.3g} % (more than the {:.3g} % the identification accepts): "
-          "fitted beside alpha (it sets the share of the wheel's friction that turns the frame), the "
-          "prior's kept",
-          100.0 * sd, 100.0 * o.max_relative_sigma);
+      reason[gi(Group::kGamma)] =
+          fit.any_balance()
+              ? fmt::format(
+                    "the logs determine it only to {:.3g} % (more than the {:.3g} % the identification "
+                    "accepts): kept from the prior",
+                    100.0 * sd, 100.0 * o.max_relative_sigma)
+              : fmt::format(
+                    "the release determines it only to {:.3g} % (more than the {:.3g} % the "
+                    "identification accepts): fitted beside alpha (it sets the share of the wheel's "
+                    "friction that turns the frame), the prior's kept",
+                    100.0 * sd, 100.0 * o.max_relative_sigma);
       g[gi(Group::kGamma)] = g0[gi(Group::kGamma)];
     }
   }
@@ -660,10 +805,11 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
       GroupEstimate& e = out.groups[p.group];
       if (p.group == gi(Group::kGamma) && !gamma_sigma) continue;
       e.identified = true;
-      e.sigma = p.group == gi(Group::kC) ? sd * p.scale : sd * e.value;
+      e.sigma = linear(p.group) ? sd * p.scale : sd * e.value;
       continue;
     }
     out.nuisance.push_back(nuisance_of(p, logs, x(ii), sd));
+    if (p.kind == Param::kWindow) out.nuisance.back().t = data[p.log].t[fit.windows(p.log)[p.window].start];
   }
 
   Eigen::VectorXd r;

@@ -84,8 +84,10 @@ nlohmann::ordered_json json_of(const identify::Identification& id,
   }
   j["nuisance"] = nlohmann::ordered_json::array();
   for (const identify::NuisanceEstimate& n : id.nuisance) {
-    j["nuisance"].push_back(
-        {{"log", n.log}, {"key", n.key}, {"unit", n.unit}, {"value", n.value}, {"sigma", n.sigma}});
+    nlohmann::ordered_json e{
+        {"log", n.log}, {"key", n.key}, {"unit", n.unit}, {"value", n.value}, {"sigma", n.sigma}};
+    if (n.key.rfind("window_", 0) == 0) e["t"] = n.t;  // a balance window's state: its instant
+    j["nuisance"].push_back(e);
   }
   j["fits"] = nlohmann::ordered_json::array();
   for (const identify::SignalFit& f : id.fits) {
@@ -113,9 +115,10 @@ nlohmann::ordered_json json_of(const identify::Identification& id,
 }  // namespace
 
 void add_identify_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("identify",
-                                 "identify a robot from the logs of its experiments (wheel, release): the "
-                                 "parameter groups with their standard deviations, and a robot file");
+  auto* cmd =
+      app.add_subcommand("identify",
+                         "identify a robot from the logs of its experiments (wheel, release, balance): the "
+                         "parameter groups with their standard deviations, and a robot file");
   cmd->footer(
       "The logs are the firmware's identification telemetry (docs/firmware.md), one experiment each;\n"
       "Each log names its experiment on its scales line (experiment=wheel|release|balance); --experiment\n"
@@ -123,7 +126,7 @@ void add_identify_command(CLI::App& app) {
       "a log that does.\n"
       "What the logs cannot determine is kept from the prior robot and marked so (docs/identification.md).\n"
       "Examples:\n"
-      "  motobalance identify wheel.txt release.txt --prior robots/arduino-kit-rev2.toml \\\n"
+      "  motobalance identify wheel.txt release.txt balance.txt --prior robots/arduino-kit-rev2.toml \\\n"
       "      --out kit-identified.toml\n"
       "  motobalance identify wheel.txt --out kit-identified.toml --json");
   struct Options {

@@ -21,13 +21,17 @@ namespace motobalance::identify {
 ///   by these logs and kept from the prior (the fit is then run again without it);
 /// - `catch_angle` (rad): a release log is used up to the first sample whose lean reaches it;
 /// - `correlated_residuals`: the covariance allows for residuals correlated from tick to tick (the
-///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white.
+///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white;
+/// - `balance_window` (s): a balance log is fitted in windows about this long, each from its own
+///   initial state (multiple shooting: the closed loop's unstable plant diverges in a longer
+///   open-loop simulation); at least 5 control periods.
 struct IdentifyOptions {
   int substeps = 10;
   bool correlated_residuals = true;
   int max_iterations = 40;
   double max_relative_sigma = 0.1;
   double catch_angle = 10.0 * 0.017453292519943295;
+  double balance_window = 0.3;
 };
 
 /// A group's estimate. `identified` false: `value` is the prior's and `reason` says why the logs
@@ -41,10 +45,12 @@ struct GroupEstimate {
 };
 
 /// A per-log parameter the fit estimates besides the groups (a release's initial lean and rate,
-/// the IMU's offsets, the encoder count's origin), SI units.
+/// the IMU's offsets, the encoder count's origin, a balance window's initial state), SI units.
+/// `t`: for a balance window's state ("window_theta", "window_theta_dot", "window_omega",
+/// "window_phi"), the instant it refers to (s from the log's first sample); 0 otherwise.
 struct NuisanceEstimate {
   std::string log, key, unit;
-  double value = 0, sigma = 0;
+  double value = 0, sigma = 0, t = 0;
 };
 
 /// How well the model explains one signal of one log: `samples`, the residual's standard deviation
@@ -78,16 +84,17 @@ struct Identification {
 };
 
 /// Identifies the groups the logs inform (wheel: a, K_e, c, U; release: alpha, and gamma beside it, reported
-/// only when determined to max_relative_sigma) from `logs`, the rest kept from `prior`. Each log is first
-/// checked (check_log). The model: robot::RobotPlant of the prior with the groups (robot_with_groups) and its
-/// hardware's power chain, friction form and driver limit, driven by each sample's motor voltage from the
-/// command's delay on within the tick; a wheel log with the frame held (θ = θ̇ = 0, I_w ω̇ = T); the IMU read
-/// as its latest output (refreshed every imu_period, imu_output_age old) plus an offset, the encoder's angle
-/// plus an origin. Residuals are weighted per signal by the sensor's noise (white noise and quantization
-/// Δ²/12), then by the residuals' own standard deviation in a second pass; the covariance is (JᵀWJ)⁻¹ at the
-/// optimum. Throws ParseError for a log check_log refuses, InvalidArgument for no logs, a balance log (not
-/// yet supported: its closed loop needs a prediction-error fit) or a prior groups_of refuses, NoSolution when
-/// the fit does not converge.
+/// only when determined to max_relative_sigma; balance: alpha, gamma and the delay) from `logs`, the rest
+/// kept from `prior`. Each log is first checked (check_log). The model: robot::RobotPlant of the prior with
+/// the groups (robot_with_groups) and its hardware's power chain, friction form and driver limit, driven by
+/// each sample's motor voltage from the command's delay on within the tick; a wheel log with the frame held
+/// (θ = θ̇ = 0, I_w ω̇ = T); a balance log in windows of options.balance_window, each from its own fitted
+/// initial state [θ, θ̇, ω, φ]; the IMU read as its latest output (refreshed every imu_period, imu_output_age
+/// old) plus an offset, the encoder's angle plus an origin. Residuals are weighted per signal by the sensor's
+/// noise (white noise and quantization Δ²/12), then by the residuals' own standard deviation in a second
+/// pass; the covariance is the Newey-West sandwich at the optimum (docs/identification.md). Throws ParseError
+/// for a log check_log refuses, InvalidArgument for no logs, a log of no experiment, a balance window below 5
+/// periods or a prior groups_of refuses, NoSolution when the fit does not converge.
 Identification identify(const std::vector<ExperimentLog>& logs, const plant::RobotSource& prior,
                         const IdentifyOptions& options = {});
 
@@ -97,7 +104,9 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
 struct PredictedLog {
   std::vector<double> theta, theta_dot, phi;
 };
-/// `x0` = [θ0, θ̇0] of a release (ignored for the wheel). Throws as robot_with_groups.
+/// `x0` = [θ0, θ̇0] of a release or a balance log (ignored for the wheel). A balance log is simulated in one
+/// piece from [θ0, θ̇0, 0, 0] (it diverges from the log within a second: the fit uses windows). Throws as
+/// robot_with_groups.
 PredictedLog predict_log(const ExperimentLog& log, const plant::RobotSource& prior, const GroupValues& groups,
                          double theta0, double theta_dot0, const IdentifyOptions& options = {});
 

@@ -28,25 +28,35 @@ struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
 };
 
-std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {}) {
+// With `balance`: each run a balance log too (seed + 13, from the lean theta0 of the release with
+// the sign flipped), the robots' delays unlike the kit's (testing::random_robot_with_delay).
+std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {},
+                                      bool balance = false) {
   std::array<Tally, kGroups> tally{};
   const plant::RobotSource prior = plant::builtin_robot();
   const double c_floor = 1e-3 / prior.robot->I_w_C;
   double ms = 0;
   int n = 0;
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
-    const plant::RobotSource truth = testing::random_robot(100 + robot);
+    const plant::RobotSource truth =
+        balance ? testing::random_robot_with_delay(100 + robot) : testing::random_robot(100 + robot);
     const GroupValues want = groups_of(truth);
     for (int run = 0; run < runs_per_robot; ++run) {
       const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
       const double theta0 =
           (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
-      const std::vector<ExperimentLog> logs{
+      std::vector<ExperimentLog> logs{
           {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kWheel, seed), "wheel.txt"),
            ExperimentKind::kWheel},
           {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
                                  "release.txt"),
            ExperimentKind::kRelease}};
+      if (balance) {
+        logs.push_back(
+            {plant::read_telemetry(
+                 testing::simulated_log(truth, ExperimentKind::kBalance, seed + 13, -theta0), "balance.txt"),
+             ExperimentKind::kBalance});
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -78,8 +88,13 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
   return tally;
 }
 
-void check(const std::array<Tally, kGroups>& tally) {
-  for (const Group k : {Group::kA, Group::kKe, Group::kC, Group::kU, Group::kAlpha}) {
+void check(const std::array<Tally, kGroups>& tally, bool balance = false) {
+  std::vector<Group> groups{Group::kA, Group::kKe, Group::kC, Group::kU, Group::kAlpha};
+  if (balance) {
+    groups.push_back(Group::kGamma);
+    groups.push_back(Group::kDelay);
+  }
+  for (const Group k : groups) {
     const Tally& t = tally[static_cast<std::size_t>(k)];
     const char* key = group_table()[static_cast<std::size_t>(k)].key;
     ASSERT_GT(t.identified, 0) << key;
@@ -90,12 +105,18 @@ void check(const std::array<Tally, kGroups>& tally) {
   }
   // The delay no wheel or release log informs stays the prior's (gamma is fitted beside alpha in a
   // release and identified only when the release determines it to 10 %).
-  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
+  if (!balance) {
+    EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
+  }
 }
 
 TEST(IdentifyAccuracy, DISABLED_EightRobotsReducedCount) { check(run_robots(25)); }
 
 TEST(IdentifyAccuracy, DISABLED_EightRobotsFullCount) { check(run_robots(200)); }
+
+// The same robots with a balance log beside the wheel's and the release's (and delays unlike the
+// kit's): gamma and the delay too.
+TEST(IdentifyAccuracy, DISABLED_EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
 
 // The coverage with the covariance of white residuals, (JᵀWJ)⁻¹: far below 68 % (the residuals are
 // correlated from tick to tick), which is why identify() uses the Newey-West sandwich.

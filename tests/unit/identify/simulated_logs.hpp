@@ -11,29 +11,50 @@
 #include <random>
 #include <string>
 
+#include "motobalance/design/lqr.hpp"
 #include "motobalance/embedded/experiment.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/robot/experiment_log.hpp"
+#include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/robot/robot_profile.hpp"
+#include "motobalance/sim/sampled_data.hpp"
 
 namespace motobalance::identify::testing {
 
 inline constexpr double kDeg = 0.017453292519943295;
 
+/// The balance experiment's controller: a discrete LQR (Q = diag(100, 0.25, 1e-5), R = 0.0069, as
+/// the robot layer's tests balance with) designed on the kit's model at 10 ms, as a design for the
+/// nominal robot runs on a robot unlike it.
+inline robot::RobotController balance_controller() {
+  const plant::Motorcycle kit(plant::kit_rev2());
+  const lti::StateSpace full = plant::full_state_model(kit.linearize());
+  const Matrix Q = Eigen::Vector3d(100.0, 0.25, 1e-5).asDiagonal();
+  const Matrix K = design::dlqr(sim::zoh_model(full, 0.01), Q, Matrix::Constant(1, 1, 0.0069)).K;
+  return robot::RobotController(design::realize_state_feedback(K, 0.01, "dlqr"), 12.0);
+}
+
 /// The log of `kind` for the robot `truth` (a [robot] file) with the run's `seed`, as the robot
-/// layer's log simulator makes it (robot::simulate_experiment under the kit profile of `truth`):
-/// wheel (the frame clamped) or release from `theta0` (rad) at rest with the motor at 0 V, ended at
-/// the catch (10°).
+/// layer's log simulator makes it (robot::simulate_experiment under `profile`, by default the kit
+/// profile of `truth`): wheel (the frame clamped), release from `theta0` (rad) at rest with the motor
+/// at 0 V, ended at the catch (10°), or balance from `theta0` at rest under balance_controller(),
+/// with the experiment's `plan` (by default the firmware's: for the balance a ±0.5 V PRBS of 20 ms
+/// bits for 10 s).
 inline std::string simulated_log(const plant::RobotSource& truth, embedded::ExperimentKind kind,
-                                 std::uint64_t seed, double theta0 = 1.0 * kDeg) {
+                                 std::uint64_t seed, double theta0 = 1.0 * kDeg,
+                                 const robot::RobotProfile* profile = nullptr,
+                                 const embedded::ExperimentPlan& plan = {}) {
   const plant::Motorcycle m(*truth.robot);
-  const robot::RobotProfile profile =
-      robot::kit_profile(truth.hardware, truth.robot->V_max, truth.hardware.timing.ts);
+  const robot::RobotProfile p =
+      profile ? *profile : robot::kit_profile(truth.hardware, truth.robot->V_max, truth.hardware.timing.ts);
   robot::ExperimentLogOptions o;
   o.kind = kind;
   o.seed = seed;
-  o.theta0 = kind == embedded::ExperimentKind::kRelease ? theta0 : 0.0;
-  return robot::simulate_experiment(m, profile, o).text;
+  o.plan = plan;
+  o.theta0 = kind == embedded::ExperimentKind::kWheel ? 0.0 : theta0;
+  if (kind != embedded::ExperimentKind::kBalance) return robot::simulate_experiment(m, p, o).text;
+  const robot::RobotController c = balance_controller();
+  return robot::simulate_experiment(m, p, o, &c).text;
 }
 
 /// A robot unlike the kit: each Table 2.1 parameter (masses, lengths, inertias, motor constants)
@@ -49,6 +70,27 @@ inline plant::RobotSource random_robot(std::uint64_t seed) {
   r.hardware.actuator.coulomb_friction = std::uniform_real_distribution<double>(0.0, 3e-3)(gen);
   r.hardware.power.driver_current_limit = std::uniform_real_distribution<double>(0.5, 1.0)(gen);
   r.name = fmt::format("random robot {}", seed);
+  return r;
+}
+
+/// The balance plan the identification's tests use (docs/identification.md, "The balance log"): a
+/// ±3 V PRBS of 10 ms bits for 20 s. The firmware's default (±0.5 V, 20 ms bits, 10 s) gives the
+/// delay only to 5-10 % and gamma biased by up to 2 % (the sensor noise the controller feeds back).
+inline embedded::ExperimentPlan strong_balance_plan() {
+  embedded::ExperimentPlan plan;
+  plan.balance_excitation_v = 3.0f;
+  plan.balance_bit_s = 0.01f;
+  plan.balance_s = 20.0f;
+  return plan;
+}
+
+/// random_robot(seed) with a computation delay unlike the kit's too, uniform in [0.5, 3] ms (the
+/// kit's 0.7 ms, the jitter kept at the kit's 0.4 ms): for the logs that inform the delay (balance).
+/// A generator of its own, so that the other numbers are random_robot(seed)'s.
+inline plant::RobotSource random_robot_with_delay(std::uint64_t seed) {
+  plant::RobotSource r = random_robot(seed);
+  std::mt19937_64 gen(seed ^ 0x9e3779b97f4a7c15ULL);
+  r.hardware.timing.computation_delay = std::uniform_real_distribution<double>(0.5e-3, 3e-3)(gen);
   return r;
 }
 
