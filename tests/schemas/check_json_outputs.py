@@ -110,12 +110,14 @@ def run_commands(cli, source, work):
             docs.append((work / "verdict-kit" / "verdict.json", "motobalance.verdict/1"))
         jobs.append((name, ["verdict", "--threads", "1", "--json", str(file)] + extra, None, docs))
 
-    # identify on two committed logs of the kit's experiments (made by `motobalance
-    # simulate-experiment --experiment wheel --seed 1` and `--experiment release --theta0 1 --seed 2`),
-    # its robot file written into the work folder.
+    # identify on three committed logs of the kit's experiments (made by `motobalance
+    # simulate-experiment --experiment wheel --seed 1`, `--experiment release --theta0 1 --seed 2` and
+    # `--experiment balance --design lqr.case2 --theta0 1 --seed 3`), its robot file written into the
+    # work folder.
     identified = work / "identify.json"
     jobs.append(("identify", ["identify", "tests/schemas/identify_wheel_log.txt",
-                              "tests/schemas/identify_release_log.txt", "--out", str(work / "identified.toml"),
+                              "tests/schemas/identify_release_log.txt", "tests/schemas/identify_balance_log.txt",
+                              "--out", str(work / "identified.toml"),
                               "--date", "2026-12-24", "--json"], identified,
                  [(identified, "motobalance.identify/1")]))
 

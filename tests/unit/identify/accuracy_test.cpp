@@ -28,8 +28,9 @@ struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
 };
 
-// With `balance`: each run a balance log too (seed + 13, from the lean theta0 of the release with
-// the sign flipped), the robots' delays unlike the kit's (testing::random_robot_with_delay).
+// With `balance`: each run a balance log too (seed + 13, from the release's lean with the sign
+// flipped, testing::strong_balance_plan), the robots' delays unlike the kit's
+// (testing::random_robot_with_delay).
 std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {},
                                       bool balance = false) {
   std::array<Tally, kGroups> tally{};
@@ -53,8 +54,9 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
            ExperimentKind::kRelease}};
       if (balance) {
         logs.push_back(
-            {plant::read_telemetry(
-                 testing::simulated_log(truth, ExperimentKind::kBalance, seed + 13, -theta0), "balance.txt"),
+            {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed + 13, -theta0,
+                                                          nullptr, testing::strong_balance_plan()),
+                                   "balance.txt"),
              ExperimentKind::kBalance});
       }
       const auto t0 = std::chrono::steady_clock::now();

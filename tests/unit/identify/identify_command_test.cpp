@@ -82,6 +82,39 @@ TEST_F(IdentifyCommand, WritesARobotFileWithTheIdentifiedGroups) {
   EXPECT_EQ(got.sources.at("K_t").rfind("prior: built-in", 0), 0u);
 }
 
+TEST_F(IdentifyCommand, ABalanceLogGivesGammaAndTheDelay) {
+  const plant::RobotSource truth = testing::random_robot_with_delay(42);
+  std::ofstream(dir_ / "wheel.txt") << testing::simulated_log(truth, ExperimentKind::kWheel, 3);
+  std::ofstream(dir_ / "balance.txt") << testing::simulated_log(
+      truth, ExperimentKind::kBalance, 5, 1.0 * testing::kDeg, nullptr, testing::strong_balance_plan());
+  const Result r =
+      run(p("wheel.txt") + " " + p("balance.txt") + " --out " + p("out.toml") + " --date 2026-12-24 --json",
+          dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const GroupValues want = groups_of(truth);
+  for (const Group k : {Group::kGamma, Group::kDelay}) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_TRUE(j["groups"][i]["identified"].get<bool>()) << group_table()[i].key;
+    EXPECT_NEAR(j["groups"][i]["value"].get<double>(), want[i], 0.02 * want[i]) << group_table()[i].key;
+  }
+  // Each window's state with the instant it refers to, in increasing time.
+  double last_t = -1;
+  std::size_t windows = 0;
+  for (const auto& n : j["nuisance"]) {
+    if (n["key"] != "window_theta") continue;
+    EXPECT_GT(n["t"].get<double>(), last_t);
+    last_t = n["t"].get<double>();
+    ++windows;
+  }
+  EXPECT_GT(windows, 60u);
+  // The robot file's delay is the identified one less half the prior's jitter.
+  const plant::RobotSource got = plant::load_robot_file(dir_ / "out.toml");
+  EXPECT_NEAR(got.hardware.timing.computation_delay,
+              j["groups"][6]["value"].get<double>() - 0.5 * got.hardware.timing.computation_jitter, 1e-12);
+  EXPECT_EQ(got.sources.at("computation_delay").rfind("measured: identified from", 0), 0u);
+}
+
 TEST_F(IdentifyCommand, AClippedLogIsRefusedAndNothingWritten) {
   std::string text = testing::simulated_log(truth_, ExperimentKind::kWheel, 3);
   const std::size_t at = text.find(",50,850,");  // the first sample of the +6 V step (battery_raw 850: 3.6 V)
