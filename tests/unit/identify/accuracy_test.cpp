@@ -15,7 +15,9 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
+#include "motobalance/core/error.hpp"
 #include "motobalance/identify/identify.hpp"
 #include "simulated_logs.hpp"
 
@@ -28,6 +30,27 @@ struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
 };
 
+// A balance log of `truth` (testing::strong_balance_plan). One whose command reached the rail (at
+// the soft start's end, from the larger leans) is refused as clipped (check_log); it is run again,
+// as on the robot, with another seed, and counted in `clipped`.
+ExperimentLog balance_log(const plant::RobotSource& truth, std::uint64_t seed, double theta0,
+                          const plant::RobotSource& prior, const IdentifyOptions& options, int& clipped) {
+  for (std::uint64_t attempt = 0; attempt < 5; ++attempt) {
+    ExperimentLog log{
+        plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed + 1000 * attempt,
+                                                     theta0, nullptr, testing::strong_balance_plan()),
+                              "balance.txt"),
+        ExperimentKind::kBalance};
+    try {
+      check_log(log, prior, options.catch_angle);
+      return log;
+    } catch (const ParseError&) {
+      ++clipped;
+    }
+  }
+  throw std::runtime_error("five balance logs in a row clipped");
+}
+
 // With `balance`: each run a balance log too (seed + 13, from the release's lean with the sign
 // flipped, testing::strong_balance_plan), the robots' delays unlike the kit's
 // (testing::random_robot_with_delay).
@@ -37,7 +60,7 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
   const plant::RobotSource prior = plant::builtin_robot();
   const double c_floor = 1e-3 / prior.robot->I_w_C;
   double ms = 0;
-  int n = 0;
+  int n = 0, clipped = 0;
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
     const plant::RobotSource truth =
         balance ? testing::random_robot_with_delay(100 + robot) : testing::random_robot(100 + robot);
@@ -52,13 +75,7 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
           {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
                                  "release.txt"),
            ExperimentKind::kRelease}};
-      if (balance) {
-        logs.push_back(
-            {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed + 13, -theta0,
-                                                          nullptr, testing::strong_balance_plan()),
-                                   "balance.txt"),
-             ExperimentKind::kBalance});
-      }
+      if (balance) logs.push_back(balance_log(truth, seed + 13, -0.5 * theta0, prior, options, clipped));
       const auto t0 = std::chrono::steady_clock::now();
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -76,7 +93,9 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
       }
     }
   }
-  std::printf("%d identifications, %.1f ms each on average\n", n, ms / n);
+  std::printf(
+      "%d identifications, %.1f ms each on average (%d balance logs refused as clipped and run again)\n", n,
+      ms / n, clipped);
   std::printf("%-6s %9s %11s %14s %10s\n", "group", "runs", "identified", "within 2 %", "1σ covers");
   for (std::size_t k = 0; k < kGroups; ++k) {
     const Tally& t = tally[k];
