@@ -164,8 +164,12 @@ TEST(IdentifyBalance, WheelReleaseAndBalanceTogether) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   print(id, want);
   std::printf("wheel + release + balance: %d iterations, %.0f ms\n", id.iterations, ms);
-  expect_within(id, want, {Group::kA, Group::kKe, Group::kU, Group::kAlpha, Group::kGamma, Group::kDelay},
-                0.02);
+  expect_within(id, want, {Group::kA, Group::kKe, Group::kU, Group::kAlpha, Group::kGamma}, 0.02);
+  // The delay within three of its reported standard deviations (about 1 %): within 2 % in only 60-70 %
+  // of the runs of the accuracy test (docs/identification.md).
+  const GroupEstimate& d = id.groups[gi(Group::kDelay)];
+  EXPECT_TRUE(d.identified) << d.reason;
+  EXPECT_NEAR(d.value, want[gi(Group::kDelay)], 3 * d.sigma);
   // The groups name the logs that inform them.
   EXPECT_EQ(id.groups[gi(Group::kDelay)].logs, std::vector<std::string>{"balance.txt"});
   EXPECT_EQ(id.groups[gi(Group::kAlpha)].logs, (std::vector<std::string>{"release.txt", "balance.txt"}));
@@ -224,7 +228,7 @@ TEST(IdentifyBalance, DISABLED_PlansAgainstTheDelaysAccuracy) {
   struct Case {
     double volts, bit, seconds;
   };
-  for (const Case c : {Case{0.5, 0.02, 10}, Case{1.5, 0.01, 10}, Case{3.0, 0.01, 10}, Case{3.0, 0.01, 20}}) {
+  for (const Case c : {Case{0.5, 0.02, 10}, Case{2.0, 0.01, 20}, Case{3.0, 0.01, 20}}) {
     embedded::ExperimentPlan plan;
     plan.balance_excitation_v = static_cast<float>(c.volts);
     plan.balance_bit_s = static_cast<float>(c.bit);

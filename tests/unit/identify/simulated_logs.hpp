@@ -74,11 +74,12 @@ inline plant::RobotSource random_robot(std::uint64_t seed) {
 }
 
 /// The balance plan the identification's tests use (docs/identification.md, "The balance log"): a
-/// ±3 V PRBS of 10 ms bits for 20 s. The firmware's default (±0.5 V, 20 ms bits, 10 s) gives the
-/// delay only to 5-10 % and gamma biased by up to 2 % (the sensor noise the controller feeds back).
+/// ±2 V PRBS of 10 ms bits for 20 s. The firmware's default (±0.5 V, 20 ms bits, 10 s) gives the
+/// delay only to 5-10 % and gamma biased by up to 2 % (the sensor noise the controller feeds back);
+/// ±3 V drove robots unlike the kit to the rail (a clipped log).
 inline embedded::ExperimentPlan strong_balance_plan() {
   embedded::ExperimentPlan plan;
-  plan.balance_excitation_v = 3.0f;
+  plan.balance_excitation_v = 2.0f;
   plan.balance_bit_s = 0.01f;
   plan.balance_s = 20.0f;
   return plan;
