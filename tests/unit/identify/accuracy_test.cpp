@@ -10,6 +10,9 @@
 // (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
 // (docs/identification.md "Accuracy and coverage": the delay's jitter, unmodelled, spreads
 // them more than the residuals' covariance says), so they fail and stay out of the suite.
+// DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
+// robots' delays unlike the kit's): every group within 2 % in >= 95 % of the runs, the coverage
+// 33-63 % (docs/identification.md), about 17 minutes.
 #include <gtest/gtest.h>
 
 #include <array>

@@ -165,8 +165,8 @@ TEST(IdentifyBalance, WheelReleaseAndBalanceTogether) {
   print(id, want);
   std::printf("wheel + release + balance: %d iterations, %.0f ms\n", id.iterations, ms);
   expect_within(id, want, {Group::kA, Group::kKe, Group::kU, Group::kAlpha, Group::kGamma}, 0.02);
-  // The delay within three of its reported standard deviations (about 1 %): within 2 % in only 60-70 %
-  // of the runs of the accuracy test (docs/identification.md).
+  // The delay within three of its reported standard deviations (about 1 %): in the accuracy test it is
+  // within 2 % in 95.5 % of the runs, its 1σ covering the truth in 63 % (docs/identification.md).
   const GroupEstimate& d = id.groups[gi(Group::kDelay)];
   EXPECT_TRUE(d.identified) << d.reason;
   EXPECT_NEAR(d.value, want[gi(Group::kDelay)], 3 * d.sigma);
