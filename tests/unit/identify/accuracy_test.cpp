@@ -7,12 +7,16 @@
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
 // 25 runs per robot (200 identifications) run in the suite; 200 per robot (1600) is a disabled test
 // (--gtest_also_run_disabled_tests; several minutes).
+// DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
+// robots' delays unlike the kit's): docs/identification.md has its table; several minutes.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 
+#include "motobalance/core/error.hpp"
 #include "motobalance/identify/identify.hpp"
 #include "simulated_logs.hpp"
 
@@ -25,25 +29,52 @@ struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
 };
 
-std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {}) {
+// A balance log of `truth` (testing::strong_balance_plan). One whose command reached the rail (at
+// the soft start's end, from the larger leans) is refused as clipped (check_log); it is run again,
+// as on the robot, with another seed, and counted in `clipped`.
+ExperimentLog balance_log(const plant::RobotSource& truth, std::uint64_t seed, double theta0,
+                          const plant::RobotSource& prior, const IdentifyOptions& options, int& clipped) {
+  for (std::uint64_t attempt = 0; attempt < 5; ++attempt) {
+    ExperimentLog log{
+        plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed + 1000 * attempt,
+                                                     theta0, nullptr, testing::strong_balance_plan()),
+                              "balance.txt"),
+        ExperimentKind::kBalance};
+    try {
+      check_log(log, prior, options.catch_angle);
+      return log;
+    } catch (const ParseError&) {
+      ++clipped;
+    }
+  }
+  throw std::runtime_error("five balance logs in a row clipped");
+}
+
+// With `balance`: each run a balance log too (seed + 13, from the release's lean with the sign
+// flipped, testing::strong_balance_plan), the robots' delays unlike the kit's
+// (testing::random_robot_with_delay).
+std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {},
+                                      bool balance = false) {
   std::array<Tally, kGroups> tally{};
   const plant::RobotSource prior = plant::builtin_robot();
   const double c_floor = 1e-3 / prior.robot->I_w_C;
   double ms = 0;
-  int n = 0;
+  int n = 0, clipped = 0;
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
-    const plant::RobotSource truth = testing::random_robot(100 + robot);
+    const plant::RobotSource truth =
+        balance ? testing::random_robot_with_delay(100 + robot) : testing::random_robot(100 + robot);
     const GroupValues want = groups_of(truth);
     for (int run = 0; run < runs_per_robot; ++run) {
       const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
       const double theta0 =
           (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
-      const std::vector<ExperimentLog> logs{
+      std::vector<ExperimentLog> logs{
           {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kWheel, seed), "wheel.txt"),
            ExperimentKind::kWheel},
           {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
                                  "release.txt"),
            ExperimentKind::kRelease}};
+      if (balance) logs.push_back(balance_log(truth, seed + 13, -0.5 * theta0, prior, options, clipped));
       const auto t0 = std::chrono::steady_clock::now();
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -61,7 +92,9 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
       }
     }
   }
-  std::printf("%d identifications, %.1f ms each on average\n", n, ms / n);
+  std::printf(
+      "%d identifications, %.1f ms each on average (%d balance logs refused as clipped and run again)\n", n,
+      ms / n, clipped);
   std::printf("%-6s %9s %11s %14s %10s\n", "group", "runs", "identified", "within 2 %", "1σ covers");
   for (std::size_t k = 0; k < kGroups; ++k) {
     const Tally& t = tally[k];
@@ -75,8 +108,13 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
   return tally;
 }
 
-void check(const std::array<Tally, kGroups>& tally) {
-  for (const Group k : {Group::kA, Group::kKe, Group::kC, Group::kU, Group::kAlpha}) {
+void check(const std::array<Tally, kGroups>& tally, bool balance = false) {
+  std::vector<Group> groups{Group::kA, Group::kKe, Group::kC, Group::kU, Group::kAlpha};
+  if (balance) {
+    groups.push_back(Group::kGamma);
+    groups.push_back(Group::kDelay);
+  }
+  for (const Group k : groups) {
     const Tally& t = tally[static_cast<std::size_t>(k)];
     const char* key = group_table()[static_cast<std::size_t>(k)].key;
     ASSERT_GT(t.identified, 0) << key;
@@ -87,7 +125,9 @@ void check(const std::array<Tally, kGroups>& tally) {
   }
   // The delay no wheel or release log informs stays the prior's (gamma is fitted beside alpha in a
   // release and identified only when the release determines it to 10 %).
-  EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
+  if (!balance) {
+    EXPECT_EQ(tally[static_cast<std::size_t>(Group::kDelay)].identified, 0);
+  }
 }
 
 TEST(IdentifyAccuracy, EightRobots200Runs) { check(run_robots(25)); }
@@ -106,6 +146,10 @@ TEST(IdentifyAccuracy, WithoutTheJitterShareTheWheelUndercovers) {
         << group_table()[static_cast<std::size_t>(g)].key;
   }
 }
+
+// The same robots with a balance log beside the wheel's and the release's (and delays unlike the
+// kit's): gamma and the delay too.
+TEST(IdentifyAccuracy, DISABLED_EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
 
 // The coverage with the covariance of white residuals, (JᵀWJ)⁻¹: far below 68 % (the residuals are
 // correlated from tick to tick), which is why identify() uses the Newey-West sandwich.
