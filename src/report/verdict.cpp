@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "motobalance/report/format.hpp"
+#include "motobalance/report/identified.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/report/plot.hpp"
 #include "motobalance/report/robot_run.hpp"
@@ -727,16 +728,34 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures) {
   return md;
 }
 
+namespace {
+
+ReportFolder verdict_folder(const study::Verdict& v, std::string page) {
+  return {"verdict.md", std::move(page), "verdict.json", dump(verdict_json(v)), [&v] {
+            std::vector<Plot> plots{time_figure(v), roa_figure(v)};
+            if (v.options.monte_carlo > 0) plots.push_back(monte_carlo_figure(v));
+            return plots;
+          }};
+}
+
+}  // namespace
+
 StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out,
                            const WriteOptions& options) {
-  return stage_report_folder(
-      {"verdict.md", verdict_markdown(v, options.figures), "verdict.json", dump(verdict_json(v)),
-       [&v] {
-         std::vector<Plot> plots{time_figure(v), roa_figure(v)};
-         if (v.options.monte_carlo > 0) plots.push_back(monte_carlo_figure(v));
-         return plots;
-       }},
-      out, options);
+  return stage_report_folder(verdict_folder(v, verdict_markdown(v, options.figures)), out, options);
+}
+
+StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out, const WriteOptions& options,
+                           const study::IdentifiedComparison& identified) {
+  const std::string page = verdict_markdown(v, options.figures) +
+                           "\nThis robot was identified from its logs; its estimates and this ranking beside "
+                           "the nominal robot's: [The identified robot](identified.md).\n";
+  StagedReport staged = stage_report_folder(verdict_folder(v, page), out, options);
+  staged.folder.write("identified.md", identified_markdown(identified));
+  staged.files.push_back("identified.md");
+  staged.folder.write("identified.json", dump(identified_json(identified)));
+  staged.files.push_back("identified.json");
+  return staged;
 }
 
 }  // namespace motobalance::report

@@ -36,6 +36,7 @@ SCHEMAS = {
     "motobalance.run/1": "run.schema.json",
     "motobalance.telemetry/1": "telemetry.schema.json",
     "motobalance.identify/1": "identify.schema.json",
+    "motobalance.identified/1": "identified.schema.json",
 }
 
 # Marks a key to remove in the negative checks.
@@ -130,6 +131,18 @@ def run_commands(cli, source, work):
 
     with ThreadPoolExecutor(max_workers=2) as pool:
         failures = [f for f in pool.map(run, jobs) if f]
+    # The verdict on the robot file that identification wrote, beside the kit (it needs the
+    # identification's outputs, so it runs after them): identified.json in its report folder.
+    chapter = work / "verdict-identified"
+    later = [("verdict-identified", ["verdict", "--robot", str(work / "identified.toml"), "--identification",
+                                     str(identified), "--study", small_study, "--profile", "kit", "--horizon", "2",
+                                     "--seeds", "2", "--no-scenarios", "--threads", "2", "--no-figures", "--out",
+                                     str(chapter)], None,
+              [(chapter / "identified.json", "motobalance.identified/1"),
+               (chapter / "verdict.json", "motobalance.verdict/1")])]
+    if not failures:
+        failures = [f for f in map(run, later) if f]
+    jobs += later
     documents = [(name, path, tag) for name, _, _, docs in jobs for path, tag in docs]
     return failures, documents
 
@@ -225,6 +238,7 @@ def negative_checks(validators, docs):
     tele = first(docs, "motobalance.telemetry/1", lambda d: d["scales"]["experiment"] == "none")
     release = first(docs, "motobalance.telemetry/1", lambda d: d["scales"]["experiment"] == "release")
     lqr_ts = first(docs, "motobalance.design/1", lambda d: d.get("kind") == "lqr" and "redesign" in d)
+    chapter = first(docs, "motobalance.identified/1")
     cases = [
         ("model without A", model, ["A"], DELETE),
         ("model with a rank as text", model, ["ctrb_rank"], "3"),
@@ -268,6 +282,9 @@ def negative_checks(validators, docs):
         ("release without catch_mdeg", release, ["scales", "plan", "catch_mdeg"], DELETE),
         ("release with a wheel key", release, ["scales", "plan", "step_mv"], 6000),
         ("plain capture with a plan key", tele, ["scales", "plan", "max_ms"], 2000),
+        ("identified chapter without ranking", chapter, ["ranking"], DELETE),
+        ("identified group of an unknown status", chapter, ["groups", 0, "status"], "measured"),
+        ("identified rank 0", chapter, ["ranking", 0, "identified", "rank"], 0),
     ]
     failures = []
     for name, doc, path, value in cases:

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/io/output.hpp"
+#include "motobalance/report/identified.hpp"
 #include "motobalance/report/json.hpp"
 #include "motobalance/study/reproduction.hpp"
 #include "motobalance/study/verdict.hpp"
@@ -33,19 +34,26 @@ struct Options {
   double spread = 0.2;
   int threads = 0;
   bool no_scenarios = false, all_scenarios = false;
+  std::string identification, nominal;
 };
 
-// Checks the output paths before any work, runs the verdict and writes what was asked for.
-void run_verdict(const Options& o, bool json_given, bool out_given) {
-  std::optional<io::OutputFolder> out;
-  if (out_given) out.emplace("--out", o.out);
-  std::optional<io::OutputFile> json;
-  if (json_given) json.emplace("--json", o.json);
-  if (out && json) io::check_apart(*out, *json);
-  const std::vector<Input> inputs{{"--robot", o.robot}, {"--study", o.study}};
-  if (out) check_not_inputs(*out, inputs);
-  if (json) check_not_inputs(*json, inputs);
-  const auto [text, origin] = load_study(o.study);
+// The document of --identification, read and checked against --robot before any run.
+study::IdentificationRecord read_identification_option(const Options& o, const plant::RobotSource& robot) {
+  if (o.robot.empty()) {
+    throw InvalidArgument(
+        "--identification: needs --robot, the robot file the identification wrote (motobalance identify "
+        "--out)");
+  }
+  std::ifstream in(o.identification, std::ios::binary);
+  if (!in) throw ParseError(fmt::format("{}: cannot be read (--identification)", o.identification));
+  std::ostringstream text;
+  text << in.rdbuf();
+  study::IdentificationRecord record = report::read_identification(text.str(), o.identification);
+  study::check_identified_robot(record, robot);
+  return record;
+}
+
+study::VerdictOptions verdict_options(const Options& o) {
   study::VerdictOptions vo;
   vo.ts = o.ts;
   vo.profile = o.profile;
@@ -57,21 +65,58 @@ void run_verdict(const Options& o, bool json_given, bool out_given) {
   vo.spread = o.spread;
   vo.scenarios = !o.no_scenarios;
   vo.all_scenarios = o.all_scenarios;
+  vo.threads = o.threads;
+  return vo;
+}
+
+// Checks the output paths and the identification before any work, runs the verdict (and, with
+// --identification, the same on the nominal robot) and writes what was asked for.
+void run_verdict(const Options& o, bool json_given, bool out_given) {
+  std::optional<io::OutputFolder> out;
+  if (out_given) out.emplace("--out", o.out);
+  std::optional<io::OutputFile> json;
+  if (json_given) json.emplace("--json", o.json);
+  if (out && json) io::check_apart(*out, *json);
+  const bool identified = !o.identification.empty();
+  if (!o.nominal.empty() && !identified)
+    throw InvalidArgument(
+        "--nominal: only with --identification (the robot the identified one is set beside)");
+  std::vector<Input> inputs{{"--robot", o.robot}, {"--study", o.study}};
+  if (identified)
+    inputs.insert(inputs.end(), {{"--identification", o.identification}, {"--nominal", o.nominal}});
+  if (out) check_not_inputs(*out, inputs);
+  if (json) check_not_inputs(*json, inputs);
+  const auto [text, origin] = load_study(o.study);
+  const plant::RobotSource robot = load_robot(o.robot);
+  std::optional<study::IdentificationRecord> record;
+  std::optional<plant::RobotSource> nominal;
+  if (identified) {
+    record = read_identification_option(o, robot);
+    nominal = load_robot(o.nominal);
+  }
+  study::VerdictOptions vo = verdict_options(o);
   if (isatty(STDERR_FILENO)) {
     vo.progress = [](size_t done, size_t total) {
       std::cerr << fmt::format("\rverdict: {}/{} variants", done, total) << (done == total ? "\n" : "")
                 << std::flush;
     };
   }
-  vo.threads = o.threads;
-  const study::Verdict v = study::verdict(load_robot(o.robot), text, origin, vo);
+  const study::Verdict v = study::verdict(robot, text, origin, vo);
   std::string shown = report::verdict_text(v);
+  std::optional<study::IdentifiedComparison> comparison;
+  if (identified) {
+    const study::Verdict n = study::verdict(*nominal, text, origin, vo);
+    comparison = study::compare_identified(*record, v, n);
+    shown += report::identified_text(*comparison);
+  }
   if (out) {
     report::WriteOptions w;
     w.figures = !o.no_figures;
     if (json) w.json = &*json;
-    report::StagedReport staged = report::stage_verdict(v, *out, w);
+    report::StagedReport staged =
+        comparison ? report::stage_verdict(v, *out, w, *comparison) : report::stage_verdict(v, *out, w);
     shown += fmt::format("motobalance: wrote {}/verdict.md\n", o.out);
+    if (comparison) shown += fmt::format("motobalance: wrote {}/identified.md\n", o.out);
     io::finish(shown, staged.outputs());
   } else if (json) {
     io::PendingFile staged = json->stage(report::dump(report::verdict_json(v)));
@@ -91,7 +136,9 @@ void add_verdict_command(CLI::App& app) {
       "Examples:\n"
       "  motobalance verdict                          # the thesis designs on the kit robot, ideal profile\n"
       "  motobalance verdict --profile kit --json verdict.json\n"
-      "  motobalance verdict --ts 0.005 --horizon 5");
+      "  motobalance verdict --ts 0.005 --horizon 5\n"
+      "  motobalance verdict --robot kit-identified.toml --identification identify.json --profile kit \\\n"
+      "      --out report/identified-robot     # the identified robot beside the kit's");
   auto o = std::make_shared<Options>();
   add_robot_study_options(cmd, o->robot, o->study);
   cmd->add_option("--ts", o->ts,
@@ -135,6 +182,15 @@ void add_verdict_command(CLI::App& app) {
       "also write the chapter \"The real robot\" (verdict.md, verdict.json, figures/) into this report "
       "folder: a new or empty folder, or an earlier report");
   cmd->add_flag("--no-figures", o->no_figures, "with --out: skip the gnuplot figures");
+  cmd->add_option("--identification", o->identification,
+                  "the JSON of the identification (motobalance identify --json) that wrote the --robot file: "
+                  "also run the verdict on the nominal robot and write the chapter \"The identified robot\" "
+                  "(identified.md, identified.json) beside verdict.md")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--nominal", o->nominal,
+                  "with --identification: the robot the identified one is set beside (default: the built-in "
+                  "kit robot, Table 2.1)")
+      ->check(CLI::ExistingFile);
   auto* json_option =
       cmd->add_option("--json", o->json, "also write the JSON (schema motobalance.verdict/1) to this file");
   cmd->callback(

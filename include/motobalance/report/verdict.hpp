@@ -7,6 +7,7 @@
 
 #include "motobalance/io/output.hpp"
 #include "motobalance/report/reproduction_report.hpp"
+#include "motobalance/study/identified.hpp"
 #include "motobalance/study/verdict.hpp"
 
 namespace motobalance::report {
@@ -24,5 +25,10 @@ std::string verdict_markdown(const study::Verdict& v, bool with_figures);
 /// the thesis's favourites; the regions of attraction against the limits), staged for the folder
 /// `out` by stage_report_folder: in place once its outputs are committed.
 StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out, const WriteOptions& options);
+/// The same for a verdict on an identified robot (`v` is `identified`'s verdict on it): verdict.md
+/// ends with a link to identified.md, and the folder also holds identified.md and identified.json
+/// (report/identified.hpp).
+StagedReport stage_verdict(const study::Verdict& v, const io::OutputFolder& out, const WriteOptions& options,
+                           const study::IdentifiedComparison& identified);
 
 }  // namespace motobalance::report

@@ -9,7 +9,9 @@
 // tests (run them with --gtest_also_run_disabled_tests): the accuracy is met and alpha's coverage
 // (67.5 %), but the wheel's groups' 1σ intervals cover the truth in only 33-48 % of the runs
 // (docs/identification.md "Accuracy and coverage": the delay's jitter, unmodelled, spreads
-// them more than the residuals' covariance says), so they fail and stay out of the suite.
+// them more than the residuals' covariance says), so they fail and stay out of the suite. The runs
+// are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS`
+// (bench/validation/) prints the same table for any count.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -17,12 +19,10 @@
 #include <cstdio>
 
 #include "motobalance/identify/identify.hpp"
-#include "simulated_logs.hpp"
+#include "support/identify_runs.hpp"
 
 namespace motobalance::identify {
 namespace {
-
-using embedded::ExperimentKind;
 
 struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
@@ -35,18 +35,10 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
   double ms = 0;
   int n = 0;
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
-    const plant::RobotSource truth = testing::random_robot(100 + robot);
+    const plant::RobotSource truth = testing::validation_robot(robot);
     const GroupValues want = groups_of(truth);
     for (int run = 0; run < runs_per_robot; ++run) {
-      const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
-      const double theta0 =
-          (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
-      const std::vector<ExperimentLog> logs{
-          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kWheel, seed), "wheel.txt"),
-           ExperimentKind::kWheel},
-          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
-                                 "release.txt"),
-           ExperimentKind::kRelease}};
+      const std::vector<ExperimentLog> logs = testing::validation_logs(truth, robot, run);
       const auto t0 = std::chrono::steady_clock::now();
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

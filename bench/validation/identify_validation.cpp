@@ -1,0 +1,143 @@
+// The identification's validation on simulated logs, too long for the test suite (issue "The robot
+// measured by itself", item 3; docs/identification.md):
+//   motobalance_identify_validation accuracy [RUNS]   eight robots unlike the kit, RUNS seeded runs
+//       each (default 200): per group, the fraction within 2 % of the truth and the fraction whose
+//       1σ interval covers it, and the cost of one identification;
+//   motobalance_identify_validation roa [ROBOTS] [--full]   for the first ROBOTS of them (default 8):
+//       identified from run 0's logs, the verdict (kit profile, the thesis study) on the identified
+//       robot and on the true one; the identified robot's recommendation's region of attraction on
+//       the true robot over the true robot's recommendation's (the criterion: >= 95 %); the same for
+//       the identified robot with the truth's gamma (what a balance log would add: the wheel and the
+//       release leave gamma at the prior's). Reduced options (5 s runs, 20 noise streams, a 0.02°
+//       grid, no scenarios) unless --full.
+// The runs are those of tests/support/identify_runs.hpp and identified_choice.hpp (the tests' own).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <string>
+
+#include "motobalance/study/reproduction.hpp"
+#include "support/identified_choice.hpp"
+
+namespace {
+
+using namespace motobalance;
+using namespace motobalance::identify;
+using identify::testing::kDeg;
+
+struct Tally {
+  int runs = 0, identified = 0, within = 0, covered = 0;
+};
+
+int accuracy(int runs) {
+  std::array<Tally, kGroups> tally{};
+  const plant::RobotSource prior = plant::builtin_robot();
+  const double c_floor = 1e-3 / prior.robot->I_w_C;  // as the accuracy test: 1 mN m of friction
+  double seconds = 0.0;
+  int n = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint64_t robot = 1; robot <= 8; ++robot) {
+    const plant::RobotSource truth = testing::validation_robot(robot);
+    const GroupValues want = groups_of(truth);
+    for (int run = 0; run < runs; ++run) {
+      const std::vector<ExperimentLog> logs = testing::validation_logs(truth, robot, run);
+      const auto t0 = std::chrono::steady_clock::now();
+      const Identification id = identify::identify(logs, prior);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++n;
+      for (std::size_t k = 0; k < kGroups; ++k) {
+        const GroupEstimate& g = id.groups[k];
+        Tally& t = tally[k];
+        ++t.runs;
+        if (!g.identified) continue;
+        ++t.identified;
+        const double scale = k == static_cast<std::size_t>(Group::kC) ? std::max(want[k], c_floor) : want[k];
+        const double err = std::abs(g.value - want[k]);
+        if (err <= 0.02 * scale) ++t.within;
+        if (err <= g.sigma) ++t.covered;
+      }
+    }
+    fmt::print(stderr, "robot {}: {} runs done\n", robot, runs);
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("{} identifications ({} per robot, 8 robots): {:.1f} s in all, {:.0f} ms per identification\n",
+             n, runs, total, 1000.0 * seconds / n);
+  fmt::print("{:<6} {:>6} {:>11} {:>11} {:>10}\n", "group", "runs", "identified", "within 2 %", "1σ covers");
+  for (std::size_t k = 0; k < kGroups; ++k) {
+    const Tally& t = tally[k];
+    if (t.identified == 0) {
+      fmt::print("{:<6} {:>6} {:>11} {:>11} {:>10}\n", group_table()[k].key, t.runs, 0, "-", "-");
+      continue;
+    }
+    fmt::print("{:<6} {:>6} {:>11} {:>10.1f}% {:>9.1f}%\n", group_table()[k].key, t.runs, t.identified,
+               100.0 * t.within / t.identified, 100.0 * t.covered / t.identified);
+  }
+  return 0;
+}
+
+std::string row(const testing::RoaCheck& c) {
+  if (!c.recommended) {
+    return fmt::format("{:<30} {:<30} {:>10} {:>10} {:>9.3f}° {:>7}", c.chosen.empty() ? "none" : c.chosen,
+                       c.best.empty() ? "none" : c.best, "-", "-", c.roa_widest / kDeg, "-");
+  }
+  return fmt::format("{:<30} {:<30} {:>9.3f}° {:>9.3f}° {:>9.3f}° {:>6.1f}%",
+                     c.chosen + " (" + study::to_string(c.chosen_gains) + ")",
+                     c.best + " (" + study::to_string(c.best_gains) + ")", c.roa_chosen / kDeg,
+                     c.roa_best / kDeg, c.roa_widest / kDeg, 100.0 * c.ratio);
+}
+
+int roa(int robots, bool full) {
+  study::VerdictOptions o;
+  o.profile = "kit";
+  o.scenarios = false;
+  if (!full) {
+    o.horizon = 5.0;
+    o.seeds = 20;
+    o.roa.resolution = 0.02 * kDeg;
+  }
+  const std::string_view study_text = study::builtin_thesis_study();
+  fmt::print("kit profile, thesis study, {} s runs, {} noise streams, a {}° grid, no scenarios\n", o.horizon,
+             o.seeds, o.roa.resolution / kDeg);
+  fmt::print("{:<6} {:<9} {:<6} {:<30} {:<30} {:>10} {:>10} {:>10} {:>7} {:>6}\n", "robot", "robot", "gamma",
+             "chosen", "best (true robot)", "ROA chosen", "ROA best", "widest", "ratio", "s");
+  int failed = 0, failed_true_gamma = 0;
+  double seconds = 0.0;
+  for (std::uint64_t robot = 1; robot <= static_cast<std::uint64_t>(robots); ++robot) {
+    const plant::RobotSource truth = testing::validation_robot(robot);
+    const testing::RoaChecks c = testing::check_identified_choice(truth, robot, 0, study_text, o, true);
+    seconds += c.seconds;
+    if (!c.identified.recommended || c.identified.ratio < 0.95) ++failed;
+    if (!c.true_gamma->recommended || c.true_gamma->ratio < 0.95) ++failed_true_gamma;
+    fmt::print("{:<6} {:<9} {:<6} {} {:>6.1f}\n", robot, "identified",
+               c.gamma_identified ? "fitted" : "prior", row(c.identified), c.seconds);
+    fmt::print("{:<6} {:<9} {:<6} {}\n", robot, "true γ", "truth", row(*c.true_gamma));
+  }
+  fmt::print(
+      "below 95 % or without a recommendation: {} of {} identified robots, {} of {} with the truth's gamma; "
+      "{:.0f} s "
+      "in all\n",
+      failed, robots, failed_true_gamma, robots, seconds);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string what = argc > 1 ? argv[1] : "";
+    const int count = argc > 2 ? std::atoi(argv[2]) : 0;
+    if (what == "accuracy") return accuracy(count > 0 ? count : 200);
+    if (what == "roa")
+      return roa(count > 0 ? std::min(count, 8) : 8, argc > 3 && std::string(argv[3]) == "--full");
+    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [ROBOTS] [--full]\n", argv[0]);
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+}
