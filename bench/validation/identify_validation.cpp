@@ -80,15 +80,16 @@ int accuracy(int runs) {
   return 0;
 }
 
+std::string variant(const std::string& id, study::Gains gains) {
+  return id.empty() ? std::string("none") : id + " (" + study::to_string(gains) + ")";
+}
+
 std::string row(const testing::RoaCheck& c) {
-  if (!c.recommended) {
-    return fmt::format("{:<30} {:<30} {:>10} {:>10} {:>9.3f}° {:>7}", c.chosen.empty() ? "none" : c.chosen,
-                       c.best.empty() ? "none" : c.best, "-", "-", c.roa_widest / kDeg, "-");
-  }
-  return fmt::format("{:<30} {:<30} {:>9.3f}° {:>9.3f}° {:>9.3f}° {:>6.1f}%",
-                     c.chosen + " (" + study::to_string(c.chosen_gains) + ")",
-                     c.best + " (" + study::to_string(c.best_gains) + ")", c.roa_chosen / kDeg,
-                     c.roa_best / kDeg, c.roa_widest / kDeg, 100.0 * c.ratio);
+  const std::string ratio = c.recommended ? fmt::format("{:.1f}%", 100.0 * c.ratio) : std::string("-");
+  return fmt::format("{:<30} {:<30} {:>9.3f}° {:>9.3f}° {:>7} | {:<30} {:>9.3f}° {:>9.3f}° {:>6.1f}%",
+                     variant(c.chosen, c.chosen_gains), variant(c.best, c.best_gains), c.roa_chosen / kDeg,
+                     c.roa_best / kDeg, ratio, variant(c.widest_chosen, c.widest_chosen_gains),
+                     c.roa_widest_chosen / kDeg, c.roa_widest / kDeg, 100.0 * c.ratio_widest);
 }
 
 int roa(int robots, bool full) {
@@ -103,9 +104,12 @@ int roa(int robots, bool full) {
   const std::string_view study_text = study::builtin_thesis_study();
   fmt::print("kit profile, thesis study, {} s runs, {} noise streams, a {}° grid, no scenarios\n", o.horizon,
              o.seeds, o.roa.resolution / kDeg);
-  fmt::print("{:<6} {:<9} {:<6} {:<30} {:<30} {:>10} {:>10} {:>10} {:>7} {:>6}\n", "robot", "robot", "gamma",
-             "chosen", "best (true robot)", "ROA chosen", "ROA best", "widest", "ratio", "s");
-  int failed = 0, failed_true_gamma = 0;
+  fmt::print("{:<6} {:<10} {:<6} {:<30} {:<30} {:>10} {:>10} {:>7} | {:<30} {:>10} {:>10} {:>7} {:>6}\n",
+             "robot", "robot", "gamma", "recommended", "recommended on the truth", "ROA chosen", "ROA best",
+             "ratio", "widest ROA", "its ROA", "widest", "ratio", "s");
+  fmt::print(
+      "(ROA on the true robot; left: the verdict's recommendations; right: the widest region alone)\n");
+  int failed = 0, failed_true_gamma = 0, failed_widest = 0;
   double seconds = 0.0;
   for (std::uint64_t robot = 1; robot <= static_cast<std::uint64_t>(robots); ++robot) {
     const plant::RobotSource truth = testing::validation_robot(robot);
@@ -113,9 +117,10 @@ int roa(int robots, bool full) {
     seconds += c.seconds;
     if (!c.identified.recommended || c.identified.ratio < 0.95) ++failed;
     if (!c.true_gamma->recommended || c.true_gamma->ratio < 0.95) ++failed_true_gamma;
-    fmt::print("{:<6} {:<9} {:<6} {} {:>6.1f}\n", robot, "identified",
+    if (c.identified.ratio_widest < 0.95) ++failed_widest;
+    fmt::print("{:<6} {:<10} {:<6} {} {:>6.1f}\n", robot, "identified",
                c.gamma_identified ? "fitted" : "prior", row(c.identified), c.seconds);
-    fmt::print("{:<6} {:<9} {:<6} {}\n", robot, "true γ", "truth", row(*c.true_gamma));
+    fmt::print("{:<6} {:<10} {:<6} {}\n", robot, "true gamma", "truth", row(*c.true_gamma));
   }
   fmt::print(
       "below 95 % or without a recommendation: {} of {} identified robots, {} of {} with the truth's gamma; "

@@ -19,35 +19,59 @@
 namespace motobalance::identify::testing {
 
 /// The verdict's choice on an identified robot, judged on the true robot.
-/// - `chosen`, `chosen_gains`: the variant the verdict recommends on the identified robot;
-/// - `best`, `best_gains`: the variant it recommends on the true robot;
+/// - `chosen`, `chosen_gains`: the variant the verdict recommends on the identified robot ("" when
+///   it recommends none);
+/// - `best`, `best_gains`: the variant it recommends on the true robot ("" when none);
 /// - `roa_chosen`, `roa_best`: their regions of attraction on the true robot (rad), and `ratio`
-///   roa_chosen / roa_best (the criterion: >= 0.95);
-/// - `roa_widest`: the widest region of attraction of any variant on the true robot;
+///   roa_chosen / roa_best (the criterion: >= 0.95), when both verdicts recommend one;
+/// - by the region of attraction alone (defined also where the verdict's rule recommends nothing,
+///   e.g. a robot whose from-rest limit is below the rule's 2° start): `widest_chosen`, the
+///   identified robot's widest variant (the first of the verdict's order), its region on the true
+///   robot `roa_widest_chosen`, the true robot's widest region `roa_widest`, and `ratio_widest`.
 struct RoaCheck {
-  std::string chosen, best;
-  study::Gains chosen_gains = study::Gains::kContinuous, best_gains = study::Gains::kContinuous;
-  double roa_chosen = 0.0, roa_best = 0.0, roa_widest = 0.0, ratio = 0.0;
+  std::string chosen, best, widest_chosen;
+  study::Gains chosen_gains = study::Gains::kContinuous, best_gains = study::Gains::kContinuous,
+               widest_chosen_gains = study::Gains::kContinuous;
+  double roa_chosen = 0.0, roa_best = 0.0, ratio = 0.0;
+  double roa_widest_chosen = 0.0, roa_widest = 0.0, ratio_widest = 0.0;
   bool recommended = false;  ///< both verdicts recommended a variant
 };
+
+/// The region of attraction (rad) of `id`/`gains` in `v`, 0 when it has no such variant.
+inline double roa_of(const study::Verdict& v, const std::string& id, study::Gains gains) {
+  for (const study::VerdictDesign& d : v.designs)
+    if (d.id == id && d.gains == gains) return d.roa.roa;
+  return 0.0;
+}
 
 /// The recommendation of the verdict `on_identified` judged on the verdict `on_truth` (the same
 /// study and options on the true robot).
 inline RoaCheck judge_choice(const study::Verdict& on_identified, const study::Verdict& on_truth) {
   RoaCheck c;
   for (const study::VerdictDesign& d : on_truth.designs) c.roa_widest = std::max(c.roa_widest, d.roa.roa);
-  if (!on_identified.recommended || !on_truth.recommended) return c;
-  const study::VerdictDesign& chosen = on_identified.designs[*on_identified.recommended];
-  const study::VerdictDesign& best = on_truth.designs[*on_truth.recommended];
-  c.recommended = true;
-  c.chosen = chosen.id;
-  c.chosen_gains = chosen.gains;
-  c.best = best.id;
-  c.best_gains = best.gains;
-  c.roa_best = best.roa.roa;
-  for (const study::VerdictDesign& d : on_truth.designs)
-    if (d.id == chosen.id && d.gains == chosen.gains) c.roa_chosen = d.roa.roa;
-  c.ratio = c.roa_best > 0.0 ? c.roa_chosen / c.roa_best : 0.0;
+  const study::VerdictDesign* widest = nullptr;
+  for (const study::VerdictDesign& d : on_identified.designs)
+    if (!widest || d.roa.roa > widest->roa.roa) widest = &d;
+  if (widest) {
+    c.widest_chosen = widest->id;
+    c.widest_chosen_gains = widest->gains;
+    c.roa_widest_chosen = roa_of(on_truth, widest->id, widest->gains);
+    c.ratio_widest = c.roa_widest > 0.0 ? c.roa_widest_chosen / c.roa_widest : 0.0;
+  }
+  if (on_identified.recommended) {
+    const study::VerdictDesign& chosen = on_identified.designs[*on_identified.recommended];
+    c.chosen = chosen.id;
+    c.chosen_gains = chosen.gains;
+    c.roa_chosen = roa_of(on_truth, chosen.id, chosen.gains);
+  }
+  if (on_truth.recommended) {
+    const study::VerdictDesign& best = on_truth.designs[*on_truth.recommended];
+    c.best = best.id;
+    c.best_gains = best.gains;
+    c.roa_best = best.roa.roa;
+  }
+  c.recommended = on_identified.recommended && on_truth.recommended;
+  if (c.recommended && c.roa_best > 0.0) c.ratio = c.roa_chosen / c.roa_best;
   return c;
 }
 
