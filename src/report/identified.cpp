@@ -196,10 +196,16 @@ std::string sig(double v) { return num(v, 6); }
 
 std::string variant(const study::RankComparison& r) { return r.id + " (" + study::to_string(r.gains) + ")"; }
 
+// The nominal robot's column: "Table 2.1" for the built-in kit robot.
+std::string nominal_column(const study::IdentifiedComparison& c) {
+  return c.nominal_origin == "built-in" ? "Table 2.1 (kit)" : "nominal";
+}
+
 std::string groups_table(const study::IdentifiedComparison& c) {
-  std::string md =
-      "| group | unit | nominal | estimate | 1σ | 1σ interval | estimate / nominal | status |\n"
-      "|---|---|---:|---:|---:|---|---:|---|\n";
+  std::string md = fmt::format(
+      "| group | unit | {} | estimate | 1σ | 1σ interval | estimate / {} | status |\n"
+      "|---|---|---:|---:|---:|---|---:|---|\n",
+      nominal_column(c), nominal_column(c));
   for (const study::GroupComparison& g : c.groups) {
     const identify::GroupEstimate& e = g.estimate;
     const std::string ratio =
@@ -214,9 +220,9 @@ std::string groups_table(const study::IdentifiedComparison& c) {
 }
 
 std::string parameters_table(const study::IdentifiedComparison& c) {
-  std::string md =
-      "| key | unit | nominal | identified file | change | 1σ | status "
-      "|\n|---|---|---:|---:|---:|---:|---|\n";
+  std::string md = fmt::format(
+      "| key | unit | {} | identified file | change | 1σ | status |\n|---|---|---:|---:|---:|---:|---|\n",
+      nominal_column(c));
   for (const study::ParameterComparison& p : c.parameters) {
     const std::string change =
         p.nominal != 0.0 ? fmt::format("{:+.2f} %", 100.0 * (p.value / p.nominal - 1.0)) : std::string("-");
@@ -238,18 +244,35 @@ std::string rank_cell(const std::optional<size_t>& rank, const std::optional<dou
 
 std::string ranking_table(const study::IdentifiedComparison& c) {
   std::string md =
-      "| design | gains | rank, identified | ROA (°), identified | rank, nominal | ROA (°), nominal |\n"
-      "|---|---|---:|---:|---:|---:|\n";
+      "| design | gains | rank, identified | ROA (°), identified | rank, nominal | ROA (°), nominal | "
+      "recommended "
+      "on |\n|---|---|---:|---:|---:|---:|---|\n";
   for (size_t i = 0; i < c.ranking.size(); ++i) {
     const study::RankComparison& r = c.ranking[i];
-    std::string mark;
-    if (c.recommended_identified == i) mark += " **recommended on the identified robot**";
-    if (c.recommended_nominal == i) mark += " **recommended on the nominal robot**";
-    md += fmt::format("| {}{} | {} | {} {}\n", r.id, mark, study::to_string(r.gains),
+    const bool on_identified = c.recommended_identified == i, on_nominal = c.recommended_nominal == i;
+    const char* mark = on_identified && on_nominal ? "**both**"
+                       : on_identified             ? "**identified**"
+                       : on_nominal                ? "**nominal**"
+                                                   : "";
+    md += fmt::format("| {} | {} | {} {} {} |\n", r.id, study::to_string(r.gains),
                       rank_cell(r.rank_identified, r.roa_identified, r.worst_identified),
-                      rank_cell(r.rank_nominal, r.roa_nominal, r.worst_nominal));
+                      rank_cell(r.rank_nominal, r.roa_nominal, r.worst_nominal), mark);
   }
   return md;
+}
+
+// What a group kept from the prior means for the verdict: gamma sets the robot's limits.
+std::string prior_gamma_note(const study::IdentifiedComparison& c) {
+  const identify::GroupEstimate& gamma = c.groups[static_cast<size_t>(identify::Group::kGamma)].estimate;
+  if (gamma.identified) return {};
+  return "\n**gamma is the prior's.** gamma = K_t / (R_m J), the lean acceleration per volt, sets the "
+         "robot's "
+         "limits (the sine of the static limit is gamma U / alpha: the stall torque against gravity) and so "
+         "every "
+         "region of attraction above: the identified robot's are those of the prior's gamma. A robot within "
+         "±20 % of the kit per parameter has gamma within about ±35 % of the kit's; a balance log determines "
+         "it "
+         "(docs/identification.md).\n";
 }
 
 std::string recommendation_sentence(const study::IdentifiedComparison& c) {
@@ -301,6 +324,7 @@ std::string identified_markdown(const study::IdentifiedComparison& c) {
       "widest region of attraction, as in that chapter's table, and the recommendation follows its "
       "rule.\n\n");
   md += ranking_table(c);
+  md += prior_gamma_note(c);
   md += "\n";
   md += recommendation_sentence(c);
   return md;

@@ -47,17 +47,19 @@ void check_identified_robot(const IdentificationRecord& record, const plant::Rob
 
 namespace {
 
-// The group a parameter follows from alone, every other number kept from the prior, and its
-// sensitivity d log(parameter) / d log(group) (I_w_C = K_t / (R_m a): -1), or nullptr.
+// The group a parameter follows from alone, every other number kept from the prior, and how:
+// proportionally with exponent `power` (I_w_C = K_t / (R_m a): -1), or, for the delay
+// (computation_delay = delay - computation_jitter / 2), by an offset.
 struct SingleGroup {
   identify::Group group;
-  double log_slope;
+  double power;
+  bool offset;
 };
 std::optional<SingleGroup> single_group(const std::string& key) {
-  if (key == "K_e") return SingleGroup{identify::Group::kKe, 1.0};
-  if (key == "I_w_C") return SingleGroup{identify::Group::kA, -1.0};
-  if (key == "driver_current_limit") return SingleGroup{identify::Group::kU, 1.0};
-  if (key == "computation_delay") return SingleGroup{identify::Group::kDelay, 0.0};  // additive
+  if (key == "K_e") return SingleGroup{identify::Group::kKe, 1.0, false};
+  if (key == "I_w_C") return SingleGroup{identify::Group::kA, -1.0, false};
+  if (key == "driver_current_limit") return SingleGroup{identify::Group::kU, 1.0, false};
+  if (key == "computation_delay") return SingleGroup{identify::Group::kDelay, 1.0, true};
   return std::nullopt;
 }
 
@@ -89,7 +91,8 @@ std::vector<ParameterComparison> parameter_rows(const IdentificationRecord& reco
     if (p.identified && s) {
       const identify::GroupEstimate& g = record.groups[static_cast<size_t>(s->group)];
       if (g.identified && g.value != 0.0) {
-        row.sigma = s->log_slope == 0.0 ? g.sigma : std::abs(s->log_slope) * p.value * g.sigma / g.value;
+        // First order: d value = power value d g / g (the groups' sigmas are a few per mille).
+        row.sigma = s->offset ? g.sigma : std::abs(s->power * p.value * g.sigma / g.value);
         row.from_group = g.key;
       }
     }
