@@ -17,6 +17,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -121,6 +122,7 @@ int roa(int robots, bool full) {
     fmt::print("{:<6} {:<10} {:<6} {} {:>6.1f}\n", robot, "identified",
                c.gamma_identified ? "fitted" : "prior", row(c.identified), c.seconds);
     fmt::print("{:<6} {:<10} {:<6} {}\n", robot, "true gamma", "truth", row(*c.true_gamma));
+    std::fflush(stdout);  // a long run shows each robot as it is done
   }
   fmt::print(
       "below 95 % or without a recommendation: {} of {} identified robots, {} of {} with the truth's gamma; "
