@@ -203,6 +203,8 @@ TEST_F(CliIdentified, BadInputIsRefusedAndNothingIsWritten) {
        {p("identify.json"), kit_file, "not the robot file"}},
       {"verdict --identification " + p("identify.json") + quick(), {"--identification", "--robot"}},
       {"verdict --nominal " + kit_file + quick(), {"--nominal", "--identification"}},
+      {with_identification(p("identify.json")) + " --nominal " + kSourceDir + "/robots/thesis-printed.toml",
+       {"--nominal", "thesis-printed.toml", "[model]"}},
   };
   for (const auto& [args, words] : cases) {
     const CliRun r = run_cli(args + " --out " + out + " --json " + p("refused.json"));

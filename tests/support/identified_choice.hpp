@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "motobalance/identify/groups.hpp"
+#include "motobalance/study/identified.hpp"
 #include "motobalance/study/verdict.hpp"
 #include "support/identify_runs.hpp"
 
@@ -37,13 +38,6 @@ struct RoaCheck {
   bool recommended = false;  ///< both verdicts recommended a variant
 };
 
-/// The region of attraction (rad) of `id`/`gains` in `v`, 0 when it has no such variant.
-inline double roa_of(const study::Verdict& v, const std::string& id, study::Gains gains) {
-  for (const study::VerdictDesign& d : v.designs)
-    if (d.id == id && d.gains == gains) return d.roa.roa;
-  return 0.0;
-}
-
 /// The recommendation of the verdict `on_identified` judged on the verdict `on_truth` (the same
 /// study and options on the true robot).
 inline RoaCheck judge_choice(const study::Verdict& on_identified, const study::Verdict& on_truth) {
@@ -55,14 +49,14 @@ inline RoaCheck judge_choice(const study::Verdict& on_identified, const study::V
   if (widest) {
     c.widest_chosen = widest->id;
     c.widest_chosen_gains = widest->gains;
-    c.roa_widest_chosen = roa_of(on_truth, widest->id, widest->gains);
+    c.roa_widest_chosen = study::variant_roa(on_truth, widest->id, widest->gains).value_or(0.0);
     c.ratio_widest = c.roa_widest > 0.0 ? c.roa_widest_chosen / c.roa_widest : 0.0;
   }
   if (on_identified.recommended) {
     const study::VerdictDesign& chosen = on_identified.designs[*on_identified.recommended];
     c.chosen = chosen.id;
     c.chosen_gains = chosen.gains;
-    c.roa_chosen = roa_of(on_truth, chosen.id, chosen.gains);
+    c.roa_chosen = study::variant_roa(on_truth, chosen.id, chosen.gains).value_or(0.0);
   }
   if (on_truth.recommended) {
     const study::VerdictDesign& best = on_truth.designs[*on_truth.recommended];

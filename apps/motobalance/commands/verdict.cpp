@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "motobalance/core/error.hpp"
+#include "motobalance/identify/groups.hpp"
 #include "motobalance/io/output.hpp"
 #include "motobalance/report/identified.hpp"
 #include "motobalance/report/json.hpp"
@@ -93,6 +94,15 @@ void run_verdict(const Options& o, bool json_given, bool out_given) {
   if (identified) {
     record = read_identification_option(o, robot);
     nominal = load_robot(o.nominal);
+    // The comparison needs the nominal robot's groups: refuse a robot without them before any run.
+    if (!nominal->robot) {
+      throw InvalidArgument(
+          fmt::format("--nominal: {}: a [model] file; the verdict and the groups need the physical "
+                      "parameters of a [robot] "
+                      "table",
+                      nominal->origin));
+    }
+    (void)identify::groups_of(*nominal);
   }
   study::VerdictOptions vo = verdict_options(o);
   if (isatty(STDERR_FILENO)) {
