@@ -9,9 +9,10 @@
 // prior's (docs/identification.md), and gamma sets the robot's limits (sin of the static limit =
 // gamma U / alpha), so this robot's identified limits are 24 % low (its gamma is 32 % above the
 // kit's): the from-rest limit falls below the verdict's 2° start and no variant is recommended. That
-// test is disabled; the enabled one checks the criterion for the identified robot with the truth's
-// gamma (what a balance log would add), so that it fails when what the wheel and the release
-// determine is wrong enough to change the choice, and another checks the limits' error is gamma's.
+// test is disabled; enabled are the criterion for the identified robot with the truth's gamma (what
+// a balance log would add), so that it fails when what the wheel and the release determine is
+// wrong enough to change the choice, the criterion itself on a robot whose gamma is near the kit's,
+// and the check that the limits' error is gamma's.
 #include "motobalance/study/identified.hpp"
 
 #include <gtest/gtest.h>
@@ -92,6 +93,19 @@ TEST(IdentifiedVerdict, DISABLED_TheIdentifiedRobotsChoiceKeeps95PercentOfTheTru
 
 TEST(IdentifiedVerdict, WithTheTruthsGammaTheChoiceKeeps95PercentOfTheTrueBestRoa) {
   expect_95_percent(identify::testing::judge_choice(runs().on_true_gamma, runs().on_truth));
+}
+
+// The criterion on the identified robot itself, for robot 2 of the validation (its gamma within
+// 10 % of the kit's, so that the prior's gamma leaves its limits nearly right): identify, the
+// verdict on the identified robot, its choice on the true robot.
+TEST(IdentifiedVerdict, WhereGammaIsNearThePriorsTheIdentifiedChoiceKeeps95Percent) {
+  const plant::RobotSource truth = identify::testing::validation_robot(2);
+  const auto gamma = static_cast<size_t>(identify::Group::kGamma);
+  const double ratio = identify::groups_of(plant::builtin_robot())[gamma] / identify::groups_of(truth)[gamma];
+  ASSERT_NEAR(ratio, 1.0, 0.1);
+  const identify::testing::RoaChecks c =
+      identify::testing::check_identified_choice(truth, 2, 0, small_study(), reduced());
+  expect_95_percent(c.identified);
 }
 
 // Why the identified robot alone fails: gamma kept from the prior. The static limit is
