@@ -3,7 +3,7 @@
 //   motobalance_identify_validation accuracy [RUNS]   eight robots unlike the kit, RUNS seeded runs
 //       each (default 200): per group, the fraction within 2 % of the truth and the fraction whose
 //       1σ interval covers it, and the cost of one identification;
-//   motobalance_identify_validation roa [ROBOTS] [--full]   for the first ROBOTS of them (default 8):
+//   motobalance_identify_validation roa [N | A-B] [--full]   for robots 1 to N or A to B (default 1-8):
 //       identified from run 0's logs, the verdict (kit profile, the thesis study) on the identified
 //       robot and on the true one; the identified robot's recommendation's region of attraction on
 //       the true robot over the true robot's recommendation's (the criterion: >= 95 %); the same for
@@ -93,7 +93,7 @@ std::string row(const testing::RoaCheck& c) {
                      c.roa_widest_chosen / kDeg, c.roa_widest / kDeg, 100.0 * c.ratio_widest);
 }
 
-int roa(int robots, bool full) {
+int roa(int first, int last, bool full) {
   study::VerdictOptions o;
   o.profile = "kit";
   o.scenarios = false;
@@ -112,7 +112,8 @@ int roa(int robots, bool full) {
       "(ROA on the true robot; left: the verdict's recommendations; right: the widest region alone)\n");
   int failed = 0, failed_true_gamma = 0, failed_widest = 0;
   double seconds = 0.0;
-  for (std::uint64_t robot = 1; robot <= static_cast<std::uint64_t>(robots); ++robot) {
+  const int robots = last - first + 1;
+  for (auto robot = static_cast<std::uint64_t>(first); robot <= static_cast<std::uint64_t>(last); ++robot) {
     const plant::RobotSource truth = testing::validation_robot(robot);
     const testing::RoaChecks c = testing::check_identified_choice(truth, robot, 0, study_text, o, true);
     seconds += c.seconds;
@@ -139,9 +140,19 @@ int main(int argc, char** argv) {
     const std::string what = argc > 1 ? argv[1] : "";
     const int count = argc > 2 ? std::atoi(argv[2]) : 0;
     if (what == "accuracy") return accuracy(count > 0 ? count : 200);
-    if (what == "roa")
-      return roa(count > 0 ? std::min(count, 8) : 8, argc > 3 && std::string(argv[3]) == "--full");
-    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [ROBOTS] [--full]\n", argv[0]);
+    if (what == "roa") {
+      // ROBOTS: N (robots 1 to N) or A-B (robots A to B), within 1-8.
+      const std::string range = argc > 2 ? argv[2] : "8";
+      const auto dash = range.find('-');
+      const int first = dash == std::string::npos ? 1 : std::atoi(range.substr(0, dash).c_str());
+      const int last = std::atoi(range.substr(dash == std::string::npos ? 0 : dash + 1).c_str());
+      if (first < 1 || last > 8 || first > last) {
+        fmt::print(stderr, "roa: ROBOTS is N or A-B within 1-8, not '{}'\n", range);
+        return 2;
+      }
+      return roa(first, last, argc > 3 && std::string(argv[3]) == "--full");
+    }
+    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [N | A-B] [--full]\n", argv[0]);
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
