@@ -9,6 +9,8 @@
 // (--gtest_also_run_disabled_tests; several minutes).
 // DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
 // robots' delays unlike the kit's): docs/identification.md has its table; several minutes.
+// The runs are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS`
+// (bench/validation/) prints the same table for any count.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -18,12 +20,10 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/identify/identify.hpp"
-#include "simulated_logs.hpp"
+#include "support/identify_runs.hpp"
 
 namespace motobalance::identify {
 namespace {
-
-using embedded::ExperimentKind;
 
 struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
@@ -62,19 +62,16 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
   int n = 0, clipped = 0;
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
     const plant::RobotSource truth =
-        balance ? testing::random_robot_with_delay(100 + robot) : testing::random_robot(100 + robot);
+        balance ? testing::random_robot_with_delay(100 + robot) : testing::validation_robot(robot);
     const GroupValues want = groups_of(truth);
     for (int run = 0; run < runs_per_robot; ++run) {
-      const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
-      const double theta0 =
-          (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
-      std::vector<ExperimentLog> logs{
-          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kWheel, seed), "wheel.txt"),
-           ExperimentKind::kWheel},
-          {plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kRelease, seed + 7, theta0),
-                                 "release.txt"),
-           ExperimentKind::kRelease}};
-      if (balance) logs.push_back(balance_log(truth, seed + 13, -0.5 * theta0, prior, options, clipped));
+      std::vector<ExperimentLog> logs = testing::validation_logs(truth, robot, run);
+      if (balance) {
+        const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run);
+        const double theta0 =
+            (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
+        logs.push_back(balance_log(truth, seed + 13, -0.5 * theta0, prior, options, clipped));
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
