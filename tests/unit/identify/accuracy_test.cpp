@@ -25,6 +25,8 @@
 namespace motobalance::identify {
 namespace {
 
+using embedded::ExperimentKind;
+
 struct Tally {
   int runs = 0, identified = 0, within = 0, covered = 0;
 };
