@@ -106,8 +106,9 @@ TEST_F(CliIdentified, TheChapterSetsTheIdentificationBesideTheKit) {
         EXPECT_EQ(p["nominal"].get<double>(), (*kit.robot).*info.member) << key;
       }
     // K_e's standard deviation is its group's; I_w_C = K_t / (R_m a) has a's relative one.
-    if (key == "K_e") {
-      EXPECT_EQ(p["sigma"], id["groups"][1]["sigma"]);
+    if (key == "K_e") {  // to rounding: the chapter moves the group through robot_with_groups
+      EXPECT_NEAR(p["sigma"].get<double>(), id["groups"][1]["sigma"].get<double>(),
+                  1e-12 * id["groups"][1]["sigma"].get<double>());
     }
     if (key == "I_w_C") {
       const json& a = id["groups"][0];
