@@ -31,9 +31,7 @@ using namespace motobalance;
 using namespace motobalance::identify;
 using identify::testing::kDeg;
 
-struct Tally {
-  int runs = 0, identified = 0, within = 0, covered = 0;
-};
+using testing::Tally;
 
 int accuracy(int runs) {
   std::array<Tally, kGroups> tally{};
@@ -51,17 +49,7 @@ int accuracy(int runs) {
       const Identification id = identify::identify(logs, prior);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ++n;
-      for (std::size_t k = 0; k < kGroups; ++k) {
-        const GroupEstimate& g = id.groups[k];
-        Tally& t = tally[k];
-        ++t.runs;
-        if (!g.identified) continue;
-        ++t.identified;
-        const double scale = k == static_cast<std::size_t>(Group::kC) ? std::max(want[k], c_floor) : want[k];
-        const double err = std::abs(g.value - want[k]);
-        if (err <= 0.02 * scale) ++t.within;
-        if (err <= g.sigma) ++t.covered;
-      }
+      testing::count_run(id, want, c_floor, tally);
     }
     fmt::print(stderr, "robot {}: {} runs done\n", robot, runs);
   }

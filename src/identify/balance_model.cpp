@@ -67,7 +67,7 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
                           PredictedLog& out) const {
   const double eps = 1e-9 * ts_;
   robot::RobotState x = x0;
-  double imu_theta = x.theta, imu_rate = x.theta_dot;  // the output before the window: its start
+  ImuOutput imu{x.theta, x.theta_dot};  // the output before the window: its start
   const auto refresh_at = [&](long j) { return static_cast<double>(j) * period_ - age_; };
   const double t_start = static_cast<double>(w.start) * ts_;
   // The first IMU output refreshed after the window's start (j = 1 for a window from tick 0).
@@ -84,8 +84,8 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
   const std::size_t end = w.first + w.count;
   for (std::size_t k = w.start; k < end; ++k) {
     if (k >= w.first) {
-      out.theta[k] = imu_theta;
-      out.theta_dot[k] = imu_rate;
+      out.theta[k] = imu.theta;
+      out.theta_dot[k] = imu.theta_dot;
       out.phi[k] = x.phi;
     }
     if (k + 1 == end) break;  // the last sample is read at its tick: nothing after it is needed
@@ -95,26 +95,7 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
     const double t_k = static_cast<double>(k) * ts_;
     const double t_end = t_k + ts_;
     const double t_switch = t_k + delay_;
-    double t = t_k;
-    while (t < t_end - eps) {
-      const double r = refresh_at(j);
-      double next = t_end;
-      if (t_switch > t + eps) next = std::min(next, t_switch);
-      const bool refresh = r <= next + eps;
-      if (refresh) next = std::max(r, t);
-      advance(t, next, t < t_switch - eps ? u_prev : d.u[k]);
-      t = next;
-      if (refresh) {
-        imu_theta = x.theta;
-        imu_rate = x.theta_dot;
-        ++j;
-      }
-    }
-    while (refresh_at(j) <= t_end + eps) {  // an output due at the tick's end is the next sample's
-      imu_theta = x.theta;
-      imu_rate = x.theta_dot;
-      ++j;
-    }
+    model_tick(t_k, t_end, t_switch, eps, u_prev, d.u[k], x, advance, refresh_at, j, imu);
   }
 }
 

@@ -64,8 +64,9 @@ PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double 
   out.theta_dot.resize(d.n);
   out.phi.resize(d.n);
   robot::RobotState x{d.clamped ? 0.0 : theta0, d.clamped ? 0.0 : theta_dot0, 0.0, 0.0};
-  double imu_theta = x.theta, imu_rate = x.theta_dot;  // the output of j = 0: the robot held at x0
+  ImuOutput imu{x.theta, x.theta_dot};  // the output of j = 0: the robot held at x0
   long j = 1;
+  const auto refresh_at = [&](long i) { return static_cast<double>(i) * period - age; };
   double u_prev = 0.0;
   const auto advance = [&](double from, double to, double V) {
     const double piece = to - from;
@@ -77,33 +78,13 @@ PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double 
     }
   };
   for (std::size_t k = 0; k < d.n; ++k) {
-    out.theta[k] = imu_theta;
-    out.theta_dot[k] = imu_rate;
+    out.theta[k] = imu.theta;
+    out.theta_dot[k] = imu.theta_dot;
     out.phi[k] = x.phi;
     const double t_k = static_cast<double>(k) * ts;
     const double t_end = t_k + ts;
     const double t_switch = t_k + delay + (shift && shift->tick == k ? shift->by : 0.0);
-    double t = t_k;
-    while (t < t_end - eps) {
-      const double r = static_cast<double>(j) * period - age;
-      double next = t_end;
-      if (t_switch > t + eps) next = std::min(next, t_switch);
-      const bool refresh = r <= next + eps;
-      if (refresh) next = std::max(r, t);
-      advance(t, next, t < t_switch - eps ? u_prev : d.u[k]);
-      t = next;
-      if (refresh) {
-        imu_theta = x.theta;
-        imu_rate = x.theta_dot;
-        ++j;
-      }
-    }
-    // An output due exactly at the tick's end is the next sample's.
-    while (static_cast<double>(j) * period - age <= t_end + eps) {
-      imu_theta = x.theta;
-      imu_rate = x.theta_dot;
-      ++j;
-    }
+    model_tick(t_k, t_end, t_switch, eps, u_prev, d.u[k], x, advance, refresh_at, j, imu);
     u_prev = d.u[k];
   }
   return out;

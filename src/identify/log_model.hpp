@@ -2,6 +2,7 @@
 // driven by the logged commands, sampled as the firmware reads its sensors.
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -36,5 +37,38 @@ struct DelayShift {
 };
 PredictedLog simulate(const LogData& d, const plant::RobotSource& robot, double delay, double theta0,
                       double theta_dot0, int substeps, std::optional<DelayShift> shift = std::nullopt);
+
+/// The IMU's latest output as the firmware reads it.
+struct ImuOutput {
+  double theta = 0, theta_dot = 0;
+};
+
+/// One control tick of the model, [t_k, t_end): the previous command `u_prev` until `t_switch`,
+/// then `u`, integrated by `advance(from, to, V)` (which moves `x`), split at the IMU's refresh
+/// instants refresh_at(j) that fall in the tick, where `imu` takes x's lean and rate and j moves
+/// on; an output due at the tick's end (within eps) is the next sample's.
+template <class Advance, class RefreshAt>
+void model_tick(double t_k, double t_end, double t_switch, double eps, double u_prev, double u,
+                const robot::RobotState& x, Advance&& advance, RefreshAt&& refresh_at, long& j,
+                ImuOutput& imu) {
+  double t = t_k;
+  while (t < t_end - eps) {
+    const double r = refresh_at(j);
+    double next = t_end;
+    if (t_switch > t + eps) next = std::min(next, t_switch);
+    const bool refresh = r <= next + eps;
+    if (refresh) next = std::max(r, t);
+    advance(t, next, t < t_switch - eps ? u_prev : u);
+    t = next;
+    if (refresh) {
+      imu = {x.theta, x.theta_dot};
+      ++j;
+    }
+  }
+  while (refresh_at(j) <= t_end + eps) {
+    imu = {x.theta, x.theta_dot};
+    ++j;
+  }
+}
 
 }  // namespace motobalance::identify::detail

@@ -4,6 +4,9 @@
 // (support/identified_choice.hpp) and bench/validation/identify_validation.cpp.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +29,28 @@ inline std::vector<ExperimentLog> validation_logs(const plant::RobotSource& trut
           {plant::read_telemetry(simulated_log(truth, embedded::ExperimentKind::kRelease, seed + 7, theta0),
                                  "release.txt"),
            embedded::ExperimentKind::kRelease}};
+}
+
+/// One group's counts over seeded runs: identified, within 2 % of the truth (for c: of
+/// max(c, c_floor), a friction near 0 having no relative accuracy), its 1σ interval covering it.
+struct Tally {
+  int runs = 0, identified = 0, within = 0, covered = 0;
+};
+
+/// Counts one identification `id` of a robot whose groups are `want` into `tally`.
+inline void count_run(const Identification& id, const GroupValues& want, double c_floor,
+                      std::array<Tally, kGroups>& tally) {
+  for (std::size_t k = 0; k < kGroups; ++k) {
+    const GroupEstimate& g = id.groups[k];
+    Tally& t = tally[k];
+    ++t.runs;
+    if (!g.identified) continue;
+    ++t.identified;
+    const double scale = k == static_cast<std::size_t>(Group::kC) ? std::max(want[k], c_floor) : want[k];
+    const double err = std::abs(g.value - want[k]);
+    if (err <= 0.02 * scale) ++t.within;
+    if (err <= g.sigma) ++t.covered;
+  }
 }
 
 }  // namespace motobalance::identify::testing

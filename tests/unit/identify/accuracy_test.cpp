@@ -27,9 +27,7 @@ namespace {
 
 using embedded::ExperimentKind;
 
-struct Tally {
-  int runs = 0, identified = 0, within = 0, covered = 0;
-};
+using testing::Tally;
 
 // A balance log of `truth` (testing::strong_balance_plan). One whose command reached the rail (at
 // the soft start's end, from the larger leans) is refused as clipped (check_log); it is run again,
@@ -78,17 +76,7 @@ std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions&
       const Identification id = identify(logs, prior, options);
       ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       ++n;
-      for (std::size_t k = 0; k < kGroups; ++k) {
-        const GroupEstimate& g = id.groups[k];
-        Tally& t = tally[k];
-        ++t.runs;
-        if (!g.identified) continue;
-        ++t.identified;
-        const double scale = k == static_cast<std::size_t>(Group::kC) ? std::max(want[k], c_floor) : want[k];
-        const double err = std::abs(g.value - want[k]);
-        if (err <= 0.02 * scale) ++t.within;
-        if (err <= g.sigma) ++t.covered;
-      }
+      testing::count_run(id, want, c_floor, tally);
     }
   }
   std::printf(
