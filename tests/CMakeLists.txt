@@ -61,8 +61,15 @@ foreach(kind IN LISTS other_lapacks)
   motobalance_lapack_folders(${kind} folders)
   string(REPLACE ";" ":" folders "${folders}")
   foreach(target IN LISTS test_binaries)
+    # The identification's statistical runs on wheel and release logs call no BLAS/LAPACK (the fit
+    # is Eigen's, the logs' simulation RK4; a debugger's breakpoints on every LAPACKE_ function
+    # stay silent), so they are not repeated; a balance log's controller design does, and runs.
+    set(filter "*")
+    if(target STREQUAL "motobalance_tests_identify")
+      set(filter "-IdentifyAccuracy.*")
+    endif()
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_PREFIX "lapack-${kind}/"
-                         TEST_LIST ${target}_${kind}
+                         TEST_LIST ${target}_${kind} TEST_FILTER "${filter}"
                          PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${folders}"
                                     LABELS lapack-${kind})
   endforeach()
