@@ -1,9 +1,10 @@
-// The identification's validation on simulated logs, too long for the test suite (issue "The robot
-// measured by itself", item 3; docs/identification.md):
+// The identification's validation on simulated logs, too long for the test suite (docs/identification.md):
 //   motobalance_identify_validation accuracy [RUNS]   eight robots unlike the kit, RUNS seeded runs
 //       each (default 200): per group, the fraction within 2 % of the truth and the fraction whose
 //       1σ interval covers it, and the cost of one identification;
-//   motobalance_identify_validation roa [N | A-B] [--full]   for robots 1 to N or A to B (default 1-8):
+//   motobalance_identify_validation roa [N | A-B] [--full] [--balance]   for robots 1 to N or A to B (default
+//   1-8;
+//   --balance: a balance log beside the wheel's and the release's, so that gamma is identified):
 //       identified from run 0's logs, the verdict (kit profile, the thesis study) on the identified
 //       robot and on the true one; the identified robot's recommendation's region of attraction on
 //       the true robot over the true robot's recommendation's (the criterion: >= 95 %); the same for
@@ -81,7 +82,7 @@ std::string row(const testing::RoaCheck& c) {
                      c.roa_widest_chosen / kDeg, c.roa_widest / kDeg, 100.0 * c.ratio_widest);
 }
 
-int roa(int first, int last, bool full) {
+int roa(int first, int last, bool full, bool balance) {
   study::VerdictOptions o;
   o.profile = "kit";
   o.scenarios = false;
@@ -103,7 +104,8 @@ int roa(int first, int last, bool full) {
   const int robots = last - first + 1;
   for (auto robot = static_cast<std::uint64_t>(first); robot <= static_cast<std::uint64_t>(last); ++robot) {
     const plant::RobotSource truth = testing::validation_robot(robot);
-    const testing::RoaChecks c = testing::check_identified_choice(truth, robot, 0, study_text, o, true);
+    const testing::RoaChecks c =
+        testing::check_identified_choice(truth, robot, 0, study_text, o, true, balance);
     seconds += c.seconds;
     if (!c.identified.recommended || c.identified.ratio < 0.95) ++failed;
     if (!c.true_gamma->recommended || c.true_gamma->ratio < 0.95) ++failed_true_gamma;
@@ -138,9 +140,15 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "roa: ROBOTS is N or A-B within 1-8, not '{}'\n", range);
         return 2;
       }
-      return roa(first, last, argc > 3 && std::string(argv[3]) == "--full");
+      bool full = false, balance = false;
+      for (int i = 3; i < argc; ++i) {
+        const std::string flag = argv[i];
+        full = full || flag == "--full";
+        balance = balance || flag == "--balance";
+      }
+      return roa(first, last, full, balance);
     }
-    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [N | A-B] [--full]\n", argv[0]);
+    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [N | A-B] [--full] [--balance]\n", argv[0]);
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

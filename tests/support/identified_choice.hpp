@@ -1,7 +1,7 @@
 // The check of the validation on simulated logs that the verdict of an identified robot recommends
 // a design whose region of attraction on the true robot is >= 95 % of the true robot's best design's
-// (issue "The robot measured by itself", item 3), on the runs of support/identify_runs.hpp. Shared
-// by the study layer's test and bench/validation/identify_validation.cpp.
+// (docs/identification.md, "The verdict's choice on the true robot"), on the runs of
+// support/identify_runs.hpp. Shared by the study layer's test and bench/validation/identify_validation.cpp.
 #pragma once
 
 #include <algorithm>
@@ -95,9 +95,11 @@ struct RoaChecks {
 /// (judge_choice).
 inline RoaChecks check_identified_choice(const plant::RobotSource& truth, std::uint64_t robot, int run,
                                          std::string_view study_text, const study::VerdictOptions& options,
-                                         bool true_gamma = false) {
+                                         bool true_gamma = false, bool balance = false) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Identification id = identify(validation_logs(truth, robot, run), plant::builtin_robot());
+  std::vector<ExperimentLog> logs = validation_logs(truth, robot, run);
+  if (balance) logs.push_back(validation_balance_log(truth, robot, run));
+  const Identification id = identify(logs, plant::builtin_robot());
   const study::Verdict on_truth = study::verdict(truth, study_text, "validation study", options);
   RoaChecks c;
   c.gamma_identified = id.groups[static_cast<std::size_t>(Group::kGamma)].identified;

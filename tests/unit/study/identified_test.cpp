@@ -1,7 +1,7 @@
 // The identified robot beside the nominal one, on one robot unlike the kit identified from its
 // simulated logs (tests/support/identify_runs.hpp): the verdict's recommendation judged on the true
-// robot (issue "The robot measured by itself", item 3: "the verdict of the identified file
-// recommends a design whose ROA on the true robot is >= 95 % of the true robot's best design's";
+// robot (docs/identification.md: the verdict of the identified file recommends a design whose ROA
+// on the true robot is >= 95 % of the true robot's best design's;
 // the eight robots are bench/validation/identify_validation.cpp's), the comparison's ranks and
 // standard deviations, and the robot file checked against its identification.
 //
@@ -86,7 +86,7 @@ void expect_95_percent(const identify::testing::RoaCheck& c) {
                            << "° on the true robot, " << c.best << ": " << c.roa_best / kDeg << "°";
 }
 
-// The issue's criterion on the identified robot itself: fails (no recommendation, see the top).
+// The criterion on the identified robot itself: fails (no recommendation, see the top).
 TEST(IdentifiedVerdict, DISABLED_TheIdentifiedRobotsChoiceKeeps95PercentOfTheTrueBestRoa) {
   expect_95_percent(identify::testing::judge_choice(runs().on_identified, runs().on_truth));
 }
