@@ -324,7 +324,7 @@ HinfsynResult hinfsyn(const lti::StateSpace& P, Eigen::Index nmeas, Eigen::Index
   };
   // The optimum's bracket on the four conditions, which decide existence: up from the bound (or
   // 1) by factors of 4 to a feasible level, down by factors of 4 while there is no lower bound,
-  // then geometric bisection (arithmetic while the lower end is 0).
+  // then geometric bisection.
   double lo = parrott_bound(pr.q);
   double hi = lo > 0.0 ? 2.0 * lo : 1.0;
   for (;;) {
@@ -344,8 +344,10 @@ HinfsynResult hinfsyn(const lti::StateSpace& P, Eigen::Index nmeas, Eigen::Index
     }
     hi /= 4.0;
   }
-  while (hi - lo > options.tolerance * hi) {
-    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+  // Every level down to 4^-60 of the first feasible: the optimum is 0 to working precision (w does
+  // not reach z through any stabilizing loop), and the bracket is [0, hi].
+  while (lo > 0.0 && hi - lo > options.tolerance * hi) {
+    const double mid = std::sqrt(lo * hi);
     (feasible(mid) ? hi : lo) = mid;
   }
   // The controller: the central one at the bracket's top, its loop checked; where rounding leaves

@@ -76,6 +76,22 @@ TEST(Hinfsyn, StaticPlantReachesParrottsBound) {
   EXPECT_GE(r.closed_loop_norm, std::sqrt(10.0) * (1 - 1e-12));
 }
 
+// w reaches only the measurement of a stable plant (B1 = 0, D11 = 0): K = 0 leaves z = 0, so the
+// optimum is 0; the search ends with a tiny level instead of bisecting towards 0 for ever.
+TEST(Hinfsyn, AnOptimumOfZeroEndsTheSearch) {
+  Matrix A(1, 1), B(1, 3), C(3, 1), D = Matrix::Zero(3, 3);
+  A << -1;
+  B << 0, 0, 1;
+  C << 1, 0, 1;
+  D(1, 2) = 1;
+  D(2, 1) = 1;
+  const HinfsynResult r = hinfsyn(StateSpace(A, B, C, D), 1, 1);
+  EXPECT_EQ(r.gamma_lower, 0.0);
+  EXPECT_LT(r.gamma_upper, 1e-30);
+  EXPECT_TRUE(stable(r.closed_loop));
+  EXPECT_LE(r.closed_loop_norm, 1e-30);
+}
+
 // Octave's hinfsyn (optimal method, tolgam 1e-10) on plants of 1 to 20 states, continuous and
 // discrete, D11 and D22 zero or not. Where Octave's loop is stable its level is a valid upper
 // bound of the optimum, so it can be no lower than the level this hinfsyn shows infeasible, and
