@@ -1,7 +1,11 @@
 // The identification's validation on simulated logs, too long for the test suite (docs/identification.md):
-//   motobalance_identify_validation accuracy [RUNS]   eight robots unlike the kit, RUNS seeded runs
-//       each (default 200): per group, the fraction within 2 % of the truth and the fraction whose
-//       1σ interval covers it, and the cost of one identification;
+//   motobalance_identify_validation accuracy [RUNS] [--balance] [--unchained]   eight robots unlike
+//       the kit, RUNS seeded runs each (default 200): per group, the fraction within 2 % of the truth
+//       and the fraction whose 1σ interval covers it, the mean and RMS of the error in units of the
+//       reported σ (a mean far from 0 is a bias), and the cost of one identification; --balance: a
+//       balance log beside the wheel's and the release's (testing::validation_balance_log, the
+//       robots' delays unlike the kit's, as the accuracy test's balance table); --unchained: the
+//       balance windows fitted without their continuity defects (IdentifyOptions::balance_chain);
 //   motobalance_identify_validation roa [N | A-B] [--full] [--balance]   for robots 1 to N or A to B (default
 //   1-8;
 //   --balance: a balance log beside the wheel's and the release's, so that gamma is identified):
@@ -34,38 +38,53 @@ using identify::testing::kDeg;
 
 using testing::Tally;
 
-int accuracy(int runs) {
+int accuracy(int runs, bool balance, bool chain) {
   std::array<Tally, kGroups> tally{};
+  std::array<double, kGroups> z_sum{}, z_sq{};
+  IdentifyOptions options;
+  options.balance_chain = chain;
   const plant::RobotSource prior = plant::builtin_robot();
   const double c_floor = 1e-3 / prior.robot->I_w_C;  // as the accuracy test: 1 mN m of friction
   double seconds = 0.0;
   int n = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::uint64_t robot = 1; robot <= 8; ++robot) {
-    const plant::RobotSource truth = testing::validation_robot(robot);
+    const plant::RobotSource truth =
+        balance ? testing::random_robot_with_delay(100 + robot) : testing::validation_robot(robot);
     const GroupValues want = groups_of(truth);
     for (int run = 0; run < runs; ++run) {
-      const std::vector<ExperimentLog> logs = testing::validation_logs(truth, robot, run);
+      std::vector<ExperimentLog> logs = testing::validation_logs(truth, robot, run);
+      if (balance) logs.push_back(testing::validation_balance_log(truth, robot, run));
       const auto t0 = std::chrono::steady_clock::now();
-      const Identification id = identify::identify(logs, prior);
+      const Identification id = identify::identify(logs, prior, options);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ++n;
       testing::count_run(id, want, c_floor, tally);
+      for (std::size_t k = 0; k < kGroups; ++k) {
+        const GroupEstimate& g = id.groups[k];
+        if (!g.identified || !(g.sigma > 0)) continue;
+        const double z = (g.value - want[k]) / g.sigma;
+        z_sum[k] += z;
+        z_sq[k] += z * z;
+      }
     }
     fmt::print(stderr, "robot {}: {} runs done\n", robot, runs);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("{} identifications ({} per robot, 8 robots): {:.1f} s in all, {:.0f} ms per identification\n",
              n, runs, total, 1000.0 * seconds / n);
-  fmt::print("{:<6} {:>6} {:>11} {:>11} {:>10}\n", "group", "runs", "identified", "within 2 %", "1σ covers");
+  fmt::print("{:<6} {:>6} {:>11} {:>11} {:>10} {:>11} {:>10}\n", "group", "runs", "identified", "within 2 %",
+             "1σ covers", "mean err/σ", "rms err/σ");
   for (std::size_t k = 0; k < kGroups; ++k) {
     const Tally& t = tally[k];
     if (t.identified == 0) {
       fmt::print("{:<6} {:>6} {:>11} {:>11} {:>10}\n", group_table()[k].key, t.runs, 0, "-", "-");
       continue;
     }
-    fmt::print("{:<6} {:>6} {:>11} {:>10.1f}% {:>9.1f}%\n", group_table()[k].key, t.runs, t.identified,
-               100.0 * t.within / t.identified, 100.0 * t.covered / t.identified);
+    const double m = static_cast<double>(t.identified);
+    fmt::print("{:<6} {:>6} {:>11} {:>10.1f}% {:>9.1f}% {:>11.2f} {:>10.2f}\n", group_table()[k].key, t.runs,
+               t.identified, 100.0 * t.within / m, 100.0 * t.covered / m, z_sum[k] / m,
+               std::sqrt(z_sq[k] / m));
   }
   return 0;
 }
@@ -129,7 +148,15 @@ int main(int argc, char** argv) {
   try {
     const std::string what = argc > 1 ? argv[1] : "";
     const int count = argc > 2 ? std::atoi(argv[2]) : 0;
-    if (what == "accuracy") return accuracy(count > 0 ? count : 200);
+    if (what == "accuracy") {
+      bool balance = false, chain = true;
+      for (int i = 2; i < argc; ++i) {
+        const std::string flag = argv[i];
+        balance = balance || flag == "--balance";
+        chain = chain && flag != "--unchained";
+      }
+      return accuracy(count > 0 ? count : 200, balance, chain);
+    }
     if (what == "roa") {
       // ROBOTS: N (robots 1 to N) or A-B (robots A to B), within 1-8.
       const std::string range = argc > 2 ? argv[2] : "8";
@@ -148,7 +175,9 @@ int main(int argc, char** argv) {
       }
       return roa(first, last, full, balance);
     }
-    fmt::print(stderr, "usage: {} accuracy [RUNS] | roa [N | A-B] [--full] [--balance]\n", argv[0]);
+    fmt::print(stderr,
+               "usage: {} accuracy [RUNS] [--balance] [--unchained] | roa [N | A-B] [--full] [--balance]\n",
+               argv[0]);
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -63,8 +63,9 @@ WindowModel::WindowModel(const plant::RobotSource& robot, double delay, int subs
       delay_(delay),
       h_max_(ts_ / substeps) {}
 
-void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotState& x0,
-                          PredictedLog& out) const {
+void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotState& x0, PredictedLog& out,
+                          std::size_t state_tick, robot::RobotState* state,
+                          std::optional<DelayShift> shift) const {
   const double eps = 1e-9 * ts_;
   robot::RobotState x = x0;
   ImuOutput imu{x.theta, x.theta_dot};  // the output before the window: its start
@@ -83,6 +84,7 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
   };
   const std::size_t end = w.first + w.count;
   for (std::size_t k = w.start; k < end; ++k) {
+    if (state && k == state_tick) *state = x;
     if (k >= w.first) {
       out.theta[k] = imu.theta;
       out.theta_dot[k] = imu.theta_dot;
@@ -94,7 +96,7 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
     const double u_prev = k > 0 ? d.u[k - 1] : 0.0;
     const double t_k = static_cast<double>(k) * ts_;
     const double t_end = t_k + ts_;
-    const double t_switch = t_k + delay_;
+    const double t_switch = t_k + delay_ + (shift && shift->tick == k ? shift->by : 0.0);
     model_tick(t_k, t_end, t_switch, eps, u_prev, d.u[k], x, advance, refresh_at, j, imu);
   }
 }
