@@ -1,11 +1,10 @@
 // The identification's validation on simulated logs, too long for the test suite (docs/identification.md):
-//   motobalance_identify_validation accuracy [RUNS] [--balance] [--unchained]   eight robots unlike
-//       the kit, RUNS seeded runs each (default 200): per group, the fraction within 2 % of the truth
-//       and the fraction whose 1σ interval covers it, the mean and RMS of the error in units of the
-//       reported σ (a mean far from 0 is a bias), and the cost of one identification; --balance: a
-//       balance log beside the wheel's and the release's (testing::validation_balance_log, the
-//       robots' delays unlike the kit's, as the accuracy test's balance table); --unchained: the
-//       balance windows fitted without their continuity defects (IdentifyOptions::balance_chain);
+//   motobalance_identify_validation accuracy [RUNS] [--balance]   eight robots unlike the kit, RUNS
+//       seeded runs each (default 200): per group, the fraction within 2 % of the truth and the
+//       fraction whose 1σ interval covers it, the mean and RMS of the error in units of the reported
+//       σ (a mean far from 0 is a bias), and the cost of one identification; --balance: a balance log
+//       beside the wheel's and the release's (testing::validation_balance_log, the robots' delays
+//       unlike the kit's, as the accuracy test's balance table);
 //   motobalance_identify_validation roa [N | A-B] [--full] [--balance]   for robots 1 to N or A to B (default
 //   1-8;
 //   --balance: a balance log beside the wheel's and the release's, so that gamma is identified):
@@ -38,11 +37,10 @@ using identify::testing::kDeg;
 
 using testing::Tally;
 
-int accuracy(int runs, bool balance, bool chain) {
+int accuracy(int runs, bool balance) {
   std::array<Tally, kGroups> tally{};
   std::array<double, kGroups> z_sum{}, z_sq{};
-  IdentifyOptions options;
-  options.balance_chain = chain;
+  const IdentifyOptions options;
   const plant::RobotSource prior = plant::builtin_robot();
   const double c_floor = 1e-3 / prior.robot->I_w_C;  // as the accuracy test: 1 mN m of friction
   double seconds = 0.0;
@@ -149,13 +147,12 @@ int main(int argc, char** argv) {
     const std::string what = argc > 1 ? argv[1] : "";
     const int count = argc > 2 ? std::atoi(argv[2]) : 0;
     if (what == "accuracy") {
-      bool balance = false, chain = true;
+      bool balance = false;
       for (int i = 2; i < argc; ++i) {
         const std::string flag = argv[i];
         balance = balance || flag == "--balance";
-        chain = chain && flag != "--unchained";
       }
-      return accuracy(count > 0 ? count : 200, balance, chain);
+      return accuracy(count > 0 ? count : 200, balance);
     }
     if (what == "roa") {
       // ROBOTS: N (robots 1 to N) or A-B (robots A to B), within 1-8.
@@ -175,8 +172,7 @@ int main(int argc, char** argv) {
       }
       return roa(first, last, full, balance);
     }
-    fmt::print(stderr,
-               "usage: {} accuracy [RUNS] [--balance] [--unchained] | roa [N | A-B] [--full] [--balance]\n",
+    fmt::print(stderr, "usage: {} accuracy [RUNS] [--balance] | roa [N | A-B] [--full] [--balance]\n",
                argv[0]);
     return 2;
   } catch (const std::exception& e) {

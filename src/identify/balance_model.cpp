@@ -64,7 +64,6 @@ WindowModel::WindowModel(const plant::RobotSource& robot, double delay, int subs
       h_max_(ts_ / substeps) {}
 
 void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotState& x0, PredictedLog& out,
-                          std::size_t state_tick, robot::RobotState* state,
                           std::optional<DelayShift> shift) const {
   const double eps = 1e-9 * ts_;
   robot::RobotState x = x0;
@@ -84,7 +83,6 @@ void WindowModel::predict(const LogData& d, const Window& w, const robot::RobotS
   };
   const std::size_t end = w.first + w.count;
   for (std::size_t k = w.start; k < end; ++k) {
-    if (state && k == state_tick) *state = x;
     if (k >= w.first) {
       out.theta[k] = imu.theta;
       out.theta_dot[k] = imu.theta_dot;

@@ -37,12 +37,9 @@ class WindowModel {
   WindowModel(const plant::RobotSource& robot, double delay, int substeps);
 
   /// Writes the IMU's outputs and the wheel's angle predicted at window `w`'s samples from the state
-  /// `x0` at its start tick into `out` (sized for the whole log; other samples left alone). With
-  /// `state`, also the plant's state at tick `state_tick` (in [w.start, w.first + w.count)) into
-  /// it: the next window's start, for the chain's defect. `shift` moves one tick's command instant
-  /// as in simulate() (the sensitivity to the delay's jitter).
+  /// `x0` at its start tick into `out` (sized for the whole log; other samples left alone). `shift`
+  /// moves one tick's command instant as in simulate() (the sensitivity to the delay's jitter).
   void predict(const LogData& d, const Window& w, const robot::RobotState& x0, PredictedLog& out,
-               std::size_t state_tick = 0, robot::RobotState* state = nullptr,
                std::optional<DelayShift> shift = std::nullopt) const;
 
  private:

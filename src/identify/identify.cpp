@@ -68,10 +68,6 @@ double& component(robot::RobotState& x, int c) {
   return c == 0 ? x.theta : c == 1 ? x.theta_dot : c == 2 ? x.omega : x.phi;
 }
 
-double value_of(const robot::RobotState& x, int c) {
-  return c == 0 ? x.theta : c == 1 ? x.theta_dot : c == 2 ? x.omega : x.phi;
-}
-
 // The groups fitted on a linear scale (value = prior + scale x): c and the delay, which may be 0 (a
 // log scale could not leave a prior of 0); the others on a log scale (value = prior e^x).
 constexpr bool linear(std::size_t g) { return g == gi(Group::kC) || g == gi(Group::kDelay); }
@@ -187,14 +183,6 @@ class Fit {
         rows_ += data_[l].n;
       }
     }
-    // A chained balance log's continuity defects: kWindowStates rows per pair of neighbouring
-    // windows, after every log's signals (signal_fits reads the signals' rows from 0 on).
-    def0_.assign(data_.size(), 0);
-    for (std::size_t l = 0; l < data_.size(); ++l) {
-      if (!chained(l)) continue;
-      def0_[l] = rows_;
-      rows_ += defect_rows(l);
-    }
     // gamma's prior: one pseudo-measurement row, log(gamma / gamma_prior) / kGammaPriorSigma (not
     // with a balance log, which determines gamma itself).
     gamma_param_.reset();
@@ -202,84 +190,6 @@ class Fit {
       if (params_[i].kind == Param::kGroup && params_[i].group == gi(Group::kGamma) && !any_balance())
         gamma_param_ = i;
     if (gamma_param_) ++rows_;
-    update_chain(Eigen::Map<const Eigen::VectorXd>(x0_.data(), static_cast<Eigen::Index>(x0_.size())));
-  }
-
-  // Whether balance log l's windows are chained (and there is more than one).
-  bool chained(std::size_t l) const { return o_.balance_chain && balance(l) && windows_[l].size() > 1; }
-  std::size_t defect_rows(std::size_t l) const {
-    return chained(l) ? detail::kWindowStates * (windows_[l].size() - 1) : 0;
-  }
-
-  // The chain's weights at x: for each pair of neighbouring windows (w, w + 1) of a chained balance
-  // log, the inverse Cholesky factor of the covariance the delay's jitter puts on window w's state
-  // at window w + 1's start. Tick k's command applied δ_k late (δ_k uniform over the prior's
-  // computation_jitter j, independent from tick to tick) moves that state by s_k δ_k, s_k its
-  // sensitivity to the tick's instant (a difference of the window's model; only ticks whose command
-  // changes have one): Q_w = j²/12 Σ_k s_k s_kᵀ over the ticks from window w's start to window
-  // w + 1's, the process noise of the maximum-likelihood smoother. A floor of a thousandth of each
-  // component's sensor noise (the wheel's speed: a count per period) keeps Q_w invertible where
-  // the jitter leaves a direction untouched (no jitter at all: single shooting in effect).
-  void update_chain(const Eigen::VectorXd& x) {
-    chain_w_.assign(data_.size(), {});
-    const double j = prior_.hardware.timing.computation_jitter;
-    const double ts = prior_.hardware.timing.ts;
-    for (std::size_t l = 0; l < data_.size(); ++l) {
-      if (!chained(l)) continue;
-      const detail::LogData& d = data_[l];
-      const std::vector<detail::Window>& win = windows_[l];
-      const double floor_theta = 1e-3 * d.sigma_theta, floor_rate = 1e-3 * d.sigma_theta_dot;
-      const double floor_phi = 1e-3 * d.sigma_phi, floor_omega = 1e-3 * d.sigma_phi * std::sqrt(12.0) / ts;
-      const Eigen::Vector4d floor(floor_theta * floor_theta, floor_rate * floor_rate,
-                                  floor_omega * floor_omega, floor_phi * floor_phi);
-      std::optional<detail::WindowModel> model;
-      double h = 0;
-      try {
-        const GroupValues g = groups(x);
-        const double delay = g[gi(Group::kDelay)];
-        model.emplace(robot_with_groups(prior_, g), delay, o_.substeps);
-        // A forward difference (backward where the tick's end is too near), as jitter_scores().
-        h = ts - delay >= 0.5 * j ? 0.5 * j : -std::min(0.5 * j, delay);
-      } catch (const InvalidArgument&) {
-        model.reset();  // no robot has these groups: the floor alone (the fit refuses the point anyway)
-      }
-      PredictedLog scratch{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
-      for (std::size_t w = 0; w + 1 < win.size(); ++w) {
-        Eigen::Matrix4d Q = floor.asDiagonal();
-        const std::size_t next = win[w + 1].start;
-        if (model && j > 0 && h != 0) {
-          const detail::Window part{win[w].start, win[w].first, next + 1 - win[w].first};
-          const robot::RobotState x_w = window_state(l, w, x);
-          robot::RobotState base;
-          model->predict(d, part, x_w, scratch, next, &base);
-          for (std::size_t k = win[w].start; k < next; ++k) {
-            if (d.u[k] == (k == 0 ? 0.0 : d.u[k - 1])) continue;
-            robot::RobotState up;
-            model->predict(d, part, x_w, scratch, next, &up, detail::DelayShift{k, h});
-            Eigen::Vector4d sk;
-            for (int c = 0; c < detail::kWindowStates; ++c) sk(c) = (value_of(up, c) - value_of(base, c)) / h;
-            Q += (j * j / 12.0) * sk * sk.transpose();
-          }
-        }
-        const Eigen::LLT<Eigen::Matrix4d> llt(Q);
-        chain_w_[l].push_back(llt.matrixL().solve(Eigen::Matrix4d::Identity()));
-      }
-    }
-  }
-
-  // The chain's weighted defects of balance log l into r: W_w (x_{w+1} − F_w), F_w window w's
-  // simulated state at window w + 1's start.
-  void defects(std::size_t l, const Eigen::VectorXd& x, const std::vector<robot::RobotState>& ends,
-               Eigen::VectorXd& r) const {
-    for (std::size_t w = 0; w + 1 < windows_[l].size(); ++w)
-      r.segment<4>(static_cast<Eigen::Index>(def0_[l] + 4 * w)) =
-          defect(l, w, window_state(l, w + 1, x), ends[w]);
-  }
-  Eigen::Vector4d defect(std::size_t l, std::size_t w, const robot::RobotState& next,
-                         const robot::RobotState& end) const {
-    Eigen::Vector4d e;
-    for (int c = 0; c < detail::kWindowStates; ++c) e(c) = value_of(next, c) - value_of(end, c);
-    return chain_w_[l][w] * e;
   }
 
   // A balance log's nuisance: its IMU's offsets and each window's initial state, started from the
@@ -318,10 +228,8 @@ class Fit {
   }
 
   // The predicted outputs of log l at x (nullopt: no robot has these groups).
-  // With `ends`, a chained balance log's windows' simulated states at their next window's start.
   std::optional<PredictedLog> predict(std::size_t l, const Eigen::VectorXd& x,
-                                      std::optional<detail::DelayShift> shift = std::nullopt,
-                                      std::vector<robot::RobotState>* ends = nullptr) const {
+                                      std::optional<detail::DelayShift> shift = std::nullopt) const {
     double th0 = 0, thd0 = 0;
     for (std::size_t i = 0; i < params_.size(); ++i) {
       if (params_[i].log != l) continue;
@@ -331,7 +239,7 @@ class Fit {
     try {
       const GroupValues g = groups(x);
       const plant::RobotSource robot = robot_with_groups(prior_, g);
-      if (balance(l)) return predict_windows(l, x, robot, g[gi(Group::kDelay)], ends);
+      if (balance(l)) return predict_windows(l, x, robot, g[gi(Group::kDelay)]);
       return detail::simulate(data_[l], robot, g[gi(Group::kDelay)], th0, thd0, o_.substeps, shift);
     } catch (const InvalidArgument&) {
       return std::nullopt;
@@ -355,17 +263,12 @@ class Fit {
 
   // Balance log l's outputs, window by window, each from its own initial state in x.
   PredictedLog predict_windows(std::size_t l, const Eigen::VectorXd& x, const plant::RobotSource& robot,
-                               double delay, std::vector<robot::RobotState>* ends) const {
+                               double delay) const {
     const detail::LogData& d = data_[l];
     PredictedLog out{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
     const detail::WindowModel model(robot, delay, o_.substeps);
-    const std::vector<detail::Window>& win = windows_[l];
-    if (ends) ends->assign(win.size(), robot::RobotState{});
-    for (std::size_t w = 0; w < win.size(); ++w) {
-      const bool end = ends && w + 1 < win.size();
-      model.predict(d, win[w], window_state(l, w, x), out, end ? win[w + 1].start : 0,
-                    end ? &(*ends)[w] : nullptr);
-    }
+    for (std::size_t w = 0; w < windows_[l].size(); ++w)
+      model.predict(d, windows_[l][w], window_state(l, w, x), out);
     return out;
   }
 
@@ -379,10 +282,8 @@ class Fit {
 
   // Writes the weighted residuals of log l into r; false when the model cannot be simulated.
   bool residuals(std::size_t l, const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
-    std::vector<robot::RobotState> ends;
-    const std::optional<PredictedLog> p = predict(l, x, std::nullopt, chained(l) ? &ends : nullptr);
+    const std::optional<PredictedLog> p = predict(l, x);
     if (!p) return false;
-    if (chained(l)) defects(l, x, ends, r);
     const detail::LogData& d = data_[l];
     for (int s = 0; s < kSignals; ++s) {
       if (!uses(d, s)) continue;
@@ -431,11 +332,6 @@ class Fit {
         const auto n = static_cast<Eigen::Index>(data_[l].n);
         J.col(col).segment(r0, n) = (rp.segment(r0, n) - r.segment(r0, n)) / h;
       }
-      if (chained(l)) {
-        const auto r0 = static_cast<Eigen::Index>(def0_[l]);
-        const auto n = static_cast<Eigen::Index>(defect_rows(l));
-        J.col(col).segment(r0, n) = (rp.segment(r0, n) - r.segment(r0, n)) / h;
-      }
     }
     return true;
   }
@@ -450,27 +346,12 @@ class Fit {
     robot::RobotState s = window_state(p.log, p.window, x);
     component(s, p.signal) += h;
     PredictedLog out{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
-    const bool end = chained(p.log) && p.window + 1 < windows_[p.log].size();
-    robot::RobotState end_state;
     try {
       const GroupValues g = groups(x);
       detail::WindowModel(robot_with_groups(prior_, g), g[gi(Group::kDelay)], o_.substeps)
-          .predict(d, win, s, out, end ? windows_[p.log][p.window + 1].start : 0, end ? &end_state : nullptr);
+          .predict(d, win, s, out);
     } catch (const InvalidArgument&) {
       return false;
-    }
-    if (chained(p.log)) {
-      const auto col = static_cast<Eigen::Index>(i);
-      // The defect after the window: through its simulation; the one before: the state itself.
-      if (end) {
-        const auto r0 = static_cast<Eigen::Index>(def0_[p.log] + 4 * p.window);
-        J.col(col).segment<4>(r0) =
-            (defect(p.log, p.window, window_state(p.log, p.window + 1, x), end_state) - r.segment<4>(r0)) / h;
-      }
-      if (p.window > 0) {
-        const auto r0 = static_cast<Eigen::Index>(def0_[p.log] + 4 * (p.window - 1));
-        J.col(col).segment<4>(r0) = chain_w_[p.log][p.window - 1].col(p.signal);
-      }
     }
     for (int sig = 0; sig < kSignals; ++sig) {
       const std::vector<double>& meas = sig == 0 ? d.theta : sig == 1 ? d.theta_dot : d.phi;
@@ -597,9 +478,10 @@ class Fit {
     const double h = ts - delay >= 0.5 * j ? 0.5 * j : -std::min(0.5 * j, delay);
     if (!(j > 0) || h == 0) return S;
     for (std::size_t l = 0; l < data_.size(); ++l) {
-      // A balance log's command changes at every tick: its share would cost a simulation of the
-      // windows per tick, and is left out (docs/identification.md).
-      if (balance(l)) continue;
+      if (balance(l)) {
+        S += window_jitter_scores(l, x, J, h);
+        continue;
+      }
       const detail::LogData& d = data_[l];
       const std::optional<PredictedLog> base = predict(l, x);
       for (std::size_t k = 0; k < d.n; ++k) {
@@ -622,6 +504,46 @@ class Fit {
         }
         S += (j * j / 12.0) * g * g.transpose();
       }
+    }
+    return S;
+  }
+
+  // jitter_scores()'s share of balance log l (instants moved by h): a tick's instant moves the
+  // samples after it of the windows whose simulation runs through the tick (one, the window leads
+  // being a tick), so each command change costs a simulation of its window alone (from the window's
+  // fitted start, which the sandwich's nuisance columns then let absorb part of the step).
+  Eigen::MatrixXd window_jitter_scores(std::size_t l, const Eigen::VectorXd& x, const Eigen::MatrixXd& J,
+                                       double h) const {
+    const Eigen::Index p = J.cols();
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, p);
+    const double j = prior_.hardware.timing.computation_jitter;
+    const detail::LogData& d = data_[l];
+    const std::vector<detail::Window>& win = windows_[l];
+    const GroupValues g = groups(x);
+    const detail::WindowModel model(robot_with_groups(prior_, g), g[gi(Group::kDelay)], o_.substeps);
+    PredictedLog base{std::vector<double>(d.n), std::vector<double>(d.n), std::vector<double>(d.n)};
+    for (std::size_t w = 0; w < win.size(); ++w) model.predict(d, win[w], window_state(l, w, x), base);
+    PredictedLog up = base;
+    for (std::size_t k = 0; k + 1 < d.n; ++k) {
+      if (d.u[k] == (k == 0 ? 0.0 : d.u[k - 1])) continue;
+      Eigen::VectorXd gk = Eigen::VectorXd::Zero(p);
+      for (std::size_t w = 0; w < win.size(); ++w) {
+        const std::size_t end = win[w].first + win[w].count;
+        // The window integrates ticks start .. end − 2 (its last sample is read at its tick).
+        if (k < win[w].start || k + 2 > end) continue;
+        model.predict(d, win[w], window_state(l, w, x), up, detail::DelayShift{k, h});
+        for (int s = 0; s < kSignals; ++s) {
+          const std::vector<double>& a = s == 0 ? up.theta : s == 1 ? up.theta_dot : up.phi;
+          const std::vector<double>& b = s == 0 ? base.theta : s == 1 ? base.theta_dot : base.phi;
+          const double wt = weight_[l][static_cast<std::size_t>(s)];
+          const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
+          for (std::size_t i = std::max(k + 1, win[w].first); i < end; ++i) {
+            const double sens = -wt * (a[i] - b[i]) / h;
+            if (sens != 0.0) gk += J.row(r0 + static_cast<Eigen::Index>(i)).transpose() * sens;
+          }
+        }
+      }
+      S += (j * j / 12.0) * gk * gk.transpose();
     }
     return S;
   }
@@ -650,22 +572,10 @@ class Fit {
         const auto n = static_cast<Eigen::Index>(data_[l].n);
         // The scores of the block, one column per tick.
         const Eigen::MatrixXd G = J.middleRows(r0, n).transpose() * r.segment(r0, n).asDiagonal();
-        // A balance log keeps the window of n/10 ticks its coverage was measured with (its
-        // jitter's share is not modelled: every tick's command changes there).
-        const Eigen::Index lags =
-            std::min<Eigen::Index>(n - 1, balance(l) ? std::max<Eigen::Index>(10, n / 10)
-                                                     : static_cast<Eigen::Index>(kNeweyWestLags));
+        // The quantization's memory alone: the jitter's share, whose memory is longer, is modelled
+        // (jitter_scores), for a balance log too.
+        const Eigen::Index lags = std::min<Eigen::Index>(n - 1, static_cast<Eigen::Index>(kNeweyWestLags));
         S += bartlett_sum(G, lags);
-      }
-    }
-    // The chain's defects: each pair of windows' block of rows, whose scores are independent of the
-    // other blocks' (the jitter of different ticks) and of the signals' (the sensors' noise).
-    for (std::size_t l = 0; l < data_.size(); ++l) {
-      for (std::size_t b = 0; b < defect_rows(l); b += detail::kWindowStates) {
-        const auto r0 = static_cast<Eigen::Index>(def0_[l] + b);
-        const Eigen::VectorXd g =
-            J.middleRows(r0, detail::kWindowStates).transpose() * r.segment(r0, detail::kWindowStates);
-        S += g * g.transpose();
       }
     }
     if (o_.jitter_covariance) S += jitter_scores(x, J);
@@ -687,10 +597,8 @@ class Fit {
   std::vector<Param> params_;
   std::vector<double> x0_;
   std::size_t rows_ = 0;
-  std::optional<std::size_t> gamma_param_;             // the parameter of gamma, when it is fitted
-  std::vector<std::vector<detail::Window>> windows_;   // a balance log's windows (none for the others)
-  std::vector<std::size_t> def0_;                      // a chained balance log's first defect row
-  std::vector<std::vector<Eigen::Matrix4d>> chain_w_;  // its defects' weights (update_chain)
+  std::optional<std::size_t> gamma_param_;            // the parameter of gamma, when it is fitted
+  std::vector<std::vector<detail::Window>> windows_;  // a balance log's windows (none for the others)
   double c_scale_ = 1.0;
 };
 
@@ -959,7 +867,6 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
     x = best_of_starts(fit, start, g0, out.iterations);
     fit.reset_weights();
     fit.reweight(x);
-    fit.update_chain(x);  // the jitter's process noise at the first pass's estimate
     out.iterations += fit.minimize(x);
     cov = fit.covariance(x, o.correlated_residuals);
     // A group the logs barely determine is kept from the prior, and the rest fitted again without it.

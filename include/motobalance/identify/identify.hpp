@@ -28,11 +28,6 @@ namespace motobalance::identify {
 /// - `balance_window` (s): a balance log is fitted in windows about this long, each from its own
 ///   initial state (multiple shooting: the closed loop's unstable plant diverges in a longer
 ///   open-loop simulation); at least 5 control periods.
-/// - `balance_chain`: the balance windows are a chain: each window's simulated state at the next
-///   window's start is compared with that window's initial state, the difference weighted by the
-///   covariance the delay's jitter puts on it over the window (process noise; docs/identification.md,
-///   "The chain"); false: each window's initial state is free (the fit is then biased in closed
-///   loop).
 struct IdentifyOptions {
   int substeps = 10;
   bool correlated_residuals = true;
@@ -41,7 +36,6 @@ struct IdentifyOptions {
   double max_relative_sigma = 0.1;
   double catch_angle = 10.0 * 0.017453292519943295;
   double balance_window = 0.3;
-  bool balance_chain = true;
 };
 
 /// A group's estimate. `identified` false: `value` is the prior's and `reason` says why the logs
