@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "motobalance/core/error.hpp"
@@ -221,6 +222,41 @@ TEST(IdentifyBalance, ShortAndClippedBalanceLogsAreRefused) {
   o.balance_window = 0.03;  // 3 periods
   EXPECT_THROW(identify({seeded(truth, ExperimentKind::kBalance, 7)}, plant::builtin_robot(), o),
                InvalidArgument);
+}
+
+// A balance log's share of the delay's jitter in the covariance (docs/identification.md, "The
+// balance log"): each tick's command changes, and each change's instant moves the samples of its
+// window after it. Before it was modelled, the option changed nothing for a balance log; with it
+// gamma's sigma grows by about a tenth, and it is the spread of the estimates over seeds, the
+// independent value (robot 11, the wheel's groups known, six seeds of the tests' plan; printed
+// with the mean error, which is the closed loop's bias of docs/identification.md).
+TEST(IdentifyBalance, TheJitterShareMakesGammasSigmaItsSpreadOverSeeds) {
+  const plant::RobotSource truth = testing::random_robot_with_delay(11);
+  const double want = groups_of(truth)[gi(Group::kGamma)];
+  IdentifyOptions without;
+  without.jitter_covariance = false;
+  double sum = 0, sum_sq = 0, sigma_with = 0, sigma_without = 0;
+  constexpr int kSeeds = 6;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const std::vector<ExperimentLog> logs{
+        seeded(truth, ExperimentKind::kBalance, seed, 1.0 * testing::kDeg, testing::strong_balance_plan())};
+    const GroupEstimate a = identify(logs, kit_with_wheel_of(truth)).groups[gi(Group::kGamma)];
+    const GroupEstimate b = identify(logs, kit_with_wheel_of(truth), without).groups[gi(Group::kGamma)];
+    ASSERT_TRUE(a.identified && b.identified) << a.reason;
+    EXPECT_EQ(a.value, b.value);  // the same fit: only the covariance differs
+    EXPECT_GT(a.sigma, 1.05 * b.sigma) << "seed " << seed;
+    const double e = a.value / want - 1;
+    sum += e;
+    sum_sq += e * e;
+    sigma_with += a.sigma / want / kSeeds;
+    sigma_without += b.sigma / want / kSeeds;
+  }
+  const double spread = std::sqrt((sum_sq - sum * sum / kSeeds) / (kSeeds - 1));
+  std::printf(
+      "gamma: spread %.3f %%, mean error %+.3f %%, mean sigma %.3f %% (without the jitter's share %.3f %%)\n",
+      100 * spread, 100 * sum / kSeeds, 100 * sigma_with, 100 * sigma_without);
+  EXPECT_GT(sigma_with, 0.7 * spread);
+  EXPECT_LT(sigma_with, 1.5 * spread);
 }
 
 // The spread of the balance log's estimates over seeds for a few plans (printed: the excitation's
