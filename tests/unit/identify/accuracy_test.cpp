@@ -8,9 +8,12 @@
 // 25 runs per robot (200 identifications) run in the suite; 200 per robot (1600) is a disabled test
 // (--gtest_also_run_disabled_tests; several minutes).
 // DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
-// robots' delays unlike the kit's): docs/identification.md has its table; several minutes.
-// The runs are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS`
-// (bench/validation/) prints the same table for any count.
+// robots' delays unlike the kit's): docs/identification.md has its table; several minutes. It
+// fails on alpha's coverage (below 61 %: the closed loop's bias of the balance log's fit, which
+// docs/identification.md describes and has not removed).
+// The runs are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS
+// [--balance]` (bench/validation/) prints the same tables for any count, with the mean and RMS of
+// the errors in units of the reported sigma.
 #include <gtest/gtest.h>
 
 #include <array>
