@@ -1,7 +1,8 @@
 // The balance log's fit (multiple shooting, docs/identification.md "The balance log"): noise-free
 // logs give back alpha, gamma and the delay to rounding; seeded logs of robots unlike the kit give
-// gamma and the delay within 2 %, alone and with the wheel's and the release's logs; a balance
-// log too short or clipped is refused.
+// gamma and the delay within 2 %, alone and with the wheel's and the release's logs; the jitter's
+// share of the covariance makes gamma's sigma its spread over seeds; a balance log too short or
+// clipped is refused.
 #include <gtest/gtest.h>
 
 #include <chrono>
