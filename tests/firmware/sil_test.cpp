@@ -1010,48 +1010,53 @@ TEST(FirmwareSil, ReleaseExperimentEndsAtItsTimeLimit) {
   EXPECT_EQ(r.final_duty, 0);
 }
 
-// Balancing with the excitation: 1000 running ticks (10 s), then the motor off (finished). Each
+// Balancing with the excitation: 2000 running ticks (20 s), then the motor off (finished). Each
 // tick's duty less the state feedback's command, -K y from the line's own words (gains.h's K, ω
-// from the count difference), is the ±0.5 V PRBS within the duty's rounding (±0.06 V), both signs,
-// wherever the command is not clamped (after the 0.1 s soft start, below 12 V).
+// from the count difference), is the ±2 V PRBS within the duty's rounding (±0.06 V), both signs,
+// wherever the command is not clamped (after the 0.1 s soft start, the feedback's part below
+// 12 V less the PRBS and the rounding). The duty never reaches the rail (a clipped log would be
+// refused by the identification).
 TEST(FirmwareSil, BalanceExperimentAddsTheStatedExcitation) {
   Scenario sc;
   sc.command = 'b';
-  sc.horizon = 11.0;
+  sc.horizon = 21.0;
   sc.fall_angle_deg = 45.0;
   const Result r = run(sc);
   ASSERT_TRUE(r.armed);
   const plant::TelemetryCapture c = expect_experiment_capture(r.capture, "balance");
-  EXPECT_EQ(c.scales.plan.excitation_mv, 500);
-  EXPECT_EQ(c.scales.plan.bit_ms, 20);
-  EXPECT_EQ(c.scales.plan.length_ms, 10000);
+  EXPECT_EQ(c.scales.plan.excitation_mv, 2000);
+  EXPECT_EQ(c.scales.plan.bit_ms, 10);
+  EXPECT_EQ(c.scales.plan.length_ms, 20000);
   const States n = states_of(c);
-  EXPECT_EQ(n.running, 1000);
+  EXPECT_EQ(n.running, 2000);
   EXPECT_EQ(n.tripped, 0);
-  ASSERT_GT(c.samples.size(), 1001u);
-  EXPECT_EQ(c.samples[1000].state, 4);
+  ASSERT_GT(c.samples.size(), 2001u);
+  EXPECT_EQ(c.samples[2000].state, 4);
   const motobalance_gains::Controller::Params g = motobalance_gains::params();
-  long checked = 0, up = 0, down = 0;
+  long checked = 0, up = 0, down = 0, max_duty = 0;
   double worst = 0;
-  for (size_t k = 10; k < 1000; ++k) {
+  for (size_t k = 10; k < 2000; ++k) {
     const plant::TelemetrySample& a = c.samples[k];
+    max_duty = std::max(max_duty, static_cast<long>(std::abs(a.duty)));
     const double omega = (a.count - c.samples[k - 1].count) * 2 * std::numbers::pi / (48.0 * kTs);
     const double u_fb = -(g.K[0] * a.theta + g.K[1] * a.theta_dot + g.K[2] * omega);
-    if (std::abs(u_fb) > 11.4) continue;
+    if (std::abs(u_fb) > 12.0 - 2.0 - 0.06) continue;
     const double e = a.u - u_fb;
-    worst = std::max(worst, std::abs(std::abs(e) - 0.5));
+    worst = std::max(worst, std::abs(std::abs(e) - 2.0));
     (e > 0 ? up : down) += 1;
     ++checked;
   }
-  EXPECT_GT(checked, 900);
+  EXPECT_GT(checked, 1900);
   EXPECT_LE(worst, 0.06 + 1e-3);  // half a duty step, and the float command's rounding
-  EXPECT_GT(up, 300);
-  EXPECT_GT(down, 300);
+  EXPECT_GT(up, 600);
+  EXPECT_GT(down, 600);
+  EXPECT_LT(max_duty, 100);
   EXPECT_EQ(r.final_duty, 0);
   expect_within_v_max(r);
   std::printf(
-      "balance experiment: %ld running ticks, excitation checked on %ld (max ||e| - 0.5 V| = %.3f V)\n",
-      n.running, checked, worst);
+      "balance experiment: %ld running ticks, excitation checked on %ld (max ||e| - 2 V| = %.3f V), largest "
+      "duty after the soft start %ld %%\n",
+      n.running, checked, worst, max_duty);
 }
 
 // The safe stops of an experiment: a push past the lean limit in the balance experiment trips

@@ -32,18 +32,17 @@ inline std::vector<ExperimentLog> validation_logs(const plant::RobotSource& trut
            embedded::ExperimentKind::kRelease}};
 }
 
-/// Run `run`'s balance log of robot `robot`: strong_balance_plan, seed robot · 100000 + run + 13,
+/// Run `run`'s balance log of robot `robot`: the firmware's plan, seed robot · 100000 + run + 13,
 /// from minus half the release's lean; one that check_log refuses (the command clipped at the rail)
 /// is made again with the seed + 1000, up to five times, as one would on the robot.
 inline ExperimentLog validation_balance_log(const plant::RobotSource& truth, std::uint64_t robot, int run) {
   const std::uint64_t seed = robot * 100000 + static_cast<std::uint64_t>(run) + 13;
   const double theta0 = -0.5 * (0.5 + 1.5 * static_cast<double>(run % 7) / 6.0) * kDeg * (run % 2 ? 1 : -1);
   for (std::uint64_t attempt = 0;; ++attempt) {
-    ExperimentLog log{
-        plant::read_telemetry(simulated_log(truth, embedded::ExperimentKind::kBalance, seed + 1000 * attempt,
-                                            theta0, nullptr, strong_balance_plan()),
-                              "balance.txt"),
-        embedded::ExperimentKind::kBalance};
+    ExperimentLog log{plant::read_telemetry(simulated_log(truth, embedded::ExperimentKind::kBalance,
+                                                          seed + 1000 * attempt, theta0),
+                                            "balance.txt"),
+                      embedded::ExperimentKind::kBalance};
     try {
       check_log(log, truth, IdentifyOptions{}.catch_angle);
       return log;

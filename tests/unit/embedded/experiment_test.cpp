@@ -81,15 +81,21 @@ TEST(ExperimentSchedule, ReleaseIsMotorOffAndBalanceAddsPlusMinusLevel) {
   EXPECT_EQ(release.ticks(), 200u);
   for (uint32_t k = 0; k < 210; ++k) EXPECT_EQ(release.command(k), 0.0f);
   ExperimentSchedule balance(ExperimentKind::kBalance, plan, 0.01f);
-  EXPECT_EQ(balance.ticks(), 1000u);
-  long positive = 0;
-  for (uint32_t k = 0; k < 1000; ++k) {
+  // The default plan: ±2 V, a new bit every tick (10 ms), for 20 s.
+  EXPECT_EQ(balance.ticks(), 2000u);
+  long positive = 0, changes = 0;
+  float last = 0.0f;
+  for (uint32_t k = 0; k < 2000; ++k) {
     const float u = balance.command(k);
-    EXPECT_TRUE(u == 0.5f || u == -0.5f) << k;
+    EXPECT_TRUE(u == 2.0f || u == -2.0f) << k;
     positive += u > 0 ? 1 : 0;
+    changes += k > 0 && u != last ? 1 : 0;
+    last = u;
   }
-  EXPECT_NEAR(positive, 500, 100);
-  EXPECT_EQ(balance.command(1000), 0.0f);
+  EXPECT_NEAR(positive, 1000, 100);
+  // One bit a tick: the level changes at about half the ticks (20 ms bits: at most a quarter).
+  EXPECT_NEAR(changes, 1000, 100);
+  EXPECT_EQ(balance.command(2000), 0.0f);
   ExperimentSchedule none(ExperimentKind::kNone, plan, 0.01f);
   EXPECT_EQ(none.ticks(), 0u);
   EXPECT_STREQ(motobalance::embedded::experiment_name(ExperimentKind::kWheel), "wheel");

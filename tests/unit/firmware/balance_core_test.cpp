@@ -480,7 +480,7 @@ TEST(FirmwareExperiment, ScalesLineOfEachExperiment) {
   format_experiment_meta(c, 10000, embedded::ExperimentKind::kRelease, p, buf, sizeof buf);
   EXPECT_EQ(buf, base + " experiment=release catch_mdeg=10000 max_ms=2000");
   const int n = format_experiment_meta(c, 10000, embedded::ExperimentKind::kBalance, p, buf, sizeof buf);
-  EXPECT_EQ(buf, base + " experiment=balance excitation_mv=500 bit_ms=20 length_ms=10000");
+  EXPECT_EQ(buf, base + " experiment=balance excitation_mv=2000 bit_ms=10 length_ms=20000");
   EXPECT_EQ(n, static_cast<int>(std::strlen(buf)));
   EXPECT_EQ(format_experiment_meta(c, 10000, embedded::ExperimentKind::kBalance, p, buf, n), 0);  // no room
   EXPECT_STREQ(buf, "");
@@ -609,7 +609,7 @@ TEST(FirmwareExperiment, ReleaseEndsAtTheCatchOrItsTimeLimit) {
   EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
 }
 
-// The balance experiment: the controller's command plus the PRBS (±0.5 V: duty ±4 % with the
+// The balance experiment: the controller's command plus the PRBS (±2 V: duty ±17 % with the
 // controller at 0), through the delay-aware shift, for 10 ticks; then finished: the commands of
 // ticks 0..8 go out at ticks 1..9, tick 9's never (the motor is off at tick 10). Withheld arming
 // keeps it from starting at all.
@@ -629,7 +629,7 @@ TEST(FirmwareExperiment, BalanceAddsTheExcitationThenFinishes) {
   EXPECT_EQ(out.motor_duty, 0);  // the delay-aware shift: tick 0's command goes out at tick 1
   std::vector<int> duties;
   for (int k = 1; k < 14; ++k, t += 10000) duties.push_back(loop.step(tick(t, 0)).motor_duty);
-  for (int k = 0; k < 9; ++k) EXPECT_EQ(std::abs(duties[static_cast<std::size_t>(k)]), 4) << k;  // 0.48 V
+  for (int k = 0; k < 9; ++k) EXPECT_EQ(std::abs(duties[static_cast<std::size_t>(k)]), 17) << k;  // 2.04 V
   for (int k = 9; k < 13; ++k) EXPECT_EQ(duties[static_cast<std::size_t>(k)], 0) << k;
   EXPECT_EQ(loop.supervisor().state(), RunState::kFinished);
 }

@@ -29,17 +29,16 @@ using embedded::ExperimentKind;
 
 using testing::Tally;
 
-// A balance log of `truth` (testing::strong_balance_plan). One whose command reached the rail (at
+// A balance log of `truth` (the firmware's plan). One whose command reached the rail (at
 // the soft start's end, from the larger leans) is refused as clipped (check_log); it is run again,
 // as on the robot, with another seed, and counted in `clipped`.
 ExperimentLog balance_log(const plant::RobotSource& truth, std::uint64_t seed, double theta0,
                           const plant::RobotSource& prior, const IdentifyOptions& options, int& clipped) {
   for (std::uint64_t attempt = 0; attempt < 5; ++attempt) {
-    ExperimentLog log{
-        plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed + 1000 * attempt,
-                                                     theta0, nullptr, testing::strong_balance_plan()),
-                              "balance.txt"),
-        ExperimentKind::kBalance};
+    ExperimentLog log{plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance,
+                                                                   seed + 1000 * attempt, theta0),
+                                            "balance.txt"),
+                      ExperimentKind::kBalance};
     try {
       check_log(log, prior, options.catch_angle);
       return log;
@@ -51,7 +50,7 @@ ExperimentLog balance_log(const plant::RobotSource& truth, std::uint64_t seed, d
 }
 
 // With `balance`: each run a balance log too (seed + 13, from the release's lean with the sign
-// flipped, testing::strong_balance_plan), the robots' delays unlike the kit's
+// flipped, the firmware's plan), the robots' delays unlike the kit's
 // (testing::random_robot_with_delay).
 std::array<Tally, kGroups> run_robots(int runs_per_robot, const IdentifyOptions& options = {},
                                       bool balance = false) {

@@ -4,8 +4,10 @@
 // log too short or clipped is refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/identify/identify.hpp"
@@ -143,9 +145,8 @@ TEST(IdentifyBalance, ASeededBalanceLogGivesGammaAndTheDelayWithin2Percent) {
   const plant::RobotSource truth = testing::random_robot_with_delay(11);
   const GroupValues want = groups_of(truth);
   const auto t0 = std::chrono::steady_clock::now();
-  const Identification id = identify(
-      {seeded(truth, ExperimentKind::kBalance, 7, 1.0 * testing::kDeg, testing::strong_balance_plan())},
-      kit_with_wheel_of(truth));
+  const Identification id =
+      identify({seeded(truth, ExperimentKind::kBalance, 7, 1.0 * testing::kDeg)}, kit_with_wheel_of(truth));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   print(id, want);
   std::printf("balance alone: %d iterations, %.0f ms\n", id.iterations, ms);
@@ -157,10 +158,10 @@ TEST(IdentifyBalance, WheelReleaseAndBalanceTogether) {
   const plant::RobotSource truth = testing::random_robot_with_delay(12);
   const GroupValues want = groups_of(truth);
   const auto t0 = std::chrono::steady_clock::now();
-  const Identification id = identify(
-      {seeded(truth, ExperimentKind::kWheel, 21), seeded(truth, ExperimentKind::kRelease, 22),
-       seeded(truth, ExperimentKind::kBalance, 23, -1.0 * testing::kDeg, testing::strong_balance_plan())},
-      plant::builtin_robot());
+  const Identification id =
+      identify({seeded(truth, ExperimentKind::kWheel, 21), seeded(truth, ExperimentKind::kRelease, 22),
+                seeded(truth, ExperimentKind::kBalance, 23, -1.0 * testing::kDeg)},
+               plant::builtin_robot());
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   print(id, want);
   std::printf("wheel + release + balance: %d iterations, %.0f ms\n", id.iterations, ms);
@@ -221,6 +222,42 @@ TEST(IdentifyBalance, ShortAndClippedBalanceLogsAreRefused) {
   o.balance_window = 0.03;  // 3 periods
   EXPECT_THROW(identify({seeded(truth, ExperimentKind::kBalance, 7)}, plant::builtin_robot(), o),
                InvalidArgument);
+}
+
+// The firmware's balance plan (±2 V every tick) on top of the controller's command keeps the duty
+// off the rail (±100 %, a log the identification refuses as clipped) after the 0.1 s soft start:
+// the balance logs of the validation (the eight robots with the kit's delay, and with delays of
+// their own, from the accuracy test's leans, the first seed of each) and of the kit (the committed
+// log's seed). The largest duty is printed.
+TEST(IdentifyBalance, TheFirmwaresPlanKeepsTheDutyOffTheRail) {
+  const auto largest_duty = [](const plant::RobotSource& truth, std::uint64_t seed, double theta0) {
+    const plant::TelemetryCapture c =
+        plant::read_telemetry(testing::simulated_log(truth, ExperimentKind::kBalance, seed, theta0), "b.txt");
+    EXPECT_EQ(c.samples.size(), 2001u);  // 20 s of ticks, then the stop's line
+    int largest = 0;
+    for (std::size_t k = 10; k < c.samples.size(); ++k)
+      largest = std::max(largest, std::abs(c.samples[k].duty));
+    return largest;
+  };
+  int overall = 0;
+  for (std::uint64_t robot = 1; robot <= 8; ++robot) {
+    int worst = 0;
+    for (const plant::RobotSource& truth :
+         {testing::random_robot(100 + robot), testing::random_robot_with_delay(100 + robot)}) {
+      for (int run = 0; run < 14; ++run) {  // every lean of the validation's cycle, both signs
+        const double theta0 = -0.5 * (0.5 + 1.5 * (run % 7) / 6.0) * testing::kDeg * (run % 2 ? 1 : -1);
+        worst = std::max(worst,
+                         largest_duty(truth, robot * 100000 + static_cast<std::uint64_t>(run) + 13, theta0));
+      }
+    }
+    std::printf("robot %d: largest duty after the soft start %d %%\n", static_cast<int>(robot), worst);
+    EXPECT_LT(worst, 100) << robot;
+    overall = std::max(overall, worst);
+  }
+  const int kit = largest_duty(plant::builtin_robot(), 3, 1.0 * testing::kDeg);
+  std::printf("the kit: largest duty after the soft start %d %%; the validation robots: %d %%\n", kit,
+              overall);
+  EXPECT_LT(kit, 100);
 }
 
 // The spread of the balance log's estimates over seeds for a few plans (printed: the excitation's

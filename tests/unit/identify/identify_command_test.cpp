@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "motobalance/identify/groups.hpp"
 #include "simulated_logs.hpp"
@@ -85,8 +87,8 @@ TEST_F(IdentifyCommand, WritesARobotFileWithTheIdentifiedGroups) {
 TEST_F(IdentifyCommand, ABalanceLogGivesGammaAndTheDelay) {
   const plant::RobotSource truth = testing::random_robot_with_delay(42);
   std::ofstream(dir_ / "wheel.txt") << testing::simulated_log(truth, ExperimentKind::kWheel, 3);
-  std::ofstream(dir_ / "balance.txt") << testing::simulated_log(
-      truth, ExperimentKind::kBalance, 5, 1.0 * testing::kDeg, nullptr, testing::strong_balance_plan());
+  std::ofstream(dir_ / "balance.txt")
+      << testing::simulated_log(truth, ExperimentKind::kBalance, 5, 1.0 * testing::kDeg);
   const Result r =
       run(p("wheel.txt") + " " + p("balance.txt") + " --out " + p("out.toml") + " --date 2026-12-24 --json",
           dir_);
@@ -158,6 +160,55 @@ TEST_F(IdentifyCommand, AnExperimentOptionMustAgreeWithTheLogsScalesLine) {
   EXPECT_EQ(plain.status, 2);
   EXPECT_NE(plain.err.find("plain.txt: its scales line names no experiment"), std::string::npos) << plain.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.toml"));
+}
+
+// The committed logs of the kit's experiments (tests/schemas/identify_*_log.txt) are what
+// `motobalance simulate-experiment` writes today with the commands docs/identification.md gives:
+// a change of the firmware's plan or of the simulator shows here until they are made again.
+TEST_F(IdentifyCommand, TheCommittedLogsAreTheSimulatorsOwn) {
+  const std::string schemas = std::string(MOTOBALANCE_SOURCE_DIR) + "/tests/schemas/";
+  const auto slurp = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  for (const auto& [name, args] :
+       {std::pair<const char*, const char*>{"wheel", "--experiment wheel --seed 1"},
+        {"release", "--experiment release --theta0 1 --seed 2"},
+        {"balance", "--experiment balance --design lqr.case2 --theta0 1 --seed 3"}}) {
+    const fs::path out = dir_ / (std::string(name) + ".log");
+    const std::string cmd = std::string(MOTOBALANCE_CLI) + " simulate-experiment " + args + " --out " +
+                            out.string() + " > " + (dir_ / "stdout").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_EQ(slurp(out), slurp(schemas + "identify_" + name + "_log.txt")) << name;
+  }
+}
+
+// With the firmware's balance plan the kit's committed logs identify the delay too (a weaker plan
+// left it to the prior, the logs determining it to no better than the 10 % rule): its estimate
+// within 3 sigma of the kit's, the kit's computation delay plus half its jitter, and gamma within
+// 1 % of the kit's.
+TEST_F(IdentifyCommand, TheKitsCommittedLogsGiveTheDelay) {
+  const std::string schemas = std::string(MOTOBALANCE_SOURCE_DIR) + "/tests/schemas/";
+  const Result r = run(schemas + "identify_wheel_log.txt " + schemas + "identify_release_log.txt " + schemas +
+                           "identify_balance_log.txt --out " + p("out.toml") + " --date 2026-12-24 --json",
+                       dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const plant::RobotSource kit = plant::builtin_robot();
+  const GroupValues want = groups_of(kit);
+  const double tau = kit.hardware.timing.computation_delay + 0.5 * kit.hardware.timing.computation_jitter;
+  ASSERT_NEAR(want[static_cast<std::size_t>(Group::kDelay)], tau, 1e-15);
+  const nlohmann::json& delay = j["groups"][static_cast<std::size_t>(Group::kDelay)];
+  ASSERT_TRUE(delay["identified"].get<bool>()) << delay.dump();
+  const double sigma = delay["sigma"].get<double>();
+  EXPECT_LT(sigma, 0.05 * tau);
+  EXPECT_NEAR(delay["value"].get<double>(), tau, 3.0 * sigma);
+  const nlohmann::json& gamma = j["groups"][static_cast<std::size_t>(Group::kGamma)];
+  EXPECT_TRUE(gamma["identified"].get<bool>());
+  EXPECT_NEAR(gamma["value"].get<double>(), want[static_cast<std::size_t>(Group::kGamma)],
+              0.01 * want[static_cast<std::size_t>(Group::kGamma)]);
 }
 
 }  // namespace

@@ -38,8 +38,8 @@ inline robot::RobotController balance_controller() {
 /// layer's log simulator makes it (robot::simulate_experiment under `profile`, by default the kit
 /// profile of `truth`): wheel (the frame clamped), release from `theta0` (rad) at rest with the motor
 /// at 0 V, ended at the catch (10°), or balance from `theta0` at rest under balance_controller(),
-/// with the experiment's `plan` (by default the firmware's: for the balance a ±0.5 V PRBS of 20 ms
-/// bits for 10 s).
+/// with the experiment's `plan` (by default the firmware's: for the balance a ±2 V PRBS of 10 ms
+/// bits for 20 s).
 inline std::string simulated_log(const plant::RobotSource& truth, embedded::ExperimentKind kind,
                                  std::uint64_t seed, double theta0 = 1.0 * kDeg,
                                  const robot::RobotProfile* profile = nullptr,
@@ -71,18 +71,6 @@ inline plant::RobotSource random_robot(std::uint64_t seed) {
   r.hardware.power.driver_current_limit = std::uniform_real_distribution<double>(0.5, 1.0)(gen);
   r.name = fmt::format("random robot {}", seed);
   return r;
-}
-
-/// The balance plan the identification's tests use (docs/identification.md, "The balance log"): a
-/// ±2 V PRBS of 10 ms bits for 20 s. The firmware's default (±0.5 V, 20 ms bits, 10 s) gives the
-/// delay only to 5-10 % and gamma biased by up to 2 % (the sensor noise the controller feeds back);
-/// ±3 V drove robots unlike the kit to the rail (a clipped log).
-inline embedded::ExperimentPlan strong_balance_plan() {
-  embedded::ExperimentPlan plan;
-  plan.balance_excitation_v = 2.0f;
-  plan.balance_bit_s = 0.01f;
-  plan.balance_s = 20.0f;
-  return plan;
 }
 
 /// random_robot(seed) with a computation delay unlike the kit's too, uniform in [0.5, 3] ms (the

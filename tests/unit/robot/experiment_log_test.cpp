@@ -89,7 +89,7 @@ TEST(ExperimentLog, HeaderCarriesTheExperimentKeys) {
   };
   EXPECT_EQ(tail(ExperimentKind::kRelease), " experiment=release catch_mdeg=10000 max_ms=2000");
   EXPECT_EQ(tail(ExperimentKind::kBalance),
-            " experiment=balance excitation_mv=500 bit_ms=20 length_ms=10000");
+            " experiment=balance excitation_mv=2000 bit_ms=10 length_ms=20000");
 }
 
 TEST(ExperimentLog, WheelLogIsTheScheduleOnTheClampedPlant) {
@@ -235,7 +235,7 @@ TEST(ExperimentLog, BalanceAddsTheExcitationToTheController) {
   o.theta0 = 1 * kDeg;
   const ExperimentLog log = simulate_experiment(m, p, o, &c);
   EXPECT_EQ(log.end, "finished");
-  EXPECT_EQ(log.ticks, 1001);
+  EXPECT_EQ(log.ticks, 2001);
   const std::vector<Line> lines = lines_of(log.text);
   EXPECT_EQ(lines[0].duty, 0);  // the soft start's limit is 0 V at tick 0
   for (std::size_t k = 0; k < 10; ++k)

@@ -36,7 +36,12 @@ inline const char* experiment_name(ExperimentKind k) {
 /// experiments, not properties of the robot: the wheel's steps stay at half the 12 V rail so that
 /// the power drawn stays within a small boost converter's budget, while the reversal (+6 V to -6 V
 /// at speed) drives the motor current past the driver's limit; the PRBS bit is a few times shorter
-/// than the wheel's time constant (about 1.5 s for the kit) so that its spectrum covers it.
+/// than the wheel's time constant (about 1.5 s for the kit) so that its spectrum covers it. The
+/// balance's PRBS changes every tick (10 ms bits: consecutive commands differ, so the share of each
+/// change applied late tells the delay) with an amplitude of 2 V for 20 s: weaker or shorter, the
+/// sensor noise the controller feeds back leaves the delay undetermined to a few % and biases the
+/// loop's gain (docs/identification.md, "The balance log"); at 3 V the command plus the PRBS reached
+/// the rail on robots unlike the kit (a clipped log).
 struct ExperimentPlan {
   float wheel_step_v = 6.0f;              ///< V, the steps' height: +V, -V, +V/2, then 0
   float wheel_step_s = 1.0f;              ///< s, each step's length
@@ -46,9 +51,9 @@ struct ExperimentPlan {
   float wheel_coast_s = 1.5f;             ///< s, 0 V at the end (the brake-down)
   float release_catch_rad = 0.17453293f;  ///< rad, the lean at which a release ends (10°)
   float release_max_s = 2.0f;             ///< s, a release ends after this at the latest
-  float balance_excitation_v = 0.5f;      ///< V, the PRBS added to the controller's command: ±V
-  float balance_bit_s = 0.02f;            ///< s, one bit of that PRBS
-  float balance_s = 10.0f;                ///< s, the balance experiment's length
+  float balance_excitation_v = 2.0f;      ///< V, the PRBS added to the controller's command: ±V
+  float balance_bit_s = 0.01f;            ///< s, one bit of that PRBS
+  float balance_s = 20.0f;                ///< s, the balance experiment's length
 };
 
 /// A maximal-length 16-bit Fibonacci LFSR (taps 16, 14, 13, 11: period 65535), one bit a call.
