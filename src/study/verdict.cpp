@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <mutex>
 
@@ -115,6 +116,9 @@ robot::RegionOfAttraction roa_of(const plant::Motorcycle& m, const robot::RobotP
   roa.noisy = confirm && !(p.exact_state && !p.quantize_duty);  // the ideal profile has no noise
   roa.confirm_streams = o.seeds;
   roa.upper_bound = upper_bound;
+  // The search's runs in parallel too (its result is that of one thread): the callers run a few
+  // searches at a time, and a thread whose search ended first would otherwise wait for the others.
+  roa.threads = thread_count(o.threads);
   return robot::region_of_attraction(
       [&](double theta0, std::uint64_t stream) {
         return robot::stays_up(run_from(m, p, c, theta0, o, ro, stream).outcome);
@@ -245,20 +249,32 @@ void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotPr
 constexpr int kSensitivityVariants = 3;
 constexpr double kRobustFraction = 0.99;
 
-Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& robot, const Reproduction& r,
-                           const plant::Motorcycle& m, const VerdictOptions& o,
-                           const std::optional<double>& upper_bound) {
-  Sensitivity s{v.id, v.gains};
-  const robot::RobotProfile base = profile_of(robot, o, ts_option(o.ts), "");
-  const robot::RobotController c(v.controller, base.v_max);
+// The sensitivity of one variant as independent jobs: each delay's ROA scan and push search, and
+// each other rate's ROA scan, so that the threads share the pieces of every variant rather than
+// take one variant each (kSensitivityVariants variants on fewer threads left one thread idle for a
+// whole variant). `jobs` gets the pieces; `finish` (after they ran) fills what depends on them.
+struct SensitivityPieces {
+  Sensitivity* s = nullptr;
+  std::vector<std::optional<double>> rate_roa;  // per rate, when run as a job
+  std::vector<std::string> rate_note;           // per rate: why it was not run (empty: it was)
+  std::vector<bool> own_rate;                   // per rate: the verdict's own (the row of its delay)
+};
+
+void sensitivity_jobs(SensitivityPieces& piece, const robot::RobotController& c, const VerdictDesign& v,
+                      const plant::RobotSource& robot, const Reproduction& r, const plant::Motorcycle& m,
+                      const robot::RobotProfile& base, const VerdictOptions& o,
+                      const std::optional<double>& upper_bound, std::vector<std::function<void()>>& jobs) {
+  Sensitivity& s = *piece.s;
+  s = Sensitivity{v.id, v.gains};
   // None, the robot's, the 100 kHz bus's (the kit's scenario), half a period and a whole one.
   s.delays = {0.0, robot.hardware.timing.computation_delay, 0.0024, 0.5 * o.ts, o.ts};
   std::sort(s.delays.begin(), s.delays.end());
   s.delays.erase(std::unique(s.delays.begin(), s.delays.end()), s.delays.end());
-  for (double d : s.delays) {
+  s.roa_by_delay.assign(s.delays.size(), std::nullopt);
+  s.push_by_delay.assign(s.delays.size(), std::nullopt);
+  for (size_t j = 0; j < s.delays.size(); ++j) {
+    const double d = s.delays[j];
     if (d > o.ts) {
-      s.roa_by_delay.push_back(std::nullopt);
-      s.push_by_delay.push_back(std::nullopt);
       s.notes.push_back(fmt::format("delay {} s exceeds Ts = {} s", d, o.ts));
       continue;
     }
@@ -267,41 +283,60 @@ Sensitivity sensitivity_of(const VerdictDesign& v, const plant::RobotSource& rob
     p.computation_jitter = std::min(p.computation_jitter, o.ts - d);  // the loop keeps its period
     // The grid scan under stream 0 alone (not confirmed, unlike the variant's own ROA): a
     // comparison between delays on the same noise, at a tenth of the cost.
-    s.roa_by_delay.push_back(roa_of(m, p, c, o, upper_bound, false).roa);
+    jobs.push_back([&s, &m, &c, &o, &upper_bound, p, j] {
+      s.roa_by_delay[j] = roa_of(m, p, c, o, upper_bound, false).roa;
+    });
     if (o.horizon >= kPushTime + 4.0) {
-      s.push_by_delay.push_back(push_tolerance(m, p, c, o));
-    } else {
-      s.push_by_delay.push_back(std::nullopt);
-      if (d == s.delays.front())
-        s.notes.push_back(
-            fmt::format("no push test: the horizon {} s is shorter than the push at {} s and 4 s "
-                        "to settle",
-                        o.horizon, kPushTime));
+      jobs.push_back([&s, &m, &c, &o, p, j] { s.push_by_delay[j] = push_tolerance(m, p, c, o); });
+    } else if (d == s.delays.front()) {
+      s.notes.push_back(
+          fmt::format("no push test: the horizon {} s is shorter than the push at {} s and 4 s "
+                      "to settle",
+                      o.horizon, kPushTime));
     }
   }
   s.rates = {100.0, 200.0, 500.0};
-  for (double hz : s.rates) {
+  piece.rate_roa.assign(s.rates.size(), std::nullopt);
+  piece.rate_note.assign(s.rates.size(), std::string());
+  piece.own_rate.assign(s.rates.size(), false);
+  for (size_t j = 0; j < s.rates.size(); ++j) {
+    const double hz = s.rates[j];
     VerdictOptions at = o;
     at.ts = 1.0 / hz;
     if (at.ts == o.ts) {  // the verdict's own rate: the row of its own delay (the same runs)
-      const auto own = std::find(s.delays.begin(), s.delays.end(), base.computation_delay);
-      s.roa_by_rate.push_back(s.roa_by_delay[static_cast<size_t>(own - s.delays.begin())]);
+      piece.own_rate[j] = true;
       continue;
     }
-    try {
-      const robot::RobotProfile p = profile_of(robot, at, fmt::format("Ts = {} s", at.ts), "not run");
-      // The variant's design at this rate, from the design results the verdict already has.
-      const DigitalControllers dcs = digital_controllers(r.designs, r.model, v.id, at.ts);
-      const design::DigitalController* dc = dcs.get(v.gains);
-      if (!dc)
-        throw InvalidArgument(fmt::format("{} has no {} variant at {} Hz", v.id, to_string(v.gains), hz));
-      s.roa_by_rate.push_back(roa_of(m, p, robot::RobotController(*dc, p.v_max), at, upper_bound, false).roa);
-    } catch (const InvalidArgument& e) {
+    jobs.push_back([&piece, &robot, &r, &m, &v, &upper_bound, at, hz, j] {
+      try {
+        const robot::RobotProfile p = profile_of(robot, at, fmt::format("Ts = {} s", at.ts), "not run");
+        // The variant's design at this rate, from the design results the verdict already has.
+        const DigitalControllers dcs = digital_controllers(r.designs, r.model, v.id, at.ts);
+        const design::DigitalController* dc = dcs.get(v.gains);
+        if (!dc)
+          throw InvalidArgument(fmt::format("{} has no {} variant at {} Hz", v.id, to_string(v.gains), hz));
+        piece.rate_roa[j] = roa_of(m, p, robot::RobotController(*dc, p.v_max), at, upper_bound, false).roa;
+      } catch (const InvalidArgument& e) {
+        piece.rate_note[j] = fmt::format("{} Hz: {}", hz, e.what());
+      }
+    });
+  }
+}
+
+// The rows that come from the jobs' results, in the order of the rates.
+void finish_sensitivity(SensitivityPieces& piece, const robot::RobotProfile& base) {
+  Sensitivity& s = *piece.s;
+  for (size_t j = 0; j < s.rates.size(); ++j) {
+    if (piece.own_rate[j]) {
+      const auto own = std::find(s.delays.begin(), s.delays.end(), base.computation_delay);
+      s.roa_by_rate.push_back(s.roa_by_delay[static_cast<size_t>(own - s.delays.begin())]);
+    } else if (!piece.rate_note[j].empty()) {
       s.roa_by_rate.push_back(std::nullopt);
-      s.notes.push_back(fmt::format("{} Hz: {}", hz, e.what()));
+      s.notes.push_back(piece.rate_note[j]);
+    } else {
+      s.roa_by_rate.push_back(piece.rate_roa[j]);
     }
   }
-  return s;
 }
 
 // The verdict's profile and, with a Monte Carlo, the kit profile: the Monte Carlo runs under it
@@ -541,15 +576,25 @@ std::vector<size_t> ranking(const Verdict& out) {
   return order;
 }
 
-// The best variants of the ranking against delay and rate.
+// The best variants of the ranking against delay and rate, their pieces spread over the threads.
 void add_sensitivity(Verdict& out, const std::vector<size_t>& order, const plant::RobotSource& robot,
                      const Reproduction& r, const plant::Motorcycle& m, const VerdictOptions& options,
                      const std::optional<double>& roa_bound) {
   out.sensitivity.resize(std::min(order.size(), size_t(kSensitivityVariants)));
-  ParallelJobs sensitivity(out.sensitivity.size(), thread_count(options.threads), [&](size_t i) {
-    out.sensitivity[i] = sensitivity_of(out.designs[order[i]], robot, r, m, options, roa_bound);
-  });
+  const robot::RobotProfile base = profile_of(robot, options, ts_option(options.ts), "");
+  std::vector<SensitivityPieces> pieces(out.sensitivity.size());
+  std::vector<robot::RobotController> controllers;
+  controllers.reserve(out.sensitivity.size());
+  std::vector<std::function<void()>> jobs;
+  for (size_t i = 0; i < out.sensitivity.size(); ++i) {
+    const VerdictDesign& v = out.designs[order[i]];
+    pieces[i].s = &out.sensitivity[i];
+    controllers.emplace_back(v.controller, base.v_max);
+    sensitivity_jobs(pieces[i], controllers.back(), v, robot, r, m, base, options, roa_bound, jobs);
+  }
+  ParallelJobs sensitivity(jobs.size(), thread_count(options.threads), [&](size_t k) { jobs[k](); });
   sensitivity.wait();
+  for (SensitivityPieces& piece : pieces) finish_sensitivity(piece, base);
 }
 
 }  // namespace

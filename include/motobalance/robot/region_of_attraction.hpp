@@ -39,6 +39,9 @@ double zero_failure_bound(long n, double confidence);
 /// - `confidence`: of the failure-rate bound the result states (zero_failure_bound).
 /// - `max_restarts`: failures met by the confirmation and the pooled check after which the
 ///   search stops (RegionOfAttraction::capped).
+/// - `threads`: the runs of each step of the search are tried this many at a time, in parallel
+///   (`recovers` must then be safe to call concurrently); those after a failure in the same block
+///   are discarded, so the result, `runs` included, is that of one thread (1: one at a time).
 struct RoaOptions {
   double fall_angle = 12.0 * 0.017453292519943295;
   double resolution = 0.01 * 0.017453292519943295;
@@ -47,6 +50,7 @@ struct RoaOptions {
   int confirm_streams = zero_failure_runs(kRoaFailureRate, kRoaConfidence);
   double confidence = kRoaConfidence;
   int max_restarts = 40;
+  int threads = 1;
 };
 
 /// A failure met after the stream-0 scan: the lean and the noise stream.
@@ -108,7 +112,7 @@ using RoaRecovers = std::function<bool(double theta0, std::uint64_t stream)>;
 /// under other streams at a given lean below c, nothing is claimed.
 /// Throws InvalidArgument for an empty function, fall_angle or resolution not finite and
 /// positive, resolution not below the scan's end, upper_bound not finite and positive,
-/// confirm_streams < 1 when noisy, confidence not in (0, 1), max_restarts < 0.
+/// confirm_streams < 1 when noisy, confidence not in (0, 1), max_restarts < 0, threads < 1.
 RegionOfAttraction region_of_attraction(const RoaRecovers& recovers, const RoaOptions& options = {});
 
 }  // namespace motobalance::robot

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <string>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/robot/robot_profile.hpp"
@@ -173,6 +174,76 @@ TEST(RegionOfAttraction, TheCapStopsTheSearchAndSaysSo) {
   EXPECT_EQ(all.roa, 0.0);  // no lean is confirmed
 }
 
+// Every field of two results.
+void expect_same(const RegionOfAttraction& a, const RegionOfAttraction& b) {
+  EXPECT_EQ(a.roa, b.roa);
+  EXPECT_EQ(a.first_failure, b.first_failure);
+  EXPECT_EQ(a.scan_end, b.scan_end);
+  EXPECT_EQ(a.islands, b.islands);
+  EXPECT_EQ(a.runs, b.runs);
+  EXPECT_EQ(a.confirmed_streams, b.confirmed_streams);
+  EXPECT_EQ(a.pooled_runs, b.pooled_runs);
+  EXPECT_EQ(a.failure_bound, b.failure_bound);
+  ASSERT_EQ(a.failures.size(), b.failures.size());
+  for (std::size_t i = 0; i < a.failures.size(); ++i) {
+    EXPECT_EQ(a.failures[i].theta, b.failures[i].theta) << i;
+    EXPECT_EQ(a.failures[i].stream, b.failures[i].stream) << i;
+  }
+  EXPECT_EQ(a.restarts, b.restarts);
+  EXPECT_EQ(a.capped, b.capped);
+}
+
+// The runs tried several at a time give the one-thread search exactly (the runs counted, the
+// failures and their streams, the islands, the cap), though the tests after a block's failure ran
+// too; an error is the one the one-thread search meets, not that of a discarded run after it.
+TEST(RegionOfAttraction, ThreadsGiveTheSameSearch) {
+  const auto hole = [](double t, std::uint64_t s) {
+    if (t >= 3.0 * kDeg - 1e-12) return false;
+    return !(std::abs(t - 2.0 * kDeg) < 1e-9 && s != 0);
+  };
+  const auto only_stream0 = [](double t, std::uint64_t s) { return s == 0 && t < 3.0 * kDeg; };
+  for (const int threads : {2, 3, 8}) {
+    RoaOptions o;
+    o.noisy = true;
+    o.upper_bound = 6.0 * kDeg;
+    RoaOptions t = o;
+    t.threads = threads;
+    const RegionOfAttraction one = region_of_attraction(noisy, o);
+    ASSERT_GT(one.restarts, 0);
+    expect_same(region_of_attraction(noisy, t), one);
+    const RegionOfAttraction band = region_of_attraction(banded, o);
+    ASSERT_FALSE(band.islands.empty());
+    expect_same(region_of_attraction(banded, t), band);
+    o.confirm_streams = t.confirm_streams = 2000;
+    expect_same(region_of_attraction(hole, t), region_of_attraction(hole, o));
+    o.confirm_streams = t.confirm_streams = 299;
+    o.max_restarts = t.max_restarts = 5;
+    const RegionOfAttraction capped = region_of_attraction(only_stream0, o);
+    ASSERT_TRUE(capped.capped);
+    expect_same(region_of_attraction(only_stream0, t), capped);
+    // A confirmation whose stream 1 fails at every candidate above 0.505°: the one-thread search
+    // never runs stream 2 there (a block of streams 1 and 2 does, and must drop its error); at 0.50°
+    // stream 1 passes and stream 2 throws, for any thread count.
+    const auto throws_at_stream = [](double th, std::uint64_t s) {
+      if (s == 2) throw InvalidArgument("stream 2 at " + std::to_string(std::lround(th / kDeg * 100.0)));
+      return !(s == 1 && th > 0.505 * kDeg) && th < 1.0 * kDeg;
+    };
+    for (const int n : {1, threads}) {
+      RoaOptions confirm;
+      confirm.noisy = true;
+      confirm.upper_bound = 2.0 * kDeg;
+      confirm.max_restarts = 1000;
+      confirm.threads = n;
+      try {
+        region_of_attraction(throws_at_stream, confirm);
+        FAIL() << "stream 2 runs at 0.50°";
+      } catch (const InvalidArgument& e) {
+        EXPECT_STREQ(e.what(), "stream 2 at 50") << n;
+      }
+    }
+  }
+}
+
 TEST(RegionOfAttraction, BadOptionsAreRefused) {
   const auto check = [](auto change) {
     RoaOptions o;
@@ -190,6 +261,7 @@ TEST(RegionOfAttraction, BadOptionsAreRefused) {
   });
   check([](RoaOptions& o) { o.confidence = 1.0; });
   check([](RoaOptions& o) { o.max_restarts = -1; });
+  check([](RoaOptions& o) { o.threads = 0; });
   EXPECT_THROW(region_of_attraction(RoaRecovers{}), InvalidArgument);
 }
 
