@@ -76,6 +76,7 @@ int main(int argc, char** argv) {    // NOLINT(bugprone-exception-escape)
   motobalance::cli::add_telemetry_command(app);
   motobalance::cli::add_simulate_experiment_command(app);
   motobalance::cli::add_identify_command(app);
+  motobalance::cli::add_robust_command(app);
   std::string path;
   try {
     path = check_command_words(app, argc, argv);

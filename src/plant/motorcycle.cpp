@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "motobalance/plant/parameter_box.hpp"
+
 namespace motobalance::plant {
 
 Motorcycle::Motorcycle(RobotParameters p) : p_(std::move(p)) { p_.validate(); }
@@ -28,18 +30,21 @@ Eigen::Vector3d Motorcycle::dynamics(const Eigen::Vector3d& x, double V_m, doubl
 }
 
 LinearMatrices Motorcycle::linearize() const {
-  const double a1 = A1(), b1 = B1(), Iw = p_.I_w_C, J = a1 - Iw;
-  const double km = p_.K_t / p_.R_m;
+  // The entries of (2.14) come from the formulas the interval enclosure of a parameter box uses
+  // (plant/parameter_box.hpp), so the two cannot diverge.
+  const LinearEntries<double> e = linear_entries<double>(p_.m_r, p_.m_w, p_.l_AB, p_.l_AC, p_.I_r_B, p_.I_w_C,
+                                                         p_.K_e, p_.K_t, p_.R_m, p_.g);
+  const double J = A1() - p_.I_w_C;
   LinearMatrices m;
   m.A = Matrix::Zero(3, 3);  // eq. (2.14)
   m.A(0, 1) = 1.0;
-  m.A(1, 0) = p_.g * b1 / J;
-  m.A(1, 2) = km * p_.K_e / J;
-  m.A(2, 0) = -p_.g * b1 / J;
-  m.A(2, 2) = -a1 * km * p_.K_e / (Iw * J);
+  m.A(1, 0) = e.a10;
+  m.A(1, 2) = e.a12;
+  m.A(2, 0) = e.a20;
+  m.A(2, 2) = e.a22;
   m.B = Matrix::Zero(3, 1);
-  m.B(1, 0) = -km / J;
-  m.B(2, 0) = a1 * km / (Iw * J);
+  m.B(1, 0) = e.b1;
+  m.B(2, 0) = e.b2;
   m.C = Matrix::Zero(1, 3);  // eq. (2.15)
   m.C(0, 0) = 1.0;
   m.D = Matrix::Zero(1, 1);

@@ -38,6 +38,7 @@ SCHEMAS = {
     "motobalance.identify/1": "identify.schema.json",
     "motobalance.hinfsyn/1": "hinfsyn.schema.json",
     "motobalance.identified/1": "identified.schema.json",
+    "motobalance.robust/1": "robust.schema.json",
 }
 
 # Marks a key to remove in the negative checks.
@@ -82,6 +83,8 @@ PRINTED = [
     ("run-falls-kit", "run --design lqr.case2 --gains continuous --theta-deg 11 --horizon 2 --profile kit "
      "--seed 3 --json", "motobalance.run/1"),
     ("telemetry", "telemetry tests/schemas/telemetry_capture.txt --json", "motobalance.telemetry/1"),
+    ("robust-kit", "robust --design lqr.case3 --boxes 40 --mc 8 --horizon 1 --threads 1 --json",
+     "motobalance.robust/1"),
     ("telemetry-experiment", "telemetry tests/schemas/telemetry_experiment_capture.txt --json",
      "motobalance.telemetry/1"),
 ]

@@ -64,5 +64,7 @@ void add_telemetry_command(CLI::App& app);
 void add_simulate_experiment_command(CLI::App& app);
 /// `motobalance identify`: a robot identified from its experiments' logs.
 void add_identify_command(CLI::App& app);
+/// `motobalance robust`: the guaranteed robust margin of a study's designs.
+void add_robust_command(CLI::App& app);
 
 }  // namespace motobalance::cli

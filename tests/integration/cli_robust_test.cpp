@@ -1,0 +1,60 @@
+// robust: the guaranteed margins of the study's designs. The command's numbers are the library's
+// (study::robust on the same robot and study); bad options exit 2 and name the option.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "motobalance/study/reproduction.hpp"
+#include "motobalance/study/robust.hpp"
+#include "support/cli_runner.hpp"
+#include "support/studies.hpp"
+
+namespace {
+
+using namespace motobalance;
+
+TEST(CliRobust, TheJsonHasTheLibrarysMarginsForTheDesign) {
+  const auto r =
+      motobalance::testing::run_cli("robust --design lqr.case3 --profile ideal --boxes 60 --json", true);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["schema"], "motobalance.robust/1");
+  ASSERT_EQ(j["designs"].size(), 1u);
+  const nlohmann::json& d = j["designs"][0];
+  EXPECT_EQ(d["id"], "lqr.case3");
+  study::RobustOptions o;
+  o.profile = "ideal";
+  o.designs = {"lqr.case3"};
+  o.margin.box_budget = 60;
+  const study::RobustReport lib =
+      study::robust(plant::builtin_robot(), study::builtin_thesis_study(), "built-in thesis study", o);
+  ASSERT_EQ(lib.designs.size(), 1u);
+  EXPECT_DOUBLE_EQ(d["guaranteed"].get<double>(), lib.designs[0].guaranteed);
+  ASSERT_TRUE(lib.designs[0].counterexample.has_value());
+  EXPECT_DOUBLE_EQ(d["counterexample"]["spread"].get<double>(), lib.designs[0].counterexample->spread);
+  EXPECT_LE(lib.designs[0].guaranteed, lib.designs[0].counterexample->spread);
+  EXPECT_EQ(j["scenarios"].size(), 1u);  // ideal: no delay alone
+}
+
+TEST(CliRobust, BadOptionsExitTwoAndNameTheOption) {
+  const std::string src = motobalance::testing::kSourceDir;
+  const std::pair<std::string, std::string> cases[] = {
+      {"robust --design nope", "--design"},
+      {"robust --profile moon", "--profile"},
+      {"robust --ts 0", "--ts"},
+      {"robust --mc -1", "--mc"},
+      {"robust --spread 1.5 --mc 1", "--spread"},
+      {"robust --boxes 0", "--boxes"},
+      {"robust --tolerance 0", "--tolerance"},
+      {"robust --horizon 0", "--horizon"},
+      {"robust --robot " + src + "/robots/thesis-printed.toml", "[robot]"},
+  };
+  for (const auto& [args, named] : cases) {
+    const auto r = motobalance::testing::run_cli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(named), std::string::npos) << args << "\n" << r.out;
+  }
+}
+
+}  // namespace
