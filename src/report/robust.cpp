@@ -10,11 +10,11 @@ namespace {
 
 using nlohmann::json;
 
-std::string percent(double x) { return fmt::format("{:.1f} %", 100.0 * x); }
+std::string percent(double x) { return fmt::format("{:.2f} %", 100.0 * x); }
 
 std::string fraction_text(const robot::MonteCarloResult& m) {
-  return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100.0 * m.balanced_fraction, 100.0 * m.interval.low,
-                     100.0 * m.interval.high);
+  return fmt::format("{:.1f} % [{:.1f}, {:.1f}] up {:.1f} %", 100.0 * m.balanced_fraction,
+                     100.0 * m.interval.low, 100.0 * m.interval.high, 100.0 * m.up_fraction);
 }
 
 json counterexample_json(const sim::Counterexample& c, const study::RobustReport& r, size_t scenario) {
@@ -120,21 +120,21 @@ std::string robust_text(const study::RobustReport& r) {
     out += "\n";
   }
   out += "\n";
-  std::string header = fmt::format("{:<22} {:<10} {:>9} {:>9}  {:<28} {:>6} {:>7}", "design", "gains",
+  std::string header = fmt::format("{:<28} {:<10} {:>9} {:>9}  {:<28} {:>6} {:>7}", "design", "gains",
                                    "x_guar.", "x_unst.", "worst scenario", "boxes", "s");
   if (o.monte_carlo > 0) {
-    header += fmt::format("  {:<24}", "MC at x_guar.");
+    header += fmt::format("  {:<34}", "MC at x_guar.");
     for (const double s : o.spreads)
-      header += fmt::format("  {:<24}", fmt::format("MC at ±{:.0f} %", 100 * s));
+      header += fmt::format("  {:<34}", fmt::format("MC at ±{:.0f} %", 100 * s));
   }
   out += header + "\n";
   for (const study::RobustDesign& d : r.designs) {
     std::string line = fmt::format(
-        "{:<22} {:<10} {:>9} {:>9}  {:<28} {:>6} {:>7.2f}", d.id, study::to_string(d.gains),
+        "{:<28} {:<10} {:>9} {:>9}  {:<28} {:>6} {:>7.2f}", d.id, study::to_string(d.gains),
         percent(d.guaranteed), d.counterexample ? percent(d.counterexample->spread) : std::string("none"),
         d.scenarios.empty() ? std::string() : d.scenarios[d.worst].scenario.name, d.boxes, d.seconds);
     for (const study::RobustMonteCarlo& m : d.monte_carlo)
-      line += fmt::format("  {:<24}", fraction_text(m.result));
+      line += fmt::format("  {:<34}", fraction_text(m.result));
     out += line + "\n";
   }
   for (const auto& [id, why] : r.skipped) out += fmt::format("{}: not analysed: {}\n", id, why);
@@ -145,13 +145,14 @@ std::string robust_text(const study::RobustReport& r) {
     std::string q;
     for (size_t i = 0; i < r.parameters.size(); ++i)
       q += fmt::format(" {} {:+.4f}", r.parameters[i], c.q(static_cast<Eigen::Index>(i)));
-    out += fmt::format("  {}: spectral radius {:.6f} at d = {:g} s ({}):{}\n", d.id, c.spectral_radius,
+    out += fmt::format("  {}: spectral radius {:.9f} at d = {:g} s ({}):{}\n", d.id, c.spectral_radius,
                        c.delay, r.scenarios[*d.counterexample_scenario].name, q);
   }
   if (o.monte_carlo > 0) {
     out += fmt::format(
         "\nMonte Carlo: {} robots per spread on the nonlinear robot ({} profile), each parameter uniform in "
-        "nominal (1 ± spread), lean uniform in ±2°; balanced fraction with its 95 % Wilson interval.\n",
+        "nominal (1 ± spread), lean uniform in ±2°; balanced fraction with its 95 % Wilson interval, and the "
+        "fraction that stays up (balanced or in a limit cycle).\n",
         o.monte_carlo, o.profile);
   }
   return out;

@@ -8,6 +8,7 @@
 #include "motobalance/study/reproduction.hpp"
 #include "motobalance/study/robust.hpp"
 #include "support/cli_runner.hpp"
+#include "support/oracle.hpp"
 #include "support/studies.hpp"
 
 namespace {

@@ -54,6 +54,20 @@ void check_against_sampling(const sim::CommandDelay& delay, double floor) {
     worst = std::max({worst, spectral_radius(q, delay.lo, c), spectral_radius(q, delay.hi, c)});
   }
   EXPECT_LT(worst, 1.0);
+  // The certificate holds with the delay changing at every tick (a jitter): the switched linear
+  // loop of corner robots, a delay drawn per tick, decays.
+  if (delay.hi > delay.lo) {
+    std::uniform_real_distribution<double> d(delay.lo, delay.hi);
+    for (int robot = 0; robot < 4; ++robot) {
+      Vector q(plant::kSpreadParameters);
+      for (int i = 0; i < plant::kSpreadParameters; ++i) q(i) = x * (u(rng) < 0 ? -1.0 : 1.0);
+      const lti::StateSpace model =
+          plant::plant_model(plant::Motorcycle(plant::scaled_parameters(plant::kit_rev2(), q)).linearize());
+      Vector xi = Vector::Ones(4);
+      for (int k = 0; k < 600; ++k) xi = sim::delayed_sampled_loop(model, c, d(rng)).closed_loop.A() * xi;
+      EXPECT_LT(xi.norm(), 1e-6) << q.transpose();
+    }
+  }
   ASSERT_TRUE(r.counterexample.has_value());
   const sim::Counterexample& ce = *r.counterexample;
   EXPECT_GT(spectral_radius(ce.q, ce.delay, c), 1.0);
