@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motobalance/analysis/poles_zeros.hpp"
 #include "motobalance/core/error.hpp"
 #include "motobalance/report/findings.hpp"
 #include "motobalance/report/format.hpp"
@@ -201,6 +202,42 @@ struct KindText {
   DesignLines operator()(const study::GainSpec&) const {
     return {"the given state feedback u = -K x",
             {{"K", matrix(s.K, 5)}, {"closed-loop poles", pole_list(s.closed_loop_poles)}}};
+  }
+  DesignLines operator()(const study::HinfSpec& h) const {
+    const auto* x = d.get_if<study::HinfDesign>();
+    if (x == nullptr) throw InvalidArgument("design_text: an hinf spec without its design");
+    const study::HinfWeights& w = x->weights;
+    DesignLines out{
+        "mixed-sensitivity H-infinity controller u = K (r - theta), min ||[W1 S; W2 K S; W3 T]|| "
+        "(beyond the thesis)",
+        {},
+        "Response of theta to an impulse at the plant input u"};
+    out.lines.push_back({"unstable pole", fmt::format("{} rad/s (the loop's bandwidth must lie above it)",
+                                                      num(w.unstable_pole, 5))});
+    out.lines.push_back(
+        {"delay", fmt::format("tau = ts/2 + computation delay = {} s (ts = {} s; Nyquist {} rad/s)",
+                              num(w.delay, 4), num(h.ts, 6), num(w.nyquist, 4))});
+    out.lines.push_back(
+        {"W1", fmt::format("{} = 1 / sensitivity_peak {}", num(w.w1, 4), num(h.sensitivity_peak, 4))});
+    out.lines.push_back({"W2", fmt::format("{} V^-1 = lean {} deg / V_max {} V", num(w.w2, 4),
+                                           num(h.lean_deg, 4), num(w.v_max, 4))});
+    out.lines.push_back({"W3", fmt::format("makeweight({}, {}, {}): spread at DC, 100 % at pi/(3 tau) rad/s",
+                                           num(w.w3_dc, 4), num(w.w3_wc, 5), num(w.w3_hf, 3))});
+    out.lines.push_back({"optimum", fmt::format("gamma in [{}, {}]", num(x->optimum.gamma_lower, 7),
+                                                num(x->optimum.gamma_upper, 7))});
+    out.lines.push_back({"gamma", fmt::format("{} ({} x the optimum; {} states)", num(x->synthesis.gamma, 7),
+                                              num(h.gamma_factor, 4), x->synthesis.K.nx())});
+    if (x->reduction) {
+      out.lines.push_back(
+          {"reduction",
+           fmt::format("balanced truncation to {} states (Hankel values {}; bound {})", x->controller.nx(),
+                       matrix(Matrix(x->reduction->hankel_sv.transpose()), 4),
+                       num(x->reduction->error_bound, 3))});
+    }
+    out.lines.push_back({"weighted norm", fmt::format("{} (the controller run)", num(x->weighted_norm, 6))});
+    out.lines.push_back({"controller poles", pole_list(analysis::pole(x->controller))});
+    out.lines.push_back({"closed-loop poles", pole_list(s.closed_loop_poles)});
+    return out;
   }
   // An observer's or LQG's controller, then its poles.
   Lines controller_part() const {

@@ -163,6 +163,35 @@ struct InputsJson {
     j["estimator_poles"] = to_json(sum.observer_poles);
   }
   void operator()(const study::GainSpec&) const {}  // a gain given as it is: no design inputs
+  void operator()(const study::HinfSpec& s) const {
+    j["ts"] = s.ts;
+    j["lean_deg"] = s.lean_deg;
+    j["sensitivity_peak"] = s.sensitivity_peak;
+    j["spread"] = s.spread;
+    j["gamma_factor"] = s.gamma_factor;
+    const auto* x = std::get_if<study::HinfDesign>(&d.design);
+    if (x == nullptr) return;
+    const study::HinfWeights& w = x->weights;
+    j["weights"] = {{"unstable_pole", w.unstable_pole},
+                    {"nyquist", w.nyquist},
+                    {"delay", w.delay},
+                    {"v_max", w.v_max},
+                    {"lean", w.lean},
+                    {"W1", w.w1},
+                    {"W2", w.w2},
+                    {"W3", {{"dc", w.w3_dc}, {"wc", w.w3_wc}, {"hf", w.w3_hf}}}};
+    j["gamma_lower"] = x->optimum.gamma_lower;
+    j["gamma_upper"] = x->optimum.gamma_upper;
+    j["gamma"] = x->synthesis.gamma;
+    j["synthesized_states"] = x->synthesis.K.nx();
+    j["controller_states"] = x->controller.nx();
+    if (x->reduction) {
+      j["hankel_sv"] = to_json(Matrix(x->reduction->hankel_sv));
+      j["reduction_bound"] = x->reduction->error_bound;
+    }
+    j["weighted_norm"] = x->weighted_norm;
+    if (sum.margins) j["margins"] = margins_json(*sum.margins);
+  }
 };
 
 json loop_json(const study::DesignResult& d) {

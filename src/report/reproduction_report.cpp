@@ -110,6 +110,20 @@ struct Inputs {
   std::string operator()(const study::GainSpec& s) const {
     return fmt::format("state feedback with the given gain K = {}", matrix(s.K, 4));
   }
+  std::string operator()(const study::HinfSpec& s) const {
+    const auto* x = d.get_if<study::HinfDesign>();
+    if (x == nullptr) return "mixed-sensitivity H-infinity";
+    const study::HinfWeights& w = x->weights;
+    return fmt::format(
+        "mixed-sensitivity H-infinity, u = K (r - theta): W1 = 1/{} on S, W2 = {} deg / {} V on K S, W3 = "
+        "makeweight({}, {} rad/s, {}) on T (the spread; 100 % model error where the delay tau = {} s is "
+        "pi/3 out of phase); gamma = {} x the optimum = {}, {} controller states{}",
+        num(s.sensitivity_peak), num(s.lean_deg), num(w.v_max), num(w.w3_dc), num(w.w3_wc, 5), num(w.w3_hf),
+        num(w.delay, 4), num(s.gamma_factor), num(x->synthesis.gamma, 6), x->synthesis.K.nx(),
+        x->reduction ? fmt::format(", run with {} (balanced truncation; weighted norm {})",
+                                   x->controller.nx(), num(x->weighted_norm, 6))
+                     : std::string());
+  }
 };
 
 std::string inputs_of(const study::DesignResult& d) {

@@ -12,6 +12,7 @@
 #include "motobalance/study/design_kind.hpp"
 #include "motobalance/study/kinds/compensator.hpp"
 #include "motobalance/study/kinds/gain.hpp"
+#include "motobalance/study/kinds/hinf.hpp"
 #include "motobalance/study/kinds/lqg.hpp"
 #include "motobalance/study/kinds/lqr.hpp"
 #include "motobalance/study/kinds/pid.hpp"
@@ -24,7 +25,7 @@ namespace motobalance::study {
 /// The design kinds of the study, in the order of their variant alternatives: each kind is one
 /// header in study/kinds/ and one source in src/study/kinds/ (docs/architecture.md, "add a design
 /// kind"); this list is the one place that names them all.
-using StudyKinds = KindTable<PidSpec, PlaceSpec, LqrSpec, CompensatorSpec, LqgSpec, GainSpec>;
+using StudyKinds = KindTable<PidSpec, PlaceSpec, LqrSpec, CompensatorSpec, LqgSpec, GainSpec, HinfSpec>;
 /// The inputs of a design, one alternative per kind.
 using DesignParameters = StudyKinds::Parameters;
 /// The design step's result, one alternative per kind (the alternative of DesignParameters' kind).
