@@ -20,7 +20,8 @@ set(motobalance_target_entries
     "pid_pidtune pid.pidtune continuous"
     "lqg_case1 lqg.case1 redesign"
     "compensator_lqr_case1_x5 compensator.lqr.case1.x5 redesign"
-    "compensator_place_case4_x5 compensator.place.case4.x5 continuous --allow-unstable")
+    "compensator_place_case4_x5 compensator.place.case4.x5 continuous --allow-unstable"
+    "hinf_spread40 hinf.spread40 continuous")
 set(entry_ids "")
 foreach(line IN LISTS motobalance_target_entries)
   separate_arguments(f UNIX_COMMAND "${line}")
