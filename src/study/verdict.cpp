@@ -632,7 +632,7 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   run_scenarios(out, scenario_profiles, m, options);
   const std::vector<size_t> order = ranking(out);
   if (!order.empty() && eligible(out.designs[order.front()])) out.recommended = order.front();
-  add_sensitivity(out, order, robot, r, m, options, roa_bound);
+  if (options.sensitivity) add_sensitivity(out, order, robot, r, m, options, roa_bound);
   if (out.recommended) {
     const VerdictDesign& b = out.designs[*out.recommended];
     const double bound = *out.limits.from_rest;

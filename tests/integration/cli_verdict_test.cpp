@@ -110,6 +110,22 @@ TEST(Verdict, RepeatableWhateverTheThreadsAndBelowTheStaticLimit) {
   ASSERT_TRUE(a.limits.from_rest.has_value());
   EXPECT_LT(*a.limits.from_rest, a.limits.static_limit);
   for (const auto& d : a.designs) EXPECT_LE(d.roa.roa, *a.limits.from_rest) << d.id;
+
+  // Without the sensitivity table (what `motobalance export` runs): the same designs, ranking and
+  // recommendation, and no table.
+  study::VerdictOptions lean = quick();
+  lean.sensitivity = false;
+  const study::Verdict c = study::verdict(kit(), kStudy, "test", lean);
+  EXPECT_FALSE(a.sensitivity.empty());
+  EXPECT_TRUE(c.sensitivity.empty());
+  EXPECT_EQ(c.recommended, a.recommended);
+  ASSERT_EQ(c.designs.size(), a.designs.size());
+  for (size_t k = 0; k < a.designs.size(); ++k) {
+    EXPECT_EQ(c.designs[k].id, a.designs[k].id);
+    EXPECT_EQ(c.designs[k].roa.roa, a.designs[k].roa.roa);
+    EXPECT_EQ(c.designs[k].worst_roa, a.designs[k].worst_roa);
+  }
+  EXPECT_EQ(c.why, a.why);
 }
 
 // A Monte Carlo per variant: every robot counted, the interval around the fraction, the same

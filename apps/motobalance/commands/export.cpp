@@ -120,6 +120,7 @@ void run_export(const Options& o) {
     study::VerdictOptions vo;
     vo.ts = o.ts;
     vo.profile = o.profile;
+    vo.sensitivity = false;  // the recommendation does not read it
     const study::Verdict v = study::verdict(robot, text, origin, vo);
     if (!v.recommended) throw NoSolution(fmt::format("export: the verdict recommends no design ({})", v.why));
     id = v.designs[*v.recommended].id;

@@ -68,6 +68,11 @@ struct VerdictOptions {
   /// where a variant's nominal region of attraction (an upper bound of its worst case) can no
   /// longer beat the best worst case found (the result is the same recommendation).
   bool all_scenarios = false;
+  /// Run the sensitivity table (Verdict::sensitivity: the best variants against delay, push and
+  /// rate). It is computed after the ranking and never read by the recommendation, so false gives
+  /// the same designs, ranking and recommendation with an empty table (`motobalance export`, which
+  /// only needs the recommended design).
+  bool sensitivity = true;
 };
 
 /// One variant of a design: its continuous gains run digitally (Gains::kContinuous) or its
