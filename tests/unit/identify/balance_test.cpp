@@ -230,7 +230,7 @@ TEST(IdentifyBalance, ShortAndClippedBalanceLogsAreRefused) {
 // balance log"): each tick's command changes, and each change's instant moves the samples of its
 // window after it. Before it was modelled, the option changed nothing for a balance log; with it
 // gamma's sigma grows by about a tenth, and it is the spread of the estimates over seeds, the
-// independent value (robot 11, the wheel's groups known, six seeds of the tests' plan; printed
+// independent value (robot 11, the wheel's groups known, six seeds of the firmware's plan; printed
 // with the mean error, which is the closed loop's bias of docs/identification.md).
 TEST(IdentifyBalance, TheJitterShareMakesGammasSigmaItsSpreadOverSeeds) {
   const plant::RobotSource truth = testing::random_robot_with_delay(11);
@@ -240,8 +240,7 @@ TEST(IdentifyBalance, TheJitterShareMakesGammasSigmaItsSpreadOverSeeds) {
   double sum = 0, sum_sq = 0, sigma_with = 0, sigma_without = 0;
   constexpr int kSeeds = 6;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const std::vector<ExperimentLog> logs{
-        seeded(truth, ExperimentKind::kBalance, seed, 1.0 * testing::kDeg, testing::strong_balance_plan())};
+    const std::vector<ExperimentLog> logs{seeded(truth, ExperimentKind::kBalance, seed, 1.0 * testing::kDeg)};
     const GroupEstimate a = identify(logs, kit_with_wheel_of(truth)).groups[gi(Group::kGamma)];
     const GroupEstimate b = identify(logs, kit_with_wheel_of(truth), without).groups[gi(Group::kGamma)];
     ASSERT_TRUE(a.identified && b.identified) << a.reason;
