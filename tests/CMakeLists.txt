@@ -163,3 +163,8 @@ add_test(NAME FirmwareGainsUpToDate
                  -DCOMMITTED=${firmware_dir}/examples/Balance/gains.h
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_gains.h
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check_gains.cmake)
+# The two longest tests (the kit verdict of `export`, every JSON document) start first: on a
+# fresh build ctest has no timings yet and would otherwise start them last, the suite then waiting
+# on one of them alone.
+set_tests_properties(FirmwareGainsUpToDate PROPERTIES COST 100000)
+set_tests_properties(JsonSchemas PROPERTIES COST 50000)
