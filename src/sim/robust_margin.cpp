@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <cstdlib>
 #include <limits>
 
 #include "motobalance/core/check.hpp"
@@ -267,6 +269,150 @@ double weighted(const DerivativeEnclosure& d, const Weight& w, Eigen::Index n) {
   return exact * (1.0 + 1e-12) + upper_norm2(w.S.leftCols(n).cwiseAbs() * d.R_J * w.S_inv.cwiseAbs());
 }
 
+// The zero exclusion (docs/robust.md): no matrix M_c + Δ with |Δ| <= R entrywise has an
+// eigenvalue on the unit circle when, on every arc of a grid of ω in [0, π] (the conjugate half
+// follows since the loops are real), ρ(|G(z)| (R + h I)) < 1 at the arc's midpoint z, h the
+// half chord (z' = z + η on the arc, |η| <= h, lumped into Δ).
+constexpr int kInitialArcs = 32;
+// An arc narrower than π / 2^14 that still fails fails the box.
+constexpr int kFinestSplit = 14;
+constexpr long kMaxArcs = 8192;
+
+// A rigorous upper bound of the Perron root of a nonnegative A (Collatz-Wielandt): for any x > 0,
+// ρ(A) <= max_i (A x)_i / x_i. x is the eigenvector of the largest eigenvalue (in absolute value,
+// floored positive) improved by a few power steps; the solver is only trusted for the choice of x.
+struct PerronBound {
+  double bound;
+  Vector x;  // positive, with A x <= bound x up to the rounding in `bound`
+};
+
+PerronBound perron_upper_bound(const Matrix& A) {
+  const Eigen::Index N = A.rows();
+  Vector x = Vector::Ones(N);
+  const Eigen::EigenSolver<Matrix> es(A);
+  if (es.info() == Eigen::Success) {
+    Eigen::Index k = 0;
+    es.eigenvalues().real().maxCoeff(&k);  // the Perron root is real and the largest real part
+    const Vector v = es.eigenvectors().col(k).cwiseAbs();
+    if (v.allFinite() && v.maxCoeff() > 0) x = v / v.maxCoeff();
+  }
+  for (int i = 0; i < 4; ++i) {
+    x = (x.cwiseMax(1e-12) + A * x).eval();
+    x /= x.maxCoeff();
+  }
+  x = x.cwiseMax(1e-12);
+  const Vector Ax = A * x;
+  double ratio = 0.0;
+  for (Eigen::Index i = 0; i < N; ++i) ratio = std::max(ratio, Ax(i) / x(i));
+  // The products and sums of nonnegative numbers err by at most N eps relative; the division by
+  // one more eps.
+  return {ratio * (1.0 + 2.0 * static_cast<double>(N + 2) * kEps), x};
+}
+
+// The deviation of the loop's plant rows over a box, ΔM = E_n Δ (Δ: n x N), in the structured
+// form Δ = Σ_k L_k' F_k + P with L_k' within L_k ± L_rad,k entrywise (a parameter's half-width times
+// its derivative's enclosure, F_k = I; the delay's half-width times the slope's g, F_k the command's
+// row S_prev - C_u) and |P| <= `rest`; and the plain bound |Δ| <= `plain`.
+struct StructuredDeviation {
+  struct Term {
+    Matrix L, L_rad, F;
+  };
+  std::vector<Term> terms;
+  Matrix rest, plain;
+};
+
+// The zero exclusion's test on one arc, midpoint z = e^{iω}, half chord h. With H(z) = G(z) E_n,
+// z I - M_c - E_n Δ is singular only if ρ(Δ H(z)) >= 1 (ρ(G E_n Δ) = ρ(Δ G E_n)), and
+// |Δ H| <= Σ_k (|L_k F_k H| + L_rad,k |F_k H|) + rest |H| entrywise (each parameter's term keeps
+// its phase), or <= plain |H|; the Perron root is monotone in the entries. H at every point of the
+// arc is within ε of the computed Y E_n: |G(z_j) - Y| <= ‖Y‖_∞ r / (1 - r) entrywise with
+// r = ‖I - (z_j I - M_c) Y‖_∞ (G = Y (I - Res)^-1, plus the residual's own rounding), and
+// ‖G(z) - G(z_j)‖_2 <= h F² / (1 - h F) for |z - z_j| <= h, F >= ‖G(z_j)‖_2 (G(z) = (I + η G_j)^-1 G_j).
+// Infinity when r >= 1/2 or h F >= 1/2.
+double arc_bound(const Matrix& M, const StructuredDeviation& d, Eigen::Index n, double omega, double h) {
+  using CMatrix = Eigen::MatrixXcd;
+  const Eigen::Index N = M.rows();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::complex<double> z(std::cos(omega), std::sin(omega));
+  const CMatrix T = CMatrix::Identity(N, N) * z - M.cast<std::complex<double>>();
+  const CMatrix Y = T.partialPivLu().inverse();
+  if (!Y.allFinite()) return inf;
+  const CMatrix Res = CMatrix::Identity(N, N) - T * Y;
+  const Matrix absY = Y.cwiseAbs();
+  const double product = (T.cwiseAbs() * absY).rowwise().sum().maxCoeff();
+  const double r =
+      Res.cwiseAbs().rowwise().sum().maxCoeff() + 4.0 * static_cast<double>(N + 2) * kEps * product;
+  if (!(r < 0.5)) return inf;
+  const double widen = absY.rowwise().sum().maxCoeff() * r / (1.0 - r);
+  // z itself is rounded (within 2 eps of the circle's point at ω): 4 eps more in h.
+  const double hz = h + 4.0 * kEps;
+  // Along the arc, G(z) - G_j = Σ_{k>=1} (-η)^k G_j^{k+1}, so |G(z) - G_j| <= |G_j| Σ_k Q^k with
+  // Q = h |G_j|; with |G_j| x <= ρ x (x > 0, Collatz-Wielandt), Q^k <= (h ρ)^k x (1/x)^T
+  // entrywise, hence |G(z) - G_j| <= θ / (1 - θ) (|G_j| x) (1/x)^T with θ = h ρ < 1. This is
+  // invariant to the states' units, where a norm of G is not.
+  const Matrix absG = absY + Matrix::Constant(N, N, widen);
+  Matrix E_H = Matrix::Constant(N, n, widen);
+  if (h > 0) {
+    const PerronBound pg = perron_upper_bound(absG);
+    const double theta = hz * pg.bound;
+    if (!(theta < 0.5)) return inf;
+    const Vector Gx = absG * pg.x;
+    E_H += (theta / (1.0 - theta)) * Gx * pg.x.head(n).cwiseInverse().transpose();
+  }
+  E_H *= 1.0 + 1e-12;
+  const CMatrix H = Y.leftCols(n);
+  const Matrix absH = H.cwiseAbs() + E_H;
+  // The signed products' rounding: N eps of the product of the absolute values (generous).
+  const double round = 4.0 * static_cast<double>(N + 2) * kEps;
+  Matrix X = d.rest * absH;
+  for (const StructuredDeviation::Term& t : d.terms) {
+    const CMatrix FH = t.F.cast<std::complex<double>>() * H;
+    const Matrix absF = t.F.cwiseAbs();
+    const Matrix absL = t.L.cwiseAbs();
+    X += (t.L.cast<std::complex<double>>() * FH).cwiseAbs() + absL * absF * (E_H + round * H.cwiseAbs()) +
+         t.L_rad * (FH.cwiseAbs() + absF * (E_H + round * H.cwiseAbs()));
+  }
+  X = X.cwiseMin(d.plain * absH) * (1.0 + 1e-12);
+  return perron_upper_bound(X).bound;
+}
+
+struct ZeroExclusion {
+  bool certified = false;
+  double worst = 0.0;
+  long arcs = 0;
+};
+
+ZeroExclusion zero_exclusion(const Matrix& M, const StructuredDeviation& d, Eigen::Index n) {
+  ZeroExclusion out;
+  const double pi = std::acos(-1.0);
+  const double finest = pi / std::ldexp(1.0, kFinestSplit);
+  std::vector<std::pair<double, double>> stack;
+  for (int j = kInitialArcs - 1; j >= 0; --j)
+    stack.emplace_back(pi * j / kInitialArcs, j + 1 == kInitialArcs ? pi : pi * (j + 1) / kInitialArcs);
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (++out.arcs > kMaxArcs) return out;
+    const double mid = 0.5 * (a + b);
+    // The chord from the midpoint to either end: 2 sin((b - a) / 4), rounded up.
+    const double h = 2.0 * std::sin(0.25 * (b - a)) * (1.0 + 8.0 * kEps) + 8.0 * kEps;
+    const double bound = arc_bound(M, d, n, mid, h);
+    if (bound < 1.0) {
+      out.worst = std::max(out.worst, bound);
+      continue;
+    }
+    // The midpoint alone (h = 0) failing means no finer grid can succeed here.
+    if (b - a <= finest || !(arc_bound(M, d, n, mid, 0.0) < 1.0)) {
+      out.worst = std::max(out.worst, bound);
+      return out;
+    }
+    stack.emplace_back(mid, b);
+    stack.emplace_back(a, mid);
+  }
+  out.certified = true;
+  return out;
+}
+
 }  // namespace
 
 SampledLoop delayed_sampled_loop(const lti::StateSpace& plant, const design::DigitalController& c,
@@ -278,7 +424,8 @@ SampledLoop delayed_sampled_loop(const lti::StateSpace& plant, const design::Dig
 }
 
 BoxCertificate certify_box(const PlantFamily::Enclosure& e, const MatrixRef& C,
-                           const design::DigitalController& c, const CommandDelay& delay) {
+                           const design::DigitalController& c, const CommandDelay& delay,
+                           DelayVariation variation) {
   const double Ts = c.Ts();
   check_delay(delay, Ts, "certify_box");
   check_plant_sizes(e.A.mid, e.B.mid, C, "certify_box");
@@ -325,6 +472,10 @@ BoxCertificate certify_box(const PlantFamily::Enclosure& e, const MatrixRef& C,
   std::vector<std::optional<Weight>> weights{modal_weight(M)};
   for (const double f : {0.5, 0.25, 0.75, 1.0})
     weights.push_back(weight_of(M / (centre.spectral_radius + f * (1.0 - centre.spectral_radius))));
+  // The command's row of the delay slope ∂M/∂d = E_n g (S_prev - C_u).
+  Matrix prev_minus_u = -Cu;
+  if (g.with_previous) prev_minus_u.middleCols(n, m) += Matrix::Identity(m, m);
+  bool centre_proven = false;  // some weight proves M_c itself Schur stable
   for (const std::optional<Weight>& w : weights) {
     if (!w) continue;
     BoxCertificate b = best;
@@ -337,9 +488,8 @@ BoxCertificate certify_box(const PlantFamily::Enclosure& e, const MatrixRef& C,
       if (delay_slope) {
         // ∂M/∂d = E_n g (S_prev - C_u), g = e^{A (Ts - d)} B: rank one, the command's two parts
         // moving in opposite directions.
-        Matrix row = -Cu;
-        row.middleCols(n, m) += Matrix::Identity(m, m);
-        const double right = Eigen::JacobiSVD<Matrix>(row * w->S_inv).singularValues()(0) * (1.0 + 1e-12);
+        const double right =
+            Eigen::JacobiSVD<Matrix>(prev_minus_u * w->S_inv).singularValues()(0) * (1.0 + 1e-12);
         dev += g.h *
                (upper_norm2(w->S.leftCols(n) * delay_slope->first) +
                 upper_norm2(w->S.leftCols(n).cwiseAbs() * delay_slope->second)) *
@@ -348,9 +498,39 @@ BoxCertificate certify_box(const PlantFamily::Enclosure& e, const MatrixRef& C,
       b.deviation = std::min(b.deviation, dev);
     }
     b.allowance = 1e-9 + 1e3 * static_cast<double>(N) * kEps * w->kappa;
+    centre_proven = centre_proven || b.centre_norm + b.allowance < 1.0;
     b.certified = b.centre_norm + b.deviation + b.allowance < 1.0;
-    if (b.certified) return b;
+    if (b.certified) {
+      b.method = CertificateMethod::kLyapunov;
+      return b;
+    }
     if (b.centre_norm + b.deviation < best.centre_norm + best.deviation) best = b;
+  }
+  if (variation == DelayVariation::kTimeVarying || !centre_proven) return best;
+  // The plant rows' deviation, structured (docs/robust.md): each parameter's first-order term and
+  // the delay's with their signs, the centre point's rounding, and the plain entrywise bound.
+  const Matrix absCu = Cu.cwiseAbs();
+  StructuredDeviation sd;
+  sd.plain = (plain.R_x + plain.R_b * absCu) * (1.0 + 1e-12);
+  sd.rest = Matrix::Zero(n, N);
+  if (centred) {
+    sd.rest = (point->R_x + point->R_b * absCu) * (1.0 + 1e-12);
+    const Matrix I = Matrix::Identity(N, N);
+    for (size_t i = 0; i < derivatives.size(); ++i) {
+      const double hw = e.half_width(static_cast<Eigen::Index>(i));
+      sd.terms.push_back({hw * derivatives[i].J_mid, hw * derivatives[i].R_J * (1.0 + 1e-12), I});
+    }
+    if (delay_slope)
+      sd.terms.push_back({g.h * delay_slope->first, g.h * delay_slope->second * (1.0 + 1e-12), prev_minus_u});
+  } else {
+    sd.rest = sd.plain;
+  }
+  const ZeroExclusion zx = zero_exclusion(M, sd, n);
+  best.perron_bound = zx.worst;
+  best.arcs = zx.arcs;
+  if (zx.certified) {
+    best.certified = true;
+    best.method = CertificateMethod::kZeroExclusion;
   }
   return best;
 }
@@ -385,7 +565,9 @@ class LevelSearch {
       if (used >= o_.box_budget) return Verdict::kUndecided;
       ++used;
       ++out_.boxes;
-      if (certify_box(f_.enclose(lo, hi), f_.C, c_, d_).certified) continue;
+      const BoxCertificate b = certify_box(f_.enclose(lo, hi), f_.C, c_, d_, o_.variation);
+      if (b.method == CertificateMethod::kZeroExclusion) ++out_.zero_exclusion_boxes;
+      if (b.certified) continue;
       const Vector mid = 0.5 * (lo + hi);
       if (unstable_at(mid)) return Verdict::kCounterexample;
       Eigen::Index split = 0;
@@ -439,7 +621,8 @@ class LevelSearch {
       Vector lo = Vector::Zero(k_), hi = Vector::Zero(k_);
       lo(i) = -x;
       hi(i) = x;
-      const double dev = certify_box(f_.enclose(lo, hi), f_.C, c_, d_).deviation;
+      const double dev =
+          certify_box(f_.enclose(lo, hi), f_.C, c_, d_, DelayVariation::kTimeVarying).deviation;
       w(i) = std::isfinite(dev) ? dev : 1.0;
     }
     return w.array() + 1e-3 * w.maxCoeff() + 1e-300;
@@ -474,7 +657,8 @@ RobustMargin robust_margin(const PlantFamily& family, const design::DigitalContr
   check_delay(delay, c.Ts(), "robust_margin");
   RobustMargin out;
   const Vector zero = Vector::Zero(family.parameters);
-  const BoxCertificate nominal = certify_box(family.enclose(zero, zero), family.C, c, delay);
+  const BoxCertificate nominal =
+      certify_box(family.enclose(zero, zero), family.C, c, delay, options.variation);
   out.nominal_spectral_radius = nominal.centre_spectral_radius;
   LevelSearch search(family, c, delay, options, out);
   if (!nominal.certified) {

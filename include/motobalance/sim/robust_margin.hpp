@@ -2,8 +2,8 @@
 // over which the linear loop of a continuous plant behind a zero-order hold, run by a fixed digital
 // controller, is Schur stable for every parameter vector of the box, certified (not sampled) by an
 // interval enclosure of the plant, a rigorous bound of the ZOH map's deviation and a quadratic
-// Lyapunov certificate, with branch and bound; and the smallest box in which an unstable plant is
-// known. docs/robust.md has the method and its proof.
+// Lyapunov certificate or the zero exclusion on the unit circle, with branch and bound; and the smallest box
+// in which an unstable plant is known. docs/robust.md has the method and its proof.
 #pragma once
 
 #include <functional>
@@ -64,26 +64,46 @@ struct PlantFamily {
   std::function<Enclosure(const Vector& lo, const Vector& hi)> enclose;
 };
 
-/// The certificate of one box: the loop matrix M_c of the box's centre, the Lyapunov weight
-/// S (P = S^T S), ‖S M_c S^-1‖_2 (`centre_norm`), the bound `deviation` of ‖S (M - M_c) S^-1‖_2
-/// over the box, and the rounding allowance `allowance`; `certified` iff
-/// centre_norm + deviation + allowance < 1, which proves every loop of the box Schur stable and
-/// contractive in the norm ‖S ·‖_2, also when the delay changes from tick to tick within its
-/// interval (docs/robust.md).
+/// How the delay of CommandDelay may move: one value of the interval for all time (each robot
+/// with its own fixed delay), or a different value at every tick (the jitter's time variation).
+enum class DelayVariation { kConstant, kTimeVarying };
+
+/// Which certificate proved a box: none, the Lyapunov weight (holds also for a delay that changes
+/// from tick to tick) or the zero exclusion on the unit circle (a constant delay only).
+enum class CertificateMethod { kNone, kLyapunov, kZeroExclusion };
+
+/// The certificate of one box (docs/robust.md):
+/// - the Lyapunov one: the weight S (P = S^T S), ‖S M_c S^-1‖_2 (`centre_norm`) of the centre's loop
+///   M_c, the bound `deviation` of ‖S (M - M_c) S^-1‖_2 over the box and the rounding allowance
+///   `allowance`; it certifies iff centre_norm + deviation + allowance < 1, which proves every loop
+///   of the box Schur stable and contractive in ‖S ·‖_2, also when the delay changes from tick to
+///   tick within its interval;
+/// - the zero exclusion: with |M - M_c| <= R entrywise over the box, no loop of the box has an
+///   eigenvalue on the unit circle when ρ(|(z I - M_c)^-1| (R + h I)) < 1 on every arc of a grid of
+///   the upper half circle (z the arc's midpoint, h its half chord); with M_c Schur stable (proven by
+///   a weight) every loop of the box, each with a constant delay of the interval, is Schur stable.
+///   `perron_bound` is the largest Collatz-Wielandt bound over the final arcs (>= 1 on the arc that
+///   failed), `arcs` the arcs tested.
+/// `certified` iff `method` is not kNone.
 struct BoxCertificate {
   bool certified = false;
+  CertificateMethod method = CertificateMethod::kNone;
   double centre_norm = 0.0;
   double deviation = 0.0;
   double allowance = 0.0;
   double centre_spectral_radius = 0.0;
+  double perron_bound = 0.0;
+  long arcs = 0;
 };
 
 /// The certificate of the loops of delayed_sampled_loop for every plant of `enclosure` (C fixed)
 /// and every delay of `delay` (the centre is the enclosure's mid and the delay interval's
-/// midpoint). Several Lyapunov weights are tried (docs/robust.md); the first that certifies is
-/// returned, else the one with the smallest bound. Throws as delayed_sampled_loop.
+/// midpoint): the Lyapunov weights first (docs/robust.md; the first that certifies is returned),
+/// then, for a constant delay, the zero exclusion. Not certified: the Lyapunov weight with the
+/// smallest bound, with the zero exclusion's bound where it ran. Throws as delayed_sampled_loop.
 BoxCertificate certify_box(const PlantFamily::Enclosure& enclosure, const MatrixRef& C,
-                           const design::DigitalController& c, const CommandDelay& delay);
+                           const design::DigitalController& c, const CommandDelay& delay,
+                           DelayVariation variation = DelayVariation::kConstant);
 
 /// Settings of robust_margin.
 /// - `x_max`: the largest level tried (the family must accept it), > 0.
@@ -92,11 +112,14 @@ BoxCertificate certify_box(const PlantFamily::Enclosure& enclosure, const Matrix
 /// - `box_budget`: boxes tested per level before the level is left undecided, >= 1.
 /// - `corners`: evaluate the 2^parameters corners of each level's box (at both ends of the delay)
 ///   for a counterexample before the branch and bound (at most 16 parameters).
+/// - `variation`: what the guarantee covers: a constant delay anywhere in the interval (the zero
+///   exclusion may certify) or a delay changing from tick to tick (the Lyapunov certificate only).
 struct RobustMarginOptions {
   double x_max = 0.99;
   double tolerance = 0.05;
   long box_budget = 400;
   bool corners = true;
+  DelayVariation variation = DelayVariation::kConstant;
 };
 
 /// A plant of the family with an unstable loop: its parameter vector `q`, the delay `delay`, the
@@ -110,13 +133,15 @@ struct Counterexample {
 
 /// The result of robust_margin.
 /// - `guaranteed`: the largest level x certified (every plant with |q_i| <= x, at every delay of
-///   the interval, has a Schur-stable loop); 0 when only the nominal plant is (or nullopt below).
+///   the interval, constant or time-varying as options.variation says, has a Schur-stable loop); 0
+///   when only the nominal plant is.
 /// - `nominal_stable`: false when the loop of q = 0 at the delay interval's centre is not
 ///   certified; then nothing is guaranteed (guaranteed = 0).
 /// - `counterexample`: the unstable plant of smallest level found (moved towards the nominal plant
 ///   along its ray while it stays unstable), or nullopt when none was found up to x_max.
 /// - `undecided`: the smallest level whose branch and bound ran out of boxes without a verdict.
-/// - `boxes`: boxes tested in all; `levels`: levels tried; `evaluations`: exact loops evaluated.
+/// - `boxes`: boxes tested in all; `levels`: levels tried; `evaluations`: exact loops evaluated;
+///   `zero_exclusion_boxes`: the boxes the zero exclusion certified (the Lyapunov weight could not).
 struct RobustMargin {
   double guaranteed = 0.0;
   bool nominal_stable = false;
@@ -126,6 +151,7 @@ struct RobustMargin {
   long boxes = 0;
   int levels = 0;
   long evaluations = 0;
+  long zero_exclusion_boxes = 0;
 };
 
 /// The guaranteed margin of the loop of `c` (delayed_sampled_loop) over the family: bisection on

@@ -38,7 +38,10 @@ void check_against_sampling(const sim::CommandDelay& delay, double floor) {
   const design::DigitalController c = kit_dlqr();
   const sim::RobustMargin r = spread_margin(plant::kit_rev2(), c, delay);
   ASSERT_TRUE(r.nominal_stable);
-  EXPECT_GT(r.guaranteed, floor);  // the margin measured, to 20 % (docs/robust.md, "What is weak")
+  std::printf("TMP guaranteed %.5f ce %.5f boxes %ld zx %ld\n", r.guaranteed,
+              r.counterexample ? r.counterexample->spread : -1.0, r.boxes, r.zero_exclusion_boxes);
+  // The margin measured (3.6 % without delay, 3.8 % with the kit's), to 20 % (docs/robust.md).
+  EXPECT_GT(r.guaranteed, floor);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double x = r.guaranteed;
@@ -54,13 +57,23 @@ void check_against_sampling(const sim::CommandDelay& delay, double floor) {
     worst = std::max({worst, spectral_radius(q, delay.lo, c), spectral_radius(q, delay.hi, c)});
   }
   EXPECT_LT(worst, 1.0);
-  // The certificate holds with the delay changing at every tick (a jitter): the switched linear
-  // loop of corner robots, a delay drawn per tick, decays.
+  // The Lyapunov certificate alone (a delay that may change at every tick) holds with a jitter:
+  // the switched linear loop of corner robots of its box, a delay drawn per tick, decays. The zero
+  // exclusion's box, for a constant delay, is at least ten times as wide on this loop (with the
+  // Lyapunov certificate alone for every delay, before the zero exclusion, 0.25 % against 3.8 %).
   if (delay.hi > delay.lo) {
+    sim::RobustMarginOptions tv;
+    tv.variation = sim::DelayVariation::kTimeVarying;
+    const sim::RobustMargin lyapunov = spread_margin(plant::kit_rev2(), c, delay, tv);
+    EXPECT_GT(lyapunov.guaranteed, 0.0);
+    EXPECT_EQ(lyapunov.zero_exclusion_boxes, 0);
+    EXPECT_GE(r.guaranteed, 10.0 * lyapunov.guaranteed);
+    EXPECT_GT(r.zero_exclusion_boxes, 0);
     std::uniform_real_distribution<double> d(delay.lo, delay.hi);
     for (int robot = 0; robot < 4; ++robot) {
       Vector q(plant::kSpreadParameters);
-      for (int i = 0; i < plant::kSpreadParameters; ++i) q(i) = x * (u(rng) < 0 ? -1.0 : 1.0);
+      for (int i = 0; i < plant::kSpreadParameters; ++i)
+        q(i) = lyapunov.guaranteed * (u(rng) < 0 ? -1.0 : 1.0);
       const lti::StateSpace model =
           plant::plant_model(plant::Motorcycle(plant::scaled_parameters(plant::kit_rev2(), q)).linearize());
       Vector xi = Vector::Ones(4);
@@ -76,19 +89,27 @@ void check_against_sampling(const sim::CommandDelay& delay, double floor) {
 }
 
 TEST(SpreadMargin, NoRobotInsideTheGuaranteedBoxIsUnstableWithoutDelay) {
-  check_against_sampling({0.0, 0.0}, 0.004);
+  check_against_sampling({0.0, 0.0}, 0.029);
 }
 
 TEST(SpreadMargin, NoRobotInsideTheGuaranteedBoxIsUnstableWithTheKitsDelayAndJitter) {
-  check_against_sampling({0.0007, 0.0011}, 0.002);
+  check_against_sampling({0.0007, 0.0011}, 0.030);
 }
 
-// A longer delay shrinks the margin (the loop at the delay's interval is a harder one).
+// A longer delay makes the loop a harder one: an unstable robot is found at a smaller spread, and
+// that robot is stable without the delay. (The certified levels are lower bounds and need not be
+// ordered so: with the zero exclusion the late one's is the larger, 5.0 % against 3.6 %.)
 TEST(SpreadMargin, ALongerDelayGivesASmallerMargin) {
   const design::DigitalController c = kit_dlqr();
-  const sim::RobustMargin none = spread_margin(plant::kit_rev2(), c, {0.0, 0.0});
-  const sim::RobustMargin late = spread_margin(plant::kit_rev2(), c, {0.008, 0.01});
-  EXPECT_LT(late.guaranteed, none.guaranteed);
+  sim::RobustMarginOptions o;  // the counterexamples come from the corners and the boxes' centres
+  o.box_budget = 40;
+  const sim::RobustMargin none = spread_margin(plant::kit_rev2(), c, {0.0, 0.0}, o);
+  const sim::RobustMargin late = spread_margin(plant::kit_rev2(), c, {0.008, 0.01}, o);
+  ASSERT_TRUE(none.counterexample.has_value());
+  ASSERT_TRUE(late.counterexample.has_value());
+  EXPECT_LT(late.counterexample->spread, none.counterexample->spread);
+  EXPECT_GT(spectral_radius(late.counterexample->q, late.counterexample->delay, c), 1.0);
+  EXPECT_LT(spectral_radius(late.counterexample->q, 0.0, c), 1.0);
 }
 
 // The delay-free margin on the robot model is the margin of sim::sampled_loop's loop: the robot's

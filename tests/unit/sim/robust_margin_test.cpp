@@ -118,6 +118,63 @@ TEST(RobustMargin, ACertifiedBoxHoldsOnlyStableLoops) {
   EXPECT_FALSE(no.certified);
 }
 
+// A double integrator x'' = b (1 + q) u with state feedback K = [k1 k2] at Ts: the loop's
+// characteristic polynomial z^2 - (2 - β (k1 Ts^2 / 2 + k2 Ts)) z + 1 - β (k2 Ts - k1 Ts^2 / 2),
+// β = b (1 + q), has its root at z = -1 exactly when β = 2 / (k2 Ts), and (Jury) both roots inside
+// the circle for 0 < β < 2 / (k2 Ts) (with k1 Ts < 2 k2): the margin is 2 / (b k2 Ts) - 1 = 2/3,
+// the eigenvalue leaving at ω = π, the grid's end.
+constexpr double kK1 = 10.0, kK2 = 12.0;
+
+PlantFamily double_integrator_family() {
+  PlantFamily f;
+  f.parameters = 1;
+  f.C = Matrix::Identity(2, 2);
+  Matrix A(2, 2);
+  A << 0, 1, 0, 0;
+  f.at = [A](const Vector& q) {
+    Matrix B(2, 1);
+    B << 0, 1.0 + q(0);
+    return PlantFamily::Matrices{A, B};
+  };
+  f.enclose = [A](const Vector& lo, const Vector& hi) {
+    const Interval b = Interval(1.0) + Interval(lo(0), hi(0));
+    const Matrix zero2 = Matrix::Zero(2, 2), zero1 = Matrix::Zero(2, 1);
+    Matrix B_mid = zero1, B_rad = zero1, dB = zero1, B_centre = zero1;
+    B_mid(1) = b.mid();
+    B_rad(1) = b.radius();
+    dB(1) = 1.0;
+    B_centre(1) = 1.0 + 0.5 * (lo(0) + hi(0));
+    return PlantFamily::Enclosure{{A, zero2},
+                                  {B_mid, B_rad},
+                                  {{zero2, zero2}},
+                                  {{dB, zero1}},
+                                  (0.5 * (hi - lo)) * (1.0 + 1e-15),
+                                  {A, zero2},
+                                  {B_centre, Matrix::Constant(2, 1, 1e-15)}};
+  };
+  return f;
+}
+
+TEST(RobustMargin, TheDoubleIntegratorsMarginIsBelowItsClosedFormBoundaryAndNearIt) {
+  Matrix K(1, 2);
+  K << kK1, kK2;
+  const design::DigitalController c = design::realize_state_feedback(K, kTs);
+  RobustMarginOptions o;
+  o.tolerance = 1e-3;
+  const RobustMargin r = robust_margin(double_integrator_family(), c, CommandDelay{}, o);
+  ASSERT_TRUE(r.nominal_stable);
+  const double boundary = 2.0 / (kK2 * kTs) - 1.0;  // 2/3
+  EXPECT_LE(r.guaranteed, boundary);
+  EXPECT_GE(r.guaranteed, boundary - 0.01);
+  ASSERT_TRUE(r.counterexample.has_value());
+  EXPECT_GE(r.counterexample->spread, boundary);
+  EXPECT_LE(r.counterexample->spread, boundary + 1e-3);
+  EXPECT_GT(r.counterexample->q(0), 0.0);
+  EXPECT_FALSE(r.undecided.has_value());
+  // Boxes near the boundary are proven by the zero exclusion (the Lyapunov weight fails them).
+  EXPECT_GT(r.zero_exclusion_boxes, 0);
+}
+
 TEST(RobustMargin, BadOptionsAndDelaysAreNamed) {
   const PlantFamily f = scalar_family();
   const design::DigitalController c = scalar_feedback();
