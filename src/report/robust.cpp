@@ -41,6 +41,7 @@ json design_json(const study::RobustDesign& d, const study::RobustReport& r) {
          {"nominal_stable", m.nominal_stable},
          {"nominal_spectral_radius", m.nominal_spectral_radius},
          {"boxes", m.boxes},
+         {"zero_exclusion_boxes", m.zero_exclusion_boxes},
          {"levels", m.levels},
          {"evaluations", m.evaluations},
          {"seconds", s.seconds}});
@@ -80,25 +81,27 @@ json robust_json(const study::RobustReport& r) {
   for (const auto& [key, why] : r.nonlinear) nonlinear.push_back({{"key", key}, {"why", why}});
   for (const study::RobustDesign& d : r.designs) designs.push_back(design_json(d, r));
   for (const auto& [id, why] : r.skipped) skipped.push_back({{"id", id}, {"why", why}});
-  return {{"schema", "motobalance.robust/1"},
-          {"robot", robot_json(r.robot)},
-          {"study", r.study_origin},
-          {"ts", o.ts},
-          {"profile", o.profile},
-          {"parameters", r.parameters},
-          {"options",
-           {{"boxes", o.margin.box_budget},
-            {"tolerance", o.margin.tolerance},
-            {"x_max", o.margin.x_max},
-            {"mc", o.monte_carlo},
-            {"spreads", o.spreads},
-            {"seed", o.seed},
-            {"horizon", o.horizon}}},
-          {"scenarios", scenarios},
-          {"scenario_notes", r.scenario_notes},
-          {"nonlinear_scenarios", nonlinear},
-          {"designs", designs},
-          {"skipped", skipped}};
+  return {
+      {"schema", "motobalance.robust/1"},
+      {"robot", robot_json(r.robot)},
+      {"study", r.study_origin},
+      {"ts", o.ts},
+      {"profile", o.profile},
+      {"parameters", r.parameters},
+      {"options",
+       {{"boxes", o.margin.box_budget},
+        {"tolerance", o.margin.tolerance},
+        {"x_max", o.margin.x_max},
+        {"mc", o.monte_carlo},
+        {"spreads", o.spreads},
+        {"seed", o.seed},
+        {"horizon", o.horizon}}},
+      {"delay_variation", o.margin.variation == sim::DelayVariation::kConstant ? "constant" : "time_varying"},
+      {"scenarios", scenarios},
+      {"scenario_notes", r.scenario_notes},
+      {"nonlinear_scenarios", nonlinear},
+      {"designs", designs},
+      {"skipped", skipped}};
 }
 
 std::string robust_text(const study::RobustReport& r) {
@@ -107,8 +110,13 @@ std::string robust_text(const study::RobustReport& r) {
       "Guaranteed robust margin at Ts = {} s, profile {}: the largest spread x such that the linear sampled "
       "loop "
       "is Schur stable for every robot with each of {} within nominal (1 ± x) (certified; docs/robust.md), "
-      "and the smallest spread with a known unstable robot.\n",
-      o.ts, o.profile, fmt::join(r.parameters, ", "));
+      "and the smallest spread with a known unstable robot.\n{}\n",
+      o.ts, o.profile, fmt::join(r.parameters, ", "),
+      o.margin.variation == sim::DelayVariation::kConstant
+          ? "The guarantee holds for every constant command delay of a scenario's interval; the tick-to-tick "
+            "jitter's time variation is left to the Monte Carlo."
+          : "The guarantee holds with the command delay changing from tick to tick within a scenario's "
+            "interval.");
   out += "Linear scenarios (command delay applied from t_k + d):";
   for (const study::LinearScenario& s : r.scenarios)
     out += fmt::format(" {} d in [{:g}, {:g}] s;", s.name, s.delay.lo, s.delay.hi);

@@ -36,6 +36,10 @@ TEST(CliRobust, TheJsonHasTheLibrarysMarginsForTheDesign) {
   EXPECT_DOUBLE_EQ(d["counterexample"]["spread"].get<double>(), lib.designs[0].counterexample->spread);
   EXPECT_LE(lib.designs[0].guaranteed, lib.designs[0].counterexample->spread);
   EXPECT_EQ(j["scenarios"].size(), 1u);  // ideal: no delay alone
+  // The guarantee is for a constant delay, and the boxes the zero exclusion proved are counted.
+  EXPECT_EQ(j["delay_variation"], "constant");
+  EXPECT_EQ(d["scenarios"][0]["zero_exclusion_boxes"].get<long>(),
+            lib.designs[0].scenarios[0].margin.zero_exclusion_boxes);
 }
 
 TEST(CliRobust, BadOptionsExitTwoAndNameTheOption) {
