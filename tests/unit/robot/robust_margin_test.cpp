@@ -38,8 +38,6 @@ void check_against_sampling(const sim::CommandDelay& delay, double floor) {
   const design::DigitalController c = kit_dlqr();
   const sim::RobustMargin r = spread_margin(plant::kit_rev2(), c, delay);
   ASSERT_TRUE(r.nominal_stable);
-  std::printf("TMP guaranteed %.5f ce %.5f boxes %ld zx %ld\n", r.guaranteed,
-              r.counterexample ? r.counterexample->spread : -1.0, r.boxes, r.zero_exclusion_boxes);
   // The margin measured (3.6 % without delay, 3.8 % with the kit's), to 20 % (docs/robust.md).
   EXPECT_GT(r.guaranteed, floor);
   std::mt19937_64 rng(11);
