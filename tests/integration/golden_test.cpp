@@ -41,6 +41,7 @@ const char* const kRobots[] = {"arduino-kit-rev2", "thesis-printed", "appendix-g
 // - a relative deviation from a printed value: to 1e-9 absolutely (the computed value's relative
 //   error; the difference would amplify it);
 // - a spectral radius: as the spectrum beside it, to the cluster width;
+// - a reduction's Hankel singular values and its error bound: to 1e-9 of the largest Hankel value;
 // - the extremes of a response that grew by e^x (an unstable loop): x times 1e-9 relative;
 // - a searched sampling period (Ts_max and its bracket): within the search's own tolerance (1e-4
 //   relative, sim::TsMaxOptions::rel_tol);
@@ -213,6 +214,24 @@ double matrix_norm(const json& m) {
   return std::sqrt(sum);
 }
 
+// A reduction's Hankel singular values and its error bound (twice the sum of the discarded ones):
+// each value carries an absolute error of rounding times the largest Hankel value (the balancing
+// transformation's scale), so a small one is compared to 1e-9 of the largest, not of its own.
+void compare_hankel(const json& golden, const json& now, const std::string& path, double scale,
+                    std::vector<std::string>& out) {
+  if (golden.is_array() && now.is_array() && golden.size() == now.size()) {
+    for (size_t i = 0; i < golden.size(); ++i)
+      compare_hankel(golden[i], now[i], path + "[" + std::to_string(i) + "]", scale, out);
+  } else if (golden.is_number() && now.is_number()) {
+    const double a = golden.get<double>(), b = now.get<double>();
+    if (!(std::abs(a - b) <= kRelative * scale))
+      out.push_back(path + ": " + golden.dump() + " is now " + now.dump() +
+                    " (to 1e-9 of the largest Hankel value)");
+  } else if (golden != now) {
+    out.push_back(path + ": " + golden.dump() + " is now " + now.dump());
+  }
+}
+
 // `gain_norm`: the largest norm of the gains K and L of the design the value belongs to (they
 // enter its closed-loop matrix, whose norm scales the rounding of its eigenvalues).
 void compare_json(const json& golden, const json& now, const std::string& path, double gain_norm,
@@ -259,6 +278,8 @@ void compare_json(const json& golden, const json& now, const std::string& path, 
       for (const auto& [k, v] : golden.items()) {
         if (!now.contains(k))
           out.push_back(path + "." + k + ": missing now");
+        else if ((k == "hankel_sv" || k == "reduction_bound") && golden.contains("hankel_sv"))
+          compare_hankel(v, now[k], path + "." + k, matrix_norm(golden["hankel_sv"]), out);
         else
           compare_json(v, now[k], path + "." + k, gain_norm, out);
       }
@@ -409,6 +430,23 @@ TEST(GoldenComparison, ACrossoverAtZeroFrequencyOrInfiniteGainIsNoResult) {
                   .empty());
   EXPECT_FALSE(diffs_of(golden, R"({"margins": {"gain_margins": [{"frequency": 55.4, "gain": 0.7}],
                                     "phase_margins": [], "crossover": 69.0}})")
+                   .empty());
+}
+
+TEST(GoldenComparison, HankelValuesToTheirLargest) {
+  // The values of the kit's hinf.spread40 under two LAPACKs: the smallest moved by 4e-8 of itself,
+  // 2e-12 of the largest.
+  const std::string golden = R"({"hankel_sv": [[503.2], [398.1], [0.029233210936259656]],
+                                 "reduction_bound": 0.05846642187251931})";
+  EXPECT_TRUE(diffs_of(golden, R"({"hankel_sv": [[503.2], [398.1], [0.029233209913417733]],
+                                   "reduction_bound": 0.05846641982683547})")
+                  .empty());
+  // Moved by 1e-6 of the largest: caught, in the value and in the bound.
+  EXPECT_FALSE(diffs_of(golden, R"({"hankel_sv": [[503.2], [398.1], [0.0297]],
+                                    "reduction_bound": 0.05846642187251931})")
+                   .empty());
+  EXPECT_FALSE(diffs_of(golden, R"({"hankel_sv": [[503.2], [398.1], [0.029233210936259656]],
+                                    "reduction_bound": 0.0590})")
                    .empty());
 }
 
