@@ -46,6 +46,25 @@ json comparison_json(const study::Comparison& c) {
               {"truncated", c.truncated}};
 }
 
+json monte_carlo_bound_json(const std::optional<robot::MonteCarloBound>& bound) {
+  if (!bound) return nullptr;
+  const robot::MonteCarloBound& b = *bound;
+  const auto fraction = [](const std::optional<double>& f) { return f ? json(*f) : json(nullptr); };
+  const auto interval = [](const std::optional<robot::ProportionInterval>& i) {
+    return i ? json{i->low, i->high} : json(nullptr);
+  };
+  return {{"beyond_limit", b.beyond_limit},
+          {"fraction", b.fraction},
+          {"interval_95", {b.interval.low, b.interval.high}},
+          {"within_limit", b.within_limit},
+          {"balanced", b.balanced},
+          {"balanced_fraction", fraction(b.balanced_fraction)},
+          {"balanced_interval_95", interval(b.balanced_interval)},
+          {"up", b.up},
+          {"up_fraction", fraction(b.up_fraction)},
+          {"up_interval_95", interval(b.up_interval)}};
+}
+
 json robot_json(const plant::RobotSource& source) {
   if (!source.robot) return json{{"name", source.name}, {"origin", source.origin}, {"V_max", source.V_max}};
   json r{{"name", source.robot->name}, {"origin", source.origin}};

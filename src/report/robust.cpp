@@ -17,6 +17,34 @@ std::string fraction_text(const robot::MonteCarloResult& m) {
                      100.0 * m.interval.low, 100.0 * m.interval.high, 100.0 * m.up_fraction);
 }
 
+std::string within_text(const std::optional<double>& f, const std::optional<robot::ProportionInterval>& i) {
+  if (!f || !i) return "-";
+  return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100.0 * *f, 100.0 * i->low, 100.0 * i->high);
+}
+
+// The Monte Carlo's physical bound per row: the robots started beyond their own from-rest limit
+// under the profile, the bound that leaves on any design, and the design's fractions among the rest.
+std::string bound_text(const study::RobustReport& r) {
+  std::string out =
+      "Physical bound: each robot's own from-rest limit under the profile (docs/robust.md); a robot started "
+      "beyond it is balanced by no design, so no design's fraction exceeds the share started within it.\n";
+  out += fmt::format("  {:<28} {:<10} {:<14} {:>14}  {:<24}  {:<24}  {:<24}\n", "design", "gains", "MC at",
+                     "beyond limit", "bound (any design)", "balanced, within limit", "up, within limit");
+  for (const study::RobustDesign& d : r.designs) {
+    for (const study::RobustMonteCarlo& m : d.monte_carlo) {
+      if (!m.result.bound) continue;
+      const robot::MonteCarloBound& b = *m.result.bound;
+      const std::string at = m.at == "guaranteed" ? fmt::format("x_guar. {:.1f} %", 100.0 * m.spread)
+                                                  : fmt::format("±{:.0f} %", 100.0 * m.spread);
+      out += fmt::format(
+          "  {:<28} {:<10} {:<14} {:>14}  {:<24}  {:<24}  {:<24}\n", d.id, study::to_string(d.gains), at,
+          fmt::format("{} of {}", b.beyond_limit, m.result.robots), within_text(b.fraction, b.interval),
+          within_text(b.balanced_fraction, b.balanced_interval), within_text(b.up_fraction, b.up_interval));
+    }
+  }
+  return out;
+}
+
 json counterexample_json(const sim::Counterexample& c, const study::RobustReport& r, size_t scenario) {
   json q = json::object();
   for (size_t i = 0; i < r.parameters.size(); ++i) q[r.parameters[i]] = c.q(static_cast<Eigen::Index>(i));
@@ -55,7 +83,8 @@ json design_json(const study::RobustDesign& d, const study::RobustReport& r) {
                   {"balanced_fraction", m.result.balanced_fraction},
                   {"interval", {m.result.interval.low, m.result.interval.high}},
                   {"up_fraction", m.result.up_fraction},
-                  {"up_interval", {m.result.up_interval.low, m.result.up_interval.high}}});
+                  {"up_interval", {m.result.up_interval.low, m.result.up_interval.high}},
+                  {"bound", monte_carlo_bound_json(m.result.bound)}});
   }
   return {{"id", d.id},
           {"gains", study::to_string(d.gains)},
@@ -162,6 +191,7 @@ std::string robust_text(const study::RobustReport& r) {
         "nominal (1 ± spread), lean uniform in ±2°; balanced fraction with its 95 % Wilson interval, and the "
         "fraction that stays up (balanced or in a limit cycle).\n",
         o.monte_carlo, o.profile);
+    out += bound_text(r);
   }
   return out;
 }

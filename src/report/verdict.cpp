@@ -67,10 +67,10 @@ json roa_test_json(const robot::RegionOfAttraction& r) {
 namespace {
 
 // The up fraction (robot::stays_up) of the robots whose initial |θ| lies in [lo, hi), with its
-// Wilson interval.
+// Wilson interval, and how many of them balanced and started beyond their own limit.
 struct LeanBin {
   double lo, hi;
-  long robots = 0, up = 0;
+  long robots = 0, up = 0, balanced = 0, beyond_limit = 0;
   robot::ProportionInterval interval{};
 };
 
@@ -81,6 +81,8 @@ std::vector<LeanBin> lean_bins(const robot::MonteCarloResult& mc) {
       if (std::abs(r.theta0) >= b.lo && std::abs(r.theta0) < b.hi) {
         ++b.robots;
         if (robot::stays_up(r.outcome)) ++b.up;
+        if (r.outcome == robot::RobotOutcome::kBalanced) ++b.balanced;
+        if (r.beyond_limit) ++b.beyond_limit;
       }
     }
   }
@@ -96,6 +98,8 @@ json monte_carlo_json(const robot::MonteCarloResult& mc) {
                     {"below_deg", b.hi / kDeg},
                     {"robots", b.robots},
                     {"up", b.up},
+                    {"balanced", b.balanced},
+                    {"beyond_limit", b.beyond_limit},
                     {"interval_95", b.robots > 0 ? json{b.interval.low, b.interval.high} : json(nullptr)}});
   }
   return {{"robots", mc.robots},
@@ -112,7 +116,8 @@ json monte_carlo_json(const robot::MonteCarloResult& mc) {
           {"up", mc.up},
           {"up_fraction", mc.up_fraction},
           {"up_interval_95", {mc.up_interval.low, mc.up_interval.high}},
-          {"by_initial_lean", bins}};
+          {"by_initial_lean", bins},
+          {"bound", monte_carlo_bound_json(mc.bound)}};
 }
 
 json limits_json(const study::VerdictLimits& l) {
@@ -634,6 +639,35 @@ std::string verdict_intro(const study::Verdict& v) {
   return md;
 }
 
+std::string percent_cell(const std::optional<double>& f, const std::optional<robot::ProportionInterval>& i) {
+  if (!f || !i) return "-";
+  return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100.0 * *f, 100.0 * i->low, 100.0 * i->high);
+}
+
+// The Monte Carlo's physical bound per variant: the robots started beyond their own from-rest limit
+// (which no design balances), the bound that leaves on any design, and the variant's fractions among
+// the robots started within their limit.
+std::string bound_table(const study::Verdict& v, const std::vector<size_t>& order) {
+  std::string md =
+      "\n\nThe Monte Carlo's physical bound: each robot's own from-rest limit under the kit profile (its "
+      "drawn parameters, the driver's current limit, friction, the power chain and the runs' dead start; "
+      "docs/robust.md). A robot started beyond it is balanced by no design, so no design's balanced or "
+      "stayed-up fraction on these robots exceeds the share started within it.\n\n| design | gains | leans "
+      "(±°) | beyond own limit | bound on any design (95 % interval) | balanced, within limit | stayed "
+      "up, within limit |\n|---|---|---:|---:|---|---|---|\n";
+  for (size_t k : order) {
+    const study::VerdictDesign& d = v.designs[k];
+    if (!d.monte_carlo || !d.monte_carlo->bound) continue;
+    const robot::MonteCarloBound& b = *d.monte_carlo->bound;
+    md += fmt::format("| {} | {} | {:.2f} | {} of {} | {} | {} | {} |\n", d.id, to_string(d.gains),
+                      d.monte_carlo->theta0_max / kDeg, b.beyond_limit, d.monte_carlo->robots,
+                      percent_cell(b.fraction, b.interval),
+                      percent_cell(b.balanced_fraction, b.balanced_interval),
+                      percent_cell(b.up_fraction, b.up_interval));
+  }
+  return md;
+}
+
 // The table of designs, best region of attraction first, and the designs not run.
 std::string design_table(const study::Verdict& v) {
   std::string md;
@@ -655,6 +689,7 @@ std::string design_table(const study::Verdict& v) {
     md += design_row(v.designs[k]);
   }
   for (const auto& [id, why] : v.skipped) md += fmt::format("\n- {}: not run ({})", id, why);
+  if (with_mc) md += bound_table(v, order);
   md +=
       "\n\nThe margins are those of the linear sampled-data loop broken at the plant input (no saturation): "
       "the gain interval that keeps it stable (the plant is open-loop unstable, so there is a lower gain "

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "motobalance/core/error.hpp"
+#include "motobalance/robot/monte_carlo_limits.hpp"
 
 namespace motobalance::robot {
 
@@ -68,6 +69,52 @@ ProportionInterval wilson_interval(long k, long n, double z) {
 
 namespace detail {
 
+void check_limits(const MonteCarloOptions& o, const RobotProfile& profile) {
+  if (!o.limits) return;
+  const MonteCarloLimits& l = *o.limits;
+  const LimitOptions lo = monte_carlo_limit_options(profile);
+  const auto fail = [](const std::string& why) {
+    throw InvalidArgument("monte carlo: the robots' limits were computed for other robots: " + why);
+  };
+  if (l.seed != o.seed) fail(fmt::format("seed {}, not {}", l.seed, o.seed));
+  if (l.spread != o.spread) fail(fmt::format("spread {}, not {}", l.spread, o.spread));
+  if (l.theta0_max > 0 && o.theta0_max > l.theta0_max)
+    fail(fmt::format("leans up to {} rad, not {} rad", l.theta0_max, o.theta0_max));
+  if (l.beyond.size() < static_cast<size_t>(o.robots) || l.recovers.size() != l.beyond.size())
+    fail(fmt::format("{} robots, not {}", l.beyond.size(), o.robots));
+  if (l.v_max != lo.v_max || l.dead_time != lo.dead_time) {
+    fail(fmt::format("v_max {} V and dead start {} s, not the profile's {} V and {} s", l.v_max, l.dead_time,
+                     lo.v_max, lo.dead_time));
+  }
+}
+
+// The bound of `runs` against their robots' own limits (MonteCarloBound), marking each run.
+MonteCarloBound bound_of(std::vector<MonteCarloRun>& runs, const MonteCarloLimits& limits) {
+  MonteCarloBound b;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    MonteCarloRun& run = runs[i];
+    run.beyond_limit = std::abs(run.theta0) >= limits.beyond[i];
+    if (run.beyond_limit) {
+      ++b.beyond_limit;
+      continue;
+    }
+    ++b.within_limit;
+    if (run.outcome == RobotOutcome::kBalanced) ++b.balanced;
+    if (stays_up(run.outcome)) ++b.up;
+  }
+  const long n = static_cast<long>(runs.size());
+  b.fraction = static_cast<double>(n - b.beyond_limit) / static_cast<double>(n);
+  b.interval = wilson_interval(n - b.beyond_limit, n);
+  if (b.within_limit > 0) {
+    const double within = static_cast<double>(b.within_limit);
+    b.balanced_fraction = static_cast<double>(b.balanced) / within;
+    b.balanced_interval = wilson_interval(b.balanced, b.within_limit);
+    b.up_fraction = static_cast<double>(b.up) / within;
+    b.up_interval = wilson_interval(b.up, b.within_limit);
+  }
+  return b;
+}
+
 MonteCarloResult summarize(std::vector<MonteCarloRun> runs, const MonteCarloOptions& options, bool batched) {
   MonteCarloResult r;
   r.robots = static_cast<long>(runs.size());
@@ -96,6 +143,7 @@ MonteCarloResult summarize(std::vector<MonteCarloRun> runs, const MonteCarloOpti
   r.spread = options.spread;
   r.seed = options.seed;
   r.batched = batched;
+  if (options.limits) r.bound = bound_of(runs, *options.limits);
   r.runs = std::move(runs);
   return r;
 }

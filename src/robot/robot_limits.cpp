@@ -32,6 +32,10 @@ void check_options(const RobotPlant& plant, const LimitOptions& o) {
   positive(o.step, "step");
   positive(o.resolution, "resolution");
   positive(o.horizon, "horizon");
+  if (!std::isfinite(o.search_max) || o.search_max < 0) {
+    throw InvalidArgument(
+        fmt::format("limit option search_max is {}: it must be finite and >= 0 (0: no cap)", o.search_max));
+  }
   if (!std::isfinite(o.dead_time) || o.dead_time < 0) {
     throw InvalidArgument(
         fmt::format("limit option dead_time is {}: it must be finite and >= 0", o.dead_time));
@@ -226,9 +230,12 @@ FromRestLimit from_rest_limit(const RobotPlant& plant_in, const LimitOptions& o)
   // Beyond the static limit the robot at rest is already in the invariant set (θ̈ > 0 under any
   // input), so the search runs on (0, θ_s); just below π/2 when the motor holds any lean.
   double lo = 0.0, hi = std::min(out.static_limit, kHalfPi * (1.0 - 1e-9));
+  const bool cap = o.search_max > 0 && o.search_max < hi;
+  if (cap) hi = o.search_max;
   ++out.evaluations;
   if (full_push_from_rest(plant, hi, o).reaches_upright) {
     lo = hi;
+    out.capped = cap;
   } else {
     // The recovering leans are an interval (monotonicity in θ_0), so bisection finds its end.
     while (hi - lo > o.resolution) {
@@ -239,7 +246,7 @@ FromRestLimit from_rest_limit(const RobotPlant& plant_in, const LimitOptions& o)
   }
   out.theta0 = lo;
   out.upper = hi;
-  if (lo > 0) out.recovery = bang_bang_recovery(plant, lo, o);
+  if (lo > 0 && o.recovery) out.recovery = bang_bang_recovery(plant, lo, o);
   return out;
 }
 

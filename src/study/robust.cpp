@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <memory>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/parameter_box.hpp"
+#include "motobalance/robot/monte_carlo_limits.hpp"
 #include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/robot/robot_profile.hpp"
 #include "motobalance/robot/robust_margin.hpp"
@@ -66,15 +69,35 @@ void analyse(RobustDesign& out, const plant::RobotParameters& nominal, const des
   out.seconds = seconds_since(t0);
 }
 
+// The robots' own from-rest limits per spread, computed the first time a spread is asked for: the
+// robots of a spread are the same for every design (one seed, one profile).
+class LimitsBySpread {
+ public:
+  LimitsBySpread(const plant::RobotParameters& nominal, const robot::RobotProfile& profile)
+      : nominal_(nominal), profile_(profile) {}
+  std::shared_ptr<const robot::MonteCarloLimits> at(const robot::MonteCarloOptions& mc) {
+    auto& l = limits_[mc.spread];
+    if (!l)
+      l = std::make_shared<const robot::MonteCarloLimits>(robot::monte_carlo_limits(nominal_, profile_, mc));
+    return l;
+  }
+
+ private:
+  const plant::RobotParameters& nominal_;
+  const robot::RobotProfile& profile_;
+  std::map<double, std::shared_ptr<const robot::MonteCarloLimits>> limits_;
+};
+
 robot::MonteCarloResult monte_carlo_at(const plant::RobotParameters& nominal,
                                        const robot::RobotProfile& profile, const design::DigitalController& c,
-                                       double spread, const RobustOptions& o) {
+                                       double spread, const RobustOptions& o, LimitsBySpread& limits) {
   robot::MonteCarloOptions mc;
   mc.robots = o.monte_carlo;
   mc.spread = spread;
   mc.horizon = o.horizon;
   mc.seed = o.seed;
   mc.threads = o.threads > 0 ? o.threads : thread_count(0);
+  mc.limits = limits.at(mc);
   robot::MonteCarloResult r =
       robot::monte_carlo<float>(nominal, profile, robot::RobotController(c, profile.v_max), mc);
   r.runs.clear();  // the table reports the counts; a run's details are the verdict's
@@ -148,6 +171,7 @@ RobustReport robust(const plant::RobotSource& robot, std::string_view study_text
   const robot::RobotProfile profile = options.profile == "kit"
                                           ? robot::kit_profile(robot.hardware, robot.robot->V_max, options.ts)
                                           : robot::ideal_profile(robot.robot->V_max, options.ts);
+  LimitsBySpread limits(*robot.robot, profile);
   for (const DigitalResult& d : r.digital) {
     if (!options.designs.empty() &&
         std::find(options.designs.begin(), options.designs.end(), d.id) == options.designs.end())
@@ -165,10 +189,11 @@ RobustReport robust(const plant::RobotSource& robot, std::string_view study_text
     row.method = c->method;
     analyse(row, *robot.robot, *c, out.scenarios, options.margin);
     if (options.monte_carlo > 0) {
-      row.monte_carlo.push_back(
-          {"guaranteed", row.guaranteed, monte_carlo_at(*robot.robot, profile, *c, row.guaranteed, options)});
+      row.monte_carlo.push_back({"guaranteed", row.guaranteed,
+                                 monte_carlo_at(*robot.robot, profile, *c, row.guaranteed, options, limits)});
       for (const double s : options.spreads)
-        row.monte_carlo.push_back({"spread", s, monte_carlo_at(*robot.robot, profile, *c, s, options)});
+        row.monte_carlo.push_back(
+            {"spread", s, monte_carlo_at(*robot.robot, profile, *c, s, options, limits)});
     }
     out.designs.push_back(std::move(row));
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <mutex>
 
 #include "motobalance/core/check.hpp"
@@ -13,6 +14,7 @@
 #include "motobalance/core/parallel.hpp"
 #include "motobalance/plant/motorcycle.hpp"
 #include "motobalance/plant/robot_scenarios.hpp"
+#include "motobalance/robot/monte_carlo_limits.hpp"
 #include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/robot/robot_limits.hpp"
 #include "motobalance/robot/robot_profile.hpp"
@@ -164,19 +166,48 @@ double near_upright_up_fraction(const robot::MonteCarloResult& mc) {
 // covers the near-upright leans and every lean the variant claims to recover from.
 double monte_carlo_lean(const robot::RegionOfAttraction& roa) { return std::max(2.0 * kDeg, roa.roa); }
 
-std::optional<robot::MonteCarloResult> monte_carlo_of(const plant::Motorcycle& m,
-                                                      const robot::RobotProfile& kit,
-                                                      const robot::RobotController& c, double lean,
-                                                      const VerdictOptions& o) {
-  if (o.monte_carlo <= 0) return std::nullopt;
+// The largest Monte Carlo lean of any variant: a region of attraction lies below its scans' end,
+// the from-rest limit's bound (`roa_bound`) or the fall angle.
+double monte_carlo_lean_cap(const std::optional<double>& roa_bound, const VerdictOptions& o) {
+  return std::min(std::max(2.0 * kDeg, roa_bound.value_or(o.roa.fall_angle)),
+                  std::nextafter(o.roa.fall_angle, 0.0));
+}
+
+// The Monte Carlo's robots: the verdict's count, spread, seed and horizon.
+robot::MonteCarloOptions monte_carlo_options(const VerdictOptions& o) {
   robot::MonteCarloOptions mc;
   mc.robots = o.monte_carlo;
   mc.spread = o.spread;
   mc.horizon = o.horizon;
   mc.seed = o.seed;
-  mc.threads = 1;  // the variants (or scenarios) already run in parallel
   mc.run.fall_angle = o.roa.fall_angle;
+  return mc;
+}
+
+using LimitsPtr = std::shared_ptr<const robot::MonteCarloLimits>;
+
+// The Monte Carlo robots' own from-rest limits under `profile` (none without a Monte Carlo): the
+// robots are the same for every variant, so this runs once per profile, on the verdict's threads.
+// `lean` caps the search: every variant's leans lie within it (MonteCarloLimits::theta0_max).
+LimitsPtr monte_carlo_limits_of(const plant::Motorcycle& m, const robot::RobotProfile& profile,
+                                const VerdictOptions& o, double lean) {
+  if (o.monte_carlo <= 0) return nullptr;
+  robot::MonteCarloOptions mc = monte_carlo_options(o);
+  mc.threads = thread_count(o.threads);
+  mc.theta0_max = lean;
+  return std::make_shared<const robot::MonteCarloLimits>(
+      robot::monte_carlo_limits(m.parameters(), profile, mc));
+}
+
+std::optional<robot::MonteCarloResult> monte_carlo_of(const plant::Motorcycle& m,
+                                                      const robot::RobotProfile& kit,
+                                                      const robot::RobotController& c, double lean,
+                                                      const VerdictOptions& o, const LimitsPtr& limits) {
+  if (o.monte_carlo <= 0) return std::nullopt;
+  robot::MonteCarloOptions mc = monte_carlo_options(o);
+  mc.threads = 1;  // the variants (or scenarios) already run in parallel
   mc.theta0_max = std::min(lean, std::nextafter(o.roa.fall_angle, 0.0));
+  mc.limits = limits;
   return robot::monte_carlo<float>(m.parameters(), kit, c, mc);
 }
 
@@ -212,20 +243,22 @@ double push_tolerance(const plant::Motorcycle& m, const robot::RobotProfile& p,
 }
 
 ScenarioRun run_scenario(const VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotProfile& p,
-                         const VerdictOptions& o, const std::optional<double>& upper_bound) {
+                         const VerdictOptions& o, const std::optional<double>& upper_bound,
+                         const LimitsPtr& limits) {
   const robot::RobotController c(v.controller, p.v_max);
   ScenarioRun out;
   out.roa = roa_of(m, p, c, o, upper_bound);
   robot::RobotRunOptions ro;
   ro.fall_angle = o.roa.fall_angle;
   out.from_2deg = run_from(m, p, c, 2.0 * kDeg, o, ro);
-  out.monte_carlo = monte_carlo_of(m, p, c, monte_carlo_lean(v.roa), o);
+  out.monte_carlo = monte_carlo_of(m, p, c, monte_carlo_lean(v.roa), o, limits);
   return out;
 }
 
 void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotProfile& p,
-              const std::optional<robot::RobotProfile>& kit, const lti::StateSpace& plant_model,
-              const VerdictOptions& o, const std::optional<double>& upper_bound) {
+              const std::optional<robot::RobotProfile>& kit, const LimitsPtr& kit_limits,
+              const lti::StateSpace& plant_model, const VerdictOptions& o,
+              const std::optional<double>& upper_bound) {
   const robot::RobotController c(v.controller, p.v_max);
   v.roa = roa_of(m, p, c, o, upper_bound);
   robot::RobotRunOptions record;
@@ -237,7 +270,7 @@ void evaluate(VerdictDesign& v, const plant::Motorcycle& m, const robot::RobotPr
                                    robot::RobotNoise::stream_key(o.seed, 0), record);
   v.from_2deg = run.summary;
   if (run.trajectory) v.trajectory_2deg = std::move(*run.trajectory);
-  if (kit) v.monte_carlo = monte_carlo_of(m, *kit, c, monte_carlo_lean(v.roa), o);
+  if (kit) v.monte_carlo = monte_carlo_of(m, *kit, c, monte_carlo_lean(v.roa), o, kit_limits);
   v.worst_roa = v.roa.roa;
   try {
     v.margins = sim::sampled_margins(plant_model, v.controller);
@@ -345,6 +378,7 @@ void finish_sensitivity(SensitivityPieces& piece, const robot::RobotProfile& bas
 struct Profiles {
   robot::RobotProfile nominal;
   std::optional<robot::RobotProfile> kit;
+  LimitsPtr kit_limits;  // the Monte Carlo robots' own limits under the kit profile
 };
 
 Profiles profiles_of(const plant::RobotSource& robot, const VerdictOptions& options) {
@@ -352,7 +386,7 @@ Profiles profiles_of(const plant::RobotSource& robot, const VerdictOptions& opti
   Profiles out{profile_of(robot, options, ts_option(options.ts),
                           fmt::format("use --ts {} or more, or --profile ideal (no delay)",
                                       t.computation_delay + t.computation_jitter)),
-               std::nullopt};
+               std::nullopt, nullptr};
   if (options.monte_carlo > 0) {
     VerdictOptions kit_options = options;
     kit_options.profile = "kit";
@@ -367,13 +401,27 @@ Profiles profiles_of(const plant::RobotSource& robot, const VerdictOptions& opti
 // The profiles of the scenarios, in the order of Verdict::scenarios.
 struct ScenarioProfiles {
   std::vector<robot::RobotProfile> profiles;
-  std::vector<bool> is_nominal;  // the scenario's value is the nominal one: its runs are the nominal runs
+  std::vector<bool> is_nominal;   // the scenario's value is the nominal one: its runs are the nominal runs
+  std::vector<LimitsPtr> limits;  // per scenario, the Monte Carlo robots' own limits (none when nominal)
 };
+
+// The Monte Carlo limits of the last of `s.profiles`: none for a nominal scenario (its runs are the
+// nominal ones), those of the kit profile or of an earlier scenario with the same limits (a sensor,
+// jitter or sampling scenario), else computed.
+LimitsPtr scenario_limits(const ScenarioProfiles& s, const plant::Motorcycle& m, const Profiles& nominal,
+                          const VerdictOptions& options, double lean) {
+  if (s.is_nominal.back() || options.monte_carlo <= 0) return nullptr;
+  const robot::RobotProfile& p = s.profiles.back();
+  if (nominal.kit && robot::same_limits(p, *nominal.kit)) return nominal.kit_limits;
+  for (size_t j = 0; j + 1 < s.profiles.size(); ++j)
+    if (s.limits[j] && robot::same_limits(p, s.profiles[j])) return s.limits[j];
+  return monte_carlo_limits_of(m, p, options, lean);
+}
 
 // The scenarios (kit profile): each one's profile, and its limits in out.scenarios. A scenario
 // whose delay does not fit the period is an error of the robot file's sets, named as such.
 ScenarioProfiles add_scenarios(Verdict& out, const plant::RobotSource& robot, const plant::Motorcycle& m,
-                               const VerdictOptions& options) {
+                               const VerdictOptions& options, const Profiles& profiles, double lean) {
   ScenarioProfiles s;
   if (options.profile != "kit" || !options.scenarios) return s;
   for (const plant::Scenario& sc : plant::expand_scenarios(robot.hardware, robot.scenarios)) {
@@ -385,6 +433,7 @@ ScenarioProfiles add_scenarios(Verdict& out, const plant::RobotSource& robot, co
         profile_of(variant, options, fmt::format("[scenarios] {} at --ts {} s", sc.name, options.ts),
                    "use a larger --ts, --no-scenarios, or change the scenario set in the robot file"));
     out.scenarios.push_back({sc.name, sc.key, sc.value, limits_of(m, s.profiles.back(), options)});
+    s.limits.push_back(scenario_limits(s, m, profiles, options, lean));
   }
   return s;
 }
@@ -438,7 +487,8 @@ void evaluate_variants(Verdict& out, const plant::Motorcycle& m, const Profiles&
   size_t done = 0;
   ParallelJobs jobs(out.designs.size(), thread_count(options.threads), [&](size_t k) {
     try {
-      evaluate(out.designs[k], m, profiles.nominal, profiles.kit, plant_model, options, roa_bound);
+      evaluate(out.designs[k], m, profiles.nominal, profiles.kit, profiles.kit_limits, plant_model, options,
+               roa_bound);
     } catch (const Error& e) {  // a programming error keeps its type
       throw InvalidArgument(
           fmt::format("{} ({}): {}", out.designs[k].id, to_string(out.designs[k].gains), e.what()));
@@ -476,9 +526,9 @@ void run_batch(VerdictDesign& v, const std::vector<size_t>& todo, size_t first, 
     const VerdictScenario& sc = (*s.scenarios)[j];
     try {
       // The same profile and noise streams give the nominal runs again: reuse them.
-      v.scenarios[j] = s.profiles->is_nominal[j]
-                           ? ScenarioRun{true, v.roa, v.from_2deg, v.monte_carlo}
-                           : run_scenario(v, *s.m, s.profiles->profiles[j], options, scan_bound(sc.limits));
+      v.scenarios[j] = s.profiles->is_nominal[j] ? ScenarioRun{true, v.roa, v.from_2deg, v.monte_carlo}
+                                                 : run_scenario(v, *s.m, s.profiles->profiles[j], options,
+                                                                scan_bound(sc.limits), s.profiles->limits[j]);
       v.scenarios[j].run = true;
     } catch (const Error& e) {
       throw InvalidArgument(
@@ -618,15 +668,17 @@ Verdict verdict(const plant::RobotSource& robot, std::string_view study_text, co
   }
   Verdict out{robot, origin, options};
   const plant::Motorcycle m(*robot.robot);
-  const Profiles profiles = profiles_of(robot, options);
+  Profiles profiles = profiles_of(robot, options);
   ReproduceOptions ro;
   ro.ts = options.ts;
   const Reproduction r = reproduce(robot, study_text, origin, ro);
 
   out.limits = limits_of(m, profiles.nominal, options);
-  const ScenarioProfiles scenario_profiles = add_scenarios(out, robot, m, options);
-  add_hardware(out, robot, options);
   const std::optional<double> roa_bound = scan_bound(out.limits);
+  const double lean_cap = monte_carlo_lean_cap(roa_bound, options);
+  if (profiles.kit) profiles.kit_limits = monte_carlo_limits_of(m, *profiles.kit, options, lean_cap);
+  const ScenarioProfiles scenario_profiles = add_scenarios(out, robot, m, options, profiles, lean_cap);
+  add_hardware(out, robot, options);
   add_variants(out, r);
   evaluate_variants(out, m, profiles, r.model.sys, options, roa_bound);
   run_scenarios(out, scenario_profiles, m, options);

@@ -12,6 +12,7 @@
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/plant/motorcycle.hpp"
+#include "motobalance/robot/monte_carlo_limits.hpp"
 #include "motobalance/robot/robot_controller.hpp"
 #include "motobalance/robot/robot_profile.hpp"
 #include "motobalance/study/verdict.hpp"
@@ -156,6 +157,54 @@ TEST(Verdict, MonteCarloPerVariantIsRepeatable) {
     }
     EXPECT_EQ(m.up, m.balanced + m.limit_cycle);
   }
+}
+
+// The Monte Carlo's physical bound on lqr.case2 at ±40 % under the kit profile: without spread a
+// robot's own limit is the verdict's nominal limit with the runs' dead start (computed by the verdict
+// from its own profile), and no robot counted beyond its own limit stays up under either variant,
+// which no design could beat; the bound and the counts come from the runs.
+TEST(Verdict, NoRobotBeyondItsOwnLimitStaysUpUnderLqrCase2) {
+  study::VerdictOptions o = quick();
+  o.profile = "kit";
+  o.seeds = 1;
+  o.roa.resolution = 0.25 * kDeg;
+  o.monte_carlo = 48;
+  o.spread = 0.4;
+  o.sensitivity = false;
+  plant::RobotSource r = kit();
+  r.scenarios.clear();
+  const study::Verdict v = study::verdict(r, motobalance::testing::lqr_case2_study("bound test"), "test", o);
+  ASSERT_TRUE(v.limits.from_rest_dead_start.has_value());
+  // Both searches bracket the same limit, 3.911° (the robot's capped at 3.93°, above it, the
+  // verdict's below the static limit): their lower ends agree to the resolution.
+  robot::MonteCarloOptions still;
+  still.robots = 3;
+  still.spread = 0.0;
+  still.theta0_max = 3.93 * kDeg;
+  const robot::RobotProfile kit_profile = robot::kit_profile(r.hardware, r.robot->V_max, o.ts, o.substeps);
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    const robot::FromRestLimit l = robot::monte_carlo_limit(*r.robot, kit_profile, still, i);
+    EXPECT_FALSE(l.capped);
+    EXPECT_LE(std::abs(l.theta0 - *v.limits.from_rest_dead_start), robot::LimitOptions{}.resolution);
+  }
+  long beyond = 0;
+  ASSERT_EQ(v.designs.size(), 2u);
+  for (const study::VerdictDesign& d : v.designs) {
+    ASSERT_TRUE(d.monte_carlo && d.monte_carlo->bound) << d.id;
+    const robot::MonteCarloBound& b = *d.monte_carlo->bound;
+    long counted = 0;
+    for (const robot::MonteCarloRun& run : d.monte_carlo->runs) {
+      if (!run.beyond_limit) continue;
+      ++counted;
+      EXPECT_FALSE(robot::stays_up(run.outcome))
+          << d.id << " " << study::to_string(d.gains) << " from " << run.theta0 / kDeg << "°";
+    }
+    EXPECT_EQ(b.beyond_limit, counted);
+    EXPECT_EQ(b.within_limit + b.beyond_limit, 48);
+    EXPECT_LE(d.monte_carlo->up_fraction, b.fraction);
+    beyond += counted;
+  }
+  EXPECT_GT(beyond, 0);  // leans up to the variant's ROA reach beyond the weaker robots' limits
 }
 
 // docs/contract.md, "Verdict": the integration step is fine enough when halving it moves the ROA by

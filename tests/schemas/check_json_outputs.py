@@ -240,6 +240,7 @@ def negative_checks(validators, docs):
     response = next(iter(repro["designs"][0]["responses"]))
     verdict = first(docs, "motobalance.verdict/1", lambda d: any("monte_carlo" in x for x in d["designs"]))
     mc = next(i for i, x in enumerate(verdict["designs"]) if "monte_carlo" in x)
+    robust = first(docs, "motobalance.robust/1", lambda d: any(x["monte_carlo"] for x in d["designs"]))
     sim = first(docs, "motobalance.simulation/1", lambda d: d["excitation"] == "initial")
     model = first(docs, "motobalance.model/1")
     fell = first(docs, "motobalance.run/1", lambda d: d["outcome"] == "fell")
@@ -279,6 +280,10 @@ def negative_checks(validators, docs):
         ("verdict with an unknown outcome", verdict, ["designs", 0, "from_2deg", "outcome"], "upright"),
         ("verdict with a fraction above 1", verdict, ["designs", mc, "monte_carlo", "balanced_fraction"], 1.5),
         ("verdict with an unknown profile", verdict, ["profile"], "real"),
+        ("verdict bound without beyond_limit", verdict, ["designs", mc, "monte_carlo", "bound", "beyond_limit"],
+         DELETE),
+        ("verdict bound above 1", verdict, ["designs", mc, "monte_carlo", "bound", "fraction"], 1.5),
+        ("robust bound with a text count", robust, ["designs", 0, "monte_carlo", 0, "bound", "beyond_limit"], "0"),
         ("run without initial_state", fell, ["initial_state"], DELETE),
         ("run that fell without fell_at", fell, ["summary", "fell_at"], None),
         ("run with an unknown outcome", fell, ["outcome"], "upright"),

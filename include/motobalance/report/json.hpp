@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "motobalance/design/ziegler_nichols.hpp"
+#include "motobalance/robot/monte_carlo.hpp"
 #include "motobalance/study/chapter2.hpp"
 #include "motobalance/study/designs.hpp"
 #include "motobalance/study/model_analysis.hpp"
@@ -34,6 +35,10 @@ nlohmann::json responses_json(const std::vector<study::ResponseResult>& response
 nlohmann::json ziegler_nichols_json(const design::ZieglerNicholsResult& zn);
 /// A printed/computed comparison row.
 nlohmann::json comparison_json(const study::Comparison& c);
+/// A Monte Carlo's physical bound (docs/contract.md, "Verdict", `monte_carlo.bound`): `beyond_limit`,
+/// `fraction` and its `interval_95`, `within_limit`, and among those `balanced`, `up`, their
+/// fractions and `*_interval_95` (null when no robot started within its limit); null without one.
+nlohmann::json monte_carlo_bound_json(const std::optional<robot::MonteCarloBound>& bound);
 /// Text with fixed formatting (2-space indent, shortest round-trip numbers): deterministic.
 std::string dump(const nlohmann::json& j);
 

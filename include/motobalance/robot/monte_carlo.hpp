@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <type_traits>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "motobalance/robot/robot_sim.hpp"
 
 namespace motobalance::robot {
+
+struct MonteCarloLimits;  // robot/monte_carlo_limits.hpp
 
 /// The largest number of robots of one Monte Carlo. At N = 10^5 the 95 % interval of a balanced
 /// fraction near 0.99 is already +-0.06 %, and a kit robot costs about 1-1.6 ms of one core, so a
@@ -42,6 +45,9 @@ inline constexpr long kMaxMonteCarloRobots = 100000;
 ///   false forces simulate_robot for every robot.
 /// - `progress`: when set, called from the calling thread (never concurrently) with the number of
 ///   robots done and N, about every 0.1 s and once at the end. The library prints nothing.
+/// - `limits`: when set, the robots' own from-rest limits (robot::monte_carlo_limits of the same
+///   nominal, profile, seed, spread and robots; at least N of them): the result then has its
+///   MonteCarloResult::bound and each run its MonteCarloRun::beyond_limit.
 struct MonteCarloOptions {
   long robots = 1000;
   double spread = 0.2;
@@ -53,6 +59,7 @@ struct MonteCarloOptions {
   bool batched = true;
   RobotRunOptions run{};
   std::function<void(long done, long total)> progress;
+  std::shared_ptr<const MonteCarloLimits> limits;
 };
 
 /// Robot i of a Monte Carlo: its parameters, its initial lean (rad) and the seed of its run's
@@ -93,8 +100,27 @@ ProportionInterval wilson_interval(long k, long n, double z = 1.959963984540054)
 struct MonteCarloRun {
   double theta0 = 0.0;  ///< rad, its initial lean
   RobotOutcome outcome = RobotOutcome::kDrifting;
+  bool beyond_limit = false;      ///< |θ_0| ≥ its own from-rest limit (with MonteCarloOptions::limits)
   double max_abs_theta = 0.0;     ///< rad (RobotSummary)
   std::optional<double> fell_at;  ///< s
+};
+
+/// What the robots' own limits say of a Monte Carlo (MonteCarloOptions::limits). `beyond_limit`
+/// robots started at |θ_0| at or beyond their own from-rest limit: no controller balances them, nor
+/// keeps them up, so no design's balanced or up fraction on these robots can exceed
+/// `fraction` = (N − beyond_limit) / N; `interval` is its 95 % Wilson interval, that of the share of
+/// robots (of this spread and lean range) that any design could balance. Among the
+/// `within_limit` = N − beyond_limit others, `balanced` settled and `up` stayed up, with their
+/// fractions and intervals (empty when within_limit is 0).
+struct MonteCarloBound {
+  long beyond_limit = 0;
+  double fraction = 1.0;
+  ProportionInterval interval;
+  long within_limit = 0, balanced = 0, up = 0;
+  std::optional<double> balanced_fraction;
+  std::optional<ProportionInterval> balanced_interval;
+  std::optional<double> up_fraction;
+  std::optional<ProportionInterval> up_interval;
 };
 
 /// The Monte Carlo's result: counts, the balanced fraction with its 95 % Wilson interval, and
@@ -110,13 +136,17 @@ struct MonteCarloResult {
   double spread = 0.0;
   double theta0_max = 0.0;  ///< rad, the initial leans' range (MonteCarloOptions::theta0_max)
   std::uint64_t seed = 0;
-  bool batched = false;  ///< true when robot::RobotBatch ran the robots
+  bool batched = false;                  ///< true when robot::RobotBatch ran the robots
+  std::optional<MonteCarloBound> bound;  ///< with MonteCarloOptions::limits
   std::vector<MonteCarloRun> runs;
 };
 
 namespace detail {
-/// The counts, fraction and interval of `runs`.
+/// The counts, fraction and interval of `runs`, and with options.limits the bound.
 MonteCarloResult summarize(std::vector<MonteCarloRun> runs, const MonteCarloOptions& options, bool batched);
+/// Throws InvalidArgument unless options.limits (when set) belong to these robots: the same seed
+/// and spread, at least options.robots of them, and the profile's v_limit and computation delay.
+void check_limits(const MonteCarloOptions& options, const RobotProfile& profile);
 
 template <class C>
 struct IsStateFeedback3 : std::false_type {};
@@ -132,19 +162,22 @@ struct IsStateFeedback3<embedded::StateFeedback<T, 3>> : std::true_type {};
 /// simulate_robot; T is its scalar. The robots run on options.threads threads, each robot's numbers
 /// fixed by (seed, index), so the result is the same for any thread count. With options.batched,
 /// an embedded::StateFeedback<T, 3> under a profile RobotBatch::supports runs lanes-at-a-time
-/// (result.batched; the same runs to rounding, see RobotBatch).
-/// Throws as validate(MonteCarloOptions), plant::Motorcycle and simulate_robot.
+/// (result.batched; the same runs to rounding, see RobotBatch). With options.limits, the bound
+/// (MonteCarloResult::bound).
+/// Throws as validate(MonteCarloOptions), detail::check_limits, plant::Motorcycle and simulate_robot.
 template <class T = float, class Controller>
 MonteCarloResult monte_carlo(const plant::RobotParameters& nominal, const RobotProfile& profile,
                              const Controller& controller, const MonteCarloOptions& options) {
   validate(options);
   validate(profile);
+  detail::check_limits(options, profile);
   const plant::Motorcycle nominal_robot(nominal);  // validates the nominal parameters
   std::vector<MonteCarloRun> runs(static_cast<size_t>(options.robots));
   RobotRunOptions run_options = options.run;
   run_options.record_trajectory = false;  // only the summaries are kept
   const auto record = [&](long i, double theta0, const RobotSummary& s) {
-    runs[static_cast<size_t>(i)] = MonteCarloRun{theta0, s.outcome, s.max_abs_theta, s.fell_at};
+    runs[static_cast<size_t>(i)] = MonteCarloRun{
+        .theta0 = theta0, .outcome = s.outcome, .max_abs_theta = s.max_abs_theta, .fell_at = s.fell_at};
   };
   bool batched = false;
   if constexpr (detail::IsStateFeedback3<Controller>::value) {

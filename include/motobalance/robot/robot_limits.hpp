@@ -34,12 +34,21 @@ double static_limit(const RobotPlant& plant, double v_max);
 ///   within it counts as not recovering (it never happened on the robot files: recoveries take < 2 s).
 /// - `dead_time`: the plant gets 0 V for t in [0, dead_time) before any input acts (the simulated
 ///   robot's start: its first command acts at t = computation_delay); 0: the input acts at once.
+/// - `recovery`: from_rest_limit also runs the bang-bang recovery from the limit it found
+///   (FromRestLimit::recovery); false leaves it empty. Its switch search simulates about a hundred
+///   pushes, several times the bracket's own cost, which a limit per Monte Carlo robot does not need.
+/// - `search_max` (rad): 0 searches the whole range below the static limit; > 0 asks only whether
+///   the limit lies below search_max: from_rest_limit first pushes from min(search_max, its range's
+///   top) and, when that recovers, stops there (FromRestLimit::capped), else bisects below it. A
+///   question about leans up to search_max then costs one push for a robot that recovers from it.
 struct LimitOptions {
   double v_max = 0.0;
   double step = 1e-4;
   double resolution = 0.001 * 0.017453292519943295;
   double horizon = 10.0;
   double dead_time = 0.0;
+  bool recovery = true;
+  double search_max = 0.0;
 };
 
 /// The full push u ≡ +v_max (the restoring direction for θ_0 > 0) from rest at θ_0, after
@@ -82,12 +91,15 @@ Recovery bang_bang_recovery(const RobotPlant& plant, double theta0, const LimitO
 /// |u| ≤ v_max reaches θ = 0, θ̇ = 0 (where V = K_e ω holds it, see Recovery::holdable).
 /// - `theta0`: the largest lean found to recover (the bracket's lower end), `upper`: the
 ///   smallest found not to (upper − theta0 ≤ resolution); the limit lies in [theta0, upper).
-/// - `recovery`: the bang-bang recovery from `theta0` (its time, wheel speed, hold voltage).
+/// - `recovery`: the bang-bang recovery from `theta0` (its time, wheel speed, hold voltage); not
+///   run (recovers false) with LimitOptions::recovery false.
 /// - `static_limit`: static_limit at v_max, an upper bound (beyond it nothing recovers from rest).
 /// - `evaluations`: full pushes simulated by the bisection.
 /// - `upper_bound`: the plant's driver shuts down at its limit: the full push is then not known to
 ///   be the best input, and what is computed is the limit of the same plant with a limiting driver
 ///   (no history of a shutdown driver gives more torque at the same state), an upper bound.
+/// - `capped`: LimitOptions::search_max stopped the search: the push from it recovers, so the
+///   limit is at least theta0 = upper = that lean (not searched further).
 /// The recovering set of leans is the interval (0, limit), the full push is the best input, and
 /// the recovery never leans beyond θ_0 (docs/robot-simulation.md "Physical limits"); a result
 /// with `recovery.holdable` false is only an upper bound.
@@ -98,6 +110,7 @@ struct FromRestLimit {
   double static_limit = 0.0;
   int evaluations = 0;
   bool upper_bound = false;
+  bool capped = false;
 };
 /// On the plant as it is: its friction and power chain (a "shutdown" driver: see upper_bound).
 /// Throws InvalidArgument for bad options or a plant without motor.

@@ -24,7 +24,8 @@ namespace motobalance::study {
 /// - `designs`: the design ids to analyse (empty: every design of the study).
 /// - `margin`: the branch and bound's settings (sim::RobustMarginOptions).
 /// - `monte_carlo`: robots per spread of the Monte Carlo (0: none), at x_guaranteed and at each of
-///   `spreads`; `seed`, `horizon`, `threads` as robot::MonteCarloOptions.
+///   `spreads`, with the robots' own from-rest limits (robot::monte_carlo_limits, once per spread:
+///   MonteCarloResult::bound); `seed`, `horizon`, `threads` as robot::MonteCarloOptions.
 struct RobustOptions {
   double ts = 0.01;
   std::string profile = "kit";

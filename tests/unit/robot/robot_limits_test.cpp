@@ -218,6 +218,40 @@ TEST(FromRestLimit, LowerVoltageLowerLimitAndBadOptions) {
   EXPECT_THROW(full_push_from_rest(RobotPlant(kit()), 2.0), InvalidArgument);
 }
 
+// A capped search answers "is the limit below search_max?": one push when the robot recovers from
+// the cap (then theta0 = upper = the cap, flagged), the same bracket as the whole search's lower end
+// to the resolution when it does not, the whole search when the cap lies above the static limit;
+// without the recovery the bracket is the same and the recovery is empty.
+TEST(FromRestLimit, SearchMaxCapsTheSearch) {
+  const FromRestLimit& full = kit_limit();
+  LimitOptions below;
+  below.search_max = 5.0 * kDeg;
+  const FromRestLimit capped = from_rest_limit(kit(), below);
+  EXPECT_TRUE(capped.capped);
+  EXPECT_EQ(capped.evaluations, 1);
+  EXPECT_EQ(capped.theta0, 5.0 * kDeg);
+  EXPECT_EQ(capped.upper, 5.0 * kDeg);
+  LimitOptions above_limit;
+  above_limit.search_max = full.upper + 0.05 * kDeg;
+  const FromRestLimit bisected = from_rest_limit(kit(), above_limit);
+  EXPECT_FALSE(bisected.capped);
+  EXPECT_LE(std::abs(bisected.theta0 - full.theta0), above_limit.resolution);
+  EXPECT_LE(bisected.evaluations, full.evaluations);
+  LimitOptions above_static;
+  above_static.search_max = 1.0;
+  above_static.recovery = false;
+  const FromRestLimit whole = from_rest_limit(kit(), above_static);
+  EXPECT_FALSE(whole.capped);
+  EXPECT_EQ(whole.theta0, full.theta0);
+  EXPECT_EQ(whole.upper, full.upper);
+  EXPECT_FALSE(whole.recovery.recovers);
+  LimitOptions bad;
+  bad.search_max = -1.0;
+  EXPECT_THROW(from_rest_limit(kit(), bad), InvalidArgument);
+  bad.search_max = std::nan("");
+  EXPECT_THROW(from_rest_limit(kit(), bad), InvalidArgument);
+}
+
 TEST(FromRestLimit, WheelFrictionCostsLeanAndRaisesTheHoldVoltage) {
   PlantOptions rough;
   rough.viscous_friction = 2e-6;
