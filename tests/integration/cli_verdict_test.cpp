@@ -1,11 +1,13 @@
 // The verdict: the study function on a small study (repeatable, the same whatever the thread
 // count, the contract's step condition) and the command's errors (exit 2, nothing written).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -383,6 +385,35 @@ TEST(CliVerdict, WritesTheChapterAndTheContractJson) {
   for (const char* key : {"id", "gains", "K", "spectral_radius", "roa_deg", "from_2deg", "margins"})
     EXPECT_TRUE(j["designs"][0].contains(key)) << key;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(d / "rep" / "verdict.json")), j);
+}
+
+// With a Monte Carlo the chapter has the physical bound's table, one row per variant, and the JSON
+// its `bound`, whose count of robots beyond their limit is that of the lean bins.
+TEST(CliVerdict, TheChapterShowsTheMonteCarlosBound) {
+  const fs::path d = motobalance::testing::fresh_temp_dir("motobalance_cli_verdict", "bound");
+  const fs::path study = d / "study.toml";
+  std::ofstream(study) << motobalance::testing::lqr_case2_study("bound");
+  const std::string args = "verdict --study " + study.string() +
+                           " --horizon 2 --monte-carlo 24 --spread 0.4 --no-figures --out " +
+                           (d / "rep").string() + " --json " + (d / "v.json").string();
+  const CliRun r = motobalance::testing::run_cli(args);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(d / "v.json"));
+  std::ifstream in(d / "rep" / "verdict.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("The Monte Carlo's physical bound"), std::string::npos);
+  ASSERT_EQ(j["designs"].size(), 2u);
+  for (const nlohmann::json& v : j["designs"]) {
+    const nlohmann::json& mc = v["monte_carlo"];
+    long in_bins = 0;
+    for (const nlohmann::json& bin : mc["by_initial_lean"]) in_bins += bin["beyond_limit"].get<long>();
+    EXPECT_EQ(mc["bound"]["beyond_limit"].get<long>(), in_bins);
+    EXPECT_NE(
+        md.find(fmt::format("| {} | {} | {:.2f} | {} of 24 |", v["id"].get<std::string>(),
+                            v["gains"].get<std::string>(), mc["theta0_max_deg"].get<double>(), in_bins)),
+        std::string::npos)
+        << md;
+  }
 }
 
 // scripts/reproduce.sh's sequence, twice: the chapter inside the report does not stop the next
