@@ -46,8 +46,9 @@ inline constexpr long kMaxMonteCarloRobots = 100000;
 /// - `progress`: when set, called from the calling thread (never concurrently) with the number of
 ///   robots done and N, about every 0.1 s and once at the end. The library prints nothing.
 /// - `limits`: when set, the robots' own from-rest limits (robot::monte_carlo_limits of the same
-///   nominal, profile, seed, spread and robots; at least N of them): the result then has its
-///   MonteCarloResult::bound and each run its MonteCarloRun::beyond_limit.
+///   nominal, profile, seed and spread, at least N robots, searched up to a theta0_max at least
+///   this one's): the result then has its MonteCarloResult::bound and each run its
+///   MonteCarloRun::beyond_limit.
 struct MonteCarloOptions {
   long robots = 1000;
   double spread = 0.2;
@@ -145,7 +146,8 @@ namespace detail {
 /// The counts, fraction and interval of `runs`, and with options.limits the bound.
 MonteCarloResult summarize(std::vector<MonteCarloRun> runs, const MonteCarloOptions& options, bool batched);
 /// Throws InvalidArgument unless options.limits (when set) belong to these robots: the same seed
-/// and spread, at least options.robots of them, and the profile's v_limit and computation delay.
+/// and spread, at least options.robots of them, searched up to options.theta0_max or beyond, and
+/// the profile's v_limit and computation delay.
 void check_limits(const MonteCarloOptions& options, const RobotProfile& profile);
 
 template <class C>

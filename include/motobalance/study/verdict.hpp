@@ -44,7 +44,8 @@ inline constexpr double kMaxVerdictSamples = 60000;
 ///   runs stream 0 alone (it has no noise).
 /// - `monte_carlo`: robots of the Monte Carlo robustness run per variant (0: none): every physical
 ///   parameter drawn within ±`spread` of nominal (robot::monte_carlo), the kit profile, a lean drawn
-///   in ±2°, seeded with `seed`.
+///   in ±max(2°, the variant's ROA), seeded with `seed`, with the physical bound of each robot's own
+///   from-rest limit (robot::monte_carlo_limits, computed once per profile for all variants).
 /// - `threads`: designs run in parallel (0: every core).
 /// - `progress`: called with (variants done, variants) as they finish (from any thread, one call
 ///   at a time).
