@@ -14,6 +14,12 @@
 //       the identified robot with the truth's gamma (what a balance log would add: the wheel and the
 //       release leave gamma at the prior's). Reduced options (5 s runs, 20 noise streams, a 0.02°
 //       grid, no scenarios) unless --full.
+//   motobalance_identify_validation alpha ROBOT [SEEDS] [CASES]   the controlled experiment of
+//       docs/identification.md ("α's σ with a balance log"): robot ROBOT (1-8, its delay unlike the
+//       kit's) over SEEDS runs (default 30), α's mean error, its spread over the runs, the mean
+//       reported σ, the RMS of error / σ and the coverage, for each set of logs (CASES, e.g.
+//       "[R][R gamma held]"; default all: R, R gamma held, WR, WRB, RB, RB gamma held, B, B gamma
+//       held; W wheel, R release, B balance).
 // The runs are those of tests/support/identify_runs.hpp and identified_choice.hpp (the tests' own).
 #include <fmt/format.h>
 
@@ -87,6 +93,69 @@ int accuracy(int runs, bool balance) {
   return 0;
 }
 
+// The controlled experiment of docs/identification.md ("α's σ with a balance log"): one robot, many
+// seeds, α's spread over the seeds against its mean reported σ for each combination of logs, with
+// γ fitted or held at the truth. "truth prior": the kit with the truth's groups (the groups a log
+// combination does not inform are then exact).
+int alpha_experiment(std::uint64_t robot, int seeds, const std::string& only) {
+  const plant::RobotSource truth = testing::random_robot_with_delay(100 + robot);
+  const plant::RobotSource kit = plant::builtin_robot();
+  const GroupValues want = groups_of(truth);
+  const plant::RobotSource exact = robot_with_groups(kit, want);
+  struct Case {
+    const char* name;
+    bool wheel, release, balance, truth_prior, hold_gamma;
+  };
+  const std::array<Case, 8> cases{{{"R", false, true, false, true, false},
+                                   {"R gamma held", false, true, false, true, true},
+                                   {"WR", true, true, false, false, false},
+                                   {"WRB", true, true, true, false, false},
+                                   {"RB", false, true, true, true, false},
+                                   {"RB gamma held", false, true, true, true, true},
+                                   {"B", false, false, true, true, false},
+                                   {"B gamma held", false, false, true, true, true}}};
+  const std::size_t ka = static_cast<std::size_t>(Group::kAlpha);
+  fmt::print("robot {} (delay {:.3f} ms), alpha {:.5f}, {} seeds\n", robot,
+             1e3 * truth.hardware.timing.computation_delay, want[ka], seeds);
+  fmt::print("{:<14} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}\n", "logs", "mean err%", "spread%", "mean σ%",
+             "spread/σ", "rms z", "covers");
+  for (const Case& c : cases) {
+    if (!only.empty() && only.find(std::string("[") + c.name + "]") == std::string::npos) continue;
+    IdentifyOptions o;
+    if (c.hold_gamma) o.held.push_back(Group::kGamma);
+    double sum = 0, sq = 0, sig = 0, zsq = 0;
+    int covered = 0, n = 0;
+    for (int run = 0; run < seeds; ++run) {
+      const std::vector<ExperimentLog> wr = testing::validation_logs(truth, robot, run);
+      std::vector<ExperimentLog> logs;
+      if (c.wheel) logs.push_back(wr[0]);
+      if (c.release) logs.push_back(wr[1]);
+      if (c.balance) logs.push_back(testing::validation_balance_log(truth, robot, run));
+      const Identification id = identify::identify(logs, c.truth_prior ? exact : kit, o);
+      const GroupEstimate& g = id.groups[ka];
+      if (!g.identified) continue;
+      const double e = (g.value - want[ka]) / want[ka];
+      sum += e;
+      sq += e * e;
+      sig += g.sigma / want[ka];
+      zsq += std::pow((g.value - want[ka]) / g.sigma, 2);
+      if (std::abs(g.value - want[ka]) <= g.sigma) ++covered;
+      ++n;
+      fmt::print(stderr, "{} run {}: err {:+.4f} % sigma {:.4f} %\n", c.name, run, 100 * e,
+                 100 * g.sigma / want[ka]);
+    }
+    if (n < 2) {
+      fmt::print("{:<14} alpha identified in {} of {} runs\n", c.name, n, seeds);
+      continue;
+    }
+    const double m = sum / n, sd = std::sqrt(std::max(0.0, sq / n - m * m) * n / std::max(1, n - 1));
+    fmt::print("{:<14} {:>+10.4f} {:>10.4f} {:>10.4f} {:>10.2f} {:>8.2f} {:>7.1f}%\n", c.name, 100 * m,
+               100 * sd, 100 * sig / n, sd / (sig / n), std::sqrt(zsq / n), 100.0 * covered / n);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 std::string variant(const std::string& id, study::Gains gains) {
   return id.empty() ? std::string("none") : id + " (" + study::to_string(gains) + ")";
 }
@@ -154,6 +223,15 @@ int main(int argc, char** argv) {
       }
       return accuracy(count > 0 ? count : 200, balance);
     }
+    if (what == "alpha") {
+      // alpha ROBOT [SEEDS] [CASES]: CASES e.g. "[R][R gamma held]" (default all).
+      const int seeds = argc > 3 ? std::atoi(argv[3]) : 30;
+      if (count < 1 || count > 8 || seeds < 2) {
+        fmt::print(stderr, "alpha: ROBOT is within 1-8 and SEEDS at least 2\n");
+        return 2;
+      }
+      return alpha_experiment(static_cast<std::uint64_t>(count), seeds, argc > 4 ? argv[4] : "");
+    }
     if (what == "roa") {
       // ROBOTS: N (robots 1 to N) or A-B (robots A to B), within 1-8.
       const std::string range = argc > 2 ? argv[2] : "8";
@@ -172,7 +250,9 @@ int main(int argc, char** argv) {
       }
       return roa(first, last, full, balance);
     }
-    fmt::print(stderr, "usage: {} accuracy [RUNS] [--balance] | roa [N | A-B] [--full] [--balance]\n",
+    fmt::print(stderr,
+               "usage: {} accuracy [RUNS] [--balance] | roa [N | A-B] [--full] [--balance] | alpha ROBOT "
+               "[SEEDS] [CASES]\n",
                argv[0]);
     return 2;
   } catch (const std::exception& e) {

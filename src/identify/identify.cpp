@@ -73,12 +73,15 @@ double& component(robot::RobotState& x, int c) {
 constexpr bool linear(std::size_t g) { return g == gi(Group::kC) || g == gi(Group::kDelay); }
 
 // The spread of gamma about the prior's, on its log scale: the pseudo-measurement that keeps a gamma
-// the release barely determines near the prior (robots within ±20 % per parameter give gamma
-// within about ±35 %) while its uncertainty still enters alpha's.
-constexpr double kGammaPriorSigma = 0.3;
+// the release barely determines near the prior while its uncertainty still enters alpha's. A
+// standard deviation, not a range: over 20000 robots within ±20 % per parameter
+// (testing::random_robot) log(γ / γ_kit) has a standard deviation of 0.229 (0.3, the earlier value,
+// was nearer the half-range of the ±35 % most of them fall in, and widened alpha's σ by as much).
+constexpr double kGammaPriorSigma = 0.23;
 
 // The Newey-West estimate's lags, ticks: the quantization's memory (a signal moving slowly stays in
-// a quantum for a few ticks). On the simulated logs of docs/identification.md, 10 ticks with the
+// a quantum for a few ticks), for the signals whose noise does not dither it (the encoder; see
+// Fit::white_noise). On the simulated logs of docs/identification.md, 10 ticks with the
 // jitter's share modelled gave 1σ coverages of 65-69 %; a window of n/10 ticks counted much of the
 // jitter's slow response twice (72-79 %).
 constexpr long kNeweyWestLags = 10;
@@ -462,6 +465,22 @@ class Fit {
   }
   double weight(std::size_t l, int s) const { return weight_[l][static_cast<std::size_t>(s)]; }
 
+  // Whether signal s's residuals are, by the sensor model, independent from tick to tick: the IMU's
+  // (θ, θ̇) when each tick reads a fresh output (imu_period <= ts; a slower IMU is read twice) drawn
+  // with a white noise of at least a third of its quantum, which dithers the quantization: the
+  // rounding's mean error at a given reading is then below 0.04 of the quantum (its first harmonic
+  // damped by exp(−2π² σ²/Δ²)), so two readings of alike leans have errors all but independent.
+  // The encoder has no noise: its count's error stays while the wheel is within a count.
+  bool white_noise(int s) const {
+    if (s == 2) return false;
+    const plant::SensorParameters& sp = prior_.hardware.sensors;
+    if (!(sp.imu_period <= prior_.hardware.timing.ts * (1.0 + 1e-9))) return false;
+    const double noise =
+        s == 0 ? sp.tilt_noise_deg : sp.rate_noise_density_dps * std::sqrt(sp.rate_bandwidth_hz);
+    const double quantum = s == 0 ? sp.tilt_resolution_deg : sp.rate_resolution_dps;
+    return 3.0 * noise >= quantum;
+  }
+
   // The scores' covariance that the delay's jitter adds: tick k's command applied δ_k late, δ_k
   // uniform over the prior's computation_jitter j (variance j²/12, independent from tick to tick),
   // moves the weighted residuals by s_k δ_k, s_k their sensitivity to that tick's instant (a
@@ -555,7 +574,9 @@ class Fit {
   // the Newey-West estimate of the scores' covariance (Newey & West, Econometrica 55(3), 1987), the
   // scores g_t = J_tᵀ r_t correlated within each signal of each log up to kNeweyWestLags ticks with
   // Bartlett weights 1 − l/(L+1) (the quantization's short memory), plus the jitter's share
-  // jitter_scores(), modelled rather than estimated (its memory is seconds long). With `hac` false:
+  // jitter_scores(), modelled rather than estimated (its memory is seconds long). An IMU signal whose
+  // residuals the sensor model makes white (white_noise()) enters with its own information J_bᵀJ_b
+  // instead of its residuals' estimate, which a short log's fit leaves too small. With `hac` false:
   // (JᵀJ)⁻¹ alone.
   Eigen::MatrixXd covariance(const Eigen::VectorXd& x, bool hac) const {
     Eigen::VectorXd r;
@@ -570,6 +591,18 @@ class Fit {
         if (!uses(data_[l], s)) continue;
         const auto r0 = static_cast<Eigen::Index>(row0_[l][static_cast<std::size_t>(s)]);
         const auto n = static_cast<Eigen::Index>(data_[l].n);
+        if (white_noise(s)) {
+          // Residuals that are the sensor's independent draws (white_noise()): the block's own
+          // information, its residuals weighted to unit variance. Not the residuals' Newey-West
+          // estimate: a release (20-50 ticks) is short against its 10 lags, and its fitted initial
+          // state and offsets make the residuals orthogonal to the smooth responses that carry
+          // alpha, so the estimate sums scores that cancel and falls short of their spread (alpha's
+          // 1σ from a release with gamma known was 0.65 of this one, its spread over seeds 1.8
+          // times the reported σ; with this one 1.09 times: docs/identification.md).
+          const Eigen::MatrixXd Jb = J.middleRows(r0, n);
+          S += Jb.transpose() * Jb;
+          continue;
+        }
         // The scores of the block, one column per tick.
         const Eigen::MatrixXd G = J.middleRows(r0, n).transpose() * r.segment(r0, n).asDiagonal();
         // The quantization's memory alone: the jitter's share, whose memory is longer, is modelled
@@ -646,7 +679,7 @@ PredictedLog predict_log(const ExperimentLog& log, const plant::RobotSource& pri
 namespace {
 
 // The groups some log informs (free to fit); for the others, why none does.
-std::vector<std::size_t> informed_groups(const std::vector<ExperimentLog>& logs,
+std::vector<std::size_t> informed_groups(const std::vector<ExperimentLog>& logs, const IdentifyOptions& o,
                                          std::array<std::string, kGroups>& reason) {
   std::vector<std::size_t> free;
   bool have_wheel = false, have_release = false;
@@ -657,7 +690,10 @@ std::vector<std::size_t> informed_groups(const std::vector<ExperimentLog>& logs,
   for (std::size_t g = 0; g < kGroups; ++g) {
     bool informed = false;
     for (const ExperimentLog& log : logs) informed = informed || informs(log.kind, static_cast<Group>(g));
-    if (informed) {
+    const bool held = std::find(o.held.begin(), o.held.end(), static_cast<Group>(g)) != o.held.end();
+    if (informed && held) {
+      reason[g] = "held at the prior's value by the options";
+    } else if (informed) {
       free.push_back(g);
     } else {
       reason[g] = not_informed_reason(static_cast<Group>(g), have_wheel, have_release);
@@ -855,7 +891,7 @@ Identification identify(const std::vector<ExperimentLog>& logs, const plant::Rob
 
   Identification out;
   std::array<std::string, kGroups> reason{};
-  std::vector<std::size_t> free = informed_groups(logs, reason);
+  std::vector<std::size_t> free = informed_groups(logs, o, reason);
 
   Fit fit(data, prior, g0, o);
   Eigen::VectorXd x;

@@ -21,13 +21,17 @@ namespace motobalance::identify {
 ///   by these logs and kept from the prior (the fit is then run again without it);
 /// - `catch_angle` (rad): a release log is used up to the first sample whose lean reaches it;
 /// - `correlated_residuals`: the covariance allows for residuals correlated from tick to tick (the
-///   Newey-West sandwich, docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white;
+///   Newey-West sandwich for the encoder, and for an IMU signal whose noise does not dither its
+///   quantum or that is read twice; docs/identification.md); false: (JᵀWJ)⁻¹ as if they were white;
 /// - `jitter_covariance`: with correlated_residuals, the sandwich's middle also holds the scores'
 ///   spread that the prior's computation_jitter causes (each command change's instant moved by the
 ///   jitter, through the model's sensitivity to it).
 /// - `balance_window` (s): a balance log is fitted in windows about this long, each from its own
 ///   initial state (multiple shooting: the closed loop's unstable plant diverges in a longer
 ///   open-loop simulation); at least 5 control periods.
+/// - `held`: groups kept at the prior's value although a log informs them (reported as not
+///   identified, the reason saying so): for controlled experiments on the fit, e.g. α's spread from a
+///   release with γ known.
 struct IdentifyOptions {
   int substeps = 10;
   bool correlated_residuals = true;
@@ -36,6 +40,7 @@ struct IdentifyOptions {
   double max_relative_sigma = 0.1;
   double catch_angle = 10.0 * 0.017453292519943295;
   double balance_window = 0.3;
+  std::vector<Group> held;
 };
 
 /// A group's estimate. `identified` false: `value` is the prior's and `reason` says why the logs

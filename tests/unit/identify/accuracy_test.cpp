@@ -7,10 +7,11 @@
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
 // 25 runs per robot (200 identifications) run in the suite; 200 per robot (1600) is a disabled test
 // (--gtest_also_run_disabled_tests; several minutes).
-// DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
-// robots' delays unlike the kit's): docs/identification.md has its table; several minutes. It
-// fails on alpha's coverage (below 61 %: the closed loop's bias of the balance log's fit, which
-// docs/identification.md describes and has not removed).
+// EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the robots'
+// delays unlike the kit's): docs/identification.md has its table; the suite's longest test (about
+// 200 × 3.5 s). It failed on alpha's coverage (53 %) until the release's IMU signals entered the
+// covariance with their own information instead of the residuals' Newey-West estimate
+// (ReleaseAlphaSigmaWithGammaKnownIsItsSpread).
 // The runs are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS
 // [--balance]` (bench/validation/) prints the same tables for any count, with the mean and RMS of
 // the errors in units of the reported sigma.
@@ -18,8 +19,10 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "motobalance/core/error.hpp"
 #include "motobalance/identify/identify.hpp"
@@ -138,7 +141,47 @@ TEST(IdentifyAccuracy, WithoutTheJitterShareTheWheelUndercovers) {
 
 // The same robots with a balance log beside the wheel's and the release's (and delays unlike the
 // kit's): gamma and the delay too.
-TEST(IdentifyAccuracy, DISABLED_EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
+TEST(IdentifyAccuracy, EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
+
+// A release alone with gamma held at the truth and the wheel's groups exact (the prior: the kit with
+// the truth's groups): alpha's reported σ against its error over 8 robots × 24 runs. The release is
+// 20-50 ticks long; the residuals' Newey-West estimate over 10 ticks of it fell short of the scores'
+// spread (the initial state and the offsets, fitted, make the residuals orthogonal to the smooth
+// responses that carry alpha): RMS error 1.9 σ, 43 % covered. The IMU's residuals are the sensor's
+// independent draws, so their block of the sandwich is their own information (docs/identification.md,
+// "alpha's σ with a balance log").
+TEST(IdentifyAccuracy, ReleaseAlphaSigmaWithGammaKnownIsItsSpread) {
+  IdentifyOptions o;
+  o.held = {Group::kGamma};
+  const plant::RobotSource kit = plant::builtin_robot();
+  const auto ka = static_cast<std::size_t>(Group::kAlpha);
+  double z2 = 0;
+  int n = 0, covered = 0;
+  for (std::uint64_t robot = 1; robot <= 8; ++robot) {
+    const plant::RobotSource truth = testing::validation_robot(robot);
+    const GroupValues want = groups_of(truth);
+    const plant::RobotSource prior = robot_with_groups(kit, want);
+    for (int run = 0; run < 24; ++run) {
+      const Identification id = identify({testing::validation_logs(truth, robot, run)[1]}, prior, o);
+      const GroupEstimate& g = id.groups[ka];
+      ASSERT_TRUE(g.identified);
+      const GroupEstimate& gamma = id.groups[static_cast<std::size_t>(Group::kGamma)];
+      ASSERT_FALSE(gamma.identified);  // IdentifyOptions::held: kept at the prior (the truth's)
+      ASSERT_EQ(gamma.value, gamma.prior);
+      ASSERT_NE(gamma.reason.find("held"), std::string::npos) << gamma.reason;
+      const double z = (g.value - want[ka]) / g.sigma;
+      z2 += z * z;
+      covered += std::abs(z) <= 1.0 ? 1 : 0;
+      ++n;
+    }
+  }
+  const double rms = std::sqrt(z2 / n);
+  std::printf("alpha from a release with gamma known: RMS error %.2f σ, %d of %d covered\n", rms, covered, n);
+  EXPECT_LT(rms, 1.3);
+  EXPECT_GT(rms, 0.8);
+  EXPECT_GE(static_cast<double>(covered) / n, 0.55);
+  EXPECT_LE(static_cast<double>(covered) / n, 0.80);
+}
 
 // The coverage with the covariance of white residuals, (JᵀWJ)⁻¹: far below 68 % (the residuals are
 // correlated from tick to tick), which is why identify() uses the Newey-West sandwich.
