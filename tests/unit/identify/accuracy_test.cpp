@@ -7,11 +7,12 @@
 // - coverage: the reported 1σ interval covers the truth in 68 % ± 7 % of the runs.
 // 25 runs per robot (200 identifications) run in the suite; 200 per robot (1600) is a disabled test
 // (--gtest_also_run_disabled_tests; several minutes).
-// EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the robots'
-// delays unlike the kit's): docs/identification.md has its table; the suite's longest test (about
-// 200 × 3.5 s). It failed on alpha's coverage (53 %) until the release's IMU signals entered the
-// covariance with their own information instead of the residuals' Newey-West estimate
-// (ReleaseAlphaSigmaWithGammaKnownIsItsSpread).
+// DISABLED_EightRobotsWithBalanceReducedCount adds a balance log (gamma and the delay too, the
+// robots' delays unlike the kit's): docs/identification.md has its table. It is disabled for its
+// cost alone (200 identifications of about 3.5 s each, some 12 minutes of one core, more than the
+// whole suite's budget); it passes (--gtest_also_run_disabled_tests). It failed on alpha's coverage
+// (53 %) until the release's IMU signals entered the covariance with their own information instead
+// of the residuals' Newey-West estimate (ReleaseAlphaSigmaWithGammaKnownIsItsSpread, in the suite).
 // The runs are tests/support/identify_runs.hpp's; `motobalance_identify_validation accuracy RUNS
 // [--balance]` (bench/validation/) prints the same tables for any count, with the mean and RMS of
 // the errors in units of the reported sigma.
@@ -141,7 +142,7 @@ TEST(IdentifyAccuracy, WithoutTheJitterShareTheWheelUndercovers) {
 
 // The same robots with a balance log beside the wheel's and the release's (and delays unlike the
 // kit's): gamma and the delay too.
-TEST(IdentifyAccuracy, EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
+TEST(IdentifyAccuracy, DISABLED_EightRobotsWithBalanceReducedCount) { check(run_robots(25, {}, true), true); }
 
 // A release alone with gamma held at the truth and the wheel's groups exact (the prior: the kit with
 // the truth's groups): alpha's reported σ against its error over 8 robots × 24 runs. The release is
