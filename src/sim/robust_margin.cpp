@@ -423,6 +423,24 @@ SampledLoop delayed_sampled_loop(const lti::StateSpace& plant, const design::Dig
   return point_loop(plant.A(), plant.B(), plant.C(), c, delay, delay > 0);
 }
 
+lti::StateSpace delayed_zoh(const lti::StateSpace& plant, double Ts, double delay) {
+  if (plant.is_discrete()) throw InvalidArgument("delayed_zoh: the plant must be continuous");
+  if (!plant.D().isZero(0.0)) throw InvalidArgument("delayed_zoh: the plant must have D = 0");
+  if (!(std::isfinite(Ts) && Ts > 0))
+    throw InvalidArgument(fmt::format("delayed_zoh: Ts = {} must be > 0", Ts));
+  check_delay({delay, delay}, Ts, "delayed_zoh");
+  const Eigen::Index n = plant.nx(), m = plant.nu(), p = plant.ny();
+  const ZohBlocks full = zoh_blocks(plant.A(), plant.B(), Ts);
+  const ZohBlocks early = zoh_blocks(plant.A(), plant.B(), Ts - delay);
+  Matrix Ad = Matrix::Zero(n + m, n + m), Bd = Matrix::Zero(n + m, m), Cd = Matrix::Zero(p, n + m);
+  Ad.topLeftCorner(n, n) = full.Phi;
+  Ad.topRightCorner(n, m) = full.Gamma - early.Gamma;
+  Bd.topRows(n) = early.Gamma;
+  Bd.bottomRows(m) = Matrix::Identity(m, m);
+  Cd.leftCols(n) = plant.C();
+  return lti::StateSpace(Ad, Bd, Cd, Matrix::Zero(p, m), lti::Timebase(Ts));
+}
+
 BoxCertificate certify_box(const PlantFamily::Enclosure& e, const MatrixRef& C,
                            const design::DigitalController& c, const CommandDelay& delay,
                            DelayVariation variation) {

@@ -38,6 +38,12 @@ struct CommandDelay {
 SampledLoop delayed_sampled_loop(const lti::StateSpace& plant, const design::DigitalController& c,
                                  double delay);
 
+/// The discrete plant that delayed_sampled_loop closes, open: x_aug = [x; u[k-1]],
+/// x[k+1] = Φ x[k] + Γ_a u[k-1] + Γ_b u[k], u[k-1] carried as a state even for delay = 0 (then
+/// Γ_a = 0 and the state only holds the last command), outputs C x. Throws InvalidArgument as
+/// delayed_sampled_loop (a delay outside [0, Ts], a discrete plant, D != 0, Ts <= 0).
+lti::StateSpace delayed_zoh(const lti::StateSpace& plant, double Ts, double delay);
+
 /// A family of continuous plants x' = A(q) x + B(q) u, y = C x (D = 0) over parameter vectors q
 /// (`parameters` entries):
 /// - `at(q)`: A(q), B(q) at one vector (as the plant would be linearized);

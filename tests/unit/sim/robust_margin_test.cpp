@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "motobalance/core/error.hpp"
 #include "motobalance/core/interval.hpp"
 
 namespace motobalance::sim {
@@ -96,6 +97,35 @@ TEST(RobustMargin, TheDelayedLoopMeetsSampledLoopAtBothEnds) {
   M(2, 2) = 0.0;
   const double expected = M.eigenvalues().cwiseAbs().maxCoeff();
   EXPECT_NEAR(delayed_sampled_loop(plant, c, 0.01).spectral_radius, expected, 1e-12);
+}
+
+// The open plant of the delayed loop: at half a period its matrices are the two half-period ZOH
+// steps built by hand (x+ = Φ_h (Φ_h x + Γ_h u_prev) + Γ_h u), and closing u = -K x on it gives
+// delayed_sampled_loop's spectral radius at every delay.
+TEST(RobustMargin, TheDelayedZohIsTheOpenPlantOfTheDelayedLoop) {
+  Matrix A(2, 2), B(2, 1), K(1, 2);
+  A << 0, 1, 9, -0.5;
+  B << 0, 2;
+  K << 12, 2.5;
+  const lti::StateSpace plant(A, B, Matrix::Identity(2, 2), Matrix::Zero(2, 1));
+  const lti::StateSpace half = sim::zoh_model(plant, 0.01);
+  const lti::StateSpace d = delayed_zoh(plant, 0.02, 0.01);
+  ASSERT_EQ(d.nx(), 3);
+  EXPECT_TRUE(d.is_discrete());
+  EXPECT_LE((d.A().topLeftCorner(2, 2) - half.A() * half.A()).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LE((d.A().topRightCorner(2, 1) - half.A() * half.B()).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LE((d.B().topRows(2) - half.B()).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_EQ(d.B()(2, 0), 1.0);
+  EXPECT_TRUE(d.A().bottomRows(1).isZero(0.0));
+  const design::DigitalController c = design::realize_state_feedback(K, 0.02);
+  for (const double delay : {0.0, 0.003, 0.01, 0.02}) {
+    const lti::StateSpace o = delayed_zoh(plant, 0.02, delay);
+    const Matrix F = o.A() - o.B() * K * o.C();
+    EXPECT_NEAR(F.eigenvalues().cwiseAbs().maxCoeff(), delayed_sampled_loop(plant, c, delay).spectral_radius,
+                1e-12)
+        << delay;
+  }
+  EXPECT_THROW(delayed_zoh(plant, 0.02, 0.03), InvalidArgument);
 }
 
 // A box the certificate accepts has only stable loops, and the certificate fails on a box that
