@@ -19,9 +19,9 @@ namespace motobalance::design {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// The feasibility phase ends below this radius: a loop this close to 1 is stable, and the
-// quadratic cost (finite there) takes over and pushes it further in.
-constexpr double kFeasibleRadius = 1.0 - 1e-6;
+// The feasibility phase ends below this fraction of the decay: the quadratic cost is finite there
+// and takes over, pushing the radius further in.
+constexpr double kFeasibleFraction = 1.0 - 1e-6;
 
 double spectral_radius(const Matrix& F) {
   const CVector ev = eigenvalues(F);
@@ -118,20 +118,21 @@ Search nelder_mead(const std::function<double(const Vector&)>& f, const Vector& 
 }
 
 // scenario_cost without the size checks (minimax_gain checks every scenario once).
-ScenarioCost cost_of(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0, const MatrixRef& K) {
+ScenarioCost cost_of(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0, const MatrixRef& K,
+                     double decay) {
   const Eigen::Index n = s.A.rows();
   const Matrix KC = K * s.C;
   const Matrix F = s.A - s.B * KC;
   ScenarioCost c;
   c.spectral_radius = spectral_radius(F);
-  if (!(c.spectral_radius < 1.0)) {
+  if (!(c.spectral_radius < decay)) {
     c.cost = kInf;
     return c;
   }
-  // P = F'P F + W by its Kronecker form (the scenario plants have a few states): vec(F'P F) =
-  // (F' ⊗ F') vec(P).
+  // P = G'P G + W (G = F / decay) by its Kronecker form (the scenario plants have a few states):
+  // vec(G'P G) = (G' ⊗ G') vec(P).
   const Matrix W = s.Q + KC.transpose() * R * KC;
-  const Matrix Ft = F.transpose();
+  const Matrix Ft = F.transpose() / decay;  // the loop F / decay
   Matrix L = Matrix::Identity(n * n, n * n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j) L.block(i * n, j * n, n, n) -= Ft(i, j) * Ft;
@@ -144,10 +145,12 @@ ScenarioCost cost_of(const GainScenario& s, const MatrixRef& R, const MatrixRef&
 
 }  // namespace
 
-ScenarioCost scenario_cost(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0,
-                           const MatrixRef& K) {
+ScenarioCost scenario_cost(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0, const MatrixRef& K,
+                           double decay) {
   check_scenario(s, 0, R, X0, K);
-  return cost_of(s, R, X0, K);
+  if (!(decay > 0.0 && decay <= 1.0))
+    throw InvalidArgument(fmt::format("scenario_cost: decay = {} must lie in (0, 1]", decay));
+  return cost_of(s, R, X0, K, decay);
 }
 
 MinimaxGainResult minimax_gain(const std::vector<GainScenario>& scenarios, const MatrixRef& R,
@@ -158,10 +161,10 @@ MinimaxGainResult minimax_gain(const std::vector<GainScenario>& scenarios, const
   for (size_t i = 0; i < scenarios.size(); ++i)
     check_scenario(scenarios[i], static_cast<Eigen::Index>(i), R, X0, K0);
   if (!(options.max_evaluations > 0 && options.restarts >= 0 && options.tolerance > 0 &&
-        options.initial_step > 0))
+        options.initial_step > 0 && options.decay > 0 && options.decay <= 1))
     throw InvalidArgument(
-        "minimax_gain: the options need max_evaluations > 0, restarts >= 0, tolerance > 0 and "
-        "initial_step > 0");
+        "minimax_gain: the options need max_evaluations > 0, restarts >= 0, tolerance > 0, "
+        "initial_step > 0 and decay in (0, 1]");
 
   const Eigen::Index d = K0.size();
   Vector scale(d);
@@ -174,7 +177,7 @@ MinimaxGainResult minimax_gain(const std::vector<GainScenario>& scenarios, const
   const auto evaluate = [&](const Matrix& K, Vector* costs, Vector* radii) {
     double worst = 0, worst_radius = 0;
     for (size_t i = 0; i < scenarios.size(); ++i) {
-      const ScenarioCost c = cost_of(scenarios[i], R, X0, K);
+      const ScenarioCost c = cost_of(scenarios[i], R, X0, K, options.decay);
       worst = std::max(worst, c.cost);
       worst_radius = std::max(worst_radius, c.spectral_radius);
       if (costs) (*costs)(static_cast<Eigen::Index>(i)) = c.cost;
@@ -189,22 +192,22 @@ MinimaxGainResult minimax_gain(const std::vector<GainScenario>& scenarios, const
   r.start_spectral_radius = start_radius;
   Vector y = Vector::Zero(d);
   int budget = options.max_evaluations;
+  const double feasible = kFeasibleFraction * options.decay;
   if (!std::isfinite(start)) {
-    // Phase 1: the worst spectral radius alone, until every scenario is stable.
+    // Phase 1: the worst spectral radius alone, until every scenario is below the decay.
     const Search s =
         nelder_mead([&](const Vector& v) { return evaluate(gain(v), nullptr, nullptr).second; }, y,
-                    options.initial_step, 1e-12, budget, [](double v) { return v < kFeasibleRadius; });
+                    options.initial_step, 1e-12, budget, [&](double v) { return v < feasible; });
     r.feasibility_evaluations = s.evaluations;
     r.evaluations += s.evaluations;
     r.iterations += s.iterations;
     ++r.searches;
     budget -= s.evaluations;
-    if (!(s.value < kFeasibleRadius)) {
-      throw NoSolution(
-          fmt::format("minimax_gain: no gain tried stabilizes every scenario (the smallest worst spectral "
-                      "radius found is "
-                      "{:.6g} after {} evaluations)",
-                      s.value, s.evaluations));
+    if (!(s.value < feasible)) {
+      throw NoSolution(fmt::format(
+          "minimax_gain: no gain tried brings every scenario's spectral radius below {:.6g} (the smallest "
+          "worst radius found is {:.6g} after {} evaluations)",
+          options.decay, s.value, s.evaluations));
     }
     y = s.best;
   }

@@ -239,6 +239,40 @@ struct KindText {
     out.lines.push_back({"closed-loop poles", pole_list(s.closed_loop_poles)});
     return out;
   }
+  DesignLines operator()(const study::RobustSfSpec& r) const {
+    const auto* x = d.get_if<study::RobustSfDesign>();
+    if (x == nullptr) throw InvalidArgument("design_text: a robust_sf spec without its design");
+    const design::MinimaxGainResult& t = x->tuning;
+    const study::RobustSfScenario& w = x->scenarios[static_cast<size_t>(t.worst)];
+    DesignLines out{
+        "robust state feedback u = -K x, K minimizing the worst quadratic cost over the scenario robots "
+        "(beyond the thesis)",
+        {}};
+    out.lines.push_back(
+        {"scenarios", fmt::format("{} (the corners of the +-{} box and the nominal robot, delay "
+                                  "{} and {} s, ts = {} s)",
+                                  x->scenarios.size(), num(r.spread, 4), num(x->delay_lo, 4),
+                                  num(x->delay_hi, 4), num(r.ts, 6))});
+    if (r.time_constant > 0)
+      out.lines.push_back({"time constant", fmt::format("every loop faster than {} s (decay {} per sample)",
+                                                        num(r.time_constant, 4), num(r.options.decay, 6))});
+    out.lines.push_back({"Q", weights(s.Q)});
+    out.lines.push_back({"R", weights(s.R)});
+    out.lines.push_back(
+        {"start",
+         fmt::format("K = {} (dlqr, nominal), worst cost {}, worst spectral radius {}", matrix(x->K_start, 5),
+                     num(t.start_objective, 6), num(t.start_spectral_radius, 6))});
+    out.lines.push_back({"K", matrix(s.K, 5)});
+    out.lines.push_back(
+        {"worst cost",
+         fmt::format("{} (worst spectral radius {}; {} evaluations, {} iterations)", num(t.objective, 6),
+                     num(t.spectral_radii.maxCoeff(), 6), t.evaluations, t.iterations)});
+    out.lines.push_back({"worst scenario", fmt::format("q = {}, delay {} s",
+                                                       matrix(Matrix(w.q.transpose()), 3), num(w.delay, 4))});
+    if (!x->note.empty()) out.lines.push_back({"note", x->note});
+    out.lines.push_back({"closed-loop poles", pole_list(s.closed_loop_poles)});
+    return out;
+  }
   // An observer's or LQG's controller, then its poles.
   Lines controller_part() const {
     if (controller == nullptr) throw InvalidArgument("design_text: an observer or LQG needs its controller");

@@ -192,6 +192,31 @@ struct InputsJson {
     j["weighted_norm"] = x->weighted_norm;
     if (sum.margins) j["margins"] = margins_json(*sum.margins);
   }
+  void operator()(const study::RobustSfSpec& s) const {
+    j["ts"] = s.ts;
+    j["spread"] = s.spread;
+    if (s.time_constant > 0) j["time_constant"] = s.time_constant;
+    j["Q"] = to_json(sum.Q);
+    j["R"] = to_json(sum.R);
+    const auto* x = std::get_if<study::RobustSfDesign>(&d.design);
+    if (x == nullptr) return;
+    const design::MinimaxGainResult& t = x->tuning;
+    const study::RobustSfScenario& w = x->scenarios[static_cast<size_t>(t.worst)];
+    j["X0"] = to_json(x->X0);
+    j["delay"] = {x->delay_lo, x->delay_hi};
+    j["scenarios"] = x->scenarios.size();
+    j["K_start"] = to_json(x->K_start);
+    // +inf (a start that leaves a scenario unstable) is null.
+    j["objective_start"] = std::isfinite(t.start_objective) ? json(t.start_objective) : json(nullptr);
+    j["spectral_radius_start"] = t.start_spectral_radius;
+    j["objective"] = t.objective;
+    j["spectral_radius"] = t.spectral_radii.maxCoeff();
+    j["worst_scenario"] = {{"q", to_json(Matrix(w.q.transpose()))}, {"delay", w.delay}};
+    j["evaluations"] = t.evaluations;
+    j["iterations"] = t.iterations;
+    j["searches"] = t.searches;
+    if (!x->note.empty()) j["note"] = x->note;
+  }
 };
 
 json loop_json(const study::DesignResult& d) {

@@ -124,6 +124,20 @@ struct Inputs {
                                    x->controller.nx(), num(x->weighted_norm, 6))
                      : std::string());
   }
+  std::string operator()(const study::RobustSfSpec& s) const {
+    const auto* x = d.get_if<study::RobustSfDesign>();
+    if (x == nullptr) return "robust state feedback";
+    const design::MinimaxGainResult& t = x->tuning;
+    return fmt::format(
+        "robust state feedback u = -K x: K minimizes the worst cost trace(X0 P) over {} scenario robots (the "
+        "corners of the +-{} box of the physical parameters and the nominal robot, at the delays {} and {} "
+        "s, "
+        "sampled at {} s), Q = {}, R = {}, X0 = diag(x_max^2); from the nominal dlqr gain {} (worst cost {}) "
+        "to {} in {} evaluations",
+        x->scenarios.size(), num(s.spread), num(x->delay_lo, 4), num(x->delay_hi, 4), num(s.ts),
+        matrix(sum.Q, 4), matrix(sum.R, 4), matrix(x->K_start, 5), num(t.start_objective, 6),
+        num(t.objective, 6), t.evaluations);
+  }
 };
 
 std::string inputs_of(const study::DesignResult& d) {

@@ -25,19 +25,24 @@ struct MinimaxGainOptions {
   double tolerance = 1e-10;
   /// The first simplex's steps, relative to each entry of the start (an entry of 0: this step).
   double initial_step = 0.1;
+  /// The decay rate every loop must beat, in (0, 1]: each scenario's cost is that of the loop
+  /// F / decay, i.e. Σ_k decay^(-2k) (x'Q x + u'R u) (Anderson and Moore's prescribed degree of
+  /// stability), finite only when ρ(F) < decay; 1 is the plain cost.
+  double decay = 1.0;
 };
 
-/// The cost of one scenario under K: trace(X0 P), P = F'P F + Q + C'K'R K C, F = A - B K C;
-/// +inf when F is not Schur stable (spectral radius >= 1).
+/// The cost of one scenario under K: trace(X0 P), P = G'P G + Q + C'K'R K C, G = F / decay,
+/// F = A - B K C; +inf when ρ(F) >= decay (with decay = 1: when F is not Schur stable).
 struct ScenarioCost {
   double cost = 0;
-  double spectral_radius = 0;
+  double spectral_radius = 0;  ///< ρ(F), of the loop itself
 };
 
 /// Scenario `s`'s cost under `K` with the initial-state covariance X0 (n x n, n the plant's
 /// states) and the input weight R. Throws DimensionError for sizes that do not fit.
-ScenarioCost scenario_cost(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0,
-                           const MatrixRef& K);
+/// Throws InvalidArgument for a decay outside (0, 1].
+ScenarioCost scenario_cost(const GainScenario& s, const MatrixRef& R, const MatrixRef& X0, const MatrixRef& K,
+                           double decay = 1.0);
 
 /// The result of minimax_gain.
 struct MinimaxGainResult {
@@ -57,10 +62,10 @@ struct MinimaxGainResult {
 
 /// Minimizes max_i scenario_cost(s_i, R, X0, K) over K (m x p) from K0 (docs/robust.md, "The
 /// robust_sf design kind"): Nelder-Mead on the entries of K scaled by K0's, restarted from the best
-/// point with a fresh simplex `restarts` times. When K0 leaves a scenario unstable, the worst
-/// spectral radius is minimized first until every scenario is stable (below 1 - 1e-6). Throws
-/// InvalidArgument for no scenarios or sizes that do not fit, NoSolution when no gain tried
-/// stabilizes every scenario.
+/// point with a fresh simplex `restarts` times. When K0 leaves a scenario at ρ >= decay (for
+/// decay = 1: unstable), the worst spectral radius is minimized first until every scenario is
+/// below (1 - 1e-6) decay. Throws InvalidArgument for no scenarios, sizes that do not fit or bad
+/// options, NoSolution when no gain tried brings every scenario below the decay.
 MinimaxGainResult minimax_gain(const std::vector<GainScenario>& scenarios, const MatrixRef& R,
                                const MatrixRef& X0, const MatrixRef& K0,
                                const MinimaxGainOptions& options = {});

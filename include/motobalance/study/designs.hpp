@@ -17,6 +17,7 @@
 #include "motobalance/study/kinds/lqr.hpp"
 #include "motobalance/study/kinds/pid.hpp"
 #include "motobalance/study/kinds/place.hpp"
+#include "motobalance/study/kinds/robust_sf.hpp"
 #include "motobalance/study/model_analysis.hpp"
 #include "motobalance/study/printed.hpp"
 
@@ -25,7 +26,8 @@ namespace motobalance::study {
 /// The design kinds of the study, in the order of their variant alternatives: each kind is one
 /// header in study/kinds/ and one source in src/study/kinds/ (docs/architecture.md, "add a design
 /// kind"); this list is the one place that names them all.
-using StudyKinds = KindTable<PidSpec, PlaceSpec, LqrSpec, CompensatorSpec, LqgSpec, GainSpec, HinfSpec>;
+using StudyKinds =
+    KindTable<PidSpec, PlaceSpec, LqrSpec, CompensatorSpec, LqgSpec, GainSpec, HinfSpec, RobustSfSpec>;
 /// The inputs of a design, one alternative per kind.
 using DesignParameters = StudyKinds::Parameters;
 /// The design step's result, one alternative per kind (the alternative of DesignParameters' kind).

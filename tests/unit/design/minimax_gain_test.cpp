@@ -100,6 +100,29 @@ TEST(MinimaxGain, AnUnstableStartIsMadeStableFirst) {
   EXPECT_LT(m.spectral_radii.maxCoeff(), 1.0);
 }
 
+TEST(MinimaxGain, ADecayRateIsTheLqrOfTheScaledPlant) {
+  // The cost of the loop F / α is the LQR cost of (A / α, B / α): its optimum is that plant's dlqr
+  // gain, and every loop then decays faster than α^k.
+  Matrix A(2, 2), B(2, 1), Q = Matrix::Identity(2, 2), R = scalar(0.1);
+  A << 1.1, 0.1, 0.0, 0.95;
+  B << 0.0, 0.1;
+  const double alpha = 0.8;
+  const LqrResult l = dlqr(A / alpha, B / alpha, Q, R);
+  MinimaxGainOptions o;
+  o.tolerance = 1e-14;
+  o.decay = alpha;
+  Matrix K0(1, 2);
+  K0 << 1.0, 1.0;  // ρ(A - B K0) > α: the feasibility phase runs first
+  const MinimaxGainResult r =
+      minimax_gain({{A, B, Matrix::Identity(2, 2), Q}}, R, Matrix::Identity(2, 2), K0, o);
+  EXPECT_GT(r.start_spectral_radius, alpha);
+  EXPECT_GT(r.feasibility_evaluations, 0);
+  EXPECT_NEAR(r.K(0, 0), l.K(0, 0), 1e-5 * l.K.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(r.K(0, 1), l.K(0, 1), 1e-5 * l.K.cwiseAbs().maxCoeff());
+  EXPECT_LT(r.spectral_radii(0), alpha);
+  EXPECT_THROW(scenario_cost({A, B, Matrix::Identity(2, 2), Q}, R, Q, K0, 1.5), InvalidArgument);
+}
+
 TEST(MinimaxGain, BadInputIsRefused) {
   EXPECT_THROW(minimax_gain({}, scalar(1.0), scalar(1.0), scalar(1.0)), InvalidArgument);
   Matrix B2 = Matrix::Ones(1, 2);
