@@ -128,15 +128,19 @@ struct Inputs {
     const auto* x = d.get_if<study::RobustSfDesign>();
     if (x == nullptr) return "robust state feedback";
     const design::MinimaxGainResult& t = x->tuning;
+    const std::string which =
+        x->note.empty()
+            ? fmt::format("the corners of the +-{} box of the physical parameters and the nominal robot",
+                          num(s.spread))
+            : x->note;
     return fmt::format(
-        "robust state feedback u = -K x: K minimizes the worst cost trace(X0 P) over {} scenario robots (the "
-        "corners of the +-{} box of the physical parameters and the nominal robot, at the delays {} and {} "
-        "s, "
-        "sampled at {} s), Q = {}, R = {}, X0 = diag(x_max^2); from the nominal dlqr gain {} (worst cost {}) "
-        "to {} in {} evaluations",
-        x->scenarios.size(), num(s.spread), num(x->delay_lo, 4), num(x->delay_hi, 4), num(s.ts),
-        matrix(sum.Q, 4), matrix(sum.R, 4), matrix(x->K_start, 5), num(t.start_objective, 6),
-        num(t.objective, 6), t.evaluations);
+        "robust state feedback u = -K x: K minimizes the worst cost trace(X0 P) over {} scenario robots ({}; "
+        "at "
+        "the delays {} and {} s, sampled at {} s), Q = {}, R = {}, X0 = diag(x_max^2); from the nominal dlqr "
+        "gain {} (worst cost {}) to {} in {} evaluations",
+        x->scenarios.size(), which, num(x->delay_lo, 4), num(x->delay_hi, 4), num(s.ts), matrix(sum.Q, 4),
+        matrix(sum.R, 4), matrix(x->K_start, 5), num(t.start_objective, 6), num(t.objective, 6),
+        t.evaluations);
   }
 };
 
