@@ -85,7 +85,7 @@ TEST(Cli, ReproduceDigitalJsonAndTsOption) {
   ASSERT_EQ(ok.status, 0) << ok.out;
   const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
   EXPECT_EQ(j["ts"], 0.005);
-  ASSERT_EQ(j["designs"].size(), 36u);  // 34 of the thesis, 2 hinf beyond it
+  ASSERT_EQ(j["designs"].size(), 38u);  // 34 of the thesis, 2 hinf and 2 robust_sf beyond it
   int c2d = 0;
   for (const auto& x : j["designs"]) {
     for (const char* key : {"discrete", "discrete_delay1"}) {
@@ -96,7 +96,7 @@ TEST(Cli, ReproduceDigitalJsonAndTsOption) {
       EXPECT_TRUE(s["stability"] == "stable" || s["stability"] == "marginal" || s["stability"] == "unstable");
       EXPECT_FALSE(s["method"].get<std::string>().empty());
     }
-    if (x["kind"] == "pid" || x["kind"] == "hinf") {  // no discrete redesign rule
+    if (x["kind"] == "pid" || x["kind"] == "hinf" || x["kind"] == "robust_sf") {  // no discrete redesign rule
       EXPECT_TRUE(x["redesign"].is_null());
     } else {
       ASSERT_TRUE(x["redesign"].is_object()) << x["id"];
