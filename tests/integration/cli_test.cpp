@@ -85,7 +85,7 @@ TEST(Cli, ReproduceDigitalJsonAndTsOption) {
   ASSERT_EQ(ok.status, 0) << ok.out;
   const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
   EXPECT_EQ(j["ts"], 0.005);
-  ASSERT_EQ(j["designs"].size(), 38u);  // 34 of the thesis, 2 hinf and 2 robust_sf beyond it
+  ASSERT_EQ(j["designs"].size(), 36u);  // 34 of the thesis, 2 hinf beyond it
   int c2d = 0;
   for (const auto& x : j["designs"]) {
     for (const char* key : {"discrete", "discrete_delay1"}) {

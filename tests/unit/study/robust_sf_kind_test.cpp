@@ -30,7 +30,7 @@ ModelAnalysis kit_model(double delay, double jitter) {
   return analyze_model(kit, RootLocusPolicy::kSkip);
 }
 
-// lqr.case2's Bryson maxima (studies/thesis.toml).
+// lqr.case2's Bryson maxima (studies/robust.toml).
 RobustSfSpec spec(double spread) {
   RobustSfSpec s;
   s.ts = 0.01;
