@@ -75,6 +75,43 @@ TEST(Cli, ReproduceWritesTheReportAndNothingOnFailure) {
     EXPECT_EQ(e.path().filename().string().find(".rep"), std::string::npos);
 }
 
+// studies/robust.toml, the robust_sf designs' own study (docs/robust.md): its lqr.case2 is the
+// built-in thesis study's, and each robust gain keeps every one of its 514 scenario loops (2^8
+// corners and the nominal robot, at both ends of the kit's delay) stable at a worst cost below the
+// nominal dlqr's (infinite at ±40 %: the dlqr loses some corners there).
+TEST(Cli, TheRobustStudyTunesItsGainsBesideLqrCase2) {
+  const fs::path d = temp_dir("robust_study");
+  const fs::path study = fs::path(MOTOBALANCE_SOURCE_DIR) / "studies" / "robust.toml";
+  const CliRun ok = run("reproduce --no-figures --study '" + study.string() + "' --out " +
+                        (d / "rep").string() + " --json " + (d / "r.json").string());
+  ASSERT_EQ(ok.status, 0) << ok.out;
+  const CliRun thesis =
+      run("reproduce --no-figures --out " + (d / "thesis").string() + " --json " + (d / "t.json").string());
+  ASSERT_EQ(thesis.status, 0) << thesis.out;
+  const auto j = nlohmann::json::parse(std::ifstream(d / "r.json"));
+  const auto t = nlohmann::json::parse(std::ifstream(d / "t.json"));
+  ASSERT_EQ(j["designs"].size(), 3u);
+  const auto& lqr = j["designs"][0];
+  EXPECT_EQ(lqr["id"], "lqr.case2");
+  bool found = false;
+  for (const auto& x : t["designs"]) {
+    if (x["id"] != "lqr.case2") continue;
+    found = true;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(lqr["K"][0][i].get<double>(), x["K"][0][i].get<double>()) << i;
+  }
+  EXPECT_TRUE(found);
+  for (int k = 1; k <= 2; ++k) {
+    const auto& r = j["designs"][static_cast<size_t>(k)];
+    EXPECT_EQ(r["kind"], "robust_sf");
+    EXPECT_EQ(r["scenarios"], 514);
+    EXPECT_LT(r["spectral_radius"].get<double>(), 1.0) << r["id"];
+    if (!r["objective_start"].is_null()) {
+      EXPECT_LT(r["objective"].get<double>(), r["objective_start"].get<double>());
+    }
+  }
+  EXPECT_TRUE(j["designs"][2]["objective_start"].is_null());  // the dlqr is unstable on a ±40 % corner
+}
+
 // The digital chapter: the `discrete` object (docs/contract.md, "Digital implementation") on every design,
 // the redesign, §3.2's thesis_c2d on pd.tuned and pid.trial, and --ts as a parameter (a bad one: exit 2,
 // nothing written).
